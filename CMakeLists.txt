@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.18)
+project(displace VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+option(DSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(DSP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(Threads REQUIRED)
+
+# The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
+# raster -> shade -> output; core/ holds maths, errors and the thread pool.
+set(DSP_SOURCES
+  src/core/error.c src/core/mathx.c src/core/pool.c
+  src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c
+  src/assets/builtin.c
+  src/displace/grid.c
+  src/vertex/vertex.c
+  src/bin/bin.c
+  src/raster/raster.c
+  src/shade/texture.c src/shade/shade.c
+  src/output/png_write.c
+  src/scene.c src/render.c)
+
+add_library(displace_objects OBJECT ${DSP_SOURCES})
+set_target_properties(displace_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(displace_objects PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS})
+
+add_library(displace_static STATIC $<TARGET_OBJECTS:displace_objects>)
+add_library(displace_shared SHARED $<TARGET_OBJECTS:displace_objects>)
+foreach(lib displace_static displace_shared)
+  set_target_properties(${lib} PROPERTIES OUTPUT_NAME displace)
+  target_include_directories(${lib} PUBLIC include)
+  target_link_libraries(${lib} PUBLIC PNG::PNG JPEG::JPEG Threads::Threads m)
+endforeach()
+set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_executable(displace cli/main.c cli/options.c cli/render.c cli/bench.c)
+target_link_libraries(displace PRIVATE displace_static)
+
+enable_testing()
+add_subdirectory(tests)

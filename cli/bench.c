@@ -1,0 +1,156 @@
+/* bench.c - `displace bench`: median ms/frame and frames/s of the renderer
+ * for static geometry (the displaced grid reused) and animated geometry (the
+ * strength pulses, so displacement and normals are recomputed every frame),
+ * with per-stage medians. A benchmark, not a test: it asserts nothing. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "options.h"
+
+typedef struct result {
+    int w, h, threads, animated, frames;
+    double median_ms, stage_ms[4];
+} result;
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Renders `frames` frames after a warm-up; returns 0 or an exit status. */
+static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
+{
+    dsp_scene s = *base;
+    s.width = res->w;
+    s.height = res->h;
+    uint8_t *rgba = malloc((size_t)res->w * res->h * 4);
+    double *t = malloc((size_t)res->frames * 5 * sizeof *t);
+    if (!rgba || !t) { free(rgba); free(t); return EXIT_FAIL; }
+    float strength = base->has_strength ? base->strength : 0.05f;
+    const int warmup = 3;
+    for (int k = -warmup; k < res->frames; k++) {
+        s.time = base->time + (float)(k + warmup) / 60.0f;
+        if (res->animated) {   /* a beat-like pulse: new geometry every frame */
+            s.has_strength = true;
+            s.strength = strength * (0.75f + 0.25f * (float)((k + warmup) % 8) / 7.0f);
+        }
+        double t0 = now_ms();
+        dsp_result e = dsp_render(r, &s, rgba);
+        double t1 = now_ms();
+        if (e != DSP_OK) {
+            fprintf(stderr, "displace bench: %s\n", dsp_result_str(e));
+            free(rgba); free(t);
+            return EXIT_FAIL;
+        }
+        if (k < 0) continue;
+        dsp_stage_times st;
+        dsp_renderer_stage_times(r, &st);
+        t[k] = t1 - t0;
+        t[res->frames * 1 + k] = st.displace_ms;
+        t[res->frames * 2 + k] = st.vertex_ms;
+        t[res->frames * 3 + k] = st.bin_ms;
+        t[res->frames * 4 + k] = st.raster_ms;
+    }
+    res->median_ms = median(t, res->frames);
+    for (int i = 0; i < 4; i++) res->stage_ms[i] = median(t + res->frames * (i + 1), res->frames);
+    free(rgba);
+    free(t);
+    return 0;
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    cli_options o;
+    int rc = cli_parse(argc, argv, 2, 1, "bench", &o);
+    if (rc == -1) {
+        printf("Usage: displace bench [options]\n\n"
+               "Times the CPU renderer on the scene the options describe (default: the built-in\n"
+               "one, 256x256 grid) at 640x480, 1280x720 and 1920x1080, with 1 thread and all,\n"
+               "for static and animated geometry, after a warm-up; prints median ms/frame,\n"
+               "frames/s and the median time of each stage.\n\n"
+               "  --size WxH, --threads N   measure only that size / thread count\n"
+               "  --frames K                frames per case (default 30)\n"
+               "  --json                    print a JSON array instead of the table\n\n%s",
+               cli_render_options_help);
+        return 0;
+    }
+    if (rc || (rc = cli_prepare(&o, "bench"))) {
+        cli_options_free(&o);
+        return rc;
+    }
+    static const int sizes[3][2] = {{640, 480}, {1280, 720}, {1920, 1080}};
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    int all = cpus < 1 ? 1 : (cpus > 256 ? 256 : (int)cpus);
+    int thread_list[2] = {1, all}, nthreads = all > 1 ? 2 : 1;
+    if (o.threads_given) { thread_list[0] = o.threads; nthreads = 1; }
+    int frames = o.frames ? o.frames : 30;
+    const dsp_image *hm = o.scene.height_map ? o.scene.height_map : dsp_builtin_height();
+    int gx = o.scene.grid_x ? o.scene.grid_x : hm->width, gy = o.scene.grid_y ? o.scene.grid_y : hm->height;
+
+    result results[3 * 2 * 2];
+    int n = 0;
+    for (int ti = 0; ti < nthreads && !rc; ti++) {
+        dsp_renderer *r;
+        if (dsp_renderer_create(&(dsp_renderer_desc){.threads = thread_list[ti]}, &r) != DSP_OK) {
+            fprintf(stderr, "displace bench: cannot create a renderer\n");
+            rc = EXIT_FAIL;
+            break;
+        }
+        for (int si = 0; si < 3 && !rc; si++) {
+            int w = o.size_given ? o.scene.width : sizes[si][0], h = o.size_given ? o.scene.height : sizes[si][1];
+            for (int anim = 0; anim < 2 && !rc; anim++) {
+                result *res = &results[n++];
+                memset(res, 0, sizeof *res);
+                res->w = w; res->h = h; res->threads = thread_list[ti]; res->animated = anim; res->frames = frames;
+                rc = run_case(r, &o.scene, res);
+            }
+            if (o.size_given) break;
+        }
+        dsp_renderer_destroy(r);
+    }
+    if (!rc && o.json) {
+        printf("[");
+        for (int i = 0; i < n; i++) {
+            const result *r = &results[i];
+            printf("%s\n  {\"size\": \"%dx%d\", \"grid\": \"%dx%d\", \"threads\": %d, \"mode\": \"%s\", "
+                   "\"frames\": %d, \"median_ms\": %.4f, \"fps\": %.2f, \"stages_ms\": {\"displace\": %.4f, "
+                   "\"vertex\": %.4f, \"bin\": %.4f, \"raster\": %.4f}}",
+                   i ? "," : "", r->w, r->h, gx, gy, r->threads, r->animated ? "animated" : "static", r->frames,
+                   r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0], r->stage_ms[1], r->stage_ms[2],
+                   r->stage_ms[3]);
+        }
+        printf("\n]\n");
+    } else if (!rc) {
+        printf("displace bench: grid %dx%d, %d frames per case after 3 warm-up, median\n\n", gx, gy, frames);
+        printf("%-10s %7s %-8s %10s %9s | %9s %8s %8s %8s\n", "size", "threads", "mode", "ms/frame", "frames/s",
+               "displace", "vertex", "bin", "raster");
+        for (int i = 0; i < n; i++) {
+            const result *r = &results[i];
+            char size[32];
+            snprintf(size, sizeof size, "%dx%d", r->w, r->h);
+            printf("%-10s %7d %-8s %10.3f %9.1f | %9.3f %8.3f %8.3f %8.3f\n", size, r->threads,
+                   r->animated ? "animated" : "static", r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0],
+                   r->stage_ms[1], r->stage_ms[2], r->stage_ms[3]);
+        }
+    }
+    cli_options_free(&o);
+    return rc;
+}

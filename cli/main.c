@@ -1,0 +1,42 @@
+/* main.c - the displace command: dispatches to render and bench, prints
+ * help and version. */
+#include <stdio.h>
+#include <string.h>
+
+#include "commands.h"
+#include "displace.h"
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "displace %s - displacement mapping: a height map displaces a finely subdivided\n"
+            "quad, shaded with an environment reflection, a fresnel term and an RGBA logo.\n\n"
+            "Usage:\n"
+            "  displace render [options] -o OUT.png   render one frame to a PNG\n"
+            "  displace bench [options]               time the renderer (ms/frame, frames/s)\n"
+            "  displace --help | --version\n\n"
+            "Run 'displace COMMAND --help' for the options of a command.\n"
+            "Without input files the built-in scene is used: 'displace render -o demo.png'.\n",
+            DSP_VERSION_STRING);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
+        printf("displace %s\n", DSP_VERSION_STRING);
+        return 0;
+    }
+    if (!strcmp(cmd, "render")) return cmd_render(argc, argv);
+    if (!strcmp(cmd, "bench")) return cmd_bench(argc, argv);
+    fprintf(stderr, "displace: unknown command \"%s\" (see displace --help)\n", cmd);
+    return 2;
+}

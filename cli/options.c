@@ -1,0 +1,216 @@
+/* options.c - strict parsing of the render flags: a number must be the whole
+ * argument and finite, lists have exactly their count of items, and every
+ * error is one line naming the flag. Range checks belong to
+ * dsp_scene_check(), so the library and the CLI refuse the same scenes. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "options.h"
+
+const char cli_render_options_help[] =
+    "Inputs (default: the built-in scene):\n"
+    "  --height FILE          height map: PNG (any type, 8/16 bit), JPEG or .hdr; luma is height\n"
+    "  --logo FILE            RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape\n"
+    "  --env FILE             environment: equirect 2:1, cube strip 1:6 or cross 4:3\n"
+    "  --background R,G,B|env|FILE\n"
+    "                         linear colour, the environment, or an image (default 0.06,0.06,0.08)\n"
+    "Surface:\n"
+    "  --grid NXxNY           vertex grid, 2x2 .. 4096x4096 (default: height map size)\n"
+    "  --strength S           displacement in world units (default 0.05)\n"
+    "  --midlevel M           height of zero displacement (default 0)\n"
+    "  --material R,G,B       linear material colour (default 1,0.98,0.53)\n"
+    "  --fresnel B,S,P        fresnel bias, scale, power > 0 (default 0,1,2)\n"
+    "  --cutoff A             discard fragments with logo alpha <= A, in [0,1] (default 0)\n"
+    "  --rotate P,Y,R         model pitch, yaw, roll in degrees (default 0,0,0)\n"
+    "  --env-yaw DEG          turn the environment about +y (default 0)\n"
+    "Camera:\n"
+    "  --time T               seconds; the default eye follows (1.25 sin T, 1.25 cos T/2, 1.5)\n"
+    "  --eye X,Y,Z            fixed eye position (default: the path above)\n"
+    "  --target X,Y,Z         look-at point (default 0,0,0)\n"
+    "  --up X,Y,Z             up vector (default 0,1,0)\n"
+    "  --fov DEG              vertical field of view, (0,180) (default 60)\n"
+    "  --near N  --far F      clip planes, 0 < N < F (default 0.1, 16)\n"
+    "Output:\n"
+    "  --size WxH             pixels, up to 16384 a side (default 1280x720)\n"
+    "  --threads N            worker threads (default: all online CPUs)\n";
+
+static int bad(const char *cmd, const char *flag, const char *what, const char *value)
+{
+    fprintf(stderr, "displace %s: %s: %s (got \"%s\")\n", cmd, flag, what, value);
+    return EXIT_USAGE;
+}
+
+/* Parses exactly n comma-separated finite numbers. */
+static int parse_floats(const char *s, float *out, int n)
+{
+    const char *p = s;
+    for (int i = 0; i < n; i++) {
+        char *end;
+        errno = 0;
+        double d = strtod(p, &end);
+        if (end == p || errno == ERANGE || !isfinite(d) || fabs(d) > 3.0e38) return 0;
+        out[i] = (float)d;
+        p = end;
+        if (i + 1 < n) {
+            if (*p != ',') return 0;
+            p++;
+        }
+    }
+    return *p == 0;
+}
+
+/* Parses "AxB" of two positive ints up to `max`. */
+static int parse_dims(const char *s, int *a, int *b, long max)
+{
+    char *end;
+    errno = 0;
+    long x = strtol(s, &end, 10);
+    if (end == s || (*end != 'x' && *end != 'X') || errno) return 0;
+    const char *q = end + 1;
+    long y = strtol(q, &end, 10);
+    if (end == q || *end || errno || x < 1 || y < 1 || x > max || y > max) return 0;
+    if (s[0] == '+' || s[0] == '-' || q[0] == '+' || q[0] == '-') return 0;
+    *a = (int)x;
+    *b = (int)y;
+    return 1;
+}
+
+static int parse_int(const char *s, int *out, long lo, long hi)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || errno || v < lo || v > hi) return 0;
+    *out = (int)v;
+    return 1;
+}
+
+static dsp_vec3 vec3_of(const float f[3]) { dsp_vec3 v = {f[0], f[1], f[2]}; return v; }
+
+int cli_parse(int argc, char **argv, int first, int bench, const char *cmd, cli_options *o)
+{
+    memset(o, 0, sizeof *o);
+    dsp_scene *s = &o->scene;
+    for (int i = first; i < argc; i++) {
+        const char *flag = argv[i];
+        if (!strcmp(flag, "-h") || !strcmp(flag, "--help")) return -1;
+        if (!strcmp(flag, "--json") && bench) { o->json = 1; continue; }
+        if (flag[0] != '-') {
+            fprintf(stderr, "displace %s: unexpected argument \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
+            return EXIT_USAGE;
+        }
+        static const char *const known[] = {
+            "--height", "--logo", "--env", "--background", "--size", "--grid", "--strength",
+            "--midlevel", "--material", "--fresnel", "--cutoff", "--eye", "--target", "--up",
+            "--fov", "--near", "--far", "--time", "--rotate", "--env-yaw", "--threads", "-o",
+            "--output", "--frames", NULL};
+        int k = 0;
+        while (known[k] && strcmp(known[k], flag)) k++;
+        if (!known[k] || (bench && (!strcmp(flag, "-o") || !strcmp(flag, "--output"))) ||
+            (!bench && !strcmp(flag, "--frames"))) {
+            fprintf(stderr, "displace %s: unknown option \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
+            return EXIT_USAGE;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "displace %s: %s: missing value\n", cmd, flag);
+            return EXIT_USAGE;
+        }
+        const char *val = argv[++i];
+        float f[3];
+        if (!strcmp(flag, "--height")) o->height_path = val;
+        else if (!strcmp(flag, "--logo")) o->logo_path = val;
+        else if (!strcmp(flag, "--env")) o->env_path = val;
+        else if (!strcmp(flag, "-o") || !strcmp(flag, "--output")) o->output = val;
+        else if (!strcmp(flag, "--background")) {
+            o->background_path = NULL;
+            if (!strcmp(val, "env")) s->background = DSP_BACKGROUND_ENV;
+            else if (parse_floats(val, f, 3)) { s->background = DSP_BACKGROUND_COLOR; s->background_color = vec3_of(f); }
+            else if (strchr(val, ',') && access(val, F_OK) != 0)
+                return bad(cmd, flag, "expected R,G,B, env or an image file", val);
+            else { s->background = DSP_BACKGROUND_IMAGE; o->background_path = val; }
+        } else if (!strcmp(flag, "--size")) {
+            if (!parse_dims(val, &s->width, &s->height, DSP_MAX_OUTPUT_SIDE))
+                return bad(cmd, flag, "expected WxH, each 1 .. 16384", val);
+            o->size_given = 1;
+        } else if (!strcmp(flag, "--grid")) {
+            if (!parse_dims(val, &s->grid_x, &s->grid_y, DSP_MAX_GRID_SIDE) || s->grid_x < 2 || s->grid_y < 2)
+                return bad(cmd, flag, "expected NXxNY, each 2 .. 4096", val);
+            o->grid_given = 1;
+        } else if (!strcmp(flag, "--threads")) {
+            if (!parse_int(val, &o->threads, 1, 256)) return bad(cmd, flag, "expected an integer 1 .. 256", val);
+            o->threads_given = 1;
+        } else if (!strcmp(flag, "--frames")) {
+            if (!parse_int(val, &o->frames, 1, 100000)) return bad(cmd, flag, "expected an integer 1 .. 100000", val);
+        } else {
+            int n = (!strcmp(flag, "--material") || !strcmp(flag, "--fresnel") || !strcmp(flag, "--eye") ||
+                     !strcmp(flag, "--target") || !strcmp(flag, "--up") || !strcmp(flag, "--rotate")) ? 3 : 1;
+            if (!parse_floats(val, f, n))
+                return bad(cmd, flag, n == 3 ? "expected three finite numbers A,B,C" : "expected a finite number", val);
+            if (!strcmp(flag, "--strength")) { s->has_strength = true; s->strength = f[0]; }
+            else if (!strcmp(flag, "--midlevel")) s->midlevel = f[0];
+            else if (!strcmp(flag, "--material")) { s->has_material = true; s->material = vec3_of(f); }
+            else if (!strcmp(flag, "--fresnel")) {
+                if (!(f[2] > 0.0f)) return bad(cmd, flag, "power must be > 0", val);
+                s->fresnel_bias = f[0]; s->has_fresnel_scale = true; s->fresnel_scale = f[1]; s->fresnel_power = f[2];
+            } else if (!strcmp(flag, "--cutoff")) s->alpha_cutoff = f[0];
+            else if (!strcmp(flag, "--eye")) { s->has_eye = true; s->eye = vec3_of(f); }
+            else if (!strcmp(flag, "--target")) s->target = vec3_of(f);
+            else if (!strcmp(flag, "--up")) {
+                if (f[0] == 0 && f[1] == 0 && f[2] == 0) return bad(cmd, flag, "must not be zero", val);
+                s->up = vec3_of(f);
+            } else if (!strcmp(flag, "--fov")) {
+                if (!(f[0] > 0.0f && f[0] < 180.0f)) return bad(cmd, flag, "must be in (0, 180) degrees", val);
+                s->fov_deg = f[0];
+            } else if (!strcmp(flag, "--near")) {
+                if (!(f[0] > 0.0f)) return bad(cmd, flag, "must be > 0", val);
+                s->near_plane = f[0];
+            } else if (!strcmp(flag, "--far")) {
+                if (!(f[0] > 0.0f)) return bad(cmd, flag, "must be > 0 and above --near", val);
+                s->far_plane = f[0];
+            } else if (!strcmp(flag, "--time")) s->time = f[0];
+            else if (!strcmp(flag, "--rotate")) s->rotate_deg = vec3_of(f);
+            else if (!strcmp(flag, "--env-yaw")) s->env_yaw = f[0];
+        }
+    }
+    return 0;
+}
+
+static int load(const char *path, dsp_image *img, const dsp_image **slot, const char *cmd)
+{
+    if (!path) return 0;
+    char err[512];
+    if (dsp_image_load(path, img, err, sizeof err) != DSP_OK) {
+        fprintf(stderr, "displace %s: %s\n", cmd, err);
+        return EXIT_FAIL;
+    }
+    *slot = img;
+    return 0;
+}
+
+int cli_prepare(cli_options *o, const char *cmd)
+{
+    int rc;
+    if ((rc = load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
+        (rc = load(o->logo_path, &o->logo, &o->scene.logo, cmd)) ||
+        (rc = load(o->env_path, &o->env, &o->scene.env, cmd)) ||
+        (rc = load(o->background_path, &o->background, &o->scene.background_image, cmd)))
+        return rc;
+    char err[512];
+    if (dsp_scene_check(&o->scene, err, sizeof err) != DSP_OK) {
+        fprintf(stderr, "displace %s: %s\n", cmd, err);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+void cli_options_free(cli_options *o)
+{
+    dsp_image_free(&o->height);
+    dsp_image_free(&o->logo);
+    dsp_image_free(&o->env);
+    dsp_image_free(&o->background);
+}

@@ -1,0 +1,46 @@
+/* render.c - `displace render`: one frame of the effect to a PNG. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "commands.h"
+#include "options.h"
+
+int cmd_render(int argc, char **argv)
+{
+    cli_options o;
+    int rc = cli_parse(argc, argv, 2, 0, "render", &o);
+    if (rc == -1) {
+        printf("Usage: displace render [options] -o OUT.png\n\n"
+               "Renders one frame of the displacement effect (SPEC.md) to an 8-bit RGB PNG.\n"
+               "The file is written atomically: it appears complete or not at all.\n\n%s",
+               cli_render_options_help);
+        return 0;
+    }
+    if (rc) return rc;
+    if (!o.output) {
+        fprintf(stderr, "displace render: -o OUT.png is required\n");
+        return EXIT_USAGE;
+    }
+    if ((rc = cli_prepare(&o, "render"))) {
+        cli_options_free(&o);
+        return rc;
+    }
+    int w, h;
+    dsp_scene_size(&o.scene, &w, &h);
+    uint8_t *rgba = malloc((size_t)w * h * 4);
+    dsp_renderer *r = NULL;
+    dsp_result res = rgba ? dsp_renderer_create(&(dsp_renderer_desc){.threads = o.threads}, &r) : DSP_ERR_NOMEM;
+    if (res == DSP_OK) res = dsp_render(r, &o.scene, rgba);
+    char err[512];
+    if (res != DSP_OK) {
+        fprintf(stderr, "displace render: %s\n", dsp_result_str(res));
+        rc = EXIT_FAIL;
+    } else if (dsp_write_png(o.output, rgba, w, h, err, sizeof err) != DSP_OK) {
+        fprintf(stderr, "displace render: %s\n", err);
+        rc = EXIT_FAIL;
+    }
+    dsp_renderer_destroy(r);
+    free(rgba);
+    cli_options_free(&o);
+    return rc;
+}

@@ -1,0 +1,170 @@
+/* displace.h - the one public header of libdisplace.
+ *
+ * libdisplace renders the displacement effect of SPEC.md: a quad subdivided
+ * into a vertex grid, every vertex moved along +z by a height map, shaded per
+ * pixel with an environment reflection, a fresnel blend and an RGBA decal.
+ *
+ * Conventions (after sokol_gfx.h):
+ *   - every public name starts with dsp_, private ones with dsp__;
+ *   - a zero-initialised desc struct means "the SPEC defaults"; where zero is
+ *     a legal value but not the default, a has_* flag says the field is set;
+ *   - enums have 0 = default;
+ *   - memory is owned by the caller: images are borrowed, the output buffer
+ *     is the caller's, and a renderer allocates only when it is created or
+ *     when the scene's size grows, never per frame.
+ *
+ * Minimal use:
+ *     dsp_renderer *r;
+ *     dsp_renderer_create(&(dsp_renderer_desc){0}, &r);
+ *     dsp_scene scene = {0};                 // built-in scene, 1280x720
+ *     uint8_t *rgba = malloc(1280 * 720 * 4);
+ *     dsp_render(r, &scene, rgba);           // RGBA8, row 0 at the top
+ *     dsp_renderer_destroy(r);
+ */
+#ifndef DISPLACE_H
+#define DISPLACE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DSP_VERSION_STRING "0.1.0"
+
+/* Result codes; dsp_result_str() gives a one-line English text for each. */
+typedef enum dsp_result {
+    DSP_OK = 0,
+    DSP_ERR_INVALID_ARG,   /* a parameter is NaN, out of range or inconsistent */
+    DSP_ERR_IO,            /* a file could not be opened, read or written */
+    DSP_ERR_FORMAT,        /* not an image we read, or a corrupt / truncated one */
+    DSP_ERR_UNSUPPORTED,   /* a valid file using a feature we do not read */
+    DSP_ERR_TOO_LARGE,     /* an image side or pixel count above the limits */
+    DSP_ERR_NOMEM,         /* an allocation failed */
+    DSP_RESULT_COUNT
+} dsp_result;
+
+const char *dsp_result_str(dsp_result r);
+
+/* ---- images ------------------------------------------------------------ */
+
+/* Limits on loaded images (SPEC 1 inputs). A file declaring more is refused
+ * before anything is allocated. */
+#define DSP_MAX_IMAGE_SIDE   16384
+#define DSP_MAX_IMAGE_PIXELS (64u * 1024u * 1024u)
+
+/* A linear float RGBA image, row 0 at the top, values as read (PNG/JPEG
+ * normalised to [0,1]; Radiance .hdr may exceed 1). */
+typedef struct dsp_image {
+    int width, height;
+    float *rgba;   /* width * height * 4 floats */
+} dsp_image;
+
+/* Loads PNG (any colour type, 8/16 bit), JPEG or Radiance .hdr, told by the
+ * file's signature. On failure *out is zeroed and, when err is not NULL, a
+ * one-line message naming the file is written to err. */
+dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size);
+/* Same, from memory; `name` is used in messages only. */
+dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name,
+                                 dsp_image *out, char *err, size_t err_size);
+void dsp_image_free(dsp_image *img);
+
+/* Writes an RGBA8 buffer as an opaque 8-bit RGB PNG, atomically: a temporary
+ * file in the same folder is renamed over `path` only once complete. */
+dsp_result dsp_write_png(const char *path, const uint8_t *rgba, int width, int height,
+                         char *err, size_t err_size);
+
+/* ---- the scene ----------------------------------------------------------- */
+
+typedef struct dsp_vec3 { float x, y, z; } dsp_vec3;
+
+typedef enum dsp_background {
+    DSP_BACKGROUND_DEFAULT = 0,  /* the colour (0.06, 0.06, 0.08) */
+    DSP_BACKGROUND_COLOR,        /* background_color */
+    DSP_BACKGROUND_ENV,          /* the environment seen by the camera */
+    DSP_BACKGROUND_IMAGE         /* background_image stretched over the output */
+} dsp_background;
+
+/* Everything one frame depends on. Images are borrowed for the call; NULL
+ * means the built-in procedural asset. */
+typedef struct dsp_scene {
+    const dsp_image *height_map;  /* luma of RGB is the height */
+    const dsp_image *logo;        /* decal: RGB value, A mask; sets the quad aspect */
+    const dsp_image *env;         /* equirect 2:1, or cube map strip 1:6 / cross 4:3 */
+    float env_yaw;                /* degrees about +y */
+
+    dsp_background background;
+    dsp_vec3 background_color;    /* DSP_BACKGROUND_COLOR */
+    const dsp_image *background_image; /* DSP_BACKGROUND_IMAGE */
+
+    bool has_material;  dsp_vec3 material;   /* default (1.00, 0.98, 0.53) */
+    bool has_strength;  float strength;      /* default 0.05 */
+    float midlevel;                          /* default 0 */
+    float fresnel_bias;                      /* default 0 */
+    bool has_fresnel_scale; float fresnel_scale; /* default 1 */
+    float fresnel_power;                     /* 0 = default 2; must be > 0 */
+    float alpha_cutoff;                      /* default 0, in [0, 1] */
+
+    int grid_x, grid_y;           /* 0 = the height map's width / height */
+
+    bool has_eye;  dsp_vec3 eye;  /* default eye(t) of SPEC 4 */
+    dsp_vec3 target;              /* default origin */
+    dsp_vec3 up;                  /* zero = (0, 1, 0) */
+    float fov_deg;                /* 0 = 60 */
+    float near_plane, far_plane;  /* 0 = 0.1, 16 */
+    float time;                   /* seconds */
+    dsp_vec3 rotate_deg;          /* pitch, yaw, roll */
+
+    int width, height;            /* 0 = 1280 x 720 */
+} dsp_scene;
+
+/* Limits checked by dsp_scene_check(). */
+#define DSP_MAX_GRID_SIDE   4096
+#define DSP_MAX_OUTPUT_SIDE 16384
+
+/* Fills `out` with the output size the scene renders at. */
+void dsp_scene_size(const dsp_scene *scene, int *width, int *height);
+
+/* Validates every field; on failure writes one line naming the field. */
+dsp_result dsp_scene_check(const dsp_scene *scene, char *err, size_t err_size);
+
+/* ---- the renderer -------------------------------------------------------- */
+
+typedef struct dsp_renderer_desc {
+    int threads;   /* 0 = all online CPUs; 1 = render on the calling thread */
+} dsp_renderer_desc;
+
+typedef struct dsp_renderer dsp_renderer;
+
+dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out);
+void dsp_renderer_destroy(dsp_renderer *r);
+int dsp_renderer_threads(const dsp_renderer *r);
+
+/* Renders one frame into `rgba` (width * height * 4 bytes, row 0 at the top,
+ * A = 255). The displaced grid is kept between calls and recomputed only when
+ * the height map, grid, strength or midlevel change. The image is identical
+ * for every thread count. */
+dsp_result dsp_render(dsp_renderer *r, const dsp_scene *scene, uint8_t *rgba);
+
+/* Per-stage wall time of the last dsp_render call, in milliseconds. */
+typedef struct dsp_stage_times {
+    double displace_ms;  /* displacement + normals (0 when reused) */
+    double vertex_ms;    /* vertex stage */
+    double bin_ms;       /* clipping, setup and binning */
+    double raster_ms;    /* tile rasterization and shading */
+} dsp_stage_times;
+
+void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out);
+
+/* The built-in assets (SPEC 1: "the implementation's own choice"), generated
+ * on first use and owned by the library. */
+const dsp_image *dsp_builtin_height(void);
+const dsp_image *dsp_builtin_logo(void);
+const dsp_image *dsp_builtin_env(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

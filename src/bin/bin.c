@@ -1,0 +1,170 @@
+/* bin.c - setup and binning: rejects triangles outside the view, clips the
+ * rest against the near and far planes and the guard band (SPEC 4), and
+ * appends each triangle to the bin of every 64x64 tile its pixel bounding box
+ * touches. Edge functions are not set up here: most triangles cover a few
+ * pixels of one tile, so the rasterizer derives them from the three vertices
+ * when it meets the triangle, and bins stay 4 bytes a triangle. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "pipeline.h"
+
+int dsp__binjob_reserve(dsp__binjob *job, int ntiles)
+{
+    if (job->cap_bins < ntiles) {
+        dsp__bin *b = realloc(job->bins, (size_t)ntiles * sizeof *b);
+        if (!b) return 0;
+        memset(b + job->cap_bins, 0, (size_t)(ntiles - job->cap_bins) * sizeof *b);
+        job->bins = b;
+        job->cap_bins = ntiles;
+    }
+    job->nbins = ntiles;
+    return 1;
+}
+
+void dsp__binjob_free(dsp__binjob *job)
+{
+    for (int t = 0; t < job->cap_bins; t++) free(job->bins[t].items);
+    free(job->bins);
+    free(job->ctris);
+    memset(job, 0, sizeof *job);
+}
+
+static void push(dsp__binjob *job, int tile, uint32_t item)
+{
+    dsp__bin *b = &job->bins[tile];
+    if (b->count == b->cap) {
+        uint32_t cap = b->cap ? b->cap * 2 : 256;
+        uint32_t *p = realloc(b->items, (size_t)cap * sizeof *p);
+        if (!p) { job->nomem = 1; return; }
+        b->items = p;
+        b->cap = cap;
+    }
+    b->items[b->count++] = item;
+}
+
+/* Bins a triangle by the pixel centres its bounding box can cover. */
+static void bin_triangle(dsp__binjob *job, const dsp__frame *f, const int32_t x[3],
+                         const int32_t y[3], uint32_t item)
+{
+    if (dsp__area2(x, y) == 0) return;
+    int32_t x0 = x[0] < x[1] ? x[0] : x[1], x1 = x[0] > x[1] ? x[0] : x[1];
+    int32_t y0 = y[0] < y[1] ? y[0] : y[1], y1 = y[0] > y[1] ? y[0] : y[1];
+    if (x[2] < x0) x0 = x[2];
+    if (x[2] > x1) x1 = x[2];
+    if (y[2] < y0) y0 = y[2];
+    if (y[2] > y1) y1 = y[2];
+    /* Pixel p has its centre at p * 256 + 128. */
+    const int32_t half = DSP__SUBPIXEL / 2;
+    int32_t px0 = (x0 - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS;
+    int32_t px1 = (x1 - half) >> DSP__SUBPIXEL_BITS;
+    int32_t py0 = (y0 - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS;
+    int32_t py1 = (y1 - half) >> DSP__SUBPIXEL_BITS;
+    if (px0 < 0) px0 = 0;
+    if (py0 < 0) py0 = 0;
+    if (px1 > f->width - 1) px1 = f->width - 1;
+    if (py1 > f->height - 1) py1 = f->height - 1;
+    if (px0 > px1 || py0 > py1) return;
+    for (int ty = py0 >> DSP__TILE_SHIFT; ty <= py1 >> DSP__TILE_SHIFT; ty++)
+        for (int tx = px0 >> DSP__TILE_SHIFT; tx <= px1 >> DSP__TILE_SHIFT; tx++)
+            push(job, ty * f->tiles_x + tx, item);
+}
+
+/* ---- clipping ------------------------------------------------------------ */
+
+/* A polygon vertex while clipping: clip position then attributes. */
+enum { CV_X, CV_Y, CV_Z, CV_W, CV_ATTR, CV_N = CV_ATTR + DSP__NATTR };
+#define MAX_POLY (3 + 6)
+
+static float plane_dist(const float *p, int plane, const dsp__frame *f)
+{
+    switch (plane) {
+    case 0: return p[CV_Z] + p[CV_W];
+    case 1: return p[CV_W] - p[CV_Z];
+    case 2: return p[CV_X] + f->guard_x * p[CV_W];
+    case 3: return f->guard_x * p[CV_W] - p[CV_X];
+    case 4: return p[CV_Y] + f->guard_y * p[CV_W];
+    default: return f->guard_y * p[CV_W] - p[CV_Y];
+    }
+}
+
+/* Sutherland-Hodgman against one plane; returns the new vertex count. */
+static int clip_plane(float in[][CV_N], int n, float out[][CV_N], int plane, const dsp__frame *f)
+{
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        const float *a = in[i], *b = in[(i + 1) % n];
+        float da = plane_dist(a, plane, f), db = plane_dist(b, plane, f);
+        if (da >= 0.0f) memcpy(out[m++], a, sizeof(float) * CV_N);
+        if ((da >= 0.0f) != (db >= 0.0f)) {
+            float t = da / (da - db);
+            for (int k = 0; k < CV_N; k++) out[m][k] = a[k] + (b[k] - a[k]) * t;
+            m++;
+        }
+    }
+    return m;
+}
+
+static int push_ctri(dsp__binjob *job, const dsp__cvert *a, const dsp__cvert *b, const dsp__cvert *c)
+{
+    if (job->nctris == job->cap_ctris) {
+        uint32_t cap = job->cap_ctris ? job->cap_ctris * 2 : 64;
+        dsp__ctri *p = realloc(job->ctris, (size_t)cap * sizeof *p);
+        if (!p) { job->nomem = 1; return -1; }
+        job->ctris = p;
+        job->cap_ctris = cap;
+    }
+    dsp__ctri *t = &job->ctris[job->nctris];
+    t->v[0] = *a; t->v[1] = *b; t->v[2] = *c;
+    return (int)job->nctris++;
+}
+
+static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *tri,
+                         unsigned planes, const dsp__frame *f)
+{
+    float buf[2][MAX_POLY][CV_N];
+    int n = 3, cur = 0;
+    for (int k = 0; k < 3; k++) {
+        for (int c = 0; c < 4; c++) buf[0][k][c] = v->clip[c][tri[k]];
+        for (int a = 0; a < DSP__NATTR; a++) buf[0][k][CV_ATTR + a] = v->attr[a][tri[k]];
+    }
+    for (int plane = 0; plane < 6 && n >= 3; plane++) {
+        if (!(planes & (1u << plane))) continue;
+        n = clip_plane(buf[cur], n, buf[cur ^ 1], plane, f);
+        cur ^= 1;
+    }
+    if (n < 3) return;
+    dsp__cvert cv[MAX_POLY];
+    for (int k = 0; k < n; k++) {
+        const float *p = buf[cur][k];
+        dsp__to_window(f, p[CV_X], p[CV_Y], p[CV_Z], p[CV_W], &cv[k].sx, &cv[k].sy, &cv[k].sz, &cv[k].iw);
+        memcpy(cv[k].attr, p + CV_ATTR, sizeof cv[k].attr);
+    }
+    for (int k = 1; k + 1 < n; k++) {
+        int32_t x[3] = {cv[0].sx, cv[k].sx, cv[k + 1].sx}, y[3] = {cv[0].sy, cv[k].sy, cv[k + 1].sy};
+        if (dsp__area2(x, y) == 0) continue;
+        int id = push_ctri(job, &cv[0], &cv[k], &cv[k + 1]);
+        if (id >= 0) bin_triangle(job, f, x, y, DSP__ITEM_CLIPPED | (uint32_t)id);
+    }
+}
+
+void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *idx,
+                        const dsp__frame *f)
+{
+    for (int t = 0; t < job->nbins; t++) job->bins[t].count = 0;
+    job->nctris = 0;
+    job->nomem = 0;
+    for (uint32_t t = job->tri_begin; t < job->tri_end; t++) {
+        const uint32_t *tri = idx + 3 * (size_t)t;
+        unsigned o0 = v->outcode[tri[0]], o1 = v->outcode[tri[1]], o2 = v->outcode[tri[2]];
+        if (o0 & o1 & o2) continue;                  /* all outside one plane */
+        unsigned any = (o0 | o1 | o2) & DSP__OUT_CLIP;
+        if (any) {
+            clip_and_bin(job, v, tri, any, f);
+            continue;
+        }
+        int32_t x[3] = {v->sx[tri[0]], v->sx[tri[1]], v->sx[tri[2]]};
+        int32_t y[3] = {v->sy[tri[0]], v->sy[tri[1]], v->sy[tri[2]]};
+        bin_triangle(job, f, x, y, t);
+    }
+}

@@ -1,0 +1,98 @@
+/* grid.c - the displacement stage of SPEC 3: the quad's vertex grid, heights
+ * read bilinearly (corner-aligned) from the height map's luma, positions moved
+ * along +z, normals by central differences of the displaced grid. Runs by
+ * rows so the renderer can split it over threads; it does not project or
+ * shade anything. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "pipeline.h"
+
+int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
+{
+    if (g->nx == nx && g->ny == ny) return 1;
+    dsp__grid_free(g);
+    size_t n = (size_t)nx * ny, ntris = (size_t)(nx - 1) * (ny - 1) * 2;
+    int ok = 1;
+    for (int k = 0; k < 3; k++) {
+        ok &= (g->pos[k] = malloc(n * sizeof(float))) != NULL;
+        ok &= (g->nrm[k] = malloc(n * sizeof(float))) != NULL;
+    }
+    for (int k = 0; k < 2; k++) ok &= (g->uv[k] = malloc(n * sizeof(float))) != NULL;
+    ok &= (g->idx = malloc(ntris * 3 * sizeof(uint32_t))) != NULL;
+    if (!ok) { dsp__grid_free(g); return 0; }
+    g->nx = nx; g->ny = ny; g->nverts = (int)n; g->ntris = (uint32_t)ntris;
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            g->uv[0][j * nx + i] = (float)i / (float)(nx - 1);
+            g->uv[1][j * nx + i] = (float)j / (float)(ny - 1);
+        }
+    /* Cell (i, j): (i,j) (i,j+1) (i+1,j) and (i+1,j) (i,j+1) (i+1,j+1). */
+    uint32_t *t = g->idx;
+    for (int j = 0; j + 1 < ny; j++)
+        for (int i = 0; i + 1 < nx; i++) {
+            uint32_t a = (uint32_t)(j * nx + i), b = a + (uint32_t)nx;
+            t[0] = a; t[1] = b; t[2] = a + 1;
+            t[3] = a + 1; t[4] = b; t[5] = b + 1;
+            t += 6;
+        }
+    g->height = NULL;
+    return 1;
+}
+
+void dsp__grid_free(dsp__grid *g)
+{
+    for (int k = 0; k < 3; k++) { free(g->pos[k]); free(g->nrm[k]); }
+    for (int k = 0; k < 2; k++) free(g->uv[k]);
+    free(g->idx);
+    memset(g, 0, sizeof *g);
+}
+
+static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
+
+/* h(u, v): bilinear on the luma at texel (u (W-1), v (H-1)). */
+static float height_at(const dsp_image *img, float u, float v)
+{
+    float x = u * (float)(img->width - 1), y = v * (float)(img->height - 1);
+    int x0 = (int)x, y0 = (int)y;
+    if (x0 > img->width - 2) x0 = img->width > 1 ? img->width - 2 : 0;
+    if (y0 > img->height - 2) y0 = img->height > 1 ? img->height - 2 : 0;
+    int x1 = x0 + (img->width > 1), y1 = y0 + (img->height > 1);
+    float fx = x - (float)x0, fy = y - (float)y0;
+    const float *r0 = img->rgba + (size_t)y0 * img->width * 4;
+    const float *r1 = img->rgba + (size_t)y1 * img->width * 4;
+    float top = luma(r0 + x0 * 4) + (luma(r0 + x1 * 4) - luma(r0 + x0 * 4)) * fx;
+    float bot = luma(r1 + x0 * 4) + (luma(r1 + x1 * 4) - luma(r1 + x0 * 4)) * fx;
+    return top + (bot - top) * fy;
+}
+
+void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1)
+{
+    float a = g->aspect, k = g->strength;
+    for (int j = row0; j < row1; j++)
+        for (int i = 0; i < g->nx; i++) {
+            int n = j * g->nx + i;
+            float u = g->uv[0][n], v = g->uv[1][n];
+            g->pos[0][n] = 2.0f * u - 1.0f;
+            g->pos[1][n] = a - 2.0f * a * v;
+            g->pos[2][n] = k * (height_at(height, u, v) - g->midlevel);
+        }
+}
+
+void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1)
+{
+    const float *px = g->pos[0], *py = g->pos[1], *pz = g->pos[2];
+    int nx = g->nx;
+    for (int j = row0; j < row1; j++) {
+        int up = (j > 0 ? j - 1 : j) * nx, dn = (j + 1 < g->ny ? j + 1 : j) * nx;
+        for (int i = 0; i < nx; i++) {
+            int l = j * nx + (i > 0 ? i - 1 : i), r = j * nx + (i + 1 < nx ? i + 1 : i);
+            vec3 t = v3(px[r] - px[l], py[r] - py[l], pz[r] - pz[l]);
+            vec3 b = v3(px[up + i] - px[dn + i], py[up + i] - py[dn + i], pz[up + i] - pz[dn + i]);
+            vec3 n = v3_normalize(v3_cross(t, b));
+            g->nrm[0][j * nx + i] = n.x;
+            g->nrm[1][j * nx + i] = n.y;
+            g->nrm[2][j * nx + i] = n.z;
+        }
+    }
+}

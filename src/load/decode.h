@@ -1,0 +1,21 @@
+/* decode.h - the image decoders behind dsp_image_load_memory(). Each one
+ * takes a whole file in memory, checks the declared size against the limits
+ * before allocating, and returns float RGBA (SPEC 1: v / (2^b - 1), missing
+ * alpha 1, no colour management). Messages start with the file's name. */
+#ifndef DSP_DECODE_H
+#define DSP_DECODE_H
+
+#include "core/error.h"
+
+dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name,
+                           dsp_image *out, char *err, size_t err_size);
+dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *name,
+                            dsp_image *out, char *err, size_t err_size);
+dsp_result dsp__decode_hdr(const unsigned char *data, size_t size, const char *name,
+                           dsp_image *out, char *err, size_t err_size);
+
+/* Checks w x h against the limits and allocates the image. */
+dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
+                            char *err, size_t err_size);
+
+#endif

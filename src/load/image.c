@@ -1,0 +1,82 @@
+/* image.c - dsp_image_load(): reads a file whole and hands it to the decoder
+ * its signature names. Knows no format's internals. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "load/decode.h"
+
+/* A file bigger than this cannot hold an image within the pixel limit in any
+ * format we read (uncompressed 16-bit RGBA at the limit is 512 MiB). */
+#define DSP__MAX_FILE_BYTES (600L * 1024 * 1024)
+
+dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
+                            char *err, size_t err_size)
+{
+    memset(img, 0, sizeof *img);
+    if (w <= 0 || h <= 0)
+        return dsp__fail(err, err_size, DSP_ERR_FORMAT, "%s: image has a side of 0 (%ldx%ld)",
+                         name, w, h);
+    if (w > DSP_MAX_IMAGE_SIDE || h > DSP_MAX_IMAGE_SIDE ||
+        (unsigned long long)w * (unsigned long long)h > DSP_MAX_IMAGE_PIXELS)
+        return dsp__fail(err, err_size, DSP_ERR_TOO_LARGE,
+                         "%s: image is %ldx%ld, above the limit (sides up to %d, %u pixels)",
+                         name, w, h, DSP_MAX_IMAGE_SIDE, DSP_MAX_IMAGE_PIXELS);
+    img->rgba = malloc((size_t)w * (size_t)h * 4 * sizeof(float));
+    if (!img->rgba)
+        return dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory for a %ldx%ld image",
+                         name, w, h);
+    img->width = (int)w;
+    img->height = (int)h;
+    return DSP_OK;
+}
+
+void dsp_image_free(dsp_image *img)
+{
+    if (!img) return;
+    free(img->rgba);
+    memset(img, 0, sizeof *img);
+}
+
+dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name,
+                                 dsp_image *out, char *err, size_t err_size)
+{
+    static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    const unsigned char *d = data;
+    memset(out, 0, sizeof *out);
+    if (size >= 8 && memcmp(d, png_sig, 8) == 0)
+        return dsp__decode_png(d, size, name, out, err, err_size);
+    if (size >= 3 && d[0] == 0xff && d[1] == 0xd8 && d[2] == 0xff)
+        return dsp__decode_jpeg(d, size, name, out, err, err_size);
+    if (size >= 2 && d[0] == '#' && d[1] == '?')
+        return dsp__decode_hdr(d, size, name, out, err, err_size);
+    return dsp__fail(err, err_size, DSP_ERR_FORMAT,
+                     "%s: not a PNG, JPEG or Radiance HDR image", name);
+}
+
+dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size)
+{
+    memset(out, 0, sizeof *out);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return dsp__fail(err, err_size, DSP_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    dsp_result r = DSP_OK;
+    unsigned char *buf = NULL;
+    long size = -1;
+    if (fseek(f, 0, SEEK_END) == 0) size = ftell(f);
+    if (size < 0 || fseek(f, 0, SEEK_SET) != 0) {
+        r = dsp__fail(err, err_size, DSP_ERR_IO, "%s: cannot read (not a regular file?)", path);
+    } else if (size > DSP__MAX_FILE_BYTES) {
+        r = dsp__fail(err, err_size, DSP_ERR_TOO_LARGE, "%s: file of %ld bytes is above the %ld limit",
+                      path, size, DSP__MAX_FILE_BYTES);
+    } else if (!(buf = malloc(size ? (size_t)size : 1))) {
+        r = dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory", path);
+    } else if (fread(buf, 1, (size_t)size, f) != (size_t)size) {
+        r = dsp__fail(err, err_size, DSP_ERR_IO, "%s: read error: %s", path, strerror(errno));
+    }
+    fclose(f);
+    if (r == DSP_OK) r = dsp_image_load_memory(buf, (size_t)size, path, out, err, err_size);
+    free(buf);
+    return r;
+}

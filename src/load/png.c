@@ -1,0 +1,109 @@
+/* png.c - PNG decoding through libpng: every colour type and bit depth,
+ * palette and tRNS expanded, 16-bit kept. No gamma or colour management
+ * (SPEC 1: gAMA, sRGB and ICC chunks are ignored). */
+#include <png.h>
+#include <setjmp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "load/decode.h"
+
+typedef struct png_ctx {
+    const unsigned char *data;
+    size_t size, pos;
+    const char *name;
+    char *err;
+    size_t err_size;
+    dsp_result code;
+    unsigned char *pixels;   /* decoded rows, freed on every exit */
+    png_bytep *rows;
+} png_ctx;
+
+static void on_read(png_structp png, png_bytep out, size_t n)
+{
+    png_ctx *c = png_get_io_ptr(png);
+    if (n > c->size - c->pos) png_error(png, "file is truncated");
+    memcpy(out, c->data + c->pos, n);
+    c->pos += n;
+}
+
+static void on_error(png_structp png, png_const_charp msg)
+{
+    png_ctx *c = png_get_error_ptr(png);
+    if (c->code == DSP_OK)
+        c->code = dsp__fail(c->err, c->err_size, DSP_ERR_FORMAT, "%s: corrupt PNG: %s", c->name, msg);
+    png_longjmp(png, 1);
+}
+
+static void on_warning(png_structp png, png_const_charp msg) { (void)png; (void)msg; }
+
+dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name,
+                           dsp_image *out, char *err, size_t err_size)
+{
+    png_ctx c = {data, size, 0, name, err, err_size, DSP_OK, NULL, NULL};
+    png_ctx *volatile cp = &c;
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &c, on_error, on_warning);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    if (!info) {
+        png_destroy_read_struct(&png, NULL, NULL);
+        return dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory", name);
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, NULL);
+        free(cp->pixels);
+        free(cp->rows);
+        dsp_image_free(out);
+        return cp->code;
+    }
+    png_set_read_fn(png, &c, on_read);
+    png_set_user_limits(png, DSP_MAX_IMAGE_SIDE, DSP_MAX_IMAGE_SIDE);
+    png_read_info(png, info);
+
+    png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    int type = png_get_color_type(png, info);
+    if (type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+    if (type == PNG_COLOR_TYPE_GRAY) png_set_expand_gray_1_2_4_to_8(png);
+    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+
+    c.code = dsp__image_alloc(out, (long)w, (long)h, name, err, err_size);
+    if (c.code != DSP_OK) png_longjmp(png, 1);
+    int channels = png_get_channels(png, info), depth = png_get_bit_depth(png, info);
+    size_t row_bytes = png_get_rowbytes(png, info);
+    c.pixels = malloc(row_bytes * h);
+    png_bytep *rows = c.rows = c.pixels ? malloc(h * sizeof *rows) : NULL;
+    if (!rows) {
+        c.code = dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory", name);
+        png_longjmp(png, 1);
+    }
+    for (png_uint_32 y = 0; y < h; y++) rows[y] = c.pixels + y * row_bytes;
+    png_read_image(png, rows);
+    png_read_end(png, NULL);
+
+    /* 1-2 channels are grey (+alpha), 3-4 are RGB (+alpha). */
+    float scale = 1.0f / (depth == 16 ? 65535.0f : 255.0f);
+    for (png_uint_32 y = 0; y < h; y++) {
+        const unsigned char *src = rows[y];
+        float *dst = out->rgba + (size_t)y * w * 4;
+        for (png_uint_32 x = 0; x < w; x++, dst += 4) {
+            float v[4] = {0, 0, 0, 1};
+            for (int k = 0; k < channels; k++) {
+                unsigned s = depth == 16 ? (unsigned)src[0] << 8 | src[1] : src[0];
+                src += depth == 16 ? 2 : 1;
+                v[k] = (float)s * scale;
+            }
+            if (channels <= 2) {
+                dst[0] = dst[1] = dst[2] = v[0];
+                dst[3] = channels == 2 ? v[1] : 1.0f;
+            } else {
+                dst[0] = v[0]; dst[1] = v[1]; dst[2] = v[2];
+                dst[3] = channels == 4 ? v[3] : 1.0f;
+            }
+        }
+    }
+    free(rows);
+    png_destroy_read_struct(&png, &info, NULL);
+    free(c.pixels);
+    return DSP_OK;
+}

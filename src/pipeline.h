@@ -1,0 +1,184 @@
+/* pipeline.h - the plain data passed between the pipeline stages:
+ *
+ *   displace/grid.c   height map -> displaced grid (positions, normals, uv)
+ *   vertex/vertex.c   grid -> per-vertex clip/window position, R, F
+ *   bin/bin.c         triangles -> near/far/guard-band clipping -> tile bins
+ *   raster/raster.c   one tile: coverage, depth, mask -> visibility buffer
+ *   shade/shade.c     visibility buffer -> pixel stage -> RGBA8
+ *
+ * Every array is structure-of-arrays, allocated when the renderer is created
+ * or the scene grows, and reused frame after frame.
+ */
+#ifndef DSP_PIPELINE_H
+#define DSP_PIPELINE_H
+
+#include <stdint.h>
+
+#include "core/mathx.h"
+#include "shade/texture.h"
+
+/* ---- fixed point --------------------------------------------------------
+ * Window positions are snapped to 1/256 pixel (8 sub-pixel bits). The guard
+ * band clips every triangle to |x_w|, |y_w| <= DSP__GUARD_PX = 30000 < 2^15,
+ * so a snapped coordinate is below 2^23 in magnitude, a coordinate difference
+ * below 2^24, and an edge function (two products of differences) below 2^49:
+ * edge functions are evaluated in int64_t, exactly. */
+#define DSP__SUBPIXEL_BITS 8
+#define DSP__SUBPIXEL (1 << DSP__SUBPIXEL_BITS)
+#define DSP__GUARD_PX 30000.0f
+
+/* Screen tiles: 64 x 64 pixels, rasterized and shaded by one thread each. */
+#define DSP__TILE_SHIFT 6
+#define DSP__TILE (1 << DSP__TILE_SHIFT)
+
+/* Interpolated attributes: reflected view vector R (3), fresnel F, u, v. */
+enum { DSP__A_RX, DSP__A_RY, DSP__A_RZ, DSP__A_F, DSP__A_U, DSP__A_V, DSP__NATTR };
+
+/* Outcodes: planes that need clipping, then viewport planes that only reject. */
+enum {
+    DSP__OUT_NEAR = 1, DSP__OUT_FAR = 2,
+    DSP__OUT_GX0 = 4, DSP__OUT_GX1 = 8, DSP__OUT_GY0 = 16, DSP__OUT_GY1 = 32,
+    DSP__OUT_CLIP = 63,
+    DSP__OUT_X0 = 64, DSP__OUT_X1 = 128, DSP__OUT_Y0 = 256, DSP__OUT_Y1 = 512
+};
+
+/* The displaced grid in model space (SPEC 3) and its triangles. */
+typedef struct dsp__grid {
+    int nx, ny, nverts;
+    uint32_t ntris;
+    float *pos[3], *nrm[3], *uv[2];
+    uint32_t *idx;                 /* 3 per triangle, in SPEC 3 order */
+    /* what the displaced positions were computed from */
+    const dsp_image *height;
+    float aspect, strength, midlevel;
+} dsp__grid;
+
+/* Vertex stage output, one entry per grid vertex. */
+typedef struct dsp__verts {
+    int cap;
+    float *clip[4];                /* clip-space x, y, z, w */
+    int32_t *sx, *sy;              /* snapped window position, when no clip bit */
+    float *sz, *iw;                /* window depth, 1 / w */
+    uint16_t *outcode;
+    float *attr[DSP__NATTR];       /* u and v point into the grid */
+} dsp__verts;
+
+/* A vertex made by clipping, and a triangle of three of them. */
+typedef struct dsp__cvert {
+    int32_t sx, sy;
+    float sz, iw;
+    float attr[DSP__NATTR];
+} dsp__cvert;
+typedef struct dsp__ctri { dsp__cvert v[3]; } dsp__ctri;
+
+/* A bin item is a triangle index, or DSP__ITEM_CLIPPED | index into the
+ * binning job's clipped triangles. */
+#define DSP__ITEM_CLIPPED 0x80000000u
+
+typedef struct dsp__bin { uint32_t *items; uint32_t count, cap; } dsp__bin;
+
+/* One binning job: a contiguous range of triangles, its own bins and clipped
+ * triangles. Tiles read the jobs in order, so each tile sees its triangles in
+ * SPEC order whatever the number of jobs. */
+typedef struct dsp__binjob {
+    uint32_t tri_begin, tri_end;
+    dsp__bin *bins;                /* one per tile */
+    int nbins, cap_bins;
+    dsp__ctri *ctris;
+    uint32_t nctris, cap_ctris;
+    int nomem;
+} dsp__binjob;
+
+/* Everything the pixel stage and the rasterizer read, fixed for a frame. */
+typedef struct dsp__frame {
+    int width, height, tiles_x, tiles_y;
+    mat4 view_proj;
+    mat3 model;
+    vec3 eye;
+    float guard_x, guard_y;        /* guard band, in NDC units */
+    vec3 cam_right, cam_up, cam_fwd; /* camera basis, for background rays */
+    float tan_half_fov, aspect;
+    dsp__env env;
+    const dsp_image *logo;
+    int logo_masks;                /* some logo alpha <= cutoff */
+    vec3 material;
+    float fresnel_bias, fresnel_scale, fresnel_power, cutoff;
+    dsp_background background;     /* never DEFAULT here */
+    vec3 background_color;
+    const dsp_image *background_image;
+} dsp__frame;
+
+/* Per-thread visibility buffer of one tile. */
+typedef struct dsp__vis {
+    float z[DSP__TILE * DSP__TILE];
+    float b1[DSP__TILE * DSP__TILE], b2[DSP__TILE * DSP__TILE]; /* perspective weights */
+    uint32_t item[DSP__TILE * DSP__TILE];
+    uint16_t job[DSP__TILE * DSP__TILE];  /* DSP__VIS_EMPTY: no surface */
+} dsp__vis;
+#define DSP__VIS_EMPTY 0xffffu
+
+/* Twice the signed area of a snapped triangle; > 0 when it runs clockwise on
+ * the screen (y down). */
+static inline int64_t dsp__area2(const int32_t x[3], const int32_t y[3])
+{
+    return (int64_t)(x[1] - x[0]) * (y[2] - y[0]) - (int64_t)(y[1] - y[0]) * (x[2] - x[0]);
+}
+
+/* Clip space to window (SPEC 4): snapped x, y (round half up), depth, 1/w. */
+static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float cz, float cw,
+                                  int32_t *sx, int32_t *sy, float *sz, float *iw)
+{
+    float r = 1.0f / cw;
+    *iw = r;
+    *sx = (int32_t)floorf((cx * r + 1.0f) * (0.5f * (float)f->width) * (float)DSP__SUBPIXEL + 0.5f);
+    *sy = (int32_t)floorf((1.0f - cy * r) * (0.5f * (float)f->height) * (float)DSP__SUBPIXEL + 0.5f);
+    *sz = (cz * r + 1.0f) * 0.5f;
+}
+
+/* The attribute `a` of a binned triangle's three vertices, in index order. */
+static inline void dsp__tri_attr(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
+                                 uint32_t item, int a, float out[3])
+{
+    if (item & DSP__ITEM_CLIPPED) {
+        const dsp__ctri *t = &job->ctris[item & ~DSP__ITEM_CLIPPED];
+        for (int k = 0; k < 3; k++) out[k] = t->v[k].attr[a];
+    } else {
+        const uint32_t *tri = idx + 3 * (size_t)item;
+        for (int k = 0; k < 3; k++) out[k] = v->attr[a][tri[k]];
+    }
+}
+
+/* Interpolates with perspective weights b1, b2 of vertices 1 and 2. */
+static inline float dsp__interp(const float a[3], float b1, float b2)
+{
+    return a[0] + b1 * (a[1] - a[0]) + b2 * (a[2] - a[0]);
+}
+
+/* displace/grid.c */
+int dsp__grid_reserve(dsp__grid *g, int nx, int ny);
+void dsp__grid_free(dsp__grid *g);
+/* Heights and positions of rows [row0, row1). */
+void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1);
+/* Normals of rows [row0, row1), once all positions are in place. */
+void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1);
+
+/* vertex/vertex.c */
+int dsp__verts_reserve(dsp__verts *v, int n);
+void dsp__verts_free(dsp__verts *v);
+void dsp__vertex_stage(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end);
+
+/* bin/bin.c */
+int dsp__binjob_reserve(dsp__binjob *job, int ntiles);
+void dsp__binjob_free(dsp__binjob *job);
+void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *idx,
+                        const dsp__frame *f);
+
+/* raster/raster.c: rasterizes tile t into vis. */
+void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,
+                      const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);
+
+/* shade/shade.c: shades tile t from vis into the RGBA8 image. */
+void dsp__shade_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,
+                     const dsp__binjob *jobs, int tile, const dsp__vis *vis, uint8_t *rgba);
+
+#endif

@@ -1,0 +1,221 @@
+/* render.c - the front end: dsp_renderer owns the stage buffers and the
+ * thread pool, and dsp_render() runs the stages in order, each split over the
+ * pool:  displace (only when the geometry changed) -> vertex -> bin ->
+ * raster + shade per tile. It holds no rendering math of its own. */
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "core/pool.h"
+#include "pipeline.h"
+#include "scene.h"
+
+struct dsp_renderer {
+    dsp__pool *pool;
+    dsp__grid grid;
+    dsp__verts verts;
+    dsp__binjob *jobs;
+    int njobs;
+    dsp__vis *vis;                 /* one per thread */
+    dsp_stage_times times;
+    const dsp_image *mask_logo;    /* logo_masks cache */
+    float mask_cutoff;
+    int mask_value;
+};
+
+dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
+{
+    *out = NULL;
+    int threads = desc ? desc->threads : 0;
+    if (threads < 0 || threads > 256) return DSP_ERR_INVALID_ARG;
+    if (threads == 0) {
+        long n = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = n < 1 ? 1 : (n > 256 ? 256 : (int)n);
+    }
+    dsp_renderer *r = calloc(1, sizeof *r);
+    if (!r) return DSP_ERR_NOMEM;
+    r->njobs = threads;
+    r->pool = dsp__pool_create(threads);
+    r->jobs = calloc((size_t)r->njobs, sizeof *r->jobs);
+    r->vis = malloc((size_t)threads * sizeof *r->vis);
+    if (!r->pool || !r->jobs || !r->vis) {
+        dsp_renderer_destroy(r);
+        return DSP_ERR_NOMEM;
+    }
+    *out = r;
+    return DSP_OK;
+}
+
+void dsp_renderer_destroy(dsp_renderer *r)
+{
+    if (!r) return;
+    if (r->pool) dsp__pool_destroy(r->pool);
+    dsp__grid_free(&r->grid);
+    dsp__verts_free(&r->verts);
+    for (int j = 0; r->jobs && j < r->njobs; j++) dsp__binjob_free(&r->jobs[j]);
+    free(r->jobs);
+    free(r->vis);
+    free(r);
+}
+
+int dsp_renderer_threads(const dsp_renderer *r) { return dsp__pool_threads(r->pool); }
+
+void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out) { *out = r->times; }
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+/* ---- per-stage tasks ----------------------------------------------------- */
+
+typedef struct frame_ctx {
+    dsp_renderer *r;
+    const dsp__frame *f;
+    const dsp_image *height;
+    uint8_t *rgba;
+    int rows_per_task, verts_per_task;
+} frame_ctx;
+
+static void task_displace(void *p, int task, int worker)
+{
+    frame_ctx *c = p;
+    (void)worker;
+    int r0 = task * c->rows_per_task, r1 = r0 + c->rows_per_task;
+    dsp__grid_displace_rows(&c->r->grid, c->height, r0, r1 < c->r->grid.ny ? r1 : c->r->grid.ny);
+}
+
+static void task_normals(void *p, int task, int worker)
+{
+    frame_ctx *c = p;
+    (void)worker;
+    int r0 = task * c->rows_per_task, r1 = r0 + c->rows_per_task;
+    dsp__grid_normal_rows(&c->r->grid, r0, r1 < c->r->grid.ny ? r1 : c->r->grid.ny);
+}
+
+static void task_vertex(void *p, int task, int worker)
+{
+    frame_ctx *c = p;
+    (void)worker;
+    int n0 = task * c->verts_per_task, n1 = n0 + c->verts_per_task;
+    dsp__vertex_stage(&c->r->verts, &c->r->grid, c->f, n0, n1 < c->r->grid.nverts ? n1 : c->r->grid.nverts);
+}
+
+static void task_bin(void *p, int task, int worker)
+{
+    frame_ctx *c = p;
+    (void)worker;
+    dsp__bin_triangles(&c->r->jobs[task], &c->r->verts, c->r->grid.idx, c->f);
+}
+
+static void task_tile(void *p, int task, int worker)
+{
+    frame_ctx *c = p;
+    dsp_renderer *r = c->r;
+    dsp__raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, task, &r->vis[worker]);
+    dsp__shade_tile(c->f, &r->verts, r->grid.idx, r->jobs, task, &r->vis[worker], c->rgba);
+}
+
+/* ---- frame set-up ------------------------------------------------------------ */
+
+static int logo_masks(dsp_renderer *r, const dsp_image *logo, float cutoff)
+{
+    if (r->mask_logo != logo || r->mask_cutoff != cutoff) {
+        size_t n = (size_t)logo->width * logo->height;
+        r->mask_value = 0;
+        for (size_t i = 0; i < n && !r->mask_value; i++) r->mask_value = logo->rgba[i * 4 + 3] <= cutoff;
+        r->mask_logo = logo;
+        r->mask_cutoff = cutoff;
+    }
+    return r->mask_value;
+}
+
+static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved *v, dsp__frame *f)
+{
+    memset(f, 0, sizeof *f);
+    f->width = v->width;
+    f->height = v->height_px;
+    f->tiles_x = (f->width + DSP__TILE - 1) / DSP__TILE;
+    f->tiles_y = (f->height + DSP__TILE - 1) / DSP__TILE;
+    f->aspect = (float)f->width / (float)f->height;
+    mat4 view = dsp__look_at(v->eye, s->target, v->up);
+    mat4 proj = dsp__perspective(v->fov, f->aspect, v->near_plane, v->far_plane);
+    f->view_proj = dsp__mat4_mul(&proj, &view);
+    f->model = dsp__model_rotation(s->rotate_deg.x, s->rotate_deg.y, s->rotate_deg.z);
+    f->eye = v->eye;
+    f->guard_x = 2.0f * DSP__GUARD_PX / (float)f->width - 1.0f;
+    f->guard_y = 2.0f * DSP__GUARD_PX / (float)f->height - 1.0f;
+    f->cam_fwd = v3_normalize(v3_sub(s->target, v->eye));
+    f->cam_right = v3_normalize(v3_cross(f->cam_fwd, v->up));
+    f->cam_up = v3_cross(f->cam_right, f->cam_fwd);
+    f->tan_half_fov = tanf(v->fov * (DSP_PI / 360.0f));
+    dsp__env_init(&f->env, v->env, s->env_yaw);
+    f->logo = v->logo;
+    f->cutoff = s->alpha_cutoff;
+    f->logo_masks = logo_masks(r, v->logo, s->alpha_cutoff);
+    f->material = v->material;
+    f->fresnel_bias = s->fresnel_bias;
+    f->fresnel_scale = v->fresnel_scale;
+    f->fresnel_power = v->fresnel_power;
+    f->background = v->background;
+    f->background_color = v->background_color;
+    f->background_image = s->background_image;
+}
+
+dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
+{
+    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
+    dsp_result res = dsp_scene_check(s, NULL, 0);
+    if (res != DSP_OK) return res;
+    dsp__resolved v;
+    dsp__scene_resolve(s, &v);
+    dsp__frame f;
+    setup_frame(r, s, &v, &f);
+    int threads = dsp__pool_threads(r->pool);
+    frame_ctx c = {r, &f, v.height, rgba, 0, 0};
+
+    double t0 = now_ms();
+    dsp__grid *g = &r->grid;
+    float aspect = (float)v.logo->height / (float)v.logo->width;
+    if (g->nx != v.grid_x || g->ny != v.grid_y || g->height != v.height || g->aspect != aspect ||
+        g->strength != v.strength || g->midlevel != s->midlevel) {
+        if (!dsp__grid_reserve(g, v.grid_x, v.grid_y) || !dsp__verts_reserve(&r->verts, g->nverts))
+            return DSP_ERR_NOMEM;
+        r->verts.attr[DSP__A_U] = g->uv[0];
+        r->verts.attr[DSP__A_V] = g->uv[1];
+        g->aspect = aspect;
+        g->strength = v.strength;
+        g->midlevel = s->midlevel;
+        c.rows_per_task = (g->ny + threads * 4 - 1) / (threads * 4);
+        int ntasks = (g->ny + c.rows_per_task - 1) / c.rows_per_task;
+        dsp__pool_run(r->pool, task_displace, &c, ntasks);
+        dsp__pool_run(r->pool, task_normals, &c, ntasks);
+        g->height = v.height;
+    }
+    double t1 = now_ms();
+    c.verts_per_task = 4096;
+    dsp__pool_run(r->pool, task_vertex, &c, (g->nverts + c.verts_per_task - 1) / c.verts_per_task);
+    double t2 = now_ms();
+
+    int ntiles = f.tiles_x * f.tiles_y;
+    for (int j = 0; j < r->njobs; j++) {
+        dsp__binjob *job = &r->jobs[j];
+        if (!dsp__binjob_reserve(job, ntiles)) return DSP_ERR_NOMEM;
+        job->tri_begin = (uint32_t)((uint64_t)g->ntris * j / r->njobs);
+        job->tri_end = (uint32_t)((uint64_t)g->ntris * (j + 1) / r->njobs);
+    }
+    dsp__pool_run(r->pool, task_bin, &c, r->njobs);
+    for (int j = 0; j < r->njobs; j++)
+        if (r->jobs[j].nomem) return DSP_ERR_NOMEM;
+    double t3 = now_ms();
+    dsp__pool_run(r->pool, task_tile, &c, ntiles);
+    double t4 = now_ms();
+    r->times.displace_ms = t1 - t0;
+    r->times.vertex_ms = t2 - t1;
+    r->times.bin_ms = t3 - t2;
+    r->times.raster_ms = t4 - t3;
+    return DSP_OK;
+}

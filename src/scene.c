@@ -1,0 +1,102 @@
+/* scene.c - the SPEC defaults and the validation of a dsp_scene: every field
+ * checked for NaN, infinity and range before anything is drawn, each error a
+ * line naming the field. */
+#include <math.h>
+
+#include "core/error.h"
+#include "scene.h"
+
+static int finite3(dsp_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+
+vec3 dsp__default_eye(float t) { return v3(1.25f * sinf(t), 1.25f * cosf(t * 0.5f), 1.5f); }
+
+void dsp_scene_size(const dsp_scene *s, int *w, int *h)
+{
+    *w = s->width ? s->width : 1280;
+    *h = s->height ? s->height : 720;
+}
+
+void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
+{
+    r->height = s->height_map ? s->height_map : dsp_builtin_height();
+    r->logo = s->logo ? s->logo : dsp_builtin_logo();
+    r->env = s->env ? s->env : dsp_builtin_env();
+    dsp_scene_size(s, &r->width, &r->height_px);
+    r->grid_x = s->grid_x ? s->grid_x : (r->height ? r->height->width : 0);
+    r->grid_y = s->grid_y ? s->grid_y : (r->height ? r->height->height : 0);
+    r->material = s->has_material ? s->material : v3(1.00f, 0.98f, 0.53f);
+    r->strength = s->has_strength ? s->strength : 0.05f;
+    r->fresnel_scale = s->has_fresnel_scale ? s->fresnel_scale : 1.0f;
+    r->fresnel_power = s->fresnel_power != 0.0f ? s->fresnel_power : 2.0f;
+    r->eye = s->has_eye ? s->eye : dsp__default_eye(s->time);
+    r->up = (s->up.x == 0.0f && s->up.y == 0.0f && s->up.z == 0.0f) ? v3(0, 1, 0) : s->up;
+    r->fov = s->fov_deg != 0.0f ? s->fov_deg : 60.0f;
+    r->near_plane = s->near_plane != 0.0f ? s->near_plane : 0.1f;
+    r->far_plane = s->far_plane != 0.0f ? s->far_plane : 16.0f;
+    r->background = s->background ? s->background : DSP_BACKGROUND_COLOR;
+    r->background_color = s->background == DSP_BACKGROUND_DEFAULT ? v3(0.06f, 0.06f, 0.08f)
+                                                                   : s->background_color;
+}
+
+static dsp_result check_image(const dsp_image *img, const char *what, char *err, size_t n)
+{
+    if (img && (!img->rgba || img->width < 1 || img->height < 1 ||
+                img->width > DSP_MAX_IMAGE_SIDE || img->height > DSP_MAX_IMAGE_SIDE))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s image is empty or too large", what);
+    return DSP_OK;
+}
+
+#define BAD(...) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, __VA_ARGS__)
+
+dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
+{
+    dsp_result r;
+    if ((r = check_image(s->height_map, "height", err, n)) ||
+        (r = check_image(s->logo, "logo", err, n)) ||
+        (r = check_image(s->env, "environment", err, n)) ||
+        (r = check_image(s->background_image, "background", err, n)))
+        return r;
+    dsp__resolved v;
+    dsp__scene_resolve(s, &v);
+    if (!v.height || !v.logo || !v.env)
+        return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
+    if (s->background == DSP_BACKGROUND_IMAGE && !s->background_image)
+        BAD("background: image background without an image");
+    if ((unsigned)s->background > DSP_BACKGROUND_IMAGE) BAD("background: unknown kind %d", (int)s->background);
+    if (!isfinite(s->env_yaw) || fabsf(s->env_yaw) > 1e6f) BAD("env-yaw: must be a finite number of degrees");
+    if (!finite3(s->background_color)) BAD("background: colour must be finite");
+    if (!finite3(v.material) || fabsf(v.material.x) > 1e6f || fabsf(v.material.y) > 1e6f ||
+        fabsf(v.material.z) > 1e6f)
+        BAD("material: must be finite");
+    if (!isfinite(v.strength) || fabsf(v.strength) > 1e4f) BAD("strength: must be finite, |S| <= 10000");
+    if (!isfinite(s->midlevel) || fabsf(s->midlevel) > 1e4f) BAD("midlevel: must be finite, |M| <= 10000");
+    if (!isfinite(s->fresnel_bias) || !isfinite(v.fresnel_scale) || fabsf(s->fresnel_bias) > 1e6f ||
+        fabsf(v.fresnel_scale) > 1e6f)
+        BAD("fresnel: bias and scale must be finite");
+    if (!isfinite(v.fresnel_power) || v.fresnel_power <= 0.0f || v.fresnel_power > 1e6f)
+        BAD("fresnel: power must be > 0 and finite");
+    if (!isfinite(s->alpha_cutoff) || s->alpha_cutoff < 0.0f || s->alpha_cutoff > 1.0f)
+        BAD("cutoff: must be in [0, 1]");
+    if (v.grid_x < 2 || v.grid_y < 2 || v.grid_x > DSP_MAX_GRID_SIDE || v.grid_y > DSP_MAX_GRID_SIDE)
+        BAD("grid: %dx%d is outside 2x2 .. %dx%d", v.grid_x, v.grid_y, DSP_MAX_GRID_SIDE, DSP_MAX_GRID_SIDE);
+    if (v.width < 1 || v.height_px < 1 || v.width > DSP_MAX_OUTPUT_SIDE || v.height_px > DSP_MAX_OUTPUT_SIDE)
+        BAD("size: %dx%d is outside 1x1 .. %dx%d", v.width, v.height_px, DSP_MAX_OUTPUT_SIDE,
+            DSP_MAX_OUTPUT_SIDE);
+    if (!isfinite(s->time) || fabsf(s->time) > 1e7f) BAD("time: must be finite, |T| <= 1e7");
+    if (!finite3(s->rotate_deg) || fabsf(s->rotate_deg.x) > 1e6f || fabsf(s->rotate_deg.y) > 1e6f ||
+        fabsf(s->rotate_deg.z) > 1e6f)
+        BAD("rotate: angles must be finite");
+    if (!finite3(v.eye) || !finite3(s->target) || !finite3(v.up) || fabsf(v.eye.x) > 1e6f ||
+        fabsf(v.eye.y) > 1e6f || fabsf(v.eye.z) > 1e6f || fabsf(s->target.x) > 1e6f ||
+        fabsf(s->target.y) > 1e6f || fabsf(s->target.z) > 1e6f)
+        BAD("camera: eye, target and up must be finite (|x| <= 1e6)");
+    vec3 fwd = v3_sub(s->target, v.eye);
+    if (v3_len(fwd) < 1e-6f) BAD("eye: equal to target");
+    vec3 side = v3_cross(v3_normalize(fwd), v3_normalize(v.up));
+    if (v3_len(side) < 1e-6f) BAD("up: parallel to the view direction");
+    if (!isfinite(v.fov) || v.fov <= 0.0f || v.fov >= 180.0f) BAD("fov: must be in (0, 180) degrees");
+    if (!isfinite(v.near_plane) || v.near_plane <= 0.0f) BAD("near: must be > 0");
+    if (!isfinite(v.far_plane) || v.far_plane <= v.near_plane) BAD("far: must be > near");
+    if (v.far_plane / v.near_plane > 1e7f) BAD("far/near: ratio above 1e7 leaves no depth precision");
+    return DSP_OK;
+}

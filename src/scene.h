@@ -1,0 +1,19 @@
+/* scene.h - a dsp_scene with every default filled in (SPEC 1). */
+#ifndef DSP_SCENE_H
+#define DSP_SCENE_H
+
+#include "core/mathx.h"
+
+typedef struct dsp__resolved {
+    const dsp_image *height, *logo, *env;
+    int width, height_px, grid_x, grid_y;
+    vec3 material, eye, up, background_color;
+    float strength, fresnel_scale, fresnel_power, fov, near_plane, far_plane;
+    dsp_background background;   /* never DSP_BACKGROUND_DEFAULT */
+} dsp__resolved;
+
+void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r);
+/* eye(t) of SPEC 4. */
+vec3 dsp__default_eye(float t);
+
+#endif
