@@ -124,6 +124,24 @@ static inline int64_t dsp__area2(const int32_t x[3], const int32_t y[3])
     return (int64_t)(x[1] - x[0]) * (y[2] - y[0]) - (int64_t)(y[1] - y[0]) * (x[2] - x[0]);
 }
 
+/* The pixels whose centres (p * 256 + 128) lie in the triangle's bounding
+ * box, inclusive; empty when px0 > px1 or py0 > py1. */
+static inline void dsp__pixel_box(const int32_t x[3], const int32_t y[3], int box[4])
+{
+    int32_t minx = x[0], maxx = x[0], miny = y[0], maxy = y[0];
+    for (int k = 1; k < 3; k++) {
+        if (x[k] < minx) minx = x[k];
+        if (x[k] > maxx) maxx = x[k];
+        if (y[k] < miny) miny = y[k];
+        if (y[k] > maxy) maxy = y[k];
+    }
+    const int32_t half = DSP__SUBPIXEL / 2;
+    box[0] = (minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS;
+    box[1] = (miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS;
+    box[2] = (maxx - half) >> DSP__SUBPIXEL_BITS;
+    box[3] = (maxy - half) >> DSP__SUBPIXEL_BITS;
+}
+
 /* Clip space to window (SPEC 4): snapped x, y (round half up), depth, 1/w. */
 static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float cz, float cw,
                                   int32_t *sx, int32_t *sy, float *sz, float *iw)

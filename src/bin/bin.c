@@ -48,22 +48,11 @@ static void bin_triangle(dsp__binjob *job, const dsp__frame *f, const int32_t x[
                          const int32_t y[3], uint32_t item)
 {
     if (dsp__area2(x, y) == 0) return;
-    int32_t x0 = x[0] < x[1] ? x[0] : x[1], x1 = x[0] > x[1] ? x[0] : x[1];
-    int32_t y0 = y[0] < y[1] ? y[0] : y[1], y1 = y[0] > y[1] ? y[0] : y[1];
-    if (x[2] < x0) x0 = x[2];
-    if (x[2] > x1) x1 = x[2];
-    if (y[2] < y0) y0 = y[2];
-    if (y[2] > y1) y1 = y[2];
-    /* Pixel p has its centre at p * 256 + 128. */
-    const int32_t half = DSP__SUBPIXEL / 2;
-    int32_t px0 = (x0 - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS;
-    int32_t px1 = (x1 - half) >> DSP__SUBPIXEL_BITS;
-    int32_t py0 = (y0 - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS;
-    int32_t py1 = (y1 - half) >> DSP__SUBPIXEL_BITS;
-    if (px0 < 0) px0 = 0;
-    if (py0 < 0) py0 = 0;
-    if (px1 > f->width - 1) px1 = f->width - 1;
-    if (py1 > f->height - 1) py1 = f->height - 1;
+    int box[4];
+    dsp__pixel_box(x, y, box);
+    int px0 = box[0] > 0 ? box[0] : 0, py0 = box[1] > 0 ? box[1] : 0;
+    int px1 = box[2] < f->width - 1 ? box[2] : f->width - 1;
+    int py1 = box[3] < f->height - 1 ? box[3] : f->height - 1;
     if (px0 > px1 || py0 > py1) return;
     for (int ty = py0 >> DSP__TILE_SHIFT; ty <= py1 >> DSP__TILE_SHIFT; ty++)
         for (int tx = px0 >> DSP__TILE_SHIFT; tx <= px1 >> DSP__TILE_SHIFT; tx++)
