@@ -1,1 +1,14 @@
+# Tests: unit and rule tests link the library's objects (internal headers in
+# src/), the image tests compare against the scalar reference renderer here.
+get_filename_component(DSP_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
+function(dsp_test name)
+  add_executable(${name} ${name}.c ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE DSP_SHARED_DATA="${DSP_SHARED_DATA}")
+  target_link_libraries(${name} PRIVATE displace_static)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction()
+
+dsp_test(test_raster)

@@ -1,0 +1,269 @@
+/* test_raster.c - rasterizer rules through the real vertex stage, binning
+ * and triangle setup, with a +1 counter variant of the pixel loop: full
+ * screen covered exactly once, fans with vertices on pixel centres, the flat
+ * 256x256 grid seen at an angle, and near/far clipping of a ground plane. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "raster/setup.h"
+
+#define DSP__RASTER_NAME raster_count
+#define DSP__RASTER_ARGS uint8_t *count
+#define DSP__RASTER_FRAGMENT (void)e0, (void)e1, (void)e2, count[p]++
+#include "raster/raster_loop.h"
+
+enum { W = 160, H = 120 };
+
+static dsp__frame make_frame(int w, int h, mat4 view_proj)
+{
+    dsp__frame f;
+    memset(&f, 0, sizeof f);
+    f.width = w; f.height = h;
+    f.tiles_x = (w + DSP__TILE - 1) / DSP__TILE;
+    f.tiles_y = (h + DSP__TILE - 1) / DSP__TILE;
+    f.view_proj = view_proj;
+    f.model = dsp__model_rotation(0, 0, 0);
+    f.guard_x = 2.0f * DSP__GUARD_PX / (float)w - 1.0f;
+    f.guard_y = 2.0f * DSP__GUARD_PX / (float)h - 1.0f;
+    f.fresnel_scale = 1; f.fresnel_power = 2;
+    return f;
+}
+
+/* Runs vertex stage, binning over `njobs` jobs and the counting raster. */
+static void coverage(dsp__grid *g, const dsp__frame *f, int njobs, uint8_t *count)
+{
+    dsp__verts v;
+    memset(&v, 0, sizeof v);
+    dsp__verts_reserve(&v, g->nverts);
+    v.attr[DSP__A_U] = g->uv[0];
+    v.attr[DSP__A_V] = g->uv[1];
+    dsp__vertex_stage(&v, g, f, 0, g->nverts);
+    dsp__binjob *jobs = calloc((size_t)njobs, sizeof *jobs);
+    int ntiles = f->tiles_x * f->tiles_y;
+    for (int j = 0; j < njobs; j++) {
+        dsp__binjob_reserve(&jobs[j], ntiles);
+        jobs[j].tri_begin = g->ntris * (uint32_t)j / (uint32_t)njobs;
+        jobs[j].tri_end = g->ntris * (uint32_t)(j + 1) / (uint32_t)njobs;
+        dsp__bin_triangles(&jobs[j], &v, g->idx, f);
+    }
+    memset(count, 0, (size_t)f->width * f->height);
+    uint8_t tile[DSP__TILE * DSP__TILE];
+    for (int t = 0; t < ntiles; t++) {
+        int tx0 = (t % f->tiles_x) * DSP__TILE, ty0 = (t / f->tiles_x) * DSP__TILE;
+        int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
+        int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
+        memset(tile, 0, sizeof tile);
+        for (int j = 0; j < njobs; j++)
+            for (uint32_t k = 0; k < jobs[j].bins[t].count; k++) {
+                int32_t x[3], y[3];
+                float z[3], iw[3];
+                dsp__raster_setup s;
+                dsp__raster_load(&v, g->idx, &jobs[j], jobs[j].bins[t].items[k], x, y, z, iw);
+                if (dsp__raster_setup_triangle(x, y, z, iw, tx0, ty0, tx1, ty1, &s))
+                    raster_count(&s, tx0, ty0, tile);
+            }
+        for (int py = ty0; py <= ty1; py++)
+            for (int px = tx0; px <= tx1; px++)
+                count[py * f->width + px] = tile[(py - ty0) * DSP__TILE + px - tx0];
+    }
+    for (int j = 0; j < njobs; j++) dsp__binjob_free(&jobs[j]);
+    free(jobs);
+    dsp__verts_free(&v);
+}
+
+/* A mesh in a dsp__grid, positions given directly (the vertex stage only
+ * reads positions, normals and uv). */
+static void mesh(dsp__grid *g, int nverts, const float (*p)[3], int ntris, const uint32_t *tris)
+{
+    memset(g, 0, sizeof *g);
+    g->nverts = nverts;
+    g->ntris = (uint32_t)ntris;
+    for (int k = 0; k < 3; k++) {
+        g->pos[k] = malloc(sizeof(float) * nverts);
+        g->nrm[k] = calloc((size_t)nverts, sizeof(float));
+    }
+    for (int k = 0; k < 2; k++) g->uv[k] = calloc((size_t)nverts, sizeof(float));
+    for (int i = 0; i < nverts; i++) {
+        for (int k = 0; k < 3; k++) g->pos[k][i] = p[i][k];
+        g->nrm[2][i] = 1;
+    }
+    g->idx = malloc(sizeof(uint32_t) * 3 * ntris);
+    memcpy(g->idx, tris, sizeof(uint32_t) * 3 * ntris);
+}
+
+static mat4 identity(void) { mat4 m = {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}; return m; }
+
+static void test_full_screen(void)
+{
+    /* With an identity view-projection, positions are NDC. Two splits of the
+     * screen into two triangles, both windings. */
+    const float p[4][3] = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 1, 0}};
+    const uint32_t a[6] = {0, 1, 2, 2, 1, 3}, b[6] = {0, 3, 1, 0, 2, 3};
+    const uint32_t *splits[2] = {a, b};
+    uint8_t *count = malloc(W * H);
+    for (int s = 0; s < 2; s++) {
+        dsp__grid g;
+        mesh(&g, 4, p, 2, splits[s]);
+        dsp__frame f = make_frame(W, H, identity());
+        coverage(&g, &f, 1 + s, count);
+        int bad = 0;
+        for (int i = 0; i < W * H; i++) bad += count[i] != 1;
+        CHECK(bad == 0, "split %d: %d pixels not covered exactly once", s, bad);
+        dsp__grid_free(&g);
+    }
+    free(count);
+}
+
+/* A fan whose vertices sit exactly on pixel centres and edges: every shared
+ * edge passes through pixel centres, where only the fill rule decides. */
+static void test_fan(void)
+{
+    enum { N = 13 };
+    float p[N + 1][3];
+    uint32_t tris[N * 3];
+    double cxw = 80.5, cyw = 60.5;              /* window coordinates */
+    p[0][0] = (float)(cxw / W * 2 - 1); p[0][1] = (float)(1 - cyw / H * 2); p[0][2] = 0;
+    for (int i = 0; i < N; i++) {
+        double ang = 2 * 3.14159265358979 * i / N + (i % 3) * 0.1;
+        double r = 30 + 15 * (i % 2);
+        double xw = floor(cxw + r * cos(ang)) + 0.5, yw = floor(cyw + r * sin(ang)) + (i % 4 ? 0.5 : 0);
+        p[i + 1][0] = (float)(xw / W * 2 - 1); p[i + 1][1] = (float)(1 - yw / H * 2); p[i + 1][2] = 0;
+        tris[i * 3] = 0; tris[i * 3 + 1] = (uint32_t)(i + 1); tris[i * 3 + 2] = (uint32_t)((i + 1) % N + 1);
+        if (i % 2) { uint32_t t = tris[i * 3 + 1]; tris[i * 3 + 1] = tris[i * 3 + 2]; tris[i * 3 + 2] = t; }
+    }
+    dsp__grid g;
+    mesh(&g, N + 1, (const float (*)[3])p, N, tris);
+    dsp__frame f = make_frame(W, H, identity());
+    uint8_t *count = malloc(W * H);
+    coverage(&g, &f, 3, count);
+    int twice = 0, holes = 0;
+    /* Inside the fan: the centre's neighbourhood of radius 28 is always in. */
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            twice += count[y * W + x] > 1;
+            double dx = x + 0.5 - cxw, dy = y + 0.5 - cyw;
+            if (dx * dx + dy * dy < 26.0 * 26.0) holes += count[y * W + x] == 0;
+        }
+    CHECK(twice == 0, "fan: %d pixels covered twice", twice);
+    CHECK(holes == 0, "fan: %d holes inside", holes);
+    dsp__grid_free(&g);
+    free(count);
+}
+
+/* Signed distance in pixels from (x, y) to the line a->b (positive left). */
+static double side(const double a[2], const double b[2], double x, double y)
+{
+    double ex = b[0] - a[0], ey = b[1] - a[1];
+    return (ex * (y - a[1]) - ey * (x - a[0])) / sqrt(ex * ex + ey * ey);
+}
+
+static void test_grid_at_angle(void)
+{
+    dsp__grid g;
+    memset(&g, 0, sizeof g);
+    dsp__grid_reserve(&g, 256, 256);
+    g.aspect = 1.0f;
+    dsp_image flat = {2, 2, (float[16]){0}};
+    dsp__grid_displace_rows(&g, &flat, 0, 256);
+    dsp__grid_normal_rows(&g, 0, 256);
+    int w = 320, h = 240;
+    vec3 eye = v3(0.9f, 1.1f, 1.4f);
+    mat4 view = dsp__look_at(eye, v3(0, 0, 0), v3(0, 1, 0));
+    mat4 proj = dsp__perspective(60, (float)w / h, 0.1f, 16);
+    mat4 vp = dsp__mat4_mul(&proj, &view);
+    dsp__frame f = make_frame(w, h, vp);
+    uint8_t *count = malloc((size_t)w * h);
+    coverage(&g, &f, 2, count);
+    /* The outline: the four corners projected (in double). */
+    double c[4][2];
+    const float corner[4][2] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
+    for (int k = 0; k < 4; k++) {
+        double x = corner[k][0], y = corner[k][1], cl[4];
+        for (int r = 0; r < 4; r++) cl[r] = vp.m[0][r] * x + vp.m[1][r] * y + vp.m[3][r];
+        c[k][0] = (cl[0] / cl[3] + 1) / 2 * w;
+        c[k][1] = (1 - cl[1] / cl[3]) / 2 * h;
+    }
+    double orient = side(c[0], c[1], c[2][0], c[2][1]) > 0 ? 1 : -1;
+    int twice = 0, holes = 0, spill = 0, inside = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            double md = 1e9;
+            for (int k = 0; k < 4; k++) {
+                double d = orient * side(c[k], c[(k + 1) % 4], x + 0.5, y + 0.5);
+                if (d < md) md = d;
+            }
+            int n = count[y * w + x];
+            twice += n > 1;
+            if (md > 0.01) { holes += n == 0; inside++; }
+            if (md < -0.01) spill += n != 0;
+        }
+    CHECK(inside > 10000, "grid covers only %d pixels", inside);
+    CHECK(twice == 0, "grid: %d pixels covered twice", twice);
+    CHECK(holes == 0, "grid: %d holes inside the outline", holes);
+    CHECK(spill == 0, "grid: %d pixels covered outside the outline", spill);
+    dsp__grid_free(&g);
+    free(count);
+}
+
+/* A ground plane y = -0.5 reaching behind the eye: clipped by near and far,
+ * it covers exactly the pixels whose view ray meets it at depth [near, far]. */
+static void test_near_far_clip(void)
+{
+    const float p[4][3] = {{-200, -0.5f, 200}, {200, -0.5f, 200}, {-200, -0.5f, -200}, {200, -0.5f, -200}};
+    const uint32_t tris[6] = {0, 1, 2, 2, 1, 3};
+    dsp__grid g;
+    mesh(&g, 4, p, 2, tris);
+    int w = 200, h = 150;
+    float n = 0.1f, fa = 16.0f, fov = 70.0f;
+    mat4 view = dsp__look_at(v3(0, 0, 0), v3(0, 0, -1), v3(0, 1, 0));
+    mat4 proj = dsp__perspective(fov, (float)w / h, n, fa);
+    mat4 vp = dsp__mat4_mul(&proj, &view);
+    dsp__frame f = make_frame(w, h, vp);
+    uint8_t *count = malloc((size_t)w * h);
+    coverage(&g, &f, 1, count);
+    double t = tan(fov * 3.14159265358979 / 360.0);
+    int wrong = 0, covered = 0, empty = 0;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            double dy = (1 - 2.0 * (y + 0.5) / h) * t;   /* ray (., dy, -1) */
+            int expect = -1;                              /* -1: too close to call */
+            if (dy < 0) {
+                double depth = -0.5 / dy;
+                if (depth > n * 1.01 && depth < fa * 0.99) expect = 1;
+                else if (depth > fa * 1.01) expect = 0;
+            } else if (dy > 1e-3) expect = 0;
+            int got = count[y * w + x];
+            if (expect >= 0 && got != expect) wrong++;
+            covered += expect == 1;
+            empty += expect == 0;
+            if (got > 1) wrong++;
+        }
+    CHECK(covered > 1000 && empty > 1000, "scene too small: %d / %d", covered, empty);
+    CHECK(wrong == 0, "ground plane: %d pixels wrong", wrong);
+    dsp__grid_free(&g);
+
+    /* Near plane only: a triangle from in front of the eye to behind it. */
+    const float q[3][3] = {{-0.3f, -0.2f, -2.0f}, {0.3f, -0.2f, -2.0f}, {0.0f, -0.2f, 3.0f}};
+    const uint32_t one[3] = {0, 1, 2};
+    mesh(&g, 3, q, 1, one);
+    coverage(&g, &f, 1, count);
+    int bottom = 0, top = 0;
+    for (int x = 0; x < w; x++) {
+        bottom += count[(h - 1) * w + x];
+        top += count[x];
+    }
+    CHECK(bottom > 0, "near-clipped triangle does not reach the bottom row");
+    CHECK(top == 0, "near-clipped triangle wraps to the top row (%d)", top);
+    dsp__grid_free(&g);
+    free(count);
+}
+
+int main(void)
+{
+    test_full_screen();
+    test_fan();
+    test_grid_at_angle();
+    test_near_far_clip();
+    return check_report("test_raster");
+}
