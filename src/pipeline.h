@@ -58,6 +58,7 @@ typedef struct dsp__verts {
     int cap;
     float *clip[4];                /* clip-space x, y, z, w */
     int32_t *sx, *sy;              /* snapped window position, when no clip bit */
+    float *wx, *wy;                /* the same unsnapped, for interpolation */
     float *sz, *iw;                /* window depth, 1 / w */
     uint16_t *outcode;
     float *attr[DSP__NATTR];       /* u and v point into the grid */
@@ -66,7 +67,7 @@ typedef struct dsp__verts {
 /* A vertex made by clipping, and a triangle of three of them. */
 typedef struct dsp__cvert {
     int32_t sx, sy;
-    float sz, iw;
+    float wx, wy, sz, iw;
     float attr[DSP__NATTR];
 } dsp__cvert;
 typedef struct dsp__ctri { dsp__cvert v[3]; } dsp__ctri;
@@ -142,14 +143,17 @@ static inline void dsp__pixel_box(const int32_t x[3], const int32_t y[3], int bo
     box[3] = (maxy - half) >> DSP__SUBPIXEL_BITS;
 }
 
-/* Clip space to window (SPEC 4): snapped x, y (round half up), depth, 1/w. */
+/* Clip space to window (SPEC 4): x, y, snapped (round half up) for coverage
+ * and unsnapped for interpolation; depth; 1/w. */
 static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float cz, float cw,
-                                  int32_t *sx, int32_t *sy, float *sz, float *iw)
+                                  int32_t *sx, int32_t *sy, float *wx, float *wy, float *sz, float *iw)
 {
     float r = 1.0f / cw;
     *iw = r;
-    *sx = (int32_t)floorf((cx * r + 1.0f) * (0.5f * (float)f->width) * (float)DSP__SUBPIXEL + 0.5f);
-    *sy = (int32_t)floorf((1.0f - cy * r) * (0.5f * (float)f->height) * (float)DSP__SUBPIXEL + 0.5f);
+    *wx = (cx * r + 1.0f) * (0.5f * (float)f->width);
+    *wy = (1.0f - cy * r) * (0.5f * (float)f->height);
+    *sx = (int32_t)floorf(*wx * (float)DSP__SUBPIXEL + 0.5f);
+    *sy = (int32_t)floorf(*wy * (float)DSP__SUBPIXEL + 0.5f);
     *sz = (cz * r + 1.0f) * 0.5f;
 }
 

@@ -12,3 +12,4 @@ function(dsp_test name)
 endfunction()
 
 dsp_test(test_raster)
+dsp_test(test_reference reference.c scenes.c)

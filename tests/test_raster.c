@@ -10,7 +10,7 @@
 
 #define DSP__RASTER_NAME raster_count
 #define DSP__RASTER_ARGS uint8_t *count
-#define DSP__RASTER_FRAGMENT (void)e0, (void)e1, (void)e2, count[p]++
+#define DSP__RASTER_FRAGMENT (void)px, (void)py, count[p]++
 #include "raster/raster_loop.h"
 
 enum { W = 160, H = 120 };
@@ -56,11 +56,10 @@ static void coverage(dsp__grid *g, const dsp__frame *f, int njobs, uint8_t *coun
         memset(tile, 0, sizeof tile);
         for (int j = 0; j < njobs; j++)
             for (uint32_t k = 0; k < jobs[j].bins[t].count; k++) {
-                int32_t x[3], y[3];
-                float z[3], iw[3];
+                dsp__raster_tri tri;
                 dsp__raster_setup s;
-                dsp__raster_load(&v, g->idx, &jobs[j], jobs[j].bins[t].items[k], x, y, z, iw);
-                if (dsp__raster_setup_triangle(x, y, z, iw, tx0, ty0, tx1, ty1, &s))
+                dsp__raster_load(&v, g->idx, &jobs[j], jobs[j].bins[t].items[k], &tri);
+                if (dsp__raster_setup_triangle(&tri, tx0, ty0, tx1, ty1, &s))
                     raster_count(&s, tx0, ty0, tile);
             }
         for (int py = ty0; py <= ty1; py++)

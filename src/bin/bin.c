@@ -126,7 +126,8 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
     dsp__cvert cv[MAX_POLY];
     for (int k = 0; k < n; k++) {
         const float *p = buf[cur][k];
-        dsp__to_window(f, p[CV_X], p[CV_Y], p[CV_Z], p[CV_W], &cv[k].sx, &cv[k].sy, &cv[k].sz, &cv[k].iw);
+        dsp__to_window(f, p[CV_X], p[CV_Y], p[CV_Z], p[CV_W], &cv[k].sx, &cv[k].sy, &cv[k].wx, &cv[k].wy,
+                       &cv[k].sz, &cv[k].iw);
         memcpy(cv[k].attr, p + CV_ATTR, sizeof cv[k].attr);
     }
     for (int k = 1; k + 1 < n; k++) {

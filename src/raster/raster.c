@@ -4,23 +4,27 @@
  * (a fragment whose logo alpha <= cutoff is discarded before it can write
  * depth). Survivors go to the visibility buffer as (triangle, perspective
  * weights); colour is computed afterwards, once per pixel, by shade.c. */
+#include <math.h>
 #include <string.h>
 
 #include "raster/setup.h"
 
 void dsp__raster_load(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
-                      uint32_t item, int32_t x[3], int32_t y[3], float z[3], float iw[3])
+                      uint32_t item, dsp__raster_tri *t)
 {
     if (item & DSP__ITEM_CLIPPED) {
-        const dsp__ctri *t = &job->ctris[item & ~DSP__ITEM_CLIPPED];
+        const dsp__ctri *c = &job->ctris[item & ~DSP__ITEM_CLIPPED];
         for (int k = 0; k < 3; k++) {
-            x[k] = t->v[k].sx; y[k] = t->v[k].sy; z[k] = t->v[k].sz; iw[k] = t->v[k].iw;
+            const dsp__cvert *cv = &c->v[k];
+            t->x[k] = cv->sx; t->y[k] = cv->sy; t->wx[k] = cv->wx; t->wy[k] = cv->wy;
+            t->z[k] = cv->sz; t->iw[k] = cv->iw;
         }
     } else {
         const uint32_t *tri = idx + 3 * (size_t)item;
         for (int k = 0; k < 3; k++) {
             uint32_t n = tri[k];
-            x[k] = v->sx[n]; y[k] = v->sy[n]; z[k] = v->sz[n]; iw[k] = v->iw[n];
+            t->x[k] = v->sx[n]; t->y[k] = v->sy[n]; t->wx[k] = v->wx[n]; t->wy[k] = v->wy[n];
+            t->z[k] = v->sz[n]; t->iw[k] = v->iw[n];
         }
     }
 }
@@ -29,18 +33,30 @@ void dsp__raster_load(const dsp__verts *v, const uint32_t *idx, const dsp__binjo
  * centres lying exactly on it. */
 static int top_left(int32_t dx, int32_t dy) { return dy < 0 || (dy == 0 && dx > 0); }
 
-int dsp__raster_setup_triangle(const int32_t xin[3], const int32_t yin[3], const float z[3],
-                               const float iw[3], int rx0, int ry0, int rx1, int ry1,
+/* Weight planes of vertices 1 and 2 from positions (x, y) in pixels, taken
+ * relative to vertex 0; returns 0 when the area is zero. */
+static int weight_planes(const float x[3], const float y[3], float cx, float cy, dsp__raster_setup *s)
+{
+    float x1 = x[1] - x[0], y1 = y[1] - y[0], x2 = x[2] - x[0], y2 = y[2] - y[0];
+    float area = x1 * y2 - y1 * x2;
+    if (!(fabsf(area) > 0.0f)) return 0;
+    float r = 1.0f / area, px = cx - x[0], py = cy - y[0];
+    /* w1 = cross(p, e2) / area, w2 = cross(e1, p) / area */
+    s->w1dx = y2 * r;  s->w1dy = -x2 * r;
+    s->w2dx = -y1 * r; s->w2dy = x1 * r;
+    s->w1c = (px * y2 - py * x2) * r;
+    s->w2c = (x1 * py - y1 * px) * r;
+    return 1;
+}
+
+int dsp__raster_setup_triangle(const dsp__raster_tri *t, int rx0, int ry0, int rx1, int ry1,
                                dsp__raster_setup *s)
 {
-    int64_t area = dsp__area2(xin, yin);
+    int64_t area = dsp__area2(t->x, t->y);
     if (area == 0) return 0;
-    /* Both faces are drawn: make the triangle clockwise on screen, and
-     * remember to give the weights back in index order. */
-    int sw = area < 0, o1 = sw ? 2 : 1, o2 = sw ? 1 : 2;
-    int32_t x[3] = {xin[0], xin[o1], xin[o2]}, y[3] = {yin[0], yin[o1], yin[o2]};
-    s->swapped = sw;
-    if (sw) area = -area;
+    /* Both faces are drawn: walk the edges of the clockwise order. */
+    int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;
+    int32_t x[3] = {t->x[0], t->x[o1], t->x[o2]}, y[3] = {t->y[0], t->y[o1], t->y[o2]};
 
     int box[4];
     dsp__pixel_box(x, y, box);
@@ -50,23 +66,25 @@ int dsp__raster_setup_triangle(const int32_t xin[3], const int32_t yin[3], const
     s->py1 = box[3] < ry1 ? box[3] : ry1;
     if (s->px0 > s->px1 || s->py0 > s->py1) return 0;
 
-    /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices
-     * k+1, k+2; its value over the area is the screen weight of vertex k. */
+    /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2. */
     const int32_t half = DSP__SUBPIXEL / 2;
     int32_t cx = s->px0 * DSP__SUBPIXEL + half, cy = s->py0 * DSP__SUBPIXEL + half;
     for (int k = 0; k < 3; k++) {
         int a = (k + 1) % 3, b = (k + 2) % 3;
         int32_t dx = x[b] - x[a], dy = y[b] - y[a];
-        s->bias[k] = top_left(dx, dy) ? 0 : 1;
-        s->e_row[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - s->bias[k];
+        s->e_row[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - (top_left(dx, dy) ? 0 : 1);
         s->step_x[k] = -(int64_t)dy * DSP__SUBPIXEL;
         s->step_y[k] = (int64_t)dx * DSP__SUBPIXEL;
     }
-    s->inv_area = 1.0f / (float)area;
-    s->z0 = z[0];
-    s->dz1 = z[o1] - z[0];
-    s->dz2 = z[o2] - z[0];
-    s->iw[0] = iw[0]; s->iw[1] = iw[o1]; s->iw[2] = iw[o2];
+    /* Interpolation from the unsnapped positions; a sliver that has area
+     * only after snapping falls back to the snapped ones. */
+    float fcx = (float)s->px0 + 0.5f, fcy = (float)s->py0 + 0.5f;
+    if (!weight_planes(t->wx, t->wy, fcx, fcy, s)) {
+        const float k = 1.0f / (float)DSP__SUBPIXEL;
+        float sx[3] = {t->x[0] * k, t->x[1] * k, t->x[2] * k}, sy[3] = {t->y[0] * k, t->y[1] * k, t->y[2] * k};
+        weight_planes(sx, sy, fcx, fcy, s);
+    }
+    for (int k = 0; k < 3; k++) { s->z[k] = t->z[k]; s->iw[k] = t->iw[k]; }
     return 1;
 }
 
@@ -75,20 +93,21 @@ typedef struct frag_ctx {
     dsp__vis *vis;
     uint32_t item;
     uint16_t job;
-    float u[3], v[3];   /* texture coordinates, index order (mask only) */
+    float u[3], v[3];   /* texture coordinates (mask only) */
 } frag_ctx;
 
 /* One fragment: depth LESS, then the mask, then the visibility buffer. */
-static inline void fragment(const dsp__raster_setup *s, frag_ctx *c, int p, int64_t e0, int64_t e1,
-                            int64_t e2)
+static inline void fragment(const dsp__raster_setup *s, frag_ctx *c, int p, int px, int py)
 {
-    float w0 = (float)(e0 + s->bias[0]), w1 = (float)(e1 + s->bias[1]), w2 = (float)(e2 + s->bias[2]);
-    float z = s->z0 + (w1 * s->dz1 + w2 * s->dz2) * s->inv_area;
+    float w[3];
+    dsp__raster_weights(s, px - s->px0, py - s->py0, w);
+    float sum = w[0] + w[1] + w[2];   /* >= 1: clamping only raises weights */
+    float z = (w[0] * s->z[0] + w[1] * s->z[1] + w[2] * s->z[2]) / sum;
     dsp__vis *vis = c->vis;
     if (!(z < vis->z[p])) return;
-    float q0 = w0 * s->iw[0], q1 = w1 * s->iw[1], q2 = w2 * s->iw[2];
+    float q0 = w[0] * s->iw[0], q1 = w[1] * s->iw[1], q2 = w[2] * s->iw[2];
     float r = 1.0f / (q0 + q1 + q2);
-    float b1 = (s->swapped ? q2 : q1) * r, b2 = (s->swapped ? q1 : q2) * r;
+    float b1 = q1 * r, b2 = q2 * r;
     if (c->f->logo_masks) {
         const dsp_image *logo = c->f->logo;
         float tu = dsp__interp(c->u, b1, b2), tv = dsp__interp(c->v, b1, b2);
@@ -104,7 +123,7 @@ static inline void fragment(const dsp__raster_setup *s, frag_ctx *c, int p, int6
 
 #define DSP__RASTER_NAME raster_visibility
 #define DSP__RASTER_ARGS frag_ctx *c
-#define DSP__RASTER_FRAGMENT fragment(s, c, p, e0, e1, e2)
+#define DSP__RASTER_FRAGMENT fragment(s, c, p, px, py)
 #include "raster/raster_loop.h"
 
 void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,
@@ -120,12 +139,11 @@ void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *
         const dsp__bin *b = &jobs[j].bins[tile];
         c.job = (uint16_t)j;
         for (uint32_t k = 0; k < b->count; k++) {
-            int32_t x[3], y[3];
-            float z[3], iw[3];
+            dsp__raster_tri t;
             dsp__raster_setup s;
             c.item = b->items[k];
-            dsp__raster_load(v, idx, &jobs[j], c.item, x, y, z, iw);
-            if (!dsp__raster_setup_triangle(x, y, z, iw, tx0, ty0, tx1, ty1, &s)) continue;
+            dsp__raster_load(v, idx, &jobs[j], c.item, &t);
+            if (!dsp__raster_setup_triangle(&t, tx0, ty0, tx1, ty1, &s)) continue;
             if (f->logo_masks) {
                 dsp__tri_attr(v, idx, &jobs[j], c.item, DSP__A_U, c.u);
                 dsp__tri_attr(v, idx, &jobs[j], c.item, DSP__A_V, c.v);

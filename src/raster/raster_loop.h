@@ -3,8 +3,7 @@
  *   DSP__RASTER_NAME      the function's name
  *   DSP__RASTER_ARGS      its parameters after (s, tx0, ty0)
  *   DSP__RASTER_FRAGMENT  the statement run for each covered pixel centre;
- *                         it sees p (index in the tile), px, py and the edge
- *                         values e0, e1, e2 (bias removed: add s->bias[k])
+ *                         it sees p (index in the tile), px and py
  * raster.c instantiates the visibility-buffer variant; the tests a +1
  * counter, so both run the same coverage code. */
 static void DSP__RASTER_NAME(const dsp__raster_setup *s, int tx0, int ty0, DSP__RASTER_ARGS)

@@ -1,29 +1,49 @@
-/* setup.h - triangle setup for the tile rasterizer: integer edge functions on
- * the snapped vertices, top-left fill rule, the pixel range inside a
- * rectangle, and the depth / perspective terms the fragments need. */
+/* setup.h - triangle setup for the tile rasterizer. Coverage uses integer
+ * edge functions on the snapped vertices (exact, watertight, top-left fill
+ * rule); interpolation uses weight planes from the unsnapped positions, so
+ * attributes do not move with the 1/256-pixel snapping. */
 #ifndef DSP_RASTER_SETUP_H
 #define DSP_RASTER_SETUP_H
 
 #include "pipeline.h"
 
+/* A triangle as the rasterizer reads it, vertices in index order. */
+typedef struct dsp__raster_tri {
+    int32_t x[3], y[3];            /* snapped window position */
+    float wx[3], wy[3];            /* unsnapped window position */
+    float z[3], iw[3];             /* window depth, 1 / w */
+} dsp__raster_tri;
+
 typedef struct dsp__raster_setup {
     int px0, px1, py0, py1;        /* pixels to visit, inclusive */
-    /* Edge k is opposite vertex k (after the swap below); e_row[k] is its
-     * value at pixel (px0, py0) minus its fill-rule bias, so a pixel centre
-     * is inside when all three are >= 0. */
-    int64_t e_row[3], step_x[3], step_y[3], bias[3];
-    float inv_area, z0, dz1, dz2, iw[3];
-    int swapped;                   /* vertices 1 and 2 were exchanged */
+    /* Edge k of the clockwise-ordered triangle; e_row[k] is its value at
+     * pixel (px0, py0) minus its fill-rule bias, so a pixel centre is inside
+     * when all three are >= 0. */
+    int64_t e_row[3], step_x[3], step_y[3];
+    /* Screen-space weights of vertices 1 and 2 (index order) at pixel
+     * (px0 + X, py0 + Y): w = c + dx X + dy Y. */
+    float w1c, w1dx, w1dy, w2c, w2dx, w2dy;
+    float z[3], iw[3];
 } dsp__raster_setup;
 
-/* Sets up a triangle for the pixels of [rx0, rx1] x [ry0, ry1]; returns 0
- * when it covers no pixel centre there (or has zero area). */
-int dsp__raster_setup_triangle(const int32_t x[3], const int32_t y[3], const float z[3],
-                               const float iw[3], int rx0, int ry0, int rx1, int ry1,
+/* Sets up t for the pixels of [rx0, rx1] x [ry0, ry1]; returns 0 when it
+ * covers no pixel centre there (or has zero area). */
+int dsp__raster_setup_triangle(const dsp__raster_tri *t, int rx0, int ry0, int rx1, int ry1,
                                dsp__raster_setup *s);
 
-/* Loads a binned triangle's snapped positions, depths and 1/w. */
 void dsp__raster_load(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
-                      uint32_t item, int32_t x[3], int32_t y[3], float z[3], float iw[3]);
+                      uint32_t item, dsp__raster_tri *t);
+
+/* Screen weights at pixel (px0 + X, py0 + Y), clamped to >= 0 so that
+ * pixels that snapping adds at an edge do not extrapolate. */
+static inline void dsp__raster_weights(const dsp__raster_setup *s, int X, int Y, float w[3])
+{
+    float x = (float)X, y = (float)Y;
+    float w1 = s->w1c + s->w1dx * x + s->w1dy * y, w2 = s->w2c + s->w2dx * x + s->w2dy * y;
+    float w0 = 1.0f - w1 - w2;
+    w[0] = w0 > 0.0f ? w0 : 0.0f;
+    w[1] = w1 > 0.0f ? w1 : 0.0f;
+    w[2] = w2 > 0.0f ? w2 : 0.0f;
+}
 
 #endif

@@ -15,6 +15,8 @@ int dsp__verts_reserve(dsp__verts *v, int n)
     for (int k = 0; k < 4; k++) ok &= (v->clip[k] = malloc((size_t)n * sizeof(float))) != NULL;
     ok &= (v->sx = malloc((size_t)n * sizeof(int32_t))) != NULL;
     ok &= (v->sy = malloc((size_t)n * sizeof(int32_t))) != NULL;
+    ok &= (v->wx = malloc((size_t)n * sizeof(float))) != NULL;
+    ok &= (v->wy = malloc((size_t)n * sizeof(float))) != NULL;
     ok &= (v->sz = malloc((size_t)n * sizeof(float))) != NULL;
     ok &= (v->iw = malloc((size_t)n * sizeof(float))) != NULL;
     ok &= (v->outcode = malloc((size_t)n * sizeof(uint16_t))) != NULL;
@@ -27,7 +29,7 @@ int dsp__verts_reserve(dsp__verts *v, int n)
 void dsp__verts_free(dsp__verts *v)
 {
     for (int k = 0; k < 4; k++) free(v->clip[k]);
-    free(v->sx); free(v->sy); free(v->sz); free(v->iw); free(v->outcode);
+    free(v->sx); free(v->sy); free(v->wx); free(v->wy); free(v->sz); free(v->iw); free(v->outcode);
     for (int k = 0; k < DSP__A_U; k++) free(v->attr[k]);   /* u, v belong to the grid */
     memset(v, 0, sizeof *v);
 }
@@ -73,6 +75,6 @@ void dsp__vertex_stage(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, i
         if (cy > cw) oc |= DSP__OUT_Y1;
         v->outcode[n] = (uint16_t)oc;
         if (!(oc & DSP__OUT_CLIP))
-            dsp__to_window(f, cx, cy, cz, cw, &v->sx[n], &v->sy[n], &v->sz[n], &v->iw[n]);
+            dsp__to_window(f, cx, cy, cz, cw, &v->sx[n], &v->sy[n], &v->wx[n], &v->wy[n], &v->sz[n], &v->iw[n]);
     }
 }

@@ -1,0 +1,17 @@
+/* scenes.h - test inputs shared by the image tests: images made in memory
+ * (constant, ramps, cube maps with distinct faces) and the real images of
+ * ../shared/data, loaded by name. */
+#ifndef DSP_SCENES_H
+#define DSP_SCENES_H
+
+#include "displace.h"
+
+/* w x h image filled by fn(x, y, rgba). */
+dsp_image make_image(int w, int h, void (*fn)(int x, int y, int w, int h, float *rgba));
+/* A cube map with a different colour and a grid on each face, face side s;
+ * cross (4:3) or strip (1:6). */
+dsp_image make_cube(int s, int cross);
+/* Loads ../shared/data/NAME; returns 0 (and prints SKIP) when absent. */
+int load_shared(const char *name, dsp_image *img);
+
+#endif
