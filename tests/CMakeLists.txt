@@ -12,4 +12,5 @@ function(dsp_test name)
 endfunction()
 
 dsp_test(test_raster)
+dsp_test(test_units scenes.c)
 dsp_test(test_reference reference.c scenes.c)

@@ -99,7 +99,7 @@ static dvec env(const dsp_image *im, double yaw, dvec d)
         bilinear(im, ox, oy, S, S, s * S - 0.5, t * S - 0.5, 0, out);
     } else {
         dvec n = norm(d);
-        double s = 0.5 + atan2(n.x, -n.z) / (2 * PI), t = acos(n.y < -1 ? -1 : (n.y > 1 ? 1 : n.y)) / PI;
+        double s = 0.5 + (n.x == 0 && n.z == 0 ? 0 : atan2(n.x, -n.z)) / (2 * PI), t = acos(n.y < -1 ? -1 : (n.y > 1 ? 1 : n.y)) / PI;
         bilinear(im, 0, 0, w, h, s * w - 0.5, t * h - 0.5, 1, out);
     }
     return dv(out[0], out[1], out[2]);

@@ -56,7 +56,7 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
         return cp->code;
     }
     png_set_read_fn(png, &c, on_read);
-    png_set_user_limits(png, DSP_MAX_IMAGE_SIDE, DSP_MAX_IMAGE_SIDE);
+    png_set_user_limits(png, 0x7fffffff, 0x7fffffff);   /* our limits: dsp__image_alloc */
     png_read_info(png, info);
 
     png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);

@@ -91,7 +91,8 @@ void dsp__env_lookup(const dsp__env *env, vec3 d, float out[3])
     if (env->layout == DSP__ENV_EQUIRECT) {
         vec3 n = v3_normalize(d);
         float y = n.y < -1.0f ? -1.0f : (n.y > 1.0f ? 1.0f : n.y);
-        float s = 0.5f + atan2f(n.x, -n.z) * (0.5f / DSP_PI);
+        /* SPEC: atan2(0, 0) = 0 (IEEE would give pi for atan2(0, -0)). */
+        float s = 0.5f + (n.x == 0.0f && n.z == 0.0f ? 0.0f : atan2f(n.x, -n.z)) * (0.5f / DSP_PI);
         float t = acosf(y) * (1.0f / DSP_PI);
         bilinear_rect(env->img, 0, 0, env->img->width, env->img->height,
                       s * env->img->width - 0.5f, t * env->img->height - 0.5f,
