@@ -18,6 +18,7 @@ endif()
 
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->

@@ -13,4 +13,7 @@ endfunction()
 
 dsp_test(test_raster)
 dsp_test(test_units scenes.c)
+dsp_test(test_analytic scenes.c)
+dsp_test(test_images scenes.c)
+target_link_libraries(test_images PRIVATE ZLIB::ZLIB)
 dsp_test(test_reference reference.c scenes.c)

@@ -14,7 +14,9 @@ dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *
 dsp_result dsp__decode_hdr(const unsigned char *data, size_t size, const char *name,
                            dsp_image *out, char *err, size_t err_size);
 
-/* Checks w x h against the limits and allocates the image. */
+/* Checks w x h against the limits, before anything is allocated. */
+dsp_result dsp__check_size(long w, long h, const char *name, char *err, size_t err_size);
+/* dsp__check_size, then allocates the image. */
 dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
                             char *err, size_t err_size);
 

@@ -11,10 +11,8 @@
  * format we read (uncompressed 16-bit RGBA at the limit is 512 MiB). */
 #define DSP__MAX_FILE_BYTES (600L * 1024 * 1024)
 
-dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
-                            char *err, size_t err_size)
+dsp_result dsp__check_size(long w, long h, const char *name, char *err, size_t err_size)
 {
-    memset(img, 0, sizeof *img);
     if (w <= 0 || h <= 0)
         return dsp__fail(err, err_size, DSP_ERR_FORMAT, "%s: image has a side of 0 (%ldx%ld)",
                          name, w, h);
@@ -23,6 +21,15 @@ dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
         return dsp__fail(err, err_size, DSP_ERR_TOO_LARGE,
                          "%s: image is %ldx%ld, above the limit (sides up to %d, %u pixels)",
                          name, w, h, DSP_MAX_IMAGE_SIDE, DSP_MAX_IMAGE_PIXELS);
+    return DSP_OK;
+}
+
+dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
+                            char *err, size_t err_size)
+{
+    memset(img, 0, sizeof *img);
+    dsp_result r = dsp__check_size(w, h, name, err, err_size);
+    if (r != DSP_OK) return r;
     img->rgba = malloc((size_t)w * (size_t)h * 4 * sizeof(float));
     if (!img->rgba)
         return dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory for a %ldx%ld image",

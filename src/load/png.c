@@ -40,6 +40,16 @@ static void on_warning(png_structp png, png_const_charp msg) { (void)png; (void)
 dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name,
                            dsp_image *out, char *err, size_t err_size)
 {
+    /* IHDR comes first in every PNG: refuse a huge declared size before
+     * libpng reads further (it would otherwise report the missing data). */
+    if (size >= 24 && memcmp(data + 12, "IHDR", 4) == 0) {
+        long w = (long)((unsigned long)data[16] << 24 | data[17] << 16 | data[18] << 8 | data[19]);
+        long h = (long)((unsigned long)data[20] << 24 | data[21] << 16 | data[22] << 8 | data[23]);
+        if (w > 0 && h > 0) {
+            dsp_result r = dsp__check_size(w, h, name, err, err_size);
+            if (r != DSP_OK) return r;
+        }
+    }
     png_ctx c = {data, size, 0, name, err, err_size, DSP_OK, NULL, NULL};
     png_ctx *volatile cp = &c;
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &c, on_error, on_warning);
