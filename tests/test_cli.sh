@@ -1,0 +1,136 @@
+#!/bin/sh
+# test_cli.sh DISPLACE SHARED_DATA - the command line: help and version,
+# and every bad input of the issue: one error line on stderr, exit 2 for
+# usage errors and 1 for failures, and no output file created or touched.
+set -u
+BIN=$1
+DATA=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+
+# expect CODE ARGS...: runs `displace render ARGS -o $T/out.png` next to an
+# existing output, checks status, a single stderr line, output untouched.
+expect() {
+    code=$1; shift
+    echo keep > "$T/out.png"
+    "$BIN" render --size 64x48 "$@" -o "$T/out.png" > "$T/stdout" 2> "$T/stderr"
+    rc=$?
+    lines=$(wc -l < "$T/stderr")
+    if [ "$rc" -ne "$code" ]; then bad "render $* -> exit $rc, want $code: $(cat "$T/stderr")"
+    elif [ "$lines" -ne 1 ]; then bad "render $* -> $lines stderr lines: $(cat "$T/stderr")"
+    elif [ "$(cat "$T/out.png")" != keep ]; then bad "render $* touched the output"
+    elif ls "$T" | grep -q 'out.png.tmp'; then bad "render $* left a temporary file"
+    else ok; fi
+}
+
+# status CODE ARGS...: the whole command line, status only.
+status() {
+    code=$1; shift
+    "$BIN" "$@" > "$T/stdout" 2> "$T/stderr"
+    rc=$?
+    if [ "$rc" -eq "$code" ]; then ok; else bad "displace $* -> exit $rc, want $code"; fi
+}
+
+# Help, version, commands.
+status 0 --help
+grep -q "displace render" "$T/stdout" && ok || bad "--help lacks render"
+status 0 --version
+grep -q "^displace [0-9]" "$T/stdout" && ok || bad "--version: $(cat "$T/stdout")"
+status 0 render --help
+grep -q -- "--fresnel" "$T/stdout" && ok || bad "render --help lacks --fresnel"
+status 0 bench --help
+status 2
+status 2 frobnicate
+status 2 render --size 64x48
+status 2 bench --frames 0
+
+# Usage errors: flags and values.
+expect 2 --bogus
+expect 2 --fov
+expect 2 extra-argument
+for v in nan inf -inf 0 180 -5 abc 1e999 "" 60x; do expect 2 --fov "$v"; done
+expect 2 --strength nan
+expect 2 --strength 1e30
+expect 2 --midlevel inf
+expect 2 --material 1,2
+expect 2 --material 1,2,3,4
+expect 2 --material 1,nan,3
+expect 2 --fresnel 0,1,0
+expect 2 --fresnel 0,1,-1
+expect 2 --fresnel 0,1
+expect 2 --near 0
+expect 2 --near -1
+expect 2 --far 0.05
+expect 2 --near 1 --far 1
+expect 2 --far -3
+expect 2 --size 0x10
+expect 2 --size 20000x10
+expect 2 --size 10
+expect 2 --size -64x48
+expect 2 --grid 1x1
+expect 2 --grid 1x100
+expect 2 --grid 5000x5000
+expect 2 --eye 0,0,0 --target 0,0,0
+expect 2 --eye 0,5,0 --up 0,1,0
+expect 2 --up 0,0,0
+expect 2 --cutoff 2
+expect 2 --cutoff -0.1
+expect 2 --threads 0
+expect 2 --threads many
+expect 2 --time nan
+expect 2 --rotate 1,2
+expect 2 --env-yaw inf
+expect 2 --background 1,2
+expect 2 --eye 1e30,0,0
+
+# Failures: files.
+printf 'hello, not an image\n' > "$T/text.png"
+printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000\000\000\000\000\000\020\010\000\000\000\000\000\000\000\000' > "$T/zero.png"
+printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000N\040\000\000\000\020\010\000\000\000\000\000\000\000\000' > "$T/huge.png"
+: > "$T/empty.png"
+expect 1 --height /nonexistent/height.png
+expect 1 --logo "$T"
+expect 1 --env "$T/text.png"
+expect 1 --height "$T/empty.png"
+expect 1 --height "$T/zero.png"
+expect 1 --height "$T/huge.png"
+expect 1 --background "$T/missing.png"
+if [ -d "$DATA" ]; then
+    head -c 20000 "$DATA/decal-ferris.png" > "$T/cut.png"
+    head -c 60000 "$DATA/disp-bricks102-ambientcg.jpg" > "$T/cut.jpg"
+    head -c 300000 "$DATA/env-dresden-square-1k.hdr" > "$T/cut.hdr"
+    expect 1 --logo "$T/cut.png"
+    expect 1 --height "$T/cut.jpg"
+    expect 1 --env "$T/cut.hdr"
+    # A valid file of the wrong shape still renders: e.g. a JPEG logo.
+    "$BIN" render --size 64x48 --logo "$DATA/disp-bricks102-ambientcg.jpg" -o "$T/ok.png" 2> "$T/stderr" && ok ||
+        bad "JPEG logo: $(cat "$T/stderr")"
+else
+    echo "SKIP: $DATA not found (truncated-file cases)"
+fi
+
+# Unwritable outputs: exit 1, nothing left behind.
+for out in /nonexistent/dir/x.png /proc/x.png "$T"; do
+    "$BIN" render --size 32x32 -o "$out" 2> "$T/stderr"
+    rc=$?
+    [ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && ok || bad "-o $out -> exit $rc: $(cat "$T/stderr")"
+done
+chmod 500 "$T" 2>/dev/null
+if [ "$(id -u)" != 0 ]; then
+    "$BIN" render --size 32x32 -o "$T/ro.png" 2> /dev/null
+    [ $? -eq 1 ] && ok || bad "read-only folder"
+fi
+chmod 700 "$T"
+
+# A good render: a PNG of the asked size, signature and IHDR.
+"$BIN" render --size 96x40 -o "$T/good.png" && ok || bad "good render failed"
+sig=$(od -An -tx1 -N24 "$T/good.png" | tr -d ' \n')
+[ "$sig" = "89504e470d0a1a0a0000000d494844520000006000000028" ] && ok || bad "PNG header $sig"
+
+echo "test_cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
