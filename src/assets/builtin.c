@@ -47,7 +47,7 @@ static void lettering(float *mask)
             if (gx < 5 && glyphs[letter][y / CELL][gx] == '1') mask[(y0 + y) * SIDE + x0 + x] = 1.0f;
         }
     if (!tmp) return;
-    for (int pass = 0; pass < 4; pass++) {   /* separable blur, radius 1, x then y */
+    for (int pass = 0; pass < 6; pass++) {   /* separable blur, radius 1, x then y */
         float *src = pass % 2 ? tmp : mask, *dst = pass % 2 ? mask : tmp;
         int dx = pass % 2 ? 0 : 1, dy = pass % 2 ? 1 : 0;
         for (int y = 0; y < SIDE; y++)
@@ -82,8 +82,8 @@ static void make_height_and_logo(void)
             float theta = atan2f(dy, dx), l = letters[y * SIDE + x];
             float disc = 1.0f - smoothstep(117.0f, 123.0f, r);
             float rim = smoothstep(100.0f, 106.0f, r) * (1.0f - smoothstep(112.0f, 119.0f, r));
-            float groove = 0.5f + 0.5f * cosf(r * 0.55f);        /* fine turned rings */
-            float h = disc * (0.30f + 0.04f * groove * (1 - rim)) + 0.45f * rim + 0.55f * l;
+            float dome = 0.30f + 0.10f * (1.0f - (r / 100.0f) * (r / 100.0f));   /* a low dome */
+            float h = disc * (r < 100.0f ? dome : 0.30f) + 0.45f * rim + 0.55f * l;
             float *hp = height_img.rgba + (y * SIDE + x) * 4;
             hp[0] = hp[1] = hp[2] = h;
             hp[3] = 1.0f;
@@ -98,32 +98,40 @@ static void make_height_and_logo(void)
     logo_img.width = logo_img.height = SIDE;
 }
 
-/* Radiance of the built-in environment in direction d (unit). */
+/* A soft-edged rectangle in (azimuth, elevation), 1 inside. */
+static float box(float az, float el, float az0, float el0, float half_az, float half_el)
+{
+    float da = fabsf(remainderf(az - az0, 2.0f * DSP_PI)), de = fabsf(el - el0);
+    return (1.0f - smoothstep(half_az * 0.8f, half_az, da)) * (1.0f - smoothstep(half_el * 0.7f, half_el, de));
+}
+
+/* Radiance of the built-in environment in direction d (unit): a dusk sky
+ * over a warm floor, a sun, and studio soft boxes, several of them low
+ * behind the default camera where the plate's reflections look. */
 static vec3 env_radiance(vec3 d)
 {
+    float el = asinf(d.y < -1 ? -1 : (d.y > 1 ? 1 : d.y)), az = atan2f(d.x, -d.z);
     vec3 c;
     if (d.y >= 0.0f) {
         float t = powf(d.y, 0.45f);
-        vec3 horizon = v3(1.6f, 0.95f, 0.55f), zenith = v3(0.10f, 0.22f, 0.60f);
-        c = v3_add(v3_scale(horizon, 1 - t), v3_scale(zenith, t));
+        c = v3_add(v3_scale(v3(1.5f, 0.95f, 0.60f), 1 - t), v3_scale(v3(0.08f, 0.16f, 0.45f), t));
     } else {
-        /* Floor tiles seen from 1 unit above, fading into haze at the horizon. */
-        float k = -1.0f / d.y, fx = d.x * k * 1.5f, fz = d.z * k * 1.5f;
-        int check = ((int)floorf(fx) + (int)floorf(fz)) & 1;
-        float haze = expf(-k * 0.12f);
-        vec3 tile = check ? v3(0.85f, 0.80f, 0.72f) : v3(0.05f, 0.05f, 0.06f);
-        c = v3_add(v3_scale(tile, haze), v3_scale(v3(0.9f, 0.6f, 0.4f), 1 - haze));
+        float t = powf(-d.y, 0.6f);
+        c = v3_add(v3_scale(v3(0.55f, 0.40f, 0.28f), 1 - t), v3_scale(v3(0.05f, 0.04f, 0.035f), t));
     }
-    /* Sun, and three soft boxes around the scene. */
     vec3 sun = v3_normalize(v3(0.45f, 0.35f, 0.82f));
     float cs = v3_dot(d, sun);
-    if (cs > 0.9990f) c = v3_add(c, v3(40.0f, 34.0f, 26.0f));
-    c = v3_add(c, v3_scale(v3(1.2f, 0.9f, 0.6f), powf(cs > 0 ? cs : 0, 64.0f)));
-    float az = atan2f(d.x, -d.z);
-    for (int b = 0; b < 3; b++) {
-        float centre = -2.4f + 2.4f * (float)b, half = 0.22f;
-        float da = fabsf(remainderf(az - centre, 2.0f * DSP_PI));
-        if (da < half && d.y > 0.05f && d.y < 0.55f) c = v3_add(c, v3(3.0f, 3.0f, 3.2f));
+    c = v3_add(c, v3_scale(v3(40.0f, 34.0f, 26.0f), smoothstep(0.9985f, 0.9992f, cs)));
+    c = v3_add(c, v3_scale(v3(1.0f, 0.75f, 0.5f), powf(cs > 0 ? cs : 0, 48.0f)));
+    static const float boxes[][5] = {
+        /* azimuth, elevation, half widths, brightness */
+        {DSP_PI, -0.55f, 0.50f, 0.08f, 1.2f},  {DSP_PI, -0.85f, 0.35f, 0.06f, 1.0f},
+        {2.3f, -0.30f, 0.18f, 0.25f, 4.0f},    {-2.3f, -0.30f, 0.18f, 0.25f, 4.0f},
+        {0.0f, 0.30f, 0.60f, 0.12f, 3.0f},     {1.4f, 0.20f, 0.15f, 0.35f, 2.5f},
+        {-1.4f, 0.20f, 0.15f, 0.35f, 2.5f}};
+    for (size_t i = 0; i < sizeof boxes / sizeof *boxes; i++) {
+        float k = box(az, el, boxes[i][0], boxes[i][1], boxes[i][2], boxes[i][3]) * boxes[i][4];
+        c = v3_add(c, v3(k, k, k * 1.05f));
     }
     return c;
 }
