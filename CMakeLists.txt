@@ -30,7 +30,7 @@ set(DSP_SOURCES
   src/displace/grid.c
   src/vertex/vertex.c
   src/bin/bin.c
-  src/raster/raster.c
+  src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c
   src/output/png_write.c
   src/scene.c src/render.c)

@@ -90,6 +90,15 @@ typedef struct dsp__binjob {
     int nomem;
 } dsp__binjob;
 
+/* The logo's alpha in blocks: see raster/mask.c. */
+#define DSP__MASK_BLOCK 8
+typedef struct dsp__mask {
+    const dsp_image *logo;         /* what it was built from */
+    int bw, bh;
+    float *min, *max;              /* per block */
+} dsp__mask;
+typedef enum dsp__mask_class { DSP__MASK_TEST = 0, DSP__MASK_OPAQUE, DSP__MASK_DISCARD } dsp__mask_class;
+
 /* Everything the pixel stage and the rasterizer read, fixed for a frame. */
 typedef struct dsp__frame {
     int width, height, tiles_x, tiles_y;
@@ -101,7 +110,7 @@ typedef struct dsp__frame {
     float tan_half_fov, aspect;
     dsp__env env;
     const dsp_image *logo;
-    int logo_masks;                /* some logo alpha <= cutoff */
+    const dsp__mask *mask;
     vec3 material;
     float fresnel_bias, fresnel_scale, fresnel_power, cutoff;
     dsp_background background;     /* never DEFAULT here */
@@ -109,14 +118,14 @@ typedef struct dsp__frame {
     const dsp_image *background_image;
 } dsp__frame;
 
-/* Per-thread visibility buffer of one tile. */
+/* Per-thread visibility buffer of one tile: depth and the interpolated
+ * attributes of the nearest surviving fragment; z = 1 (the clear value,
+ * which test LESS never writes) means no surface. */
 typedef struct dsp__vis {
     float z[DSP__TILE * DSP__TILE];
-    float b1[DSP__TILE * DSP__TILE], b2[DSP__TILE * DSP__TILE]; /* perspective weights */
-    uint32_t item[DSP__TILE * DSP__TILE];
-    uint16_t job[DSP__TILE * DSP__TILE];  /* DSP__VIS_EMPTY: no surface */
+    float attr[DSP__NATTR][DSP__TILE * DSP__TILE];
+    int covered;                   /* some pixel has a surface */
 } dsp__vis;
-#define DSP__VIS_EMPTY 0xffffu
 
 /* Twice the signed area of a snapped triangle; > 0 when it runs clockwise on
  * the screen (y down). */
@@ -170,12 +179,6 @@ static inline void dsp__tri_attr(const dsp__verts *v, const uint32_t *idx, const
     }
 }
 
-/* Interpolates with perspective weights b1, b2 of vertices 1 and 2. */
-static inline float dsp__interp(const float a[3], float b1, float b2)
-{
-    return a[0] + b1 * (a[1] - a[0]) + b2 * (a[2] - a[0]);
-}
-
 /* displace/grid.c */
 int dsp__grid_reserve(dsp__grid *g, int nx, int ny);
 void dsp__grid_free(dsp__grid *g);
@@ -195,12 +198,17 @@ void dsp__binjob_free(dsp__binjob *job);
 void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *idx,
                         const dsp__frame *f);
 
+/* raster/mask.c */
+int dsp__mask_build(dsp__mask *m, const dsp_image *logo);
+void dsp__mask_free(dsp__mask *m);
+/* How the mask treats a triangle with these vertex texture coordinates. */
+dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float u[3], const float v[3]);
+
 /* raster/raster.c: rasterizes tile t into vis. */
 void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,
                       const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);
 
 /* shade/shade.c: shades tile t from vis into the RGBA8 image. */
-void dsp__shade_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,
-                     const dsp__binjob *jobs, int tile, const dsp__vis *vis, uint8_t *rgba);
+void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t *rgba);
 
 #endif

@@ -19,9 +19,7 @@ struct dsp_renderer {
     int njobs;
     dsp__vis *vis;                 /* one per thread */
     dsp_stage_times times;
-    const dsp_image *mask_logo;    /* logo_masks cache */
-    float mask_cutoff;
-    int mask_value;
+    dsp__mask mask;                /* of the last logo */
 };
 
 dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
@@ -53,6 +51,7 @@ void dsp_renderer_destroy(dsp_renderer *r)
     if (r->pool) dsp__pool_destroy(r->pool);
     dsp__grid_free(&r->grid);
     dsp__verts_free(&r->verts);
+    dsp__mask_free(&r->mask);
     for (int j = 0; r->jobs && j < r->njobs; j++) dsp__binjob_free(&r->jobs[j]);
     free(r->jobs);
     free(r->vis);
@@ -116,22 +115,10 @@ static void task_tile(void *p, int task, int worker)
     frame_ctx *c = p;
     dsp_renderer *r = c->r;
     dsp__raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, task, &r->vis[worker]);
-    dsp__shade_tile(c->f, &r->verts, r->grid.idx, r->jobs, task, &r->vis[worker], c->rgba);
+    dsp__shade_tile(c->f, task, &r->vis[worker], c->rgba);
 }
 
 /* ---- frame set-up ------------------------------------------------------------ */
-
-static int logo_masks(dsp_renderer *r, const dsp_image *logo, float cutoff)
-{
-    if (r->mask_logo != logo || r->mask_cutoff != cutoff) {
-        size_t n = (size_t)logo->width * logo->height;
-        r->mask_value = 0;
-        for (size_t i = 0; i < n && !r->mask_value; i++) r->mask_value = logo->rgba[i * 4 + 3] <= cutoff;
-        r->mask_logo = logo;
-        r->mask_cutoff = cutoff;
-    }
-    return r->mask_value;
-}
 
 static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved *v, dsp__frame *f)
 {
@@ -155,7 +142,7 @@ static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved
     dsp__env_init(&f->env, v->env, s->env_yaw);
     f->logo = v->logo;
     f->cutoff = s->alpha_cutoff;
-    f->logo_masks = logo_masks(r, v->logo, s->alpha_cutoff);
+    f->mask = &r->mask;
     f->material = v->material;
     f->fresnel_bias = s->fresnel_bias;
     f->fresnel_scale = v->fresnel_scale;
@@ -172,6 +159,7 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     if (res != DSP_OK) return res;
     dsp__resolved v;
     dsp__scene_resolve(s, &v);
+    if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
     dsp__frame f;
     setup_frame(r, s, &v, &f);
     int threads = dsp__pool_threads(r->pool);

@@ -91,9 +91,9 @@ int dsp__raster_setup_triangle(const dsp__raster_tri *t, int rx0, int ry0, int r
 typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
-    uint32_t item;
-    uint16_t job;
-    float u[3], v[3];   /* texture coordinates (mask only) */
+    int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
+    /* attribute k = a0[k] + b1 d1[k] + b2 d2[k], b perspective weights */
+    float a0[DSP__NATTR], d1[DSP__NATTR], d2[DSP__NATTR];
 } frag_ctx;
 
 /* One fragment: depth LESS, then the mask, then the visibility buffer. */
@@ -108,17 +108,17 @@ static inline void fragment(const dsp__raster_setup *s, frag_ctx *c, int p, int 
     float q0 = w[0] * s->iw[0], q1 = w[1] * s->iw[1], q2 = w[2] * s->iw[2];
     float r = 1.0f / (q0 + q1 + q2);
     float b1 = q1 * r, b2 = q2 * r;
-    if (c->f->logo_masks) {
+    float a[DSP__NATTR];
+    for (int k = 0; k < DSP__NATTR; k++) a[k] = c->a0[k] + b1 * c->d1[k] + b2 * c->d2[k];
+    if (c->test_mask) {
         const dsp_image *logo = c->f->logo;
-        float tu = dsp__interp(c->u, b1, b2), tv = dsp__interp(c->v, b1, b2);
-        float a = dsp__sample_channel_clamp(logo, 3, tu * logo->width - 0.5f, tv * logo->height - 0.5f);
-        if (!(a > c->f->cutoff)) return;
+        float alpha = dsp__sample_channel_clamp(logo, 3, a[DSP__A_U] * logo->width - 0.5f,
+                                                a[DSP__A_V] * logo->height - 0.5f);
+        if (!(alpha > c->f->cutoff)) return;
     }
     vis->z[p] = z;
-    vis->b1[p] = b1;
-    vis->b2[p] = b2;
-    vis->item[p] = c->item;
-    vis->job[p] = c->job;
+    for (int k = 0; k < DSP__NATTR; k++) vis->attr[k][p] = a[k];
+    vis->covered = 1;
 }
 
 #define DSP__RASTER_NAME raster_visibility
@@ -133,21 +133,23 @@ void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *
     int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
     int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
     for (int p = 0; p < DSP__TILE * DSP__TILE; p++) vis->z[p] = 1.0f;
-    memset(vis->job, 0xff, sizeof vis->job);
-    frag_ctx c = {f, vis, 0, 0, {0, 0, 0}, {0, 0, 0}};
+    vis->covered = 0;
+    frag_ctx c = {.f = f, .vis = vis};
     for (int j = 0; j < njobs; j++) {
         const dsp__bin *b = &jobs[j].bins[tile];
-        c.job = (uint16_t)j;
         for (uint32_t k = 0; k < b->count; k++) {
             dsp__raster_tri t;
             dsp__raster_setup s;
-            c.item = b->items[k];
-            dsp__raster_load(v, idx, &jobs[j], c.item, &t);
+            dsp__raster_load(v, idx, &jobs[j], b->items[k], &t);
             if (!dsp__raster_setup_triangle(&t, tx0, ty0, tx1, ty1, &s)) continue;
-            if (f->logo_masks) {
-                dsp__tri_attr(v, idx, &jobs[j], c.item, DSP__A_U, c.u);
-                dsp__tri_attr(v, idx, &jobs[j], c.item, DSP__A_V, c.v);
+            float va[DSP__NATTR][3];
+            for (int a = 0; a < DSP__NATTR; a++) {
+                dsp__tri_attr(v, idx, &jobs[j], b->items[k], a, va[a]);
+                c.a0[a] = va[a][0]; c.d1[a] = va[a][1] - va[a][0]; c.d2[a] = va[a][2] - va[a][0];
             }
+            dsp__mask_class mc = dsp__mask_classify(f->mask, f->cutoff, va[DSP__A_U], va[DSP__A_V]);
+            if (mc == DSP__MASK_DISCARD) continue;
+            c.test_mask = mc == DSP__MASK_TEST;
             raster_visibility(&s, tx0, ty0, &c);
         }
     }

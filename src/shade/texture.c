@@ -1,60 +1,23 @@
-/* texture.c - bilinear sampling and environment lookups (SPEC 6, 7).
- * Does not know about the pipeline: every function takes an image and a
- * coordinate and returns colour. */
+/* texture.c - the out-of-line parts of texture.h: environment layouts, the
+ * cube-map face selection (SPEC 7), scalar wrappers. Does not know about the
+ * pipeline: every function takes an image and a coordinate. */
 #include "shade/texture.h"
 
-static int wrap_index(int i, int n, dsp__wrap w)
+void dsp__sample_rgba(const dsp_image *img, float x, float y, dsp__wrap wx, dsp__wrap wy, float out[4])
 {
-    if (w == DSP__REPEAT) {
-        i %= n;
-        return i < 0 ? i + n : i;
-    }
-    return i < 0 ? 0 : (i >= n ? n - 1 : i);
-}
-
-/* Splits a texel coordinate into its lower texel and weight; coordinates far
- * outside the image are pulled in first so that the int conversion is safe. */
-static int split(float x, int n, dsp__wrap w, float *frac)
-{
-    if (!(x == x)) x = 0.0f;                     /* NaN */
-    if (w == DSP__CLAMP) {
-        if (x < -1.0f) x = -1.0f;
-        if (x > (float)n) x = (float)n;
-    } else if (x < -1e6f || x > 1e6f) {
-        x = fmodf(x, (float)n);
-    }
-    float f = floorf(x);
-    *frac = x - f;
-    return (int)f;
-}
-
-/* Bilinear over channels [c0, c0+nc) of the w x h rectangle at (ox, oy). */
-static void bilinear_rect(const dsp_image *img, int ox, int oy, int w, int h, float x, float y,
-                          dsp__wrap wx, dsp__wrap wy, int c0, int nc, float *out)
-{
-    float fx, fy;
-    int x0 = split(x, w, wx, &fx), y0 = split(y, h, wy, &fy);
-    int xa = (wrap_index(x0, w, wx) + ox) * 4 + c0, xb = (wrap_index(x0 + 1, w, wx) + ox) * 4 + c0;
-    const float *r0 = img->rgba + (size_t)(wrap_index(y0, h, wy) + oy) * img->width * 4;
-    const float *r1 = img->rgba + (size_t)(wrap_index(y0 + 1, h, wy) + oy) * img->width * 4;
-    for (int c = 0; c < nc; c++) {
-        float top = r0[xa + c] + (r0[xb + c] - r0[xa + c]) * fx;
-        float bot = r1[xa + c] + (r1[xb + c] - r1[xa + c]) * fx;
-        out[c] = top + (bot - top) * fy;
-    }
-}
-
-void dsp__sample_rgba(const dsp_image *img, float x, float y, dsp__wrap wx, dsp__wrap wy,
-                      float out[4])
-{
-    bilinear_rect(img, 0, 0, img->width, img->height, x, y, wx, wy, 0, 4, out);
+    dsp__v4 v = dsp__sample(img, x, y, wx, wy);
+    memcpy(out, &v, sizeof v);
 }
 
 float dsp__sample_channel_clamp(const dsp_image *img, int channel, float x, float y)
 {
-    float v;
-    bilinear_rect(img, 0, 0, img->width, img->height, x, y, DSP__CLAMP, DSP__CLAMP, channel, 1, &v);
-    return v;
+    return dsp__sample(img, x, y, DSP__CLAMP, DSP__CLAMP)[channel];
+}
+
+void dsp__env_lookup(const dsp__env *env, vec3 d, float out[3])
+{
+    dsp__v4 v = dsp__env_sample(env, d);
+    out[0] = v[0]; out[1] = v[1]; out[2] = v[2];
 }
 
 dsp__env_layout dsp__env_layout_of(int w, int h)
@@ -85,22 +48,11 @@ void dsp__env_init(dsp__env *env, const dsp_image *img, float yaw_deg)
     }
 }
 
-void dsp__env_lookup(const dsp__env *env, vec3 d, float out[3])
+/* OpenGL 4.6 table 8.19 on the left-handed direction c = (x, y, -z); ties
+ * pick z, then y, then x; bilinear inside the face, clamped to its edge
+ * (non-seamless). d is already turned by the yaw. */
+dsp__v4 dsp__env_cube(const dsp__env *env, vec3 d)
 {
-    d = mat3_mul(&env->turn, d);
-    if (env->layout == DSP__ENV_EQUIRECT) {
-        vec3 n = v3_normalize(d);
-        float y = n.y < -1.0f ? -1.0f : (n.y > 1.0f ? 1.0f : n.y);
-        /* SPEC: atan2(0, 0) = 0 (IEEE would give pi for atan2(0, -0)). */
-        float s = 0.5f + (n.x == 0.0f && n.z == 0.0f ? 0.0f : atan2f(n.x, -n.z)) * (0.5f / DSP_PI);
-        float t = acosf(y) * (1.0f / DSP_PI);
-        bilinear_rect(env->img, 0, 0, env->img->width, env->img->height,
-                      s * env->img->width - 0.5f, t * env->img->height - 0.5f,
-                      DSP__REPEAT, DSP__CLAMP, 0, 3, out);
-        return;
-    }
-    /* OpenGL 4.6 table 8.19 on the left-handed direction c = (x, y, -z);
-     * ties pick z, then y, then x. */
     float cx = d.x, cy = d.y, cz = -d.z;
     float ax = fabsf(cx), ay = fabsf(cy), az = fabsf(cz);
     int face;
@@ -113,8 +65,8 @@ void dsp__env_lookup(const dsp__env *env, vec3 d, float out[3])
         face = cx >= 0 ? 0 : 1; ma = ax; sc = cx >= 0 ? -cz : cz; tc = -cy;
     }
     if (!(ma > 0.0f)) { face = 4; ma = 1.0f; sc = 0.0f; tc = 0.0f; }
-    /* Bilinear inside the face, clamped to its edge (non-seamless). */
     float s = (sc / ma + 1.0f) * 0.5f, t = (tc / ma + 1.0f) * 0.5f;
-    bilinear_rect(env->img, env->origin[face][0], env->origin[face][1], env->face, env->face,
-                  s * env->face - 0.5f, t * env->face - 0.5f, DSP__CLAMP, DSP__CLAMP, 0, 3, out);
+    int n = env->face;
+    return dsp__bilinear_rect(env->img, env->origin[face][0], env->origin[face][1], n, n,
+                              s * (float)n - 0.5f, t * (float)n - 0.5f, DSP__CLAMP, DSP__CLAMP);
 }

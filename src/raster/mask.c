@@ -1,0 +1,70 @@
+/* mask.c - the logo's alpha summarised in blocks of 8x8 texels (min and max
+ * alpha of each), so the rasterizer can decide the SPEC 6 mask for a whole
+ * triangle from its texture-coordinate box: every tap above the cutoff (no
+ * per-fragment test), every tap at or below it (the triangle is discarded),
+ * or mixed (test each fragment). */
+#include <stdlib.h>
+
+#include "pipeline.h"
+
+int dsp__mask_build(dsp__mask *m, const dsp_image *logo)
+{
+    int bw = (logo->width + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
+    int bh = (logo->height + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
+    float *lo = malloc(sizeof(float) * 2 * (size_t)bw * bh);
+    if (!lo) return 0;
+    free(m->min);
+    m->min = lo;
+    m->max = lo + (size_t)bw * bh;
+    m->bw = bw;
+    m->bh = bh;
+    m->logo = logo;
+    for (int b = 0; b < bw * bh; b++) { m->min[b] = INFINITY; m->max[b] = -INFINITY; }
+    for (int y = 0; y < logo->height; y++)
+        for (int x = 0; x < logo->width; x++) {
+            float a = logo->rgba[((size_t)y * logo->width + x) * 4 + 3];
+            int b = (y / DSP__MASK_BLOCK) * bw + x / DSP__MASK_BLOCK;
+            if (a < m->min[b]) m->min[b] = a;
+            if (a > m->max[b]) m->max[b] = a;
+        }
+    return 1;
+}
+
+void dsp__mask_free(dsp__mask *m)
+{
+    free(m->min);
+    m->min = m->max = NULL;
+    m->logo = NULL;
+}
+
+/* Texel range [lo, hi] that bilinear taps at coordinates u n - 0.5 for u
+ * in [u0, u1] can touch, clamped to the image. */
+static void tap_range(float u0, float u1, int n, int *lo, int *hi)
+{
+    float a = u0 * (float)n - 0.5f, b = u1 * (float)n - 0.5f;
+    a = a > -1.0f ? (a < (float)n ? a : (float)n) : -1.0f;
+    b = b > -1.0f ? (b < (float)n ? b : (float)n) : -1.0f;
+    int i = (int)floorf(a), j = (int)floorf(b) + 1;
+    *lo = i < 0 ? 0 : (i > n - 1 ? n - 1 : i);
+    *hi = j < 0 ? 0 : (j > n - 1 ? n - 1 : j);
+}
+
+dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float u[3], const float v[3])
+{
+    float u0 = fminf(u[0], fminf(u[1], u[2])), u1 = fmaxf(u[0], fmaxf(u[1], u[2]));
+    float v0 = fminf(v[0], fminf(v[1], v[2])), v1 = fmaxf(v[0], fmaxf(v[1], v[2]));
+    if (!(u1 - u0 < 2.0f && v1 - v0 < 2.0f)) return DSP__MASK_TEST;   /* NaN or huge */
+    int x0, x1, y0, y1;
+    tap_range(u0, u1, m->logo->width, &x0, &x1);
+    tap_range(v0, v1, m->logo->height, &y0, &y1);
+    float lo = INFINITY, hi = -INFINITY;
+    for (int by = y0 / DSP__MASK_BLOCK; by <= y1 / DSP__MASK_BLOCK; by++)
+        for (int bx = x0 / DSP__MASK_BLOCK; bx <= x1 / DSP__MASK_BLOCK; bx++) {
+            int b = by * m->bw + bx;
+            lo = fminf(lo, m->min[b]);
+            hi = fmaxf(hi, m->max[b]);
+        }
+    if (lo > cutoff) return DSP__MASK_OPAQUE;
+    if (hi <= cutoff) return DSP__MASK_DISCARD;
+    return DSP__MASK_TEST;
+}
