@@ -9,7 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(DSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
-add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes)
+add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
+                    -fno-math-errno -fno-trapping-math)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 if(DSP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -31,16 +32,23 @@ set(DSP_SOURCES
   src/vertex/vertex.c
   src/bin/bin.c
   src/raster/raster.c src/raster/mask.c
-  src/shade/texture.c src/shade/shade.c
+  src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
   src/output/png_write.c
   src/scene.c src/render.c)
 
 add_library(displace_objects OBJECT ${DSP_SOURCES})
-set_target_properties(displace_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(displace_objects PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS})
+# The row kernel again, for AVX2 + FMA; chosen at run time (shade.c).
+add_library(displace_avx2 OBJECT src/shade/shade_row.c)
+target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma)
+target_compile_definitions(displace_avx2 PRIVATE DSP__ROW_NAME=dsp__shade_row_avx2)
+foreach(obj displace_objects displace_avx2)
+  set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS})
+endforeach()
 
-add_library(displace_static STATIC $<TARGET_OBJECTS:displace_objects>)
-add_library(displace_shared SHARED $<TARGET_OBJECTS:displace_objects>)
+set(DSP_OBJECTS $<TARGET_OBJECTS:displace_objects> $<TARGET_OBJECTS:displace_avx2>)
+add_library(displace_static STATIC ${DSP_OBJECTS})
+add_library(displace_shared SHARED ${DSP_OBJECTS})
 foreach(lib displace_static displace_shared)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME displace)
   target_include_directories(${lib} PUBLIC include)

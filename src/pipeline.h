@@ -99,8 +99,23 @@ typedef struct dsp__mask {
 } dsp__mask;
 typedef enum dsp__mask_class { DSP__MASK_TEST = 0, DSP__MASK_OPAQUE, DSP__MASK_DISCARD } dsp__mask_class;
 
+typedef struct dsp__frame dsp__frame;
+typedef struct dsp__vis dsp__vis;
+
+/* Shades n pixels of a tile row (shade/shade_row.c): vis entries p0.., the
+ * pixels (px0.., py), RGBA8 to dst. One build per instruction set. */
+typedef void (*dsp__shade_row_fn)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n,
+                                  uint8_t *dst);
+void dsp__shade_row_generic(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n,
+                            uint8_t *dst);
+void dsp__shade_row_avx2(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n,
+                         uint8_t *dst);
+/* The build for this CPU; DISPLACE_CPU=generic in the environment forces the
+ * portable one. */
+dsp__shade_row_fn dsp__shade_row_select(void);
+
 /* Everything the pixel stage and the rasterizer read, fixed for a frame. */
-typedef struct dsp__frame {
+struct dsp__frame {
     int width, height, tiles_x, tiles_y;
     mat4 view_proj;
     mat3 model;
@@ -116,16 +131,17 @@ typedef struct dsp__frame {
     dsp_background background;     /* never DEFAULT here */
     vec3 background_color;
     const dsp_image *background_image;
-} dsp__frame;
+    dsp__shade_row_fn shade_row;
+};
 
 /* Per-thread visibility buffer of one tile: depth and the interpolated
  * attributes of the nearest surviving fragment; z = 1 (the clear value,
  * which test LESS never writes) means no surface. */
-typedef struct dsp__vis {
+struct dsp__vis {
     float z[DSP__TILE * DSP__TILE];
     float attr[DSP__NATTR][DSP__TILE * DSP__TILE];
     int covered;                   /* some pixel has a surface */
-} dsp__vis;
+};
 
 /* Twice the signed area of a snapped triangle; > 0 when it runs clockwise on
  * the screen (y down). */

@@ -20,6 +20,7 @@ struct dsp_renderer {
     dsp__vis *vis;                 /* one per thread */
     dsp_stage_times times;
     dsp__mask mask;                /* of the last logo */
+    dsp__shade_row_fn shade_row;
 };
 
 dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
@@ -34,6 +35,7 @@ dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out
     dsp_renderer *r = calloc(1, sizeof *r);
     if (!r) return DSP_ERR_NOMEM;
     r->njobs = threads;
+    r->shade_row = dsp__shade_row_select();
     r->pool = dsp__pool_create(threads);
     r->jobs = calloc((size_t)r->njobs, sizeof *r->jobs);
     r->vis = malloc((size_t)threads * sizeof *r->vis);
@@ -150,6 +152,7 @@ static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved
     f->background = v->background;
     f->background_color = v->background_color;
     f->background_image = s->background_image;
+    f->shade_row = r->shade_row;
 }
 
 dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)

@@ -1,0 +1,182 @@
+/* shade_row.c - the pixel stage of SPEC 6 for one row of a tile, written as
+ * branch-free loops over structure-of-arrays so the compiler vectorizes them
+ * across pixels. This file is compiled twice (CMakeLists.txt): portable, and
+ * with AVX2 + FMA as DSP__ROW_NAME = dsp__shade_row_avx2; render.c picks one
+ * at run time. Texel fetches stay per pixel: an RGBA texel is one 16-byte
+ * load, cheaper than four gathers.
+ *
+ * Per pixel: E = env(R) material, C1 = F material + (1 - F) E,
+ * shade = C1 + L.rgb (C1 / 2 - C1), out = L.a shade + (1 - L.a) bg, where bg
+ * is the background and L.a = 0 where the rasterizer left no surface. */
+#include "pipeline.h"
+
+#ifndef DSP__ROW_NAME
+#define DSP__ROW_NAME dsp__shade_row_generic
+#endif
+
+enum { N = DSP__TILE };
+
+/* floor for |x| < 2^31, vectorizable without SSE4.1 */
+static inline int ifloor(float x)
+{
+    int i = (int)x;
+    return i - ((float)i > x);
+}
+
+/* Branch-free dsp__atan2 (same polynomial, same results). */
+static inline float atan2_bf(float y, float x)
+{
+    float ax = fabsf(x), ay = fabsf(y);
+    float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
+    float a = hi > 0.0f ? lo / (hi > 0.0f ? hi : 1.0f) : 0.0f, s = a * a;
+    float r = a * (1.0f + s * (-0.3333314528f + s * (0.1999355085f + s * (-0.1420889944f +
+              s * (0.1065626393f + s * (-0.0752896400f + s * (0.0429096138f +
+              s * (-0.0161657367f + s * 0.0028662257f))))))));
+    r = ay > ax ? 0.5f * DSP_PI - r : r;
+    r = x < 0.0f ? DSP_PI - r : r;
+    return y < 0.0f ? -r : r;
+}
+
+/* Texel pairs and weights for n coordinates, clamped to the edge. */
+static void pairs_clamp(const float *x, int n, int size, int *i0, int *i1, float *w)
+{
+    const float fs = (float)size;
+    for (int k = 0; k < n; k++) {
+        float v = x[k];
+        v = v > -1.0f ? (v < fs ? v : fs) : -1.0f;            /* NaN -> -1 */
+        int a = ifloor(v);
+        w[k] = v - (float)a;
+        int b = a + 1;
+        i0[k] = a < 0 ? 0 : (a > size - 1 ? size - 1 : a);
+        i1[k] = b > size - 1 ? size - 1 : b;
+    }
+}
+
+/* The same, repeating. */
+static void pairs_repeat(const float *x, int n, int size, int *i0, int *i1, float *w)
+{
+    const float fs = (float)size, inv = 1.0f / fs;
+    for (int k = 0; k < n; k++) {
+        float v = x[k];
+        v = v > -1e7f ? (v < 1e7f ? v : 1e7f) : -1e7f;     /* NaN -> -1e7 */
+        v -= fs * (float)ifloor(v * inv);                     /* [0, size] */
+        int a = ifloor(v);
+        w[k] = v - (float)a;
+        a = a >= size ? a - size : a;
+        int b = a + 1;
+        i0[k] = a < 0 ? 0 : a;
+        i1[k] = b >= size ? b - size : b;
+    }
+}
+
+/* Bilinear RGBA of n points of the w x h rectangle at (ox, oy). */
+static void taps(const dsp_image *img, int ox, int oy, int w, int h, const float *x, const float *y,
+                 int n, int repeat_x, dsp__v4 *out)
+{
+    int xa[N], xb[N], ya[N], yb[N];
+    float fx[N], fy[N];
+    if (repeat_x) pairs_repeat(x, n, w, xa, xb, fx);
+    else pairs_clamp(x, n, w, xa, xb, fx);
+    pairs_clamp(y, n, h, ya, yb, fy);
+    const size_t stride = (size_t)img->width * 4;
+    const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4;
+    for (int k = 0; k < n; k++) {
+        const float *r0 = base + ya[k] * stride, *r1 = base + yb[k] * stride;
+        dsp__v4 a = dsp__load4(r0 + xa[k] * 4), b = dsp__load4(r0 + xb[k] * 4);
+        dsp__v4 c = dsp__load4(r1 + xa[k] * 4), d = dsp__load4(r1 + xb[k] * 4);
+        dsp__v4 top = a + (b - a) * fx[k], bot = c + (d - c) * fx[k];
+        out[k] = top + (bot - top) * fy[k];
+    }
+}
+
+/* env(d) for n directions (SoA). */
+static void env_n(const dsp__env *env, const float *dx, const float *dy, const float *dz, int n, dsp__v4 *out)
+{
+    const mat3 *m = &env->turn;
+    if (env->layout != DSP__ENV_EQUIRECT) {
+        for (int k = 0; k < n; k++) {
+            vec3 d = mat3_mul(m, v3(dx[k], dy[k], dz[k]));
+            out[k] = dsp__env_cube(env, d);
+        }
+        return;
+    }
+    float s[N], t[N];
+    const float W = (float)env->img->width, H = (float)env->img->height;
+    for (int k = 0; k < n; k++) {
+        float x = m->m[0][0] * dx[k] + m->m[1][0] * dy[k] + m->m[2][0] * dz[k];
+        float y = m->m[0][1] * dx[k] + m->m[1][1] * dy[k] + m->m[2][1] * dz[k];
+        float z = m->m[0][2] * dx[k] + m->m[1][2] * dy[k] + m->m[2][2] * dz[k];
+        float h = sqrtf(x * x + z * z);
+        float u = 0.5f + atan2_bf(x, -z) * (0.5f / DSP_PI);
+        float v = ((h == 0.0f) & (y == 0.0f)) ? 0.5f : atan2_bf(h, y) * (1.0f / DSP_PI);
+        s[k] = u * W - 0.5f;
+        t[k] = v * H - 0.5f;
+    }
+    taps(env->img, 0, 0, env->img->width, env->img->height, s, t, n, 1, out);
+}
+
+static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *bg)
+{
+    if (f->background == DSP_BACKGROUND_ENV) {
+        float dx[N], dy[N], dz[N];
+        const float y = (1.0f - 2.0f * ((float)py + 0.5f) / (float)f->height) * f->tan_half_fov;
+        for (int k = 0; k < n; k++) {
+            float x = (((float)(px0 + k) + 0.5f) * (2.0f / (float)f->width) - 1.0f) * f->tan_half_fov * f->aspect;
+            dx[k] = f->cam_right.x * x + f->cam_up.x * y + f->cam_fwd.x;
+            dy[k] = f->cam_right.y * x + f->cam_up.y * y + f->cam_fwd.y;
+            dz[k] = f->cam_right.z * x + f->cam_up.z * y + f->cam_fwd.z;
+        }
+        env_n(&f->env, dx, dy, dz, n, bg);
+    } else if (f->background == DSP_BACKGROUND_IMAGE) {
+        const dsp_image *img = f->background_image;
+        float x[N], y[N];
+        const float yy = ((float)py + 0.5f) / (float)f->height * (float)img->height - 0.5f;
+        for (int k = 0; k < n; k++) {
+            x[k] = ((float)(px0 + k) + 0.5f) / (float)f->width * (float)img->width - 0.5f;
+            y[k] = yy;
+        }
+        taps(img, 0, 0, img->width, img->height, x, y, n, 0, bg);
+    } else {
+        const dsp__v4 c = {f->background_color.x, f->background_color.y, f->background_color.z, 0};
+        for (int k = 0; k < n; k++) bg[k] = c;
+    }
+}
+
+void DSP__ROW_NAME(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst)
+{
+    dsp__v4 bg[N], e[N], l[N];
+    background_n(f, px0, py, n, bg);
+    const float *z = vis->z + p0;
+    int any = 0;
+    for (int k = 0; k < n; k++) any |= z[k] < 1.0f;
+    if (any) {
+        const float *rx = vis->attr[DSP__A_RX] + p0, *ry = vis->attr[DSP__A_RY] + p0;
+        const float *rz = vis->attr[DSP__A_RZ] + p0, *fr = vis->attr[DSP__A_F] + p0;
+        const float *tu = vis->attr[DSP__A_U] + p0, *tv = vis->attr[DSP__A_V] + p0;
+        float dx[N], dy[N], dz[N], lx[N], ly[N];
+        const dsp_image *logo = f->logo;
+        for (int k = 0; k < n; k++) {       /* no surface: any finite values will do */
+            int s = z[k] < 1.0f;
+            dx[k] = s ? rx[k] : 0.0f;
+            dy[k] = s ? ry[k] : 0.0f;
+            dz[k] = s ? rz[k] : -1.0f;
+            lx[k] = s ? tu[k] * (float)logo->width - 0.5f : 0.0f;
+            ly[k] = s ? tv[k] * (float)logo->height - 0.5f : 0.0f;
+        }
+        env_n(&f->env, dx, dy, dz, n, e);
+        taps(logo, 0, 0, logo->width, logo->height, lx, ly, n, 0, l);
+        const dsp__v4 mat = {f->material.x, f->material.y, f->material.z, 0};
+        for (int k = 0; k < n; k++) {
+            float F = fr[k], a = z[k] < 1.0f ? l[k][3] : 0.0f;
+            dsp__v4 c1 = F * mat + (1.0f - F) * (e[k] * mat);
+            dsp__v4 shade = c1 + l[k] * (0.5f * c1 - c1);
+            bg[k] = a * shade + (1.0f - a) * bg[k];
+        }
+    }
+    for (int k = 0; k < n; k++)
+        for (int c = 0; c < 4; c++) {
+            float v = c == 3 ? 1.0f : bg[k][c];
+            v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;   /* NaN goes to 0 */
+            dst[k * 4 + c] = (uint8_t)(int)(v * 255.0f + 0.5f);
+        }
+}
