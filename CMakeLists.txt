@@ -29,18 +29,18 @@ set(DSP_SOURCES
   src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c
   src/assets/builtin.c
   src/displace/grid.c
-  src/vertex/vertex.c
+  src/vertex/vertex.c src/vertex/vertex_stage.c
   src/bin/bin.c
   src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
   src/output/png_write.c
-  src/scene.c src/render.c)
+  src/scene.c src/kernels.c src/render.c)
 
 add_library(displace_objects OBJECT ${DSP_SOURCES})
-# The row kernel again, for AVX2 + FMA; chosen at run time (shade.c).
-add_library(displace_avx2 OBJECT src/shade/shade_row.c)
+# The kernels again, for AVX2 + FMA; chosen at run time (src/kernels.c).
+add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/shade/shade_row.c)
 target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma)
-target_compile_definitions(displace_avx2 PRIVATE DSP__ROW_NAME=dsp__shade_row_avx2)
+target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
 foreach(obj displace_objects displace_avx2)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS})

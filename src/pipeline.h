@@ -70,7 +70,7 @@ typedef struct dsp__cvert {
     float wx, wy, sz, iw;
     float attr[DSP__NATTR];
 } dsp__cvert;
-typedef struct dsp__ctri { dsp__cvert v[3]; } dsp__ctri;
+typedef struct dsp__ctri { dsp__cvert v[3]; uint8_t mask_class; } dsp__ctri;
 
 /* A bin item is a triangle index, or DSP__ITEM_CLIPPED | index into the
  * binning job's clipped triangles. */
@@ -101,18 +101,7 @@ typedef enum dsp__mask_class { DSP__MASK_TEST = 0, DSP__MASK_OPAQUE, DSP__MASK_D
 
 typedef struct dsp__frame dsp__frame;
 typedef struct dsp__vis dsp__vis;
-
-/* Shades n pixels of a tile row (shade/shade_row.c): vis entries p0.., the
- * pixels (px0.., py), RGBA8 to dst. One build per instruction set. */
-typedef void (*dsp__shade_row_fn)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n,
-                                  uint8_t *dst);
-void dsp__shade_row_generic(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n,
-                            uint8_t *dst);
-void dsp__shade_row_avx2(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n,
-                         uint8_t *dst);
-/* The build for this CPU; DISPLACE_CPU=generic in the environment forces the
- * portable one. */
-dsp__shade_row_fn dsp__shade_row_select(void);
+typedef struct dsp__kernels dsp__kernels;
 
 /* Everything the pixel stage and the rasterizer read, fixed for a frame. */
 struct dsp__frame {
@@ -126,12 +115,13 @@ struct dsp__frame {
     dsp__env env;
     const dsp_image *logo;
     const dsp__mask *mask;
+    const uint8_t *tri_class;      /* dsp__mask_class of each triangle */
     vec3 material;
     float fresnel_bias, fresnel_scale, fresnel_power, cutoff;
     dsp_background background;     /* never DEFAULT here */
     vec3 background_color;
     const dsp_image *background_image;
-    dsp__shade_row_fn shade_row;
+    const dsp__kernels *kernels;
 };
 
 /* Per-thread visibility buffer of one tile: depth and the interpolated
@@ -142,6 +132,36 @@ struct dsp__vis {
     float attr[DSP__NATTR][DSP__TILE * DSP__TILE];
     int covered;                   /* some pixel has a surface */
 };
+
+/* ---- kernels --------------------------------------------------------------
+ * The hot loops (vertex/vertex_stage.c, shade/shade_row.c) are compiled twice:
+ * portable, and with AVX2 + FMA (DSP__BUILD_AVX2); DSP__KERNEL names each
+ * build's copy and kernels.c picks one set at run time. */
+#ifdef DSP__BUILD_AVX2
+#define DSP__KERNEL(name) name##_avx2
+#else
+#define DSP__KERNEL(name) name##_generic
+#endif
+
+#define DSP__DECLARE_KERNELS(suffix)                                                              \
+    void dsp__vertex_stage_##suffix(dsp__verts *v, const dsp__grid *g, const dsp__frame *f,      \
+                                    int begin, int end);                                          \
+    void dsp__shade_row_##suffix(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, \
+                                 int n, uint8_t *dst);
+DSP__DECLARE_KERNELS(generic)
+DSP__DECLARE_KERNELS(avx2)
+
+struct dsp__kernels {
+    const char *name;
+    /* Vertices [begin, end) of the grid (SPEC 5). */
+    void (*vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end);
+    /* n pixels of a tile row: vis entries p0.., pixels (px0.., py), RGBA8 to dst (SPEC 6). */
+    void (*shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst);
+};
+
+/* The set for this CPU; DISPLACE_CPU=generic in the environment forces the
+ * portable one (the tests check both against the reference renderer). */
+const dsp__kernels *dsp__kernels_select(void);
 
 /* Twice the signed area of a snapped triangle; > 0 when it runs clockwise on
  * the screen (y down). */
@@ -168,6 +188,13 @@ static inline void dsp__pixel_box(const int32_t x[3], const int32_t y[3], int bo
     box[3] = (maxy - half) >> DSP__SUBPIXEL_BITS;
 }
 
+/* floor for |x| < 2^31, vectorizable without SSE4.1. */
+static inline int32_t dsp__ifloor(float x)
+{
+    int32_t i = (int32_t)x;
+    return i - ((float)i > x);
+}
+
 /* Clip space to window (SPEC 4): x, y, snapped (round half up) for coverage
  * and unsnapped for interpolation; depth; 1/w. */
 static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float cz, float cw,
@@ -177,8 +204,8 @@ static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float
     *iw = r;
     *wx = (cx * r + 1.0f) * (0.5f * (float)f->width);
     *wy = (1.0f - cy * r) * (0.5f * (float)f->height);
-    *sx = (int32_t)floorf(*wx * (float)DSP__SUBPIXEL + 0.5f);
-    *sy = (int32_t)floorf(*wy * (float)DSP__SUBPIXEL + 0.5f);
+    *sx = dsp__ifloor(*wx * (float)DSP__SUBPIXEL + 0.5f);
+    *sy = dsp__ifloor(*wy * (float)DSP__SUBPIXEL + 0.5f);
     *sz = (cz * r + 1.0f) * 0.5f;
 }
 
@@ -206,7 +233,6 @@ void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1);
 /* vertex/vertex.c */
 int dsp__verts_reserve(dsp__verts *v, int n);
 void dsp__verts_free(dsp__verts *v);
-void dsp__vertex_stage(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end);
 
 /* bin/bin.c */
 int dsp__binjob_reserve(dsp__binjob *job, int ntiles);

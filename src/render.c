@@ -20,7 +20,12 @@ struct dsp_renderer {
     dsp__vis *vis;                 /* one per thread */
     dsp_stage_times times;
     dsp__mask mask;                /* of the last logo */
-    dsp__shade_row_fn shade_row;
+    uint8_t *tri_class;            /* per triangle, for the grid, logo and cutoff: */
+    uint32_t class_cap;
+    int class_nx, class_ny;
+    float class_cutoff;
+    const dsp_image *class_logo;
+    const dsp__kernels *kernels;
 };
 
 dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
@@ -35,7 +40,7 @@ dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out
     dsp_renderer *r = calloc(1, sizeof *r);
     if (!r) return DSP_ERR_NOMEM;
     r->njobs = threads;
-    r->shade_row = dsp__shade_row_select();
+    r->kernels = dsp__kernels_select();
     r->pool = dsp__pool_create(threads);
     r->jobs = calloc((size_t)r->njobs, sizeof *r->jobs);
     r->vis = malloc((size_t)threads * sizeof *r->vis);
@@ -54,6 +59,7 @@ void dsp_renderer_destroy(dsp_renderer *r)
     dsp__grid_free(&r->grid);
     dsp__verts_free(&r->verts);
     dsp__mask_free(&r->mask);
+    free(r->tri_class);
     for (int j = 0; r->jobs && j < r->njobs; j++) dsp__binjob_free(&r->jobs[j]);
     free(r->jobs);
     free(r->vis);
@@ -97,12 +103,26 @@ static void task_normals(void *p, int task, int worker)
     dsp__grid_normal_rows(&c->r->grid, r0, r1 < c->r->grid.ny ? r1 : c->r->grid.ny);
 }
 
+static void task_classify(void *p, int task, int worker)
+{
+    frame_ctx *c = p;
+    (void)worker;
+    const dsp__grid *g = &c->r->grid;
+    uint32_t t0 = (uint32_t)task * 4096, t1 = t0 + 4096 < g->ntris ? t0 + 4096 : g->ntris;
+    for (uint32_t t = t0; t < t1; t++) {
+        const uint32_t *tri = g->idx + 3 * (size_t)t;
+        float u[3] = {g->uv[0][tri[0]], g->uv[0][tri[1]], g->uv[0][tri[2]]};
+        float v[3] = {g->uv[1][tri[0]], g->uv[1][tri[1]], g->uv[1][tri[2]]};
+        c->r->tri_class[t] = (uint8_t)dsp__mask_classify(&c->r->mask, c->f->cutoff, u, v);
+    }
+}
+
 static void task_vertex(void *p, int task, int worker)
 {
     frame_ctx *c = p;
     (void)worker;
     int n0 = task * c->verts_per_task, n1 = n0 + c->verts_per_task;
-    dsp__vertex_stage(&c->r->verts, &c->r->grid, c->f, n0, n1 < c->r->grid.nverts ? n1 : c->r->grid.nverts);
+    c->r->kernels->vertex_stage(&c->r->verts, &c->r->grid, c->f, n0, n1 < c->r->grid.nverts ? n1 : c->r->grid.nverts);
 }
 
 static void task_bin(void *p, int task, int worker)
@@ -152,7 +172,7 @@ static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved
     f->background = v->background;
     f->background_color = v->background_color;
     f->background_image = s->background_image;
-    f->shade_row = r->shade_row;
+    f->kernels = r->kernels;
 }
 
 dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
@@ -186,6 +206,22 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
         dsp__pool_run(r->pool, task_normals, &c, ntasks);
         g->height = v.height;
     }
+    /* Mask classes change with the texture coordinates, logo and cutoff,
+     * not with the animation. */
+    if (r->class_nx != g->nx || r->class_ny != g->ny || r->class_logo != v.logo ||
+        r->class_cutoff != s->alpha_cutoff) {
+        if (r->class_cap < g->ntris) {
+            free(r->tri_class);
+            r->class_cap = 0;
+            r->class_nx = 0;
+            if (!(r->tri_class = malloc(g->ntris))) return DSP_ERR_NOMEM;
+            r->class_cap = g->ntris;
+        }
+        dsp__pool_run(r->pool, task_classify, &c, (int)((g->ntris + 4095) / 4096));
+        r->class_nx = g->nx; r->class_ny = g->ny;
+        r->class_logo = v.logo; r->class_cutoff = s->alpha_cutoff;
+    }
+    f.tri_class = r->tri_class;
     double t1 = now_ms();
     c.verts_per_task = 4096;
     dsp__pool_run(r->pool, task_vertex, &c, (g->nverts + c.verts_per_task - 1) / c.verts_per_task);

@@ -31,14 +31,18 @@ static dsp__frame make_frame(int w, int h, mat4 view_proj)
 }
 
 /* Runs vertex stage, binning over `njobs` jobs and the counting raster. */
-static void coverage(dsp__grid *g, const dsp__frame *f, int njobs, uint8_t *count)
+static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *count)
 {
+    dsp__frame frame = *fin, *f = &frame;
+    uint8_t *classes = malloc(g->ntris);
+    memset(classes, DSP__MASK_OPAQUE, g->ntris);
+    frame.tri_class = classes;
     dsp__verts v;
     memset(&v, 0, sizeof v);
     dsp__verts_reserve(&v, g->nverts);
     v.attr[DSP__A_U] = g->uv[0];
     v.attr[DSP__A_V] = g->uv[1];
-    dsp__vertex_stage(&v, g, f, 0, g->nverts);
+    dsp__kernels_select()->vertex_stage(&v, g, f, 0, g->nverts);
     dsp__binjob *jobs = calloc((size_t)njobs, sizeof *jobs);
     int ntiles = f->tiles_x * f->tiles_y;
     for (int j = 0; j < njobs; j++) {
@@ -68,6 +72,7 @@ static void coverage(dsp__grid *g, const dsp__frame *f, int njobs, uint8_t *coun
     }
     for (int j = 0; j < njobs; j++) dsp__binjob_free(&jobs[j]);
     free(jobs);
+    free(classes);
     dsp__verts_free(&v);
 }
 

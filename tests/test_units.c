@@ -143,7 +143,7 @@ static void vertex_at(vec3 eye, float bias, float scale, float power, float *F, 
     dsp__verts v;
     memset(&v, 0, sizeof v);
     dsp__verts_reserve(&v, 4);
-    dsp__vertex_stage(&v, &g, &f, 0, 4);
+    dsp__kernels_select()->vertex_stage(&v, &g, &f, 0, 4);
     *F = v.attr[DSP__A_F][0];
     *R = v3(v.attr[DSP__A_RX][0], v.attr[DSP__A_RY][0], v.attr[DSP__A_RZ][0]);
     dsp__verts_free(&v);

@@ -94,7 +94,8 @@ static int clip_plane(float in[][CV_N], int n, float out[][CV_N], int plane, con
     return m;
 }
 
-static int push_ctri(dsp__binjob *job, const dsp__cvert *a, const dsp__cvert *b, const dsp__cvert *c)
+static int push_ctri(dsp__binjob *job, const dsp__cvert *a, const dsp__cvert *b, const dsp__cvert *c,
+                     uint8_t mask_class)
 {
     if (job->nctris == job->cap_ctris) {
         uint32_t cap = job->cap_ctris ? job->cap_ctris * 2 : 64;
@@ -105,11 +106,12 @@ static int push_ctri(dsp__binjob *job, const dsp__cvert *a, const dsp__cvert *b,
     }
     dsp__ctri *t = &job->ctris[job->nctris];
     t->v[0] = *a; t->v[1] = *b; t->v[2] = *c;
+    t->mask_class = mask_class;
     return (int)job->nctris++;
 }
 
 static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *tri,
-                         unsigned planes, const dsp__frame *f)
+                         unsigned planes, uint8_t mask_class, const dsp__frame *f)
 {
     float buf[2][MAX_POLY][CV_N];
     int n = 3, cur = 0;
@@ -133,7 +135,7 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
     for (int k = 1; k + 1 < n; k++) {
         int32_t x[3] = {cv[0].sx, cv[k].sx, cv[k + 1].sx}, y[3] = {cv[0].sy, cv[k].sy, cv[k + 1].sy};
         if (dsp__area2(x, y) == 0) continue;
-        int id = push_ctri(job, &cv[0], &cv[k], &cv[k + 1]);
+        int id = push_ctri(job, &cv[0], &cv[k], &cv[k + 1], mask_class);
         if (id >= 0) bin_triangle(job, f, x, y, DSP__ITEM_CLIPPED | (uint32_t)id);
     }
 }
@@ -145,12 +147,13 @@ void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *i
     job->nctris = 0;
     job->nomem = 0;
     for (uint32_t t = job->tri_begin; t < job->tri_end; t++) {
+        if (f->tri_class[t] == DSP__MASK_DISCARD) continue;   /* the logo masks it all */
         const uint32_t *tri = idx + 3 * (size_t)t;
         unsigned o0 = v->outcode[tri[0]], o1 = v->outcode[tri[1]], o2 = v->outcode[tri[2]];
         if (o0 & o1 & o2) continue;                  /* all outside one plane */
         unsigned any = (o0 | o1 | o2) & DSP__OUT_CLIP;
         if (any) {
-            clip_and_bin(job, v, tri, any, f);
+            clip_and_bin(job, v, tri, any, f->tri_class[t], f);
             continue;
         }
         int32_t x[3] = {v->sx[tri[0]], v->sx[tri[1]], v->sx[tri[2]]};

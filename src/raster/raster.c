@@ -147,9 +147,9 @@ void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *
                 dsp__tri_attr(v, idx, &jobs[j], b->items[k], a, va[a]);
                 c.a0[a] = va[a][0]; c.d1[a] = va[a][1] - va[a][0]; c.d2[a] = va[a][2] - va[a][0];
             }
-            dsp__mask_class mc = dsp__mask_classify(f->mask, f->cutoff, va[DSP__A_U], va[DSP__A_V]);
-            if (mc == DSP__MASK_DISCARD) continue;
-            c.test_mask = mc == DSP__MASK_TEST;
+            uint32_t item = b->items[k];
+            c.test_mask = (item & DSP__ITEM_CLIPPED ? jobs[j].ctris[item & ~DSP__ITEM_CLIPPED].mask_class
+                                                    : f->tri_class[item]) == DSP__MASK_TEST;
             raster_visibility(&s, tx0, ty0, &c);
         }
     }

@@ -1,8 +1,6 @@
 /* shade_row.c - the pixel stage of SPEC 6 for one row of a tile, written as
  * branch-free loops over structure-of-arrays so the compiler vectorizes them
- * across pixels. This file is compiled twice (CMakeLists.txt): portable, and
- * with AVX2 + FMA as DSP__ROW_NAME = dsp__shade_row_avx2; render.c picks one
- * at run time. Texel fetches stay per pixel: an RGBA texel is one 16-byte
+ * across pixels; built portable and for AVX2 + FMA (pipeline.h, kernels). Texel fetches stay per pixel: an RGBA texel is one 16-byte
  * load, cheaper than four gathers.
  *
  * Per pixel: E = env(R) material, C1 = F material + (1 - F) E,
@@ -10,18 +8,7 @@
  * is the background and L.a = 0 where the rasterizer left no surface. */
 #include "pipeline.h"
 
-#ifndef DSP__ROW_NAME
-#define DSP__ROW_NAME dsp__shade_row_generic
-#endif
-
 enum { N = DSP__TILE };
-
-/* floor for |x| < 2^31, vectorizable without SSE4.1 */
-static inline int ifloor(float x)
-{
-    int i = (int)x;
-    return i - ((float)i > x);
-}
 
 /* Branch-free dsp__atan2 (same polynomial, same results). */
 static inline float atan2_bf(float y, float x)
@@ -44,7 +31,7 @@ static void pairs_clamp(const float *x, int n, int size, int *i0, int *i1, float
     for (int k = 0; k < n; k++) {
         float v = x[k];
         v = v > -1.0f ? (v < fs ? v : fs) : -1.0f;            /* NaN -> -1 */
-        int a = ifloor(v);
+        int a = dsp__ifloor(v);
         w[k] = v - (float)a;
         int b = a + 1;
         i0[k] = a < 0 ? 0 : (a > size - 1 ? size - 1 : a);
@@ -59,8 +46,8 @@ static void pairs_repeat(const float *x, int n, int size, int *i0, int *i1, floa
     for (int k = 0; k < n; k++) {
         float v = x[k];
         v = v > -1e7f ? (v < 1e7f ? v : 1e7f) : -1e7f;     /* NaN -> -1e7 */
-        v -= fs * (float)ifloor(v * inv);                     /* [0, size] */
-        int a = ifloor(v);
+        v -= fs * (float)dsp__ifloor(v * inv);                     /* [0, size] */
+        int a = dsp__ifloor(v);
         w[k] = v - (float)a;
         a = a >= size ? a - size : a;
         int b = a + 1;
@@ -142,7 +129,7 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
     }
 }
 
-void DSP__ROW_NAME(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst)
+void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst)
 {
     dsp__v4 bg[N], e[N], l[N];
     background_n(f, px0, py, n, bg);

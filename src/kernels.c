@@ -1,0 +1,19 @@
+/* kernels.c - picks the build of the hot loops for this CPU (pipeline.h). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "pipeline.h"
+
+static const dsp__kernels generic = {"generic", dsp__vertex_stage_generic, dsp__shade_row_generic};
+static const dsp__kernels avx2 = {"avx2", dsp__vertex_stage_avx2, dsp__shade_row_avx2};
+
+const dsp__kernels *dsp__kernels_select(void)
+{
+    const char *force = getenv("DISPLACE_CPU");
+    if (force && !strcmp(force, "generic")) return &generic;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return &avx2;
+#endif
+    return &generic;
+}
