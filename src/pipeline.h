@@ -53,24 +53,26 @@ typedef struct dsp__grid {
     float aspect, strength, midlevel;
 } dsp__grid;
 
+/* A vertex as the rasterizer reads it: one 64-byte cache line, where the
+ * structure-of-arrays form would touch twelve per vertex. Vertices made by
+ * clipping have the same form. */
+typedef struct dsp__rvert {
+    _Alignas(64) int32_t sx, sy;   /* snapped window position (when no clip bit) */
+    float wx, wy;                  /* the same unsnapped, for interpolation */
+    float z, iw;                   /* window depth, 1 / w */
+    float attr[DSP__NATTR];
+} dsp__rvert;
+
 /* Vertex stage output, one entry per grid vertex. */
 typedef struct dsp__verts {
     int cap;
-    float *clip[4];                /* clip-space x, y, z, w */
-    int32_t *sx, *sy;              /* snapped window position, when no clip bit */
-    float *wx, *wy;                /* the same unsnapped, for interpolation */
-    float *sz, *iw;                /* window depth, 1 / w */
+    float *clip[4];                /* clip-space x, y, z, w, for binning and clipping */
     uint16_t *outcode;
-    float *attr[DSP__NATTR];       /* u and v point into the grid */
+    dsp__rvert *rv;
 } dsp__verts;
 
-/* A vertex made by clipping, and a triangle of three of them. */
-typedef struct dsp__cvert {
-    int32_t sx, sy;
-    float wx, wy, sz, iw;
-    float attr[DSP__NATTR];
-} dsp__cvert;
-typedef struct dsp__ctri { dsp__cvert v[3]; uint8_t mask_class; } dsp__ctri;
+/* A triangle made by clipping. */
+typedef struct dsp__ctri { dsp__rvert v[3]; uint8_t mask_class; } dsp__ctri;
 
 /* A bin item is a triangle index, or DSP__ITEM_CLIPPED | index into the
  * binning job's clipped triangles. */
@@ -197,28 +199,27 @@ static inline int32_t dsp__ifloor(float x)
 
 /* Clip space to window (SPEC 4): x, y, snapped (round half up) for coverage
  * and unsnapped for interpolation; depth; 1/w. */
-static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float cz, float cw,
-                                  int32_t *sx, int32_t *sy, float *wx, float *wy, float *sz, float *iw)
+static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float cz, float cw, dsp__rvert *o)
 {
     float r = 1.0f / cw;
-    *iw = r;
-    *wx = (cx * r + 1.0f) * (0.5f * (float)f->width);
-    *wy = (1.0f - cy * r) * (0.5f * (float)f->height);
-    *sx = dsp__ifloor(*wx * (float)DSP__SUBPIXEL + 0.5f);
-    *sy = dsp__ifloor(*wy * (float)DSP__SUBPIXEL + 0.5f);
-    *sz = (cz * r + 1.0f) * 0.5f;
+    o->iw = r;
+    o->wx = (cx * r + 1.0f) * (0.5f * (float)f->width);
+    o->wy = (1.0f - cy * r) * (0.5f * (float)f->height);
+    o->sx = dsp__ifloor(o->wx * (float)DSP__SUBPIXEL + 0.5f);
+    o->sy = dsp__ifloor(o->wy * (float)DSP__SUBPIXEL + 0.5f);
+    o->z = (cz * r + 1.0f) * 0.5f;
 }
 
-/* The attribute `a` of a binned triangle's three vertices, in index order. */
-static inline void dsp__tri_attr(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
-                                 uint32_t item, int a, float out[3])
+/* The three vertices of a binned triangle, in index order. */
+static inline void dsp__tri_verts(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
+                                  uint32_t item, const dsp__rvert *out[3])
 {
     if (item & DSP__ITEM_CLIPPED) {
         const dsp__ctri *t = &job->ctris[item & ~DSP__ITEM_CLIPPED];
-        for (int k = 0; k < 3; k++) out[k] = t->v[k].attr[a];
+        out[0] = &t->v[0]; out[1] = &t->v[1]; out[2] = &t->v[2];
     } else {
         const uint32_t *tri = idx + 3 * (size_t)item;
-        for (int k = 0; k < 3; k++) out[k] = v->attr[a][tri[k]];
+        out[0] = &v->rv[tri[0]]; out[1] = &v->rv[tri[1]]; out[2] = &v->rv[tri[2]];
     }
 }
 

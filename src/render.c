@@ -195,8 +195,6 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
         g->strength != v.strength || g->midlevel != s->midlevel) {
         if (!dsp__grid_reserve(g, v.grid_x, v.grid_y) || !dsp__verts_reserve(&r->verts, g->nverts))
             return DSP_ERR_NOMEM;
-        r->verts.attr[DSP__A_U] = g->uv[0];
-        r->verts.attr[DSP__A_V] = g->uv[1];
         g->aspect = aspect;
         g->strength = v.strength;
         g->midlevel = s->midlevel;

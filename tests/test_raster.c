@@ -40,8 +40,6 @@ static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *co
     dsp__verts v;
     memset(&v, 0, sizeof v);
     dsp__verts_reserve(&v, g->nverts);
-    v.attr[DSP__A_U] = g->uv[0];
-    v.attr[DSP__A_V] = g->uv[1];
     dsp__kernels_select()->vertex_stage(&v, g, f, 0, g->nverts);
     dsp__binjob *jobs = calloc((size_t)njobs, sizeof *jobs);
     int ntiles = f->tiles_x * f->tiles_y;
@@ -60,10 +58,10 @@ static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *co
         memset(tile, 0, sizeof tile);
         for (int j = 0; j < njobs; j++)
             for (uint32_t k = 0; k < jobs[j].bins[t].count; k++) {
-                dsp__raster_tri tri;
+                const dsp__rvert *tri[3];
                 dsp__raster_setup s;
-                dsp__raster_load(&v, g->idx, &jobs[j], jobs[j].bins[t].items[k], &tri);
-                if (dsp__raster_setup_triangle(&tri, tx0, ty0, tx1, ty1, &s))
+                dsp__tri_verts(&v, g->idx, &jobs[j], jobs[j].bins[t].items[k], tri);
+                if (dsp__raster_setup_triangle(tri, tx0, ty0, tx1, ty1, &s))
                     raster_count(&s, tx0, ty0, tile);
             }
         for (int py = ty0; py <= ty1; py++)

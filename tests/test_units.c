@@ -144,8 +144,8 @@ static void vertex_at(vec3 eye, float bias, float scale, float power, float *F, 
     memset(&v, 0, sizeof v);
     dsp__verts_reserve(&v, 4);
     dsp__kernels_select()->vertex_stage(&v, &g, &f, 0, 4);
-    *F = v.attr[DSP__A_F][0];
-    *R = v3(v.attr[DSP__A_RX][0], v.attr[DSP__A_RY][0], v.attr[DSP__A_RZ][0]);
+    *F = v.rv[0].attr[DSP__A_F];
+    *R = v3(v.rv[0].attr[DSP__A_RX], v.rv[0].attr[DSP__A_RY], v.rv[0].attr[DSP__A_RZ]);
     dsp__verts_free(&v);
     dsp__grid_free(&g);
 }

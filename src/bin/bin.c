@@ -94,7 +94,7 @@ static int clip_plane(float in[][CV_N], int n, float out[][CV_N], int plane, con
     return m;
 }
 
-static int push_ctri(dsp__binjob *job, const dsp__cvert *a, const dsp__cvert *b, const dsp__cvert *c,
+static int push_ctri(dsp__binjob *job, const dsp__rvert *a, const dsp__rvert *b, const dsp__rvert *c,
                      uint8_t mask_class)
 {
     if (job->nctris == job->cap_ctris) {
@@ -117,7 +117,7 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
     int n = 3, cur = 0;
     for (int k = 0; k < 3; k++) {
         for (int c = 0; c < 4; c++) buf[0][k][c] = v->clip[c][tri[k]];
-        for (int a = 0; a < DSP__NATTR; a++) buf[0][k][CV_ATTR + a] = v->attr[a][tri[k]];
+        for (int a = 0; a < DSP__NATTR; a++) buf[0][k][CV_ATTR + a] = v->rv[tri[k]].attr[a];
     }
     for (int plane = 0; plane < 6 && n >= 3; plane++) {
         if (!(planes & (1u << plane))) continue;
@@ -125,11 +125,10 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
         cur ^= 1;
     }
     if (n < 3) return;
-    dsp__cvert cv[MAX_POLY];
+    dsp__rvert cv[MAX_POLY];
     for (int k = 0; k < n; k++) {
         const float *p = buf[cur][k];
-        dsp__to_window(f, p[CV_X], p[CV_Y], p[CV_Z], p[CV_W], &cv[k].sx, &cv[k].sy, &cv[k].wx, &cv[k].wy,
-                       &cv[k].sz, &cv[k].iw);
+        dsp__to_window(f, p[CV_X], p[CV_Y], p[CV_Z], p[CV_W], &cv[k]);
         memcpy(cv[k].attr, p + CV_ATTR, sizeof cv[k].attr);
     }
     for (int k = 1; k + 1 < n; k++) {
@@ -156,8 +155,8 @@ void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *i
             clip_and_bin(job, v, tri, any, f->tri_class[t], f);
             continue;
         }
-        int32_t x[3] = {v->sx[tri[0]], v->sx[tri[1]], v->sx[tri[2]]};
-        int32_t y[3] = {v->sy[tri[0]], v->sy[tri[1]], v->sy[tri[2]]};
+        const dsp__rvert *a = &v->rv[tri[0]], *b = &v->rv[tri[1]], *c = &v->rv[tri[2]];
+        int32_t x[3] = {a->sx, b->sx, c->sx}, y[3] = {a->sy, b->sy, c->sy};
         bin_triangle(job, f, x, y, t);
     }
 }

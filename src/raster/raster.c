@@ -9,26 +9,6 @@
 
 #include "raster/setup.h"
 
-void dsp__raster_load(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
-                      uint32_t item, dsp__raster_tri *t)
-{
-    if (item & DSP__ITEM_CLIPPED) {
-        const dsp__ctri *c = &job->ctris[item & ~DSP__ITEM_CLIPPED];
-        for (int k = 0; k < 3; k++) {
-            const dsp__cvert *cv = &c->v[k];
-            t->x[k] = cv->sx; t->y[k] = cv->sy; t->wx[k] = cv->wx; t->wy[k] = cv->wy;
-            t->z[k] = cv->sz; t->iw[k] = cv->iw;
-        }
-    } else {
-        const uint32_t *tri = idx + 3 * (size_t)item;
-        for (int k = 0; k < 3; k++) {
-            uint32_t n = tri[k];
-            t->x[k] = v->sx[n]; t->y[k] = v->sy[n]; t->wx[k] = v->wx[n]; t->wy[k] = v->wy[n];
-            t->z[k] = v->sz[n]; t->iw[k] = v->iw[n];
-        }
-    }
-}
-
 /* Edge a->b is top or left (y down, clockwise triangle): it owns the pixel
  * centres lying exactly on it. */
 static int top_left(int32_t dx, int32_t dy) { return dy < 0 || (dy == 0 && dx > 0); }
@@ -49,14 +29,15 @@ static int weight_planes(const float x[3], const float y[3], float cx, float cy,
     return 1;
 }
 
-int dsp__raster_setup_triangle(const dsp__raster_tri *t, int rx0, int ry0, int rx1, int ry1,
+int dsp__raster_setup_triangle(const dsp__rvert *const t[3], int rx0, int ry0, int rx1, int ry1,
                                dsp__raster_setup *s)
 {
-    int64_t area = dsp__area2(t->x, t->y);
+    int32_t tx[3] = {t[0]->sx, t[1]->sx, t[2]->sx}, ty[3] = {t[0]->sy, t[1]->sy, t[2]->sy};
+    int64_t area = dsp__area2(tx, ty);
     if (area == 0) return 0;
     /* Both faces are drawn: walk the edges of the clockwise order. */
     int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;
-    int32_t x[3] = {t->x[0], t->x[o1], t->x[o2]}, y[3] = {t->y[0], t->y[o1], t->y[o2]};
+    int32_t x[3] = {tx[0], tx[o1], tx[o2]}, y[3] = {ty[0], ty[o1], ty[o2]};
 
     int box[4];
     dsp__pixel_box(x, y, box);
@@ -79,12 +60,13 @@ int dsp__raster_setup_triangle(const dsp__raster_tri *t, int rx0, int ry0, int r
     /* Interpolation from the unsnapped positions; a sliver that has area
      * only after snapping falls back to the snapped ones. */
     float fcx = (float)s->px0 + 0.5f, fcy = (float)s->py0 + 0.5f;
-    if (!weight_planes(t->wx, t->wy, fcx, fcy, s)) {
+    float wx[3] = {t[0]->wx, t[1]->wx, t[2]->wx}, wy[3] = {t[0]->wy, t[1]->wy, t[2]->wy};
+    if (!weight_planes(wx, wy, fcx, fcy, s)) {
         const float k = 1.0f / (float)DSP__SUBPIXEL;
-        float sx[3] = {t->x[0] * k, t->x[1] * k, t->x[2] * k}, sy[3] = {t->y[0] * k, t->y[1] * k, t->y[2] * k};
+        float sx[3] = {tx[0] * k, tx[1] * k, tx[2] * k}, sy[3] = {ty[0] * k, ty[1] * k, ty[2] * k};
         weight_planes(sx, sy, fcx, fcy, s);
     }
-    for (int k = 0; k < 3; k++) { s->z[k] = t->z[k]; s->iw[k] = t->iw[k]; }
+    for (int k = 0; k < 3; k++) { s->z[k] = t[k]->z; s->iw[k] = t[k]->iw; }
     return 1;
 }
 
@@ -138,14 +120,14 @@ void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *
     for (int j = 0; j < njobs; j++) {
         const dsp__bin *b = &jobs[j].bins[tile];
         for (uint32_t k = 0; k < b->count; k++) {
-            dsp__raster_tri t;
+            const dsp__rvert *t[3];
             dsp__raster_setup s;
-            dsp__raster_load(v, idx, &jobs[j], b->items[k], &t);
-            if (!dsp__raster_setup_triangle(&t, tx0, ty0, tx1, ty1, &s)) continue;
-            float va[DSP__NATTR][3];
+            dsp__tri_verts(v, idx, &jobs[j], b->items[k], t);
+            if (!dsp__raster_setup_triangle(t, tx0, ty0, tx1, ty1, &s)) continue;
             for (int a = 0; a < DSP__NATTR; a++) {
-                dsp__tri_attr(v, idx, &jobs[j], b->items[k], a, va[a]);
-                c.a0[a] = va[a][0]; c.d1[a] = va[a][1] - va[a][0]; c.d2[a] = va[a][2] - va[a][0];
+                c.a0[a] = t[0]->attr[a];
+                c.d1[a] = t[1]->attr[a] - t[0]->attr[a];
+                c.d2[a] = t[2]->attr[a] - t[0]->attr[a];
             }
             uint32_t item = b->items[k];
             c.test_mask = (item & DSP__ITEM_CLIPPED ? jobs[j].ctris[item & ~DSP__ITEM_CLIPPED].mask_class

@@ -7,13 +7,6 @@
 
 #include "pipeline.h"
 
-/* A triangle as the rasterizer reads it, vertices in index order. */
-typedef struct dsp__raster_tri {
-    int32_t x[3], y[3];            /* snapped window position */
-    float wx[3], wy[3];            /* unsnapped window position */
-    float z[3], iw[3];             /* window depth, 1 / w */
-} dsp__raster_tri;
-
 typedef struct dsp__raster_setup {
     int px0, px1, py0, py1;        /* pixels to visit, inclusive */
     /* Edge k of the clockwise-ordered triangle; e_row[k] is its value at
@@ -26,13 +19,11 @@ typedef struct dsp__raster_setup {
     float z[3], iw[3];
 } dsp__raster_setup;
 
-/* Sets up t for the pixels of [rx0, rx1] x [ry0, ry1]; returns 0 when it
- * covers no pixel centre there (or has zero area). */
-int dsp__raster_setup_triangle(const dsp__raster_tri *t, int rx0, int ry0, int rx1, int ry1,
+/* Sets up the triangle of vertices t (index order) for the pixels of
+ * [rx0, rx1] x [ry0, ry1]; returns 0 when it covers no pixel centre there
+ * (or has zero area). */
+int dsp__raster_setup_triangle(const dsp__rvert *const t[3], int rx0, int ry0, int rx1, int ry1,
                                dsp__raster_setup *s);
-
-void dsp__raster_load(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
-                      uint32_t item, dsp__raster_tri *t);
 
 /* Screen weights at pixel (px0 + X, py0 + Y), clamped to >= 0 so that
  * pixels that snapping adds at an edge do not extrapolate. */

@@ -11,14 +11,8 @@ int dsp__verts_reserve(dsp__verts *v, int n)
     dsp__verts_free(v);
     int ok = 1;
     for (int k = 0; k < 4; k++) ok &= (v->clip[k] = malloc((size_t)n * sizeof(float))) != NULL;
-    ok &= (v->sx = malloc((size_t)n * sizeof(int32_t))) != NULL;
-    ok &= (v->sy = malloc((size_t)n * sizeof(int32_t))) != NULL;
-    ok &= (v->wx = malloc((size_t)n * sizeof(float))) != NULL;
-    ok &= (v->wy = malloc((size_t)n * sizeof(float))) != NULL;
-    ok &= (v->sz = malloc((size_t)n * sizeof(float))) != NULL;
-    ok &= (v->iw = malloc((size_t)n * sizeof(float))) != NULL;
     ok &= (v->outcode = malloc((size_t)n * sizeof(uint16_t))) != NULL;
-    for (int k = 0; k < DSP__A_U; k++) ok &= (v->attr[k] = malloc((size_t)n * sizeof(float))) != NULL;
+    ok &= (v->rv = aligned_alloc(64, (size_t)n * sizeof(dsp__rvert))) != NULL;
     if (!ok) { dsp__verts_free(v); return 0; }
     v->cap = n;
     return 1;
@@ -27,7 +21,7 @@ int dsp__verts_reserve(dsp__verts *v, int n)
 void dsp__verts_free(dsp__verts *v)
 {
     for (int k = 0; k < 4; k++) free(v->clip[k]);
-    free(v->sx); free(v->sy); free(v->wx); free(v->wy); free(v->sz); free(v->iw); free(v->outcode);
-    for (int k = 0; k < DSP__A_U; k++) free(v->attr[k]);   /* u, v belong to the grid */
+    free(v->outcode);
+    free(v->rv);
     memset(v, 0, sizeof *v);
 }

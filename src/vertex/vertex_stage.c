@@ -20,11 +20,10 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
     const float hw = 0.5f * (float)f->width, hh = 0.5f * (float)f->height;
     const float *restrict px = g->pos[0], *restrict py = g->pos[1], *restrict pz = g->pos[2];
     const float *restrict nx = g->nrm[0], *restrict ny = g->nrm[1], *restrict nz = g->nrm[2];
-    float *restrict rx = v->attr[DSP__A_RX], *restrict ry = v->attr[DSP__A_RY], *restrict rz = v->attr[DSP__A_RZ];
+    const float *restrict tu = g->uv[0], *restrict tv = g->uv[1];
     float *restrict qx = v->clip[0], *restrict qy = v->clip[1], *restrict qz = v->clip[2], *restrict qw = v->clip[3];
-    float *restrict vwx = v->wx, *restrict vwy = v->wy, *restrict vsz = v->sz, *restrict viw = v->iw;
-    int32_t *restrict vsx = v->sx, *restrict vsy = v->sy;
     uint16_t *restrict out = v->outcode;
+    dsp__rvert *restrict rv = v->rv;
     for (int n0 = begin; n0 < end; n0 += CHUNK) {
         int n1 = n0 + CHUNK < end ? n0 + CHUNK : end;
         float xs[CHUNK];                       /* clamp(1 - c), for the fresnel pass */
@@ -45,9 +44,12 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             vx *= k; vy *= k; vz *= k;
             /* c = N.V, R = 2 c N - V */
             float cv = a * vx + b * vy + c * vz;
-            rx[n] = 2.0f * cv * a - vx;
-            ry[n] = 2.0f * cv * b - vy;
-            rz[n] = 2.0f * cv * c - vz;
+            dsp__rvert *o = &rv[n];
+            o->attr[DSP__A_RX] = 2.0f * cv * a - vx;
+            o->attr[DSP__A_RY] = 2.0f * cv * b - vy;
+            o->attr[DSP__A_RZ] = 2.0f * cv * c - vz;
+            o->attr[DSP__A_U] = tu[n];
+            o->attr[DSP__A_V] = tv[n];
             float t = 1.0f - cv;
             xs[n - n0] = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
 
@@ -67,16 +69,16 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             int clip = (oc & DSP__OUT_CLIP) != 0;
             float iw = 1.0f / (clip ? 1.0f : cw);
             float wx = clip ? 0.0f : (cx * iw + 1.0f) * hw, wy = clip ? 0.0f : (1.0f - cy * iw) * hh;
-            viw[n] = iw;
-            vwx[n] = wx;
-            vwy[n] = wy;
-            vsx[n] = dsp__ifloor(wx * (float)DSP__SUBPIXEL + 0.5f);
-            vsy[n] = dsp__ifloor(wy * (float)DSP__SUBPIXEL + 0.5f);
-            vsz[n] = (cz * iw + 1.0f) * 0.5f;
+            o->iw = iw;
+            o->wx = wx;
+            o->wy = wy;
+            o->sx = dsp__ifloor(wx * (float)DSP__SUBPIXEL + 0.5f);
+            o->sy = dsp__ifloor(wy * (float)DSP__SUBPIXEL + 0.5f);
+            o->z = (cz * iw + 1.0f) * 0.5f;
         }
         /* F = clamp(bias + scale (1 - c)^power); 0^power = 0 for power > 0. */
         const float bias = f->fresnel_bias, scale = f->fresnel_scale, power = f->fresnel_power;
-        float *fr = v->attr[DSP__A_F] + n0;
+        float fr[CHUNK];
         if (power == 2.0f) {
             for (int k = 0; k < n1 - n0; k++) fr[k] = xs[k] * xs[k];
         } else if (power == 1.0f) {
@@ -86,7 +88,7 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
         }
         for (int k = 0; k < n1 - n0; k++) {
             float F = bias + scale * fr[k];
-            fr[k] = F < 0.0f ? 0.0f : (F > 1.0f ? 1.0f : F);
+            rv[n0 + k].attr[DSP__A_F] = F < 0.0f ? 0.0f : (F > 1.0f ? 1.0f : F);
         }
     }
 }
