@@ -81,13 +81,20 @@ typedef struct frag_ctx {
 /* One fragment: depth LESS, then the mask, then the visibility buffer. */
 static inline void fragment(const dsp__raster_setup *s, frag_ctx *c, int p, int px, int py)
 {
-    float w[3];
-    dsp__raster_weights(s, px - s->px0, py - s->py0, w);
-    float sum = w[0] + w[1] + w[2];   /* >= 1: clamping only raises weights */
-    float z = (w[0] * s->z[0] + w[1] * s->z[1] + w[2] * s->z[2]) / sum;
+    /* Screen-space weights; depth is linear in them (no division before
+     * the depth test). A pixel that snapping adds at an edge may have a
+     * weight slightly below 0: depth extrapolates by a hair there, the
+     * attributes use weights clamped to >= 0. */
+    float x = (float)(px - s->px0), y = (float)(py - s->py0);
+    float w1 = s->w1c + s->w1dx * x + s->w1dy * y, w2 = s->w2c + s->w2dx * x + s->w2dy * y;
+    float z = s->z[0] + w1 * (s->z[1] - s->z[0]) + w2 * (s->z[2] - s->z[0]);
     dsp__vis *vis = c->vis;
     if (!(z < vis->z[p])) return;
-    float q0 = w[0] * s->iw[0], q1 = w[1] * s->iw[1], q2 = w[2] * s->iw[2];
+    float w0 = 1.0f - w1 - w2;
+    w0 = w0 > 0.0f ? w0 : 0.0f;
+    w1 = w1 > 0.0f ? w1 : 0.0f;
+    w2 = w2 > 0.0f ? w2 : 0.0f;
+    float q0 = w0 * s->iw[0], q1 = w1 * s->iw[1], q2 = w2 * s->iw[2];
     float r = 1.0f / (q0 + q1 + q2);
     float b1 = q1 * r, b2 = q2 * r;
     float a[DSP__NATTR];

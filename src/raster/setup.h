@@ -25,16 +25,4 @@ typedef struct dsp__raster_setup {
 int dsp__raster_setup_triangle(const dsp__rvert *const t[3], int rx0, int ry0, int rx1, int ry1,
                                dsp__raster_setup *s);
 
-/* Screen weights at pixel (px0 + X, py0 + Y), clamped to >= 0 so that
- * pixels that snapping adds at an edge do not extrapolate. */
-static inline void dsp__raster_weights(const dsp__raster_setup *s, int X, int Y, float w[3])
-{
-    float x = (float)X, y = (float)Y;
-    float w1 = s->w1c + s->w1dx * x + s->w1dy * y, w2 = s->w2c + s->w2dx * x + s->w2dy * y;
-    float w0 = 1.0f - w1 - w2;
-    w[0] = w0 > 0.0f ? w0 : 0.0f;
-    w[1] = w1 > 0.0f ? w1 : 0.0f;
-    w[2] = w2 > 0.0f ? w2 : 0.0f;
-}
-
 #endif

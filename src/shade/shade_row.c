@@ -154,7 +154,8 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         taps(logo, 0, 0, logo->width, logo->height, lx, ly, n, 0, l);
         const dsp__v4 mat = {f->material.x, f->material.y, f->material.z, 0};
         for (int k = 0; k < n; k++) {
-            float F = fr[k], a = z[k] < 1.0f ? l[k][3] : 0.0f;
+            int surf = z[k] < 1.0f;      /* elsewhere vis holds stale values */
+            float F = surf ? fr[k] : 0.0f, a = surf ? l[k][3] : 0.0f;
             dsp__v4 c1 = F * mat + (1.0f - F) * (e[k] * mat);
             dsp__v4 shade = c1 + l[k] * (0.5f * c1 - c1);
             bg[k] = a * shade + (1.0f - a) * bg[k];
