@@ -56,8 +56,10 @@ foreach(lib displace_static displace_shared)
 endforeach()
 set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-add_executable(displace cli/main.c cli/options.c cli/render.c cli/bench.c)
-target_link_libraries(displace PRIVATE displace_static)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+add_executable(displace cli/main.c cli/options.c cli/anim.c cli/render.c cli/animate.c cli/bench.c)
+target_link_libraries(displace PRIVATE displace_static PkgConfig::SNDFILE)
 
 enable_testing()
 add_subdirectory(tests)

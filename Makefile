@@ -20,6 +20,10 @@ build-asan: deps
 demo: build
 	./build/displace render -o demo.png
 	@echo "demo: wrote $(CURDIR)/demo.png"
+	@if command -v ffmpeg >/dev/null; then \
+	    ./build/displace animate --size 960x540 --duration 6 --fps 30 --pulse 120 --fade -o demo.mp4 && \
+	    echo "demo: wrote $(CURDIR)/demo.mp4"; \
+	else echo "demo: ffmpeg not found, no demo.mp4"; fi
 
 test-release: build
 	cd build && ctest --output-on-failure -j $(JOBS)
@@ -34,4 +38,4 @@ bench: build
 	./build/displace bench
 
 clean:
-	rm -rf build build-asan demo.png
+	rm -rf build build-asan demo.png demo.mp4

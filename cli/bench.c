@@ -79,7 +79,7 @@ static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
 int cmd_bench(int argc, char **argv)
 {
     cli_options o;
-    int rc = cli_parse(argc, argv, 2, 1, "bench", &o);
+    int rc = cli_parse(argc, argv, 2, CLI_BENCH, "bench", &o);
     if (rc == -1) {
         printf("Usage: displace bench [options]\n\n"
                "Times the CPU renderer on the scene the options describe (default: the built-in\n"
@@ -88,8 +88,8 @@ int cmd_bench(int argc, char **argv)
                "frames/s and the median time of each stage.\n\n"
                "  --size WxH, --threads N   measure only that size / thread count\n"
                "  --frames K                frames per case (default 30)\n"
-               "  --json                    print a JSON array instead of the table\n\n%s",
-               cli_render_options_help);
+               "  --json                    print a JSON array instead of the table\n\n");
+        cli_print_options(CLI_BENCH);
         return 0;
     }
     if (rc || (rc = cli_prepare(&o, "bench"))) {

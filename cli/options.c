@@ -9,9 +9,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "anim.h"
 #include "options.h"
 
-const char cli_render_options_help[] =
+static const char scene_help[] =
     "Inputs (default: the built-in scene):\n"
     "  --height FILE          height map: PNG (any type, 8/16 bit), JPEG or .hdr; luma is height\n"
     "  --logo FILE            RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape\n"
@@ -37,6 +38,24 @@ const char cli_render_options_help[] =
     "Output:\n"
     "  --size WxH             pixels, up to 16384 a side (default 1280x720)\n"
     "  --threads N            worker threads (default: all online CPUs)\n";
+
+static const char anim_help[] =
+    "Animation (frame k is at time t = start + k / fps):\n"
+    "  --start T              time of frame 0, seconds (default 0)\n"
+    "  --duration S           length in seconds (animate: required)\n"
+    "  --fps N                frames per second, 1 .. 240 (default 30)\n"
+    "  --pulse BPM            the strength pulses on a beat: S (1 + e^(-5 phase))\n"
+    "  --pulse-audio FILE.wav the strength follows the bass of the WAV: S (1 + h),\n"
+    "                         h = 0.8 h + 0.2 bass each frame\n"
+    "  --fade                 fade in from white over the first second, out to black over the last\n"
+    "  --rotate P,Y,R:P,Y,R   rotation from START to END over the duration\n"
+    "  --env-yaw A:B          environment yaw from A to B over the duration\n";
+
+void cli_print_options(cli_mode mode)
+{
+    fputs(scene_help, stdout);
+    if (mode != CLI_BENCH) fputs(anim_help, stdout);
+}
 
 static int bad(const char *cmd, const char *flag, const char *what, const char *value)
 {
@@ -91,39 +110,95 @@ static int parse_int(const char *s, int *out, long lo, long hi)
 
 static dsp_vec3 vec3_of(const float f[3]) { dsp_vec3 v = {f[0], f[1], f[2]}; return v; }
 
-int cli_parse(int argc, char **argv, int first, int bench, const char *cmd, cli_options *o)
+/* Parses "A,B,C" or, with `range`, "A,B,C:D,E,F" into start and end. */
+static int parse_range(const char *s, float *a, float *b, int n, int *is_range)
+{
+    const char *colon = strchr(s, ':');
+    *is_range = colon != NULL;
+    if (!colon) return parse_floats(s, a, n);
+    char head[256];
+    size_t len = (size_t)(colon - s);
+    if (len >= sizeof head) return 0;
+    memcpy(head, s, len);
+    head[len] = 0;
+    return parse_floats(head, a, n) && parse_floats(colon + 1, b, n);
+}
+
+/* Animate's --frames A-B (B may be omitted: to the end). */
+static int parse_frame_range(const char *s, int *first, int *last)
+{
+    char *end;
+    errno = 0;
+    long a = strtol(s, &end, 10);
+    if (end == s || errno || a < 0 || a > 10000000 || *end != '-' || s[0] == '-' || s[0] == '+') return 0;
+    const char *q = end + 1;
+    if (!*q) { *first = (int)a; *last = -1; return 1; }
+    long b = strtol(q, &end, 10);
+    if (end == q || *end || errno || b < a || b > 10000000 || q[0] == '+' || q[0] == '-') return 0;
+    *first = (int)a;
+    *last = (int)b;
+    return 1;
+}
+
+typedef struct flag_info { const char *name; unsigned modes; int takes_value; } flag_info;
+#define M_R (1u << CLI_RENDER)
+#define M_A (1u << CLI_ANIMATE)
+#define M_B (1u << CLI_BENCH)
+#define M_ALL (M_R | M_A | M_B)
+static const flag_info flags[] = {
+    {"--height", M_ALL, 1}, {"--logo", M_ALL, 1}, {"--env", M_ALL, 1}, {"--background", M_ALL, 1},
+    {"--size", M_ALL, 1}, {"--grid", M_ALL, 1}, {"--strength", M_ALL, 1}, {"--midlevel", M_ALL, 1},
+    {"--material", M_ALL, 1}, {"--fresnel", M_ALL, 1}, {"--cutoff", M_ALL, 1}, {"--eye", M_ALL, 1},
+    {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
+    {"--far", M_ALL, 1}, {"--time", M_R | M_B, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
+    {"--threads", M_ALL, 1}, {"-o", M_R | M_A, 1}, {"--output", M_R | M_A, 1}, {"--frames", M_A | M_B, 1},
+    {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A, 1},
+    {"--pulse", M_R | M_A, 1}, {"--pulse-audio", M_R | M_A, 1}, {"--fade", M_R | M_A, 0},
+    {"-v", M_A, 0}, {"--verbose", M_A, 0}, {"-q", M_A, 0}, {"--quiet", M_A, 0},
+};
+
+int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o)
 {
     memset(o, 0, sizeof *o);
+    o->mode = mode;
+    o->anim.fps = 30;
+    o->last = -1;
     dsp_scene *s = &o->scene;
     for (int i = first; i < argc; i++) {
         const char *flag = argv[i];
         if (!strcmp(flag, "-h") || !strcmp(flag, "--help")) return -1;
-        if (!strcmp(flag, "--json") && bench) { o->json = 1; continue; }
         if (flag[0] != '-') {
             fprintf(stderr, "displace %s: unexpected argument \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
             return EXIT_USAGE;
         }
-        static const char *const known[] = {
-            "--height", "--logo", "--env", "--background", "--size", "--grid", "--strength",
-            "--midlevel", "--material", "--fresnel", "--cutoff", "--eye", "--target", "--up",
-            "--fov", "--near", "--far", "--time", "--rotate", "--env-yaw", "--threads", "-o",
-            "--output", "--frames", NULL};
-        int k = 0;
-        while (known[k] && strcmp(known[k], flag)) k++;
-        if (!known[k] || (bench && (!strcmp(flag, "-o") || !strcmp(flag, "--output"))) ||
-            (!bench && !strcmp(flag, "--frames"))) {
-            fprintf(stderr, "displace %s: unknown option \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
+        const flag_info *fi = NULL;
+        for (size_t k = 0; k < sizeof flags / sizeof *flags; k++)
+            if (!strcmp(flags[k].name, flag)) fi = &flags[k];
+        if (!fi || !(fi->modes & (1u << mode))) {
+            if (fi && !strcmp(flag, "--time"))
+                fprintf(stderr, "displace %s: --time: use --start for the time of frame 0\n", cmd);
+            else
+                fprintf(stderr, "displace %s: unknown option \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
             return EXIT_USAGE;
+        }
+        if (!fi->takes_value) {
+            if (!strcmp(flag, "--json")) o->json = 1;
+            else if (!strcmp(flag, "--fade")) o->anim.fade = 1;
+            else if (!strcmp(flag, "-v") || !strcmp(flag, "--verbose")) o->verbose = 1;
+            else o->quiet = 1;
+            continue;
         }
         if (i + 1 >= argc) {
             fprintf(stderr, "displace %s: %s: missing value\n", cmd, flag);
             return EXIT_USAGE;
         }
         const char *val = argv[++i];
-        float f[3];
+        float f[3], g[3];
+        int range;
         if (!strcmp(flag, "--height")) o->height_path = val;
         else if (!strcmp(flag, "--logo")) o->logo_path = val;
         else if (!strcmp(flag, "--env")) o->env_path = val;
+        else if (!strcmp(flag, "--pulse-audio")) o->anim.pulse_audio = val;
         else if (!strcmp(flag, "-o") || !strcmp(flag, "--output")) o->output = val;
         else if (!strcmp(flag, "--background")) {
             o->background_path = NULL;
@@ -139,15 +214,28 @@ int cli_parse(int argc, char **argv, int first, int bench, const char *cmd, cli_
         } else if (!strcmp(flag, "--grid")) {
             if (!parse_dims(val, &s->grid_x, &s->grid_y, DSP_MAX_GRID_SIDE) || s->grid_x < 2 || s->grid_y < 2)
                 return bad(cmd, flag, "expected NXxNY, each 2 .. 4096", val);
-            o->grid_given = 1;
         } else if (!strcmp(flag, "--threads")) {
             if (!parse_int(val, &o->threads, 1, 256)) return bad(cmd, flag, "expected an integer 1 .. 256", val);
             o->threads_given = 1;
-        } else if (!strcmp(flag, "--frames")) {
+        } else if (!strcmp(flag, "--frames") && mode == CLI_BENCH) {
             if (!parse_int(val, &o->frames, 1, 100000)) return bad(cmd, flag, "expected an integer 1 .. 100000", val);
+        } else if (!strcmp(flag, "--frames")) {
+            if (!parse_frame_range(val, &o->first, &o->last)) return bad(cmd, flag, "expected A-B, 0 <= A <= B", val);
+        } else if (!strcmp(flag, "--rotate")) {
+            if (!parse_range(val, f, g, 3, &range) || (range && mode == CLI_BENCH))
+                return bad(cmd, flag, mode == CLI_BENCH ? "expected P,Y,R" : "expected P,Y,R or P,Y,R:P,Y,R", val);
+            s->rotate_deg = vec3_of(f);
+            o->anim.rotate_range = range;
+            if (range) o->anim.rotate_end = vec3_of(g);
+        } else if (!strcmp(flag, "--env-yaw")) {
+            if (!parse_range(val, f, g, 1, &range) || (range && mode == CLI_BENCH))
+                return bad(cmd, flag, mode == CLI_BENCH ? "expected degrees" : "expected DEG or A:B", val);
+            s->env_yaw = f[0];
+            o->anim.yaw_range = range;
+            if (range) o->anim.yaw_end = g[0];
         } else {
             int n = (!strcmp(flag, "--material") || !strcmp(flag, "--fresnel") || !strcmp(flag, "--eye") ||
-                     !strcmp(flag, "--target") || !strcmp(flag, "--up") || !strcmp(flag, "--rotate")) ? 3 : 1;
+                     !strcmp(flag, "--target") || !strcmp(flag, "--up")) ? 3 : 1;
             if (!parse_floats(val, f, n))
                 return bad(cmd, flag, n == 3 ? "expected three finite numbers A,B,C" : "expected a finite number", val);
             if (!strcmp(flag, "--strength")) { s->has_strength = true; s->strength = f[0]; }
@@ -171,11 +259,33 @@ int cli_parse(int argc, char **argv, int first, int bench, const char *cmd, cli_
             } else if (!strcmp(flag, "--far")) {
                 if (!(f[0] > 0.0f)) return bad(cmd, flag, "must be > 0 and above --near", val);
                 s->far_plane = f[0];
-            } else if (!strcmp(flag, "--time")) s->time = f[0];
-            else if (!strcmp(flag, "--rotate")) s->rotate_deg = vec3_of(f);
-            else if (!strcmp(flag, "--env-yaw")) s->env_yaw = f[0];
+            } else if (!strcmp(flag, "--time")) { s->time = f[0]; o->time_given = 1; }
+            else if (!strcmp(flag, "--start")) {
+                if (fabsf(f[0]) > 1e6f) return bad(cmd, flag, "must be within +-1e6 seconds", val);
+                o->anim.start = f[0];
+            } else if (!strcmp(flag, "--duration")) {
+                if (!(f[0] > 0.0f && f[0] <= 86400.0f)) return bad(cmd, flag, "must be in (0, 86400] seconds", val);
+                o->anim.duration = f[0];
+            } else if (!strcmp(flag, "--fps")) {
+                if (!(f[0] >= 1.0f && f[0] <= 240.0f)) return bad(cmd, flag, "must be in [1, 240]", val);
+                o->anim.fps = f[0];
+            } else if (!strcmp(flag, "--pulse")) {
+                if (!(f[0] > 0.0f && f[0] <= 1000.0f)) return bad(cmd, flag, "must be in (0, 1000] beats per minute", val);
+                o->anim.pulse_bpm = f[0];
+            }
         }
     }
+    cli_anim *a = &o->anim;
+    if ((a->rotate_range || a->yaw_range || a->fade) && a->duration == 0) {
+        fprintf(stderr, "displace %s: %s needs --duration\n", cmd,
+                a->fade ? "--fade" : a->rotate_range ? "--rotate START:END" : "--env-yaw A:B");
+        return EXIT_USAGE;
+    }
+    if (a->pulse_bpm > 0 && a->pulse_audio) {
+        fprintf(stderr, "displace %s: --pulse and --pulse-audio exclude each other\n", cmd);
+        return EXIT_USAGE;
+    }
+    if (mode == CLI_RENDER && !o->time_given) s->time = (float)a->start;
     return 0;
 }
 
@@ -194,6 +304,7 @@ static int load(const char *path, dsp_image *img, const dsp_image **slot, const 
 int cli_prepare(cli_options *o, const char *cmd)
 {
     int rc;
+    if (o->anim.pulse_audio && (rc = cli_anim_load_audio(&o->anim, cmd))) return rc;
     if ((rc = load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
         (rc = load(o->logo_path, &o->logo, &o->scene.logo, cmd)) ||
         (rc = load(o->env_path, &o->env, &o->scene.env, cmd)) ||
@@ -209,6 +320,7 @@ int cli_prepare(cli_options *o, const char *cmd)
 
 void cli_options_free(cli_options *o)
 {
+    free(o->anim.envelope);
     dsp_image_free(&o->height);
     dsp_image_free(&o->logo);
     dsp_image_free(&o->env);

@@ -1,5 +1,6 @@
-/* options.h - the render options shared by `render` and `bench`: parsing
- * every SPEC flag into a dsp_scene, loading the files it names. */
+/* options.h - the options shared by `render`, `animate` and `bench`: strict
+ * parsing of every SPEC flag into a dsp_scene, the animation flags, and the
+ * loading of the files they name. */
 #ifndef DSP_CLI_OPTIONS_H
 #define DSP_CLI_OPTIONS_H
 
@@ -7,26 +8,46 @@
 
 enum { EXIT_USAGE = 2, EXIT_FAIL = 1 };
 
+typedef enum cli_mode { CLI_RENDER, CLI_ANIMATE, CLI_BENCH } cli_mode;
+
+/* What changes with time (anim.c). */
+typedef struct cli_anim {
+    double start;            /* --start: time of frame 0 */
+    double duration;         /* --duration, 0 = not given */
+    double fps;              /* --fps */
+    float pulse_bpm;         /* --pulse, 0 = off */
+    const char *pulse_audio; /* --pulse-audio WAV */
+    float *envelope;         /* smoothed bass envelope, one value a frame */
+    int envelope_frames;
+    int fade;                /* --fade */
+    int rotate_range, yaw_range;
+    dsp_vec3 rotate_end;     /* --rotate START:END */
+    float yaw_end;           /* --env-yaw START:END */
+} cli_anim;
+
 typedef struct cli_options {
+    cli_mode mode;
     dsp_scene scene;
+    cli_anim anim;
     const char *height_path, *logo_path, *env_path, *background_path, *output;
     dsp_image height, logo, env, background;
     int threads;             /* 0 = all online CPUs */
-    int frames;              /* bench: 0 = default */
+    int frames;              /* bench: frames per case, 0 = default */
     int json;                /* bench */
-    int size_given, threads_given, grid_given;
+    int first, last;         /* animate --frames A-B, last = -1: to the end */
+    int verbose, quiet;      /* animate */
+    int size_given, threads_given, time_given;
 } cli_options;
 
-/* Text listing the render options, for --help. */
-extern const char cli_render_options_help[];
+/* Help text of the options a mode takes. */
+void cli_print_options(cli_mode mode);
 
-/* Parses argv[first..argc). `extra` enables the bench-only flags. Prints one
- * error line and returns EXIT_USAGE on a bad flag or value; 0 when fine;
- * -1 when --help was asked for. */
-int cli_parse(int argc, char **argv, int first, int bench, const char *cmd, cli_options *o);
+/* Parses argv[first..argc). Prints one error line and returns EXIT_USAGE on a
+ * bad flag or value; 0 when fine; -1 when --help was asked for. */
+int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o);
 
-/* Loads the named files, checks the scene; prints one line on failure and
- * returns the exit status (0 when fine). */
+/* Loads the named files and the WAV, checks the scene; prints one line on
+ * failure and returns the exit status (0 when fine). */
 int cli_prepare(cli_options *o, const char *cmd);
 void cli_options_free(cli_options *o);
 

@@ -1,19 +1,20 @@
-/* render.c - `displace render`: one frame of the effect to a PNG. */
+/* render.c - `displace render`: one frame of the effect to a PNG. With the
+ * animation flags it renders the frame of `animate` at --time. */
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "anim.h"
 #include "commands.h"
-#include "options.h"
 
 int cmd_render(int argc, char **argv)
 {
     cli_options o;
-    int rc = cli_parse(argc, argv, 2, 0, "render", &o);
+    int rc = cli_parse(argc, argv, 2, CLI_RENDER, "render", &o);
     if (rc == -1) {
         printf("Usage: displace render [options] -o OUT.png\n\n"
                "Renders one frame of the displacement effect (SPEC.md) to an 8-bit RGB PNG.\n"
-               "The file is written atomically: it appears complete or not at all.\n\n%s",
-               cli_render_options_help);
+               "The file is written atomically: it appears complete or not at all.\n\n");
+        cli_print_options(CLI_RENDER);
         return 0;
     }
     if (rc) return rc;
@@ -25,19 +26,24 @@ int cmd_render(int argc, char **argv)
         cli_options_free(&o);
         return rc;
     }
+    dsp_scene scene;
+    cli_anim_scene(&o.anim, &o.scene, o.scene.time, &scene);
     int w, h;
-    dsp_scene_size(&o.scene, &w, &h);
+    dsp_scene_size(&scene, &w, &h);
     uint8_t *rgba = malloc((size_t)w * h * 4);
     dsp_renderer *r = NULL;
     dsp_result res = rgba ? dsp_renderer_create(&(dsp_renderer_desc){.threads = o.threads}, &r) : DSP_ERR_NOMEM;
-    if (res == DSP_OK) res = dsp_render(r, &o.scene, rgba);
+    if (res == DSP_OK) res = dsp_render(r, &scene, rgba);
     char err[512];
     if (res != DSP_OK) {
         fprintf(stderr, "displace render: %s\n", dsp_result_str(res));
         rc = EXIT_FAIL;
-    } else if (dsp_write_png(o.output, rgba, w, h, err, sizeof err) != DSP_OK) {
-        fprintf(stderr, "displace render: %s\n", err);
-        rc = EXIT_FAIL;
+    } else {
+        cli_anim_fade(&o.anim, scene.time, rgba, (size_t)w * h);
+        if (dsp_write_png(o.output, rgba, w, h, err, sizeof err) != DSP_OK) {
+            fprintf(stderr, "displace render: %s\n", err);
+            rc = EXIT_FAIL;
+        }
     }
     dsp_renderer_destroy(r);
     free(rgba);

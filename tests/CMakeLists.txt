@@ -18,3 +18,13 @@ dsp_test(test_images scenes.c)
 target_link_libraries(test_images PRIVATE ZLIB::ZLIB)
 dsp_test(test_reference reference.c scenes.c)
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:displace> ${DSP_SHARED_DATA})
+
+# The animation parameters live in the CLI (cli/anim.c).
+add_executable(test_anim test_anim.c ${CMAKE_SOURCE_DIR}/cli/anim.c)
+target_include_directories(test_anim PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_anim PRIVATE displace_static PkgConfig::SNDFILE)
+add_test(NAME test_anim COMMAND test_anim)
+add_executable(make_wav make_wav.c)
+target_link_libraries(make_wav PRIVATE m)
+add_test(NAME test_animate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.sh $<TARGET_FILE:displace>
+         $<TARGET_FILE:make_wav>)

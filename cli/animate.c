@@ -1,0 +1,304 @@
+/* animate.c - `displace animate`: frames k = 0 .. round(duration fps) - 1 at
+ * t = start + k / fps, each exactly `render --time t`, written as a PNG
+ * sequence (a pattern with %d, numbered by absolute frame index) or piped as
+ * raw RGBA to the ffmpeg program for .mp4 (H.264), .webm (VP9) and .gif.
+ *
+ * Interruption (SIGINT, SIGTERM) stops after the frame in progress: written
+ * PNG frames stay, a video is finalised shorter. A video is encoded to a
+ * temporary file renamed over the output only when ffmpeg succeeds; on any
+ * failure it is removed. ffmpeg runs in its own process group, so a Ctrl-C
+ * at the terminal reaches only us and cannot leave it half-written. */
+#include <errno.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "anim.h"
+#include "commands.h"
+
+extern char **environ;
+
+static volatile sig_atomic_t stop_signal;
+static void on_signal(int sig) { stop_signal = sig; }
+
+typedef enum out_kind { OUT_PNG, OUT_MP4, OUT_WEBM, OUT_GIF } out_kind;
+
+/* A frame pattern has exactly one %d conversion (flags and width allowed). */
+static int valid_pattern(const char *p)
+{
+    int conversions = 0;
+    for (const char *c = p; *c; c++) {
+        if (*c != '%') continue;
+        if (c[1] == '%') { c++; continue; }
+        c++;
+        while (*c == '0' || *c == '-') c++;
+        while (*c >= '0' && *c <= '9') c++;
+        if (*c != 'd') return 0;
+        conversions++;
+    }
+    return conversions == 1;
+}
+
+static int output_kind(const char *out, out_kind *kind)
+{
+    const char *dot = strrchr(out, '.');
+    if (strchr(out, '%')) {
+        *kind = OUT_PNG;
+        return valid_pattern(out) && dot && !strcasecmp(dot, ".png");
+    }
+    if (!dot) return 0;
+    if (!strcasecmp(dot, ".mp4")) *kind = OUT_MP4;
+    else if (!strcasecmp(dot, ".webm")) *kind = OUT_WEBM;
+    else if (!strcasecmp(dot, ".gif")) *kind = OUT_GIF;
+    else return 0;
+    return 1;
+}
+
+/* Creates the folders above a frame pattern's files, like mkdir -p. */
+static int make_parents(const char *path)
+{
+    char buf[4096];
+    if (strlen(path) >= sizeof buf) return -1;
+    strcpy(buf, path);
+    for (char *p = buf + 1; *p; p++) {
+        if (*p != '/') continue;
+        *p = 0;
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+        *p = '/';
+    }
+    return 0;
+}
+
+typedef struct encoder {
+    pid_t pid;
+    FILE *pipe;
+    char tmp[4096];
+} encoder;
+
+static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h, double fps)
+{
+    char size[32], rate[32];
+    snprintf(size, sizeof size, "%dx%d", w, h);
+    snprintf(rate, sizeof rate, "%g", fps);
+    snprintf(e->tmp, sizeof e->tmp, "%s.tmp.%ld", out, (long)getpid());
+    const char *argv[48];
+    int n = 0;
+    const char *head[] = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
+                          "rgba", "-s", size, "-framerate", rate, "-i", "pipe:0"};
+    for (size_t i = 0; i < sizeof head / sizeof *head; i++) argv[n++] = head[i];
+    if (kind == OUT_MP4) {
+        const char *a[] = {"-c:v", "libx264", "-preset", "veryfast", "-crf", "18", "-pix_fmt",
+                           "yuv420p", "-movflags", "+faststart", "-f", "mp4"};
+        for (size_t i = 0; i < sizeof a / sizeof *a; i++) argv[n++] = a[i];
+    } else if (kind == OUT_WEBM) {
+        const char *a[] = {"-c:v", "libvpx-vp9", "-b:v", "0", "-crf", "32", "-deadline", "realtime",
+                           "-cpu-used", "8", "-row-mt", "1", "-pix_fmt", "yuv420p", "-f", "webm"};
+        for (size_t i = 0; i < sizeof a / sizeof *a; i++) argv[n++] = a[i];
+    } else {
+        const char *a[] = {"-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse", "-loop", "0", "-f", "gif"};
+        for (size_t i = 0; i < sizeof a / sizeof *a; i++) argv[n++] = a[i];
+    }
+    argv[n++] = e->tmp;
+    argv[n] = NULL;
+
+    int fds[2];
+    if (pipe(fds) != 0) return -1;
+    posix_spawn_file_actions_t fa;
+    posix_spawnattr_t attr;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
+    posix_spawn_file_actions_addclose(&fa, fds[1]);
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setpgroup(&attr, 0);          /* own process group: no terminal SIGINT */
+    sigset_t none;
+    sigemptyset(&none);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
+    int err = posix_spawnp(&e->pid, "ffmpeg", &fa, &attr, (char *const *)argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
+    close(fds[0]);
+    if (err) {
+        close(fds[1]);
+        errno = err;
+        return -1;
+    }
+    e->pipe = fdopen(fds[1], "wb");
+    return e->pipe ? 0 : -1;
+}
+
+/* Closes the pipe and waits: 0 when ffmpeg finished well. */
+static int finish_ffmpeg(encoder *e)
+{
+    int status = 0;
+    if (e->pipe) fclose(e->pipe);
+    e->pipe = NULL;
+    while (waitpid(e->pid, &status, 0) < 0 && errno == EINTR) {}
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+}
+
+static void fmt_time(double s, char *buf, size_t n)
+{
+    long t = (long)(s + 0.5);
+    snprintf(buf, n, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void progress(long done, long total, double elapsed, long frame, int bar)
+{
+    double fps = elapsed > 0 ? (double)done / elapsed : 0;
+    char el[32], eta[32];
+    fmt_time(elapsed, el, sizeof el);
+    fmt_time(fps > 0 ? (double)(total - done) / fps : 0, eta, sizeof eta);
+    if (!bar) {
+        fprintf(stderr, "frame %ld (%ld/%ld) %.1f frames/s, %s elapsed, ETA %s\n", frame, done, total, fps, el, eta);
+        return;
+    }
+    enum { WIDTH = 30 };
+    char b[WIDTH + 1];
+    int fill = total ? (int)(WIDTH * done / total) : WIDTH;
+    for (int i = 0; i < WIDTH; i++) b[i] = i < fill ? '#' : '.';
+    b[WIDTH] = 0;
+    fprintf(stderr, "\r[%s] frame %ld/%ld  %.1f frames/s  %s elapsed  ETA %s ", b, done, total, fps, el, eta);
+}
+
+int cmd_animate(int argc, char **argv)
+{
+    cli_options o;
+    int rc = cli_parse(argc, argv, 2, CLI_ANIMATE, "animate", &o);
+    if (rc == -1) {
+        printf("Usage: displace animate [options] --duration S [--fps N] -o OUT\n\n"
+               "Renders the effect in motion: frame k is exactly `displace render --time t`\n"
+               "with t = start + k / fps and the same options.\n\n"
+               "  -o frames/%%04d.png      a PNG sequence, numbered by absolute frame index\n"
+               "  -o OUT.mp4|.webm|.gif   a video (H.264, VP9, GIF) encoded by the ffmpeg program\n"
+               "  --frames A-B            only frames A to B (inclusive; B may be left out),\n"
+               "                          identical to the same frames of a whole run\n"
+               "  -v, --verbose           a line per frame when stderr is not a terminal\n"
+               "  -q, --quiet             no progress bar\n\n"
+               "Ctrl-C stops after the current frame: PNG frames stay, a video is finalised shorter.\n\n");
+        cli_print_options(CLI_ANIMATE);
+        return 0;
+    }
+    if (rc) return rc;
+    out_kind kind;
+    if (!o.output) {
+        fprintf(stderr, "displace animate: -o is required (frames/%%04d.png, .mp4, .webm or .gif)\n");
+        return EXIT_USAGE;
+    }
+    if (!output_kind(o.output, &kind)) {
+        fprintf(stderr, "displace animate: -o %s: expected a frame pattern with one %%d ending in .png, "
+                        "or a .mp4, .webm or .gif file\n", o.output);
+        return EXIT_USAGE;
+    }
+    if (o.anim.duration == 0) {
+        fprintf(stderr, "displace animate: --duration is required\n");
+        return EXIT_USAGE;
+    }
+    long total = cli_anim_frames(&o.anim);
+    long first = o.first, last = o.last < 0 ? total - 1 : o.last;
+    if (first > last || last >= total) {
+        fprintf(stderr, "displace animate: --frames %ld-%ld: the animation has frames 0-%ld\n", first, last, total - 1);
+        return EXIT_USAGE;
+    }
+    int w, h;
+    dsp_scene_size(&o.scene, &w, &h);
+    if ((kind == OUT_MP4 || kind == OUT_WEBM) && (w % 2 || h % 2)) {
+        fprintf(stderr, "displace animate: --size %dx%d: H.264 and VP9 (yuv420p) need even sides\n", w, h);
+        return EXIT_USAGE;
+    }
+    if ((rc = cli_prepare(&o, "animate"))) {
+        cli_options_free(&o);
+        return rc;
+    }
+    uint8_t *rgba = malloc((size_t)w * h * 4);
+    dsp_renderer *r = NULL;
+    if (!rgba || dsp_renderer_create(&(dsp_renderer_desc){.threads = o.threads}, &r) != DSP_OK) {
+        fprintf(stderr, "displace animate: out of memory\n");
+        free(rgba);
+        cli_options_free(&o);
+        return EXIT_FAIL;
+    }
+    encoder enc = {0};
+    if (kind == OUT_PNG && make_parents(o.output) != 0) {
+        fprintf(stderr, "displace animate: %s: cannot create its folder: %s\n", o.output, strerror(errno));
+        rc = EXIT_FAIL;
+    } else if (kind != OUT_PNG && start_ffmpeg(&enc, kind, o.output, w, h, o.anim.fps) != 0) {
+        fprintf(stderr, "displace animate: cannot run ffmpeg (%s): install it (apt-get install ffmpeg), "
+                        "or write PNG frames with -o frames/%%04d.png\n", strerror(errno));
+        rc = EXIT_FAIL;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    int bar = !o.quiet && isatty(2), lines = !bar && o.verbose;
+    double t0 = now_s();
+    long done = 0, count = last - first + 1;
+    char err[512];
+    for (long k = first; !rc && k <= last && !stop_signal; k++) {
+        dsp_scene scene;
+        float t = cli_anim_time(&o.anim, k);
+        cli_anim_scene(&o.anim, &o.scene, t, &scene);
+        dsp_result res = dsp_render(r, &scene, rgba);
+        if (res != DSP_OK) {
+            fprintf(stderr, "%sdisplace animate: frame %ld: %s\n", bar ? "\n" : "", k, dsp_result_str(res));
+            rc = EXIT_FAIL;
+            break;
+        }
+        cli_anim_fade(&o.anim, t, rgba, (size_t)w * h);
+        if (kind == OUT_PNG) {
+            char path[4096];
+            snprintf(path, sizeof path, o.output, (int)k);
+            if (dsp_write_png(path, rgba, w, h, err, sizeof err) != DSP_OK) {
+                fprintf(stderr, "%sdisplace animate: %s\n", bar ? "\n" : "", err);
+                rc = EXIT_FAIL;
+            }
+        } else if (fwrite(rgba, 4, (size_t)w * h, enc.pipe) != (size_t)w * h) {
+            fprintf(stderr, "%sdisplace animate: ffmpeg stopped taking frames\n", bar ? "\n" : "");
+            rc = EXIT_FAIL;
+        }
+        if (!rc) done++;
+        if (bar || lines) progress(done, count, now_s() - t0, k, bar);
+    }
+    if (bar) fputc('\n', stderr);
+    if (kind != OUT_PNG && enc.pid) {
+        int ok = finish_ffmpeg(&enc) == 0 && done > 0 && !rc;
+        if (ok && rename(enc.tmp, o.output) != 0) {
+            fprintf(stderr, "displace animate: %s: %s\n", o.output, strerror(errno));
+            ok = 0;
+            rc = EXIT_FAIL;
+        }
+        if (!ok) {
+            unlink(enc.tmp);
+            if (!rc) {
+                fprintf(stderr, "displace animate: %s: ffmpeg failed, nothing written\n", o.output);
+                rc = EXIT_FAIL;
+            }
+        }
+    }
+    if (stop_signal && !rc) {
+        fprintf(stderr, "displace animate: interrupted after %ld of %ld frames%s\n", done, count,
+                kind == OUT_PNG ? "" : done ? " (video finalised)" : " (no video written)");
+        rc = 128 + stop_signal;
+    }
+    dsp_renderer_destroy(r);
+    free(rgba);
+    cli_options_free(&o);
+    return rc;
+}
