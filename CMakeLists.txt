@@ -33,7 +33,8 @@ set(DSP_SOURCES
   src/bin/bin.c
   src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
-  src/output/png_write.c
+  src/output/atomic.c src/output/png_write.c
+  src/mesh/mesh_load.c src/mesh/subdiv.c
   src/scene.c src/kernels.c src/render.c)
 
 add_library(displace_objects OBJECT ${DSP_SOURCES})

@@ -80,6 +80,40 @@ dsp_result dsp_write_png(const char *path, const uint8_t *rgba, int width, int h
 
 typedef struct dsp_vec3 { float x, y, z; } dsp_vec3;
 
+/* ---- meshes (SPEC 9) ------------------------------------------------------ */
+
+/* An indexed triangle mesh; all arrays owned by the mesh (dsp_mesh_free). */
+typedef struct dsp_mesh {
+    uint32_t nverts, ntris;
+    float *pos;       /* 3 per vertex */
+    float *nrm;       /* 3 per vertex */
+    float *uv;        /* 2 per vertex, v downwards (row 0 of an image at v = 0); NULL: none */
+    uint32_t *idx;    /* 3 per triangle, counter-clockwise seen from outside */
+} dsp_mesh;
+
+/* Limits: a loaded mesh, and the triangles subdivision may make. */
+#define DSP_MAX_MESH_TRIANGLES (64u * 1024u * 1024u)
+#define DSP_MAX_SUBDIV 8
+
+/* Loads Wavefront OBJ, PLY (ASCII, binary) or glTF 2.0 (.gltf, .glb) through
+ * assimp: polygons triangulated, node transforms applied, identical vertices
+ * welded, missing normals computed (area-weighted). */
+dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t err_size);
+void dsp_mesh_free(dsp_mesh *m);
+
+/* SPEC 9: `levels` uniform subdivisions (x4 triangles each), then every
+ * vertex moved along its normalised interpolated normal by
+ * strength * (h(u, v) - midlevel), h bilinear with wrapping; normals of the
+ * result area-weighted. Vertices at the same position move together (UV or
+ * normal seams do not open cracks). Needs uv. */
+dsp_result dsp_mesh_displace(const dsp_mesh *in, int levels, const dsp_image *height, float strength,
+                             float midlevel, dsp_mesh *out, char *err, size_t err_size);
+
+/* Writes OBJ, binary PLY, binary STL or glTF 2.0 binary (.glb), chosen by
+ * the name's extension, atomically. Indexed where the format allows, with
+ * normals and uv (not in STL). */
+dsp_result dsp_mesh_write(const char *path, const dsp_mesh *m, char *err, size_t err_size);
+
 typedef enum dsp_background {
     DSP_BACKGROUND_DEFAULT = 0,  /* the colour (0.06, 0.06, 0.08) */
     DSP_BACKGROUND_COLOR,        /* background_color */
@@ -108,6 +142,8 @@ typedef struct dsp_scene {
     float alpha_cutoff;                      /* default 0, in [0, 1] */
 
     int grid_x, grid_y;           /* 0 = the height map's width / height */
+    const dsp_mesh *mesh;         /* instead of the quad: a mesh with uv (SPEC 9), */
+    int subdiv;                   /* subdivided this many times, then displaced */
 
     bool has_eye;  dsp_vec3 eye;  /* default eye(t) of SPEC 4 */
     dsp_vec3 target;              /* default origin */

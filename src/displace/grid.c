@@ -66,33 +66,52 @@ static float height_at(const dsp_image *img, float u, float v)
     return top + (bot - top) * fy;
 }
 
+void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, float *h)
+{
+    float v = (float)j / (float)(ny - 1);
+    for (int i = 0; i < nx; i++) h[i] = height_at(height, (float)i / (float)(nx - 1), v);
+}
+
+void dsp__grid_normal_row(int nx, int ny, float aspect, int j, const float *z_up, const float *z,
+                          const float *z_down, float *ox, float *oy, float *oz, int stride)
+{
+    /* T = P(i+1, j) - P(i-1, j), B = P(i, j-1) - P(i, j+1), clamped at the
+     * border (one-sided there); x and y of the quad are analytic. */
+    int ju = j > 0 ? j - 1 : j, jd = j + 1 < ny ? j + 1 : j;
+    float by = (aspect - 2.0f * aspect * ((float)ju / (float)(ny - 1))) -
+               (aspect - 2.0f * aspect * ((float)jd / (float)(ny - 1)));
+    for (int i = 0; i < nx; i++) {
+        int l = i > 0 ? i - 1 : i, r = i + 1 < nx ? i + 1 : i;
+        float tx = (2.0f * ((float)r / (float)(nx - 1)) - 1.0f) - (2.0f * ((float)l / (float)(nx - 1)) - 1.0f);
+        vec3 n = v3_normalize(v3_cross(v3(tx, 0.0f, z[r] - z[l]), v3(0.0f, by, z_up[i] - z_down[i])));
+        ox[(size_t)i * stride] = n.x;
+        oy[(size_t)i * stride] = n.y;
+        oz[(size_t)i * stride] = n.z;
+    }
+}
+
 void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1)
 {
     float a = g->aspect, k = g->strength;
-    for (int j = row0; j < row1; j++)
+    for (int j = row0; j < row1; j++) {
+        float *pz = g->pos[2] + (size_t)j * g->nx;
+        dsp__grid_height_row(height, g->nx, g->ny, j, pz);
         for (int i = 0; i < g->nx; i++) {
             int n = j * g->nx + i;
-            float u = g->uv[0][n], v = g->uv[1][n];
-            g->pos[0][n] = 2.0f * u - 1.0f;
-            g->pos[1][n] = a - 2.0f * a * v;
-            g->pos[2][n] = k * (height_at(height, u, v) - g->midlevel);
+            g->pos[0][n] = 2.0f * g->uv[0][n] - 1.0f;
+            g->pos[1][n] = a - 2.0f * a * g->uv[1][n];
+            pz[i] = k * (pz[i] - g->midlevel);
         }
+    }
 }
 
 void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1)
 {
-    const float *px = g->pos[0], *py = g->pos[1], *pz = g->pos[2];
-    int nx = g->nx;
+    const size_t nx = (size_t)g->nx;
+    const float *z = g->pos[2];
     for (int j = row0; j < row1; j++) {
-        int up = (j > 0 ? j - 1 : j) * nx, dn = (j + 1 < g->ny ? j + 1 : j) * nx;
-        for (int i = 0; i < nx; i++) {
-            int l = j * nx + (i > 0 ? i - 1 : i), r = j * nx + (i + 1 < nx ? i + 1 : i);
-            vec3 t = v3(px[r] - px[l], py[r] - py[l], pz[r] - pz[l]);
-            vec3 b = v3(px[up + i] - px[dn + i], py[up + i] - py[dn + i], pz[up + i] - pz[dn + i]);
-            vec3 n = v3_normalize(v3_cross(t, b));
-            g->nrm[0][j * nx + i] = n.x;
-            g->nrm[1][j * nx + i] = n.y;
-            g->nrm[2][j * nx + i] = n.z;
-        }
+        int ju = j > 0 ? j - 1 : j, jd = j + 1 < g->ny ? j + 1 : j;
+        dsp__grid_normal_row(g->nx, g->ny, g->aspect, j, z + ju * nx, z + j * nx, z + jd * nx,
+                             g->nrm[0] + j * nx, g->nrm[1] + j * nx, g->nrm[2] + j * nx, 1);
     }
 }

@@ -1,16 +1,10 @@
-/* png_write.c - dsp_write_png(): 8-bit RGB PNG through libpng, written to a
- * temporary file beside the target and renamed over it only when complete,
- * so a failed or interrupted write never leaves a half-written output. */
-#include <errno.h>
+/* png_write.c - dsp_write_png(): 8-bit RGB PNG through libpng, written
+ * atomically (atomic.h). */
 #include <png.h>
 #include <setjmp.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include "core/error.h"
+#include "output/atomic.h"
 
 static void on_error(png_structp png, png_const_charp msg)
 {
@@ -61,32 +55,8 @@ dsp_result dsp_write_png(const char *path, const uint8_t *rgba, int w, int h, ch
 {
     if (!path || !rgba || w < 1 || h < 1)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "write PNG: invalid arguments");
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 16);
-    if (!tmp) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
-    snprintf(tmp, len + 16, "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        dsp_result r = dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
-        free(tmp);
-        return r;
-    }
-    /* mkstemp makes the file 0600; give it the mode a plain fopen would. */
-    mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
-    FILE *fp = fdopen(fd, "wb");
-    errno = 0;
-    int ok = fp && encode(fp, rgba, w, h) == 0 && fflush(fp) == 0;
-    int saved = errno;
-    if (fp ? fclose(fp) != 0 : close(fd) != 0) ok = 0;
-    if (ok && rename(tmp, path) != 0) { ok = 0; saved = errno; }
-    if (!ok) {
-        unlink(tmp);
-        free(tmp);
-        return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", path,
-                         saved ? strerror(saved) : "write failed");
-    }
-    free(tmp);
-    return DSP_OK;
+    dsp__atomic a;
+    dsp_result r = dsp__atomic_open(&a, path, err, n);
+    if (r != DSP_OK) return r;
+    return dsp__atomic_close(&a, encode(a.f, rgba, w, h) == 0, err, n);
 }

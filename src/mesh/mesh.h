@@ -1,0 +1,23 @@
+/* mesh.h - internals shared by the mesh files: allocation, position groups
+ * (vertices at exactly the same position), area-weighted normals. */
+#ifndef DSP_MESH_H
+#define DSP_MESH_H
+
+#include <math.h>
+#include <stdio.h>
+
+#include "core/error.h"
+
+/* Allocates nverts / ntris (uv when with_uv); 0 when too big or no memory. */
+int dsp__mesh_alloc(dsp_mesh *m, uint64_t nverts, uint64_t ntris, int with_uv);
+
+/* group[v] = the lowest-numbered vertex at the same position as v. NULL
+ * when out of memory. */
+uint32_t *dsp__position_groups(const dsp_mesh *m);
+
+/* Normals as the normalised, area-weighted sums of the adjacent face
+ * normals, summed over position groups (so seams shade alike). Returns 0 when
+ * out of memory. */
+int dsp__mesh_normals(dsp_mesh *m);
+
+#endif

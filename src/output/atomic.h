@@ -1,0 +1,23 @@
+/* atomic.h - outputs written to a temporary file beside the target and
+ * renamed over it only when complete, so a failed or interrupted write never
+ * leaves a partial or truncated file. */
+#ifndef DSP_ATOMIC_H
+#define DSP_ATOMIC_H
+
+#include <stdio.h>
+
+#include "core/error.h"
+
+typedef struct dsp__atomic {
+    FILE *f;
+    char *tmp;
+    const char *path;
+} dsp__atomic;
+
+/* Opens the temporary file; on failure writes the message. */
+dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t n);
+/* ok: flush, close and rename; else close and remove. Returns DSP_OK only
+ * when the file is in place. */
+dsp_result dsp__atomic_close(dsp__atomic *a, int ok, char *err, size_t n);
+
+#endif
