@@ -21,20 +21,25 @@ find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+find_package(meshoptimizer REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
 set(DSP_SOURCES
   src/core/error.c src/core/mathx.c src/core/pool.c
-  src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c
+  src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/exr.c
   src/assets/builtin.c
   src/displace/grid.c
   src/vertex/vertex.c src/vertex/vertex_stage.c
   src/bin/bin.c
   src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
-  src/output/atomic.c src/output/png_write.c
-  src/mesh/mesh_load.c src/mesh/subdiv.c
+  src/output/atomic.c src/output/png_write.c src/output/mesh_write.c
+  src/mesh/mesh_load.c src/mesh/subdiv.c src/bake/bake.c
   src/scene.c src/kernels.c src/render.c)
 
 add_library(displace_objects OBJECT ${DSP_SOURCES})
@@ -44,7 +49,8 @@ target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma)
 target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
 foreach(obj displace_objects displace_avx2)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS})
+  target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS}
+                             ${ASSIMP_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS} ${OPENEXR_INCLUDE_DIRS})
 endforeach()
 
 set(DSP_OBJECTS $<TARGET_OBJECTS:displace_objects> $<TARGET_OBJECTS:displace_avx2>)
@@ -53,13 +59,14 @@ add_library(displace_shared SHARED ${DSP_OBJECTS})
 foreach(lib displace_static displace_shared)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME displace)
   target_include_directories(${lib} PUBLIC include)
-  target_link_libraries(${lib} PUBLIC PNG::PNG JPEG::JPEG Threads::Threads m)
+  target_link_libraries(${lib} PUBLIC PNG::PNG JPEG::JPEG PkgConfig::ASSIMP PkgConfig::TIFF PkgConfig::OPENEXR
+                        meshoptimizer::meshoptimizer
+                        Threads::Threads m)
 endforeach()
 set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-add_executable(displace cli/main.c cli/options.c cli/anim.c cli/render.c cli/animate.c cli/bench.c)
+add_executable(displace cli/main.c cli/options.c cli/anim.c cli/render.c cli/animate.c cli/bake.c cli/bench.c)
 target_link_libraries(displace PRIVATE displace_static PkgConfig::SNDFILE)
 
 enable_testing()

@@ -6,5 +6,6 @@
 int cmd_render(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_animate(int argc, char **argv);
+int cmd_bake(int argc, char **argv);
 
 #endif

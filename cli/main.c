@@ -15,6 +15,8 @@ static void usage(FILE *out)
             "  displace render [options] -o OUT.png   render one frame to a PNG\n"
             "  displace animate [options] --duration S -o OUT\n"
             "                                         frames or a video (.mp4 .webm .gif)\n"
+            "  displace bake [options] -o OUT.obj|.ply|.stl|.glb\n"
+            "                                         the displaced surface as a mesh\n"
             "  displace bench [options]               time the renderer (ms/frame, frames/s)\n"
             "  displace --help | --version\n\n"
             "Run 'displace COMMAND --help' for the options of a command.\n"
@@ -40,6 +42,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "render")) return cmd_render(argc, argv);
     if (!strcmp(cmd, "bench")) return cmd_bench(argc, argv);
     if (!strcmp(cmd, "animate")) return cmd_animate(argc, argv);
+    if (!strcmp(cmd, "bake")) return cmd_bake(argc, argv);
     fprintf(stderr, "displace: unknown command \"%s\" (see displace --help)\n", cmd);
     return 2;
 }

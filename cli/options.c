@@ -37,7 +37,11 @@ static const char scene_help[] =
     "  --near N  --far F      clip planes, 0 < N < F (default 0.1, 16)\n"
     "Output:\n"
     "  --size WxH             pixels, up to 16384 a side (default 1280x720)\n"
-    "  --threads N            worker threads (default: all online CPUs)\n";
+    "  --threads N            worker threads (default: all online CPUs)\n"
+    "Meshes (SPEC 9):\n"
+    "  --mesh FILE            draw an OBJ, PLY or glTF mesh with uv instead of the quad\n"
+    "  --subdiv L             subdivide it L times (x4 triangles each) before displacing (default 0)\n"
+    "  --height-range LO,HI   map height values LO..HI to 0..1 (float TIFF/EXR: default their min..max)\n";
 
 static const char anim_help[] =
     "Animation (frame k is at time t = start + k / fps):\n"
@@ -144,17 +148,21 @@ typedef struct flag_info { const char *name; unsigned modes; int takes_value; } 
 #define M_R (1u << CLI_RENDER)
 #define M_A (1u << CLI_ANIMATE)
 #define M_B (1u << CLI_BENCH)
+#define M_K (1u << CLI_BAKE)
 #define M_ALL (M_R | M_A | M_B)
 static const flag_info flags[] = {
-    {"--height", M_ALL, 1}, {"--logo", M_ALL, 1}, {"--env", M_ALL, 1}, {"--background", M_ALL, 1},
-    {"--size", M_ALL, 1}, {"--grid", M_ALL, 1}, {"--strength", M_ALL, 1}, {"--midlevel", M_ALL, 1},
+    {"--height", M_ALL | M_K, 1}, {"--logo", M_ALL | M_K, 1}, {"--env", M_ALL, 1}, {"--background", M_ALL, 1},
+    {"--size", M_ALL, 1}, {"--grid", M_ALL | M_K, 1}, {"--strength", M_ALL | M_K, 1},
+    {"--midlevel", M_ALL | M_K, 1}, {"--mesh", M_ALL | M_K, 1}, {"--subdiv", M_ALL | M_K, 1},
+    {"--height-range", M_ALL | M_K, 1}, {"--base", M_K, 1}, {"--max-error", M_K, 1}, {"--max-triangles", M_K, 1},
     {"--material", M_ALL, 1}, {"--fresnel", M_ALL, 1}, {"--cutoff", M_ALL, 1}, {"--eye", M_ALL, 1},
     {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
     {"--far", M_ALL, 1}, {"--time", M_R | M_B, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
-    {"--threads", M_ALL, 1}, {"-o", M_R | M_A, 1}, {"--output", M_R | M_A, 1}, {"--frames", M_A | M_B, 1},
+    {"--threads", M_ALL, 1}, {"-o", M_R | M_A | M_K, 1}, {"--output", M_R | M_A | M_K, 1},
+    {"--frames", M_A | M_B, 1},
     {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A, 1},
     {"--pulse", M_R | M_A, 1}, {"--pulse-audio", M_R | M_A, 1}, {"--fade", M_R | M_A, 0},
-    {"-v", M_A, 0}, {"--verbose", M_A, 0}, {"-q", M_A, 0}, {"--quiet", M_A, 0},
+    {"-v", M_A | M_K, 0}, {"--verbose", M_A | M_K, 0}, {"-q", M_A | M_K, 0}, {"--quiet", M_A | M_K, 0},
 };
 
 int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o)
@@ -199,6 +207,18 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
         else if (!strcmp(flag, "--logo")) o->logo_path = val;
         else if (!strcmp(flag, "--env")) o->env_path = val;
         else if (!strcmp(flag, "--pulse-audio")) o->anim.pulse_audio = val;
+        else if (!strcmp(flag, "--mesh")) o->mesh_path = val;
+        else if (!strcmp(flag, "--subdiv")) {
+            if (!parse_int(val, &s->subdiv, 0, DSP_MAX_SUBDIV)) return bad(cmd, flag, "expected a level 0 .. 8", val);
+        } else if (!strcmp(flag, "--max-triangles")) {
+            int t;
+            if (!parse_int(val, &t, 1, 2000000000)) return bad(cmd, flag, "expected a count >= 1", val);
+            o->bake.max_triangles = (uint32_t)t;
+        } else if (!strcmp(flag, "--height-range")) {
+            if (!parse_floats(val, o->height_range, 2) || !(o->height_range[1] > o->height_range[0]))
+                return bad(cmd, flag, "expected LO,HI with LO < HI", val);
+            o->has_height_range = 1;
+        }
         else if (!strcmp(flag, "-o") || !strcmp(flag, "--output")) o->output = val;
         else if (!strcmp(flag, "--background")) {
             o->background_path = NULL;
@@ -212,8 +232,10 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
                 return bad(cmd, flag, "expected WxH, each 1 .. 16384", val);
             o->size_given = 1;
         } else if (!strcmp(flag, "--grid")) {
-            if (!parse_dims(val, &s->grid_x, &s->grid_y, DSP_MAX_GRID_SIDE) || s->grid_x < 2 || s->grid_y < 2)
-                return bad(cmd, flag, "expected NXxNY, each 2 .. 4096", val);
+            int max = mode == CLI_BAKE ? DSP_MAX_BAKE_GRID_SIDE : DSP_MAX_GRID_SIDE;
+            if (!parse_dims(val, &s->grid_x, &s->grid_y, max) || s->grid_x < 2 || s->grid_y < 2)
+                return bad(cmd, flag, mode == CLI_BAKE ? "expected NXxNY, each 2 .. 16384" : "expected NXxNY, each 2 .. 4096",
+                           val);
         } else if (!strcmp(flag, "--threads")) {
             if (!parse_int(val, &o->threads, 1, 256)) return bad(cmd, flag, "expected an integer 1 .. 256", val);
             o->threads_given = 1;
@@ -269,6 +291,12 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             } else if (!strcmp(flag, "--fps")) {
                 if (!(f[0] >= 1.0f && f[0] <= 240.0f)) return bad(cmd, flag, "must be in [1, 240]", val);
                 o->anim.fps = f[0];
+            } else if (!strcmp(flag, "--base")) {
+                if (!(f[0] > 0.0f && f[0] <= 1e6f)) return bad(cmd, flag, "must be > 0", val);
+                o->bake.base = f[0];
+            } else if (!strcmp(flag, "--max-error")) {
+                if (!(f[0] > 0.0f && f[0] <= 1.0f)) return bad(cmd, flag, "must be in (0, 1]", val);
+                o->bake.max_error = f[0];
             } else if (!strcmp(flag, "--pulse")) {
                 if (!(f[0] > 0.0f && f[0] <= 1000.0f)) return bad(cmd, flag, "must be in (0, 1000] beats per minute", val);
                 o->anim.pulse_bpm = f[0];
@@ -286,6 +314,10 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
         return EXIT_USAGE;
     }
     if (mode == CLI_RENDER && !o->time_given) s->time = (float)a->start;
+    if (o->mesh_path && o->bake.base > 0) {
+        fprintf(stderr, "displace %s: --base closes a grid bake; a mesh is already a closed or open surface\n", cmd);
+        return EXIT_USAGE;
+    }
     return 0;
 }
 
@@ -311,6 +343,20 @@ int cli_prepare(cli_options *o, const char *cmd)
         (rc = load(o->background_path, &o->background, &o->scene.background_image, cmd)))
         return rc;
     char err[512];
+    if (o->mesh_path) {
+        if (dsp_mesh_load(o->mesh_path, &o->mesh, err, sizeof err) != DSP_OK) {
+            fprintf(stderr, "displace %s: %s\n", cmd, err);
+            return EXIT_FAIL;
+        }
+        if (!o->mesh.uv) {
+            fprintf(stderr, "displace %s: %s: the mesh has no texture coordinates (uv) to displace by\n", cmd,
+                    o->mesh_path);
+            return EXIT_FAIL;
+        }
+        o->scene.mesh = &o->mesh;
+    }
+    if (o->scene.height_map) dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
+    if (o->mode == CLI_BAKE) return 0;   /* bake checks its own, larger, limits */
     if (dsp_scene_check(&o->scene, err, sizeof err) != DSP_OK) {
         fprintf(stderr, "displace %s: %s\n", cmd, err);
         return EXIT_USAGE;
@@ -321,6 +367,7 @@ int cli_prepare(cli_options *o, const char *cmd)
 void cli_options_free(cli_options *o)
 {
     free(o->anim.envelope);
+    dsp_mesh_free(&o->mesh);
     dsp_image_free(&o->height);
     dsp_image_free(&o->logo);
     dsp_image_free(&o->env);

@@ -8,7 +8,7 @@
 
 enum { EXIT_USAGE = 2, EXIT_FAIL = 1 };
 
-typedef enum cli_mode { CLI_RENDER, CLI_ANIMATE, CLI_BENCH } cli_mode;
+typedef enum cli_mode { CLI_RENDER, CLI_ANIMATE, CLI_BENCH, CLI_BAKE } cli_mode;
 
 /* What changes with time (anim.c). */
 typedef struct cli_anim {
@@ -29,13 +29,17 @@ typedef struct cli_options {
     cli_mode mode;
     dsp_scene scene;
     cli_anim anim;
-    const char *height_path, *logo_path, *env_path, *background_path, *output;
+    const char *height_path, *logo_path, *env_path, *background_path, *output, *mesh_path;
     dsp_image height, logo, env, background;
+    dsp_mesh mesh;
+    int has_height_range;
+    float height_range[2];   /* --height-range LO,HI */
+    dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles */
     int threads;             /* 0 = all online CPUs */
     int frames;              /* bench: frames per case, 0 = default */
     int json;                /* bench */
     int first, last;         /* animate --frames A-B, last = -1: to the end */
-    int verbose, quiet;      /* animate */
+    int verbose, quiet;      /* animate, bake */
     int size_given, threads_given, time_given;
 } cli_options;
 

@@ -59,17 +59,21 @@ const char *dsp_result_str(dsp_result r);
  * normalised to [0,1]; Radiance .hdr may exceed 1). */
 typedef struct dsp_image {
     int width, height;
-    float *rgba;   /* width * height * 4 floats */
+    float *rgba;          /* width * height * 4 floats */
+    bool float_samples;   /* decoded from float samples (TIFF float, OpenEXR): not yet in [0, 1] */
 } dsp_image;
 
-/* Loads PNG (any colour type, 8/16 bit), JPEG or Radiance .hdr, told by the
- * file's signature. On failure *out is zeroed and, when err is not NULL, a
+/* Loads PNG (any colour type, 8/16 bit), JPEG, Radiance .hdr, TIFF (8/16-bit
+ * or float) or OpenEXR (scanline), told by the file's signature. On failure *out is zeroed and, when err is not NULL, a
  * one-line message naming the file is written to err. */
 dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size);
 /* Same, from memory; `name` is used in messages only. */
 dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name,
                                  dsp_image *out, char *err, size_t err_size);
 void dsp_image_free(dsp_image *img);
+/* Maps RGB values range[0] .. range[1] to 0 .. 1; with range NULL, a float
+ * image is mapped from its own min .. max (others are left alone). */
+void dsp_image_normalize(dsp_image *img, const float range[2]);
 
 /* Writes an RGBA8 buffer as an opaque 8-bit RGB PNG, atomically: a temporary
  * file in the same folder is renamed over `path` only once complete. */
@@ -108,6 +112,12 @@ void dsp_mesh_free(dsp_mesh *m);
  * normal seams do not open cracks). Needs uv. */
 dsp_result dsp_mesh_displace(const dsp_mesh *in, int levels, const dsp_image *height, float strength,
                              float midlevel, dsp_mesh *out, char *err, size_t err_size);
+
+/* Simplifies m in place with meshoptimizer (borders locked) to at most
+ * max_triangles (0: no count) and an error of max_error in world units (0:
+ * none); *error gets meshoptimizer's estimate of the error reached. */
+dsp_result dsp_mesh_simplify(dsp_mesh *m, uint32_t max_triangles, float max_error, double *error,
+                             char *err, size_t err_size);
 
 /* Writes OBJ, binary PLY, binary STL or glTF 2.0 binary (.glb), chosen by
  * the name's extension, atomically. Indexed where the format allows, with
@@ -165,6 +175,35 @@ void dsp_scene_size(const dsp_scene *scene, int *width, int *height);
 
 /* Validates every field; on failure writes one line naming the field. */
 dsp_result dsp_scene_check(const dsp_scene *scene, char *err, size_t err_size);
+
+/* ---- baking the displaced grid to a mesh file ------------------------------ */
+
+#define DSP_MAX_BAKE_GRID_SIDE 16384
+/* Simplification keeps the whole grid in memory: its limit. */
+#define DSP_MAX_SIMPLIFY_GRID_SIDE 4096
+
+typedef struct dsp_bake_desc {
+    float base;              /* > 0: a solid: walls and a flat bottom this far below the lowest point */
+    float max_error;         /* > 0: simplify to this vertical error, as a fraction of the [0, 1]
+                                height scale (before strength), like hmm */
+    uint32_t max_triangles;  /* > 0: simplify to at most this many triangles (the top surface) */
+    void (*progress)(void *user, double fraction);   /* optional */
+    void *user;
+} dsp_bake_desc;
+
+typedef struct dsp_bake_stats {
+    uint64_t vertices, triangles;
+    int simplified;
+    double max_error;        /* measured against the dense grid, in height-scale units */
+} dsp_bake_stats;
+
+/* Writes the displaced grid of `scene` (height map, grid, strength,
+ * midlevel, logo aspect; SPEC 3 positions and normals, uv) to path: OBJ,
+ * binary PLY, binary STL or .glb by its extension, atomically. Without
+ * simplification the grid is streamed row by row (memory does not grow with
+ * the grid). */
+dsp_result dsp_bake_grid(const dsp_scene *scene, const dsp_bake_desc *desc, const char *path,
+                         dsp_bake_stats *stats, char *err, size_t err_size);
 
 /* ---- the renderer -------------------------------------------------------- */
 

@@ -51,6 +51,9 @@ typedef struct dsp__grid {
     /* what the displaced positions were computed from */
     const dsp_image *height;
     float aspect, strength, midlevel;
+    const dsp_mesh *mesh;          /* SPEC 9 instead of the quad, subdivided `subdiv` times */
+    int subdiv;
+    unsigned uv_version;           /* changes whenever uv or triangles change */
 } dsp__grid;
 
 /* A vertex as the rasterizer reads it: one 64-byte cache line, where the
@@ -226,6 +229,11 @@ static inline void dsp__tri_verts(const dsp__verts *v, const uint32_t *idx, cons
 /* displace/grid.c */
 int dsp__grid_reserve(dsp__grid *g, int nx, int ny);
 void dsp__grid_free(dsp__grid *g);
+/* The displaced mesh (SPEC 9) in place of the quad, fitted into the unit
+ * sphere the camera defaults frame (by the bounds of the undisplaced mesh,
+ * so an animated strength does not move it). */
+dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const dsp_image *height,
+                              float strength, float midlevel);
 /* Heights and positions of rows [row0, row1). */
 void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1);
 /* Normals of rows [row0, row1), once all positions are in place. */

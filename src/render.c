@@ -22,7 +22,7 @@ struct dsp_renderer {
     dsp__mask mask;                /* of the last logo */
     uint8_t *tri_class;            /* per triangle, for the grid, logo and cutoff: */
     uint32_t class_cap;
-    int class_nx, class_ny;
+    unsigned class_uv_version;
     float class_cutoff;
     const dsp_image *class_logo;
     const dsp__kernels *kernels;
@@ -191,8 +191,15 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     double t0 = now_ms();
     dsp__grid *g = &r->grid;
     float aspect = (float)v.logo->height / (float)v.logo->width;
-    if (g->nx != v.grid_x || g->ny != v.grid_y || g->height != v.height || g->aspect != aspect ||
-        g->strength != v.strength || g->midlevel != s->midlevel) {
+    if (s->mesh) {
+        if (g->mesh != s->mesh || g->subdiv != s->subdiv || g->height != v.height || g->strength != v.strength ||
+            g->midlevel != s->midlevel) {
+            dsp_result e = dsp__grid_set_mesh(g, s->mesh, s->subdiv, v.height, v.strength, s->midlevel);
+            if (e != DSP_OK) return e;
+            if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
+        }
+    } else if (g->mesh || g->nx != v.grid_x || g->ny != v.grid_y || g->height != v.height || g->aspect != aspect ||
+               g->strength != v.strength || g->midlevel != s->midlevel) {
         if (!dsp__grid_reserve(g, v.grid_x, v.grid_y) || !dsp__verts_reserve(&r->verts, g->nverts))
             return DSP_ERR_NOMEM;
         g->aspect = aspect;
@@ -206,17 +213,16 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     }
     /* Mask classes change with the texture coordinates, logo and cutoff,
      * not with the animation. */
-    if (r->class_nx != g->nx || r->class_ny != g->ny || r->class_logo != v.logo ||
-        r->class_cutoff != s->alpha_cutoff) {
+    if (r->class_uv_version != g->uv_version || r->class_logo != v.logo || r->class_cutoff != s->alpha_cutoff) {
         if (r->class_cap < g->ntris) {
             free(r->tri_class);
             r->class_cap = 0;
-            r->class_nx = 0;
+            r->class_uv_version = 0;
             if (!(r->tri_class = malloc(g->ntris))) return DSP_ERR_NOMEM;
             r->class_cap = g->ntris;
         }
         dsp__pool_run(r->pool, task_classify, &c, (int)((g->ntris + 4095) / 4096));
-        r->class_nx = g->nx; r->class_ny = g->ny;
+        r->class_uv_version = g->uv_version;
         r->class_logo = v.logo; r->class_cutoff = s->alpha_cutoff;
     }
     f.tri_class = r->tri_class;

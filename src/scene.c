@@ -19,7 +19,11 @@ void dsp_scene_size(const dsp_scene *s, int *w, int *h)
 void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
 {
     r->height = s->height_map ? s->height_map : dsp_builtin_height();
-    r->logo = s->logo ? s->logo : dsp_builtin_logo();
+    /* The built-in logo's disc would cut holes into a mesh: a mesh without a
+     * logo gets a plain one (no decal, opaque). */
+    static float plain_texel[4] = {0, 0, 0, 1};
+    static const dsp_image plain = {.width = 1, .height = 1, .rgba = plain_texel};
+    r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
     r->env = s->env ? s->env : dsp_builtin_env();
     dsp_scene_size(s, &r->width, &r->height_px);
     r->grid_x = s->grid_x ? s->grid_x : (r->height ? r->height->width : 0);
@@ -77,7 +81,14 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
         BAD("fresnel: power must be > 0 and finite");
     if (!isfinite(s->alpha_cutoff) || s->alpha_cutoff < 0.0f || s->alpha_cutoff > 1.0f)
         BAD("cutoff: must be in [0, 1]");
-    if (v.grid_x < 2 || v.grid_y < 2 || v.grid_x > DSP_MAX_GRID_SIDE || v.grid_y > DSP_MAX_GRID_SIDE)
+    if (s->mesh) {
+        if (!s->mesh->uv) BAD("mesh: no texture coordinates (uv) to displace by");
+        if (!s->mesh->pos || !s->mesh->nrm || !s->mesh->idx || s->mesh->ntris == 0) BAD("mesh: empty");
+        if (s->subdiv < 0 || s->subdiv > DSP_MAX_SUBDIV) BAD("subdiv: must be 0 .. %d", DSP_MAX_SUBDIV);
+        if ((uint64_t)s->mesh->ntris << (2 * s->subdiv) > DSP_MAX_MESH_TRIANGLES)
+            return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "subdiv: %u triangles x 4^%d is above the limit of %u",
+                             s->mesh->ntris, s->subdiv, DSP_MAX_MESH_TRIANGLES);
+    } else if (v.grid_x < 2 || v.grid_y < 2 || v.grid_x > DSP_MAX_GRID_SIDE || v.grid_y > DSP_MAX_GRID_SIDE)
         BAD("grid: %dx%d is outside 2x2 .. %dx%d", v.grid_x, v.grid_y, DSP_MAX_GRID_SIDE, DSP_MAX_GRID_SIDE);
     if (v.width < 1 || v.height_px < 1 || v.width > DSP_MAX_OUTPUT_SIDE || v.height_px > DSP_MAX_OUTPUT_SIDE)
         BAD("size: %dx%d is outside 1x1 .. %dx%d", v.width, v.height_px, DSP_MAX_OUTPUT_SIDE,

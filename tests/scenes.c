@@ -7,7 +7,7 @@
 
 dsp_image make_image(int w, int h, void (*fn)(int x, int y, int w, int h, float *rgba))
 {
-    dsp_image img = {w, h, malloc(sizeof(float) * 4 * w * h)};
+    dsp_image img = {.width = w, .height = h, .rgba = malloc(sizeof(float) * 4 * w * h)};
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) fn(x, y, w, h, img.rgba + ((size_t)y * w + x) * 4);
     return img;
@@ -26,7 +26,7 @@ static void face_colour(int face, int x, int y, int s, float *p)
 dsp_image make_cube(int s, int cross)
 {
     int w = cross ? 4 * s : s, h = cross ? 3 * s : 6 * s;
-    dsp_image img = {w, h, calloc((size_t)w * h * 4, sizeof(float))};
+    dsp_image img = {.width = w, .height = h, .rgba = calloc((size_t)w * h * 4, sizeof(float))};
     static const int cell[6][2] = {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}};
     for (int f = 0; f < 6; f++) {
         int ox = cross ? cell[f][0] * s : 0, oy = cross ? cell[f][1] * s : f * s;

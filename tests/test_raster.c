@@ -166,7 +166,7 @@ static void test_grid_at_angle(void)
     memset(&g, 0, sizeof g);
     dsp__grid_reserve(&g, 256, 256);
     g.aspect = 1.0f;
-    dsp_image flat = {2, 2, (float[16]){0}};
+    dsp_image flat = {.width = 2, .height = 2, .rgba = (float[16]){0}};
     dsp__grid_displace_rows(&g, &flat, 0, 256);
     dsp__grid_normal_rows(&g, 0, 256);
     int w = 320, h = 240;

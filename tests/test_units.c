@@ -171,7 +171,7 @@ static void test_vertex_stage(void)
 static void test_bilinear(void)
 {
     float px[4 * 4] = {0, 0, 0, 1, 1, 0, 0, 1, 2, 0, 0, 1, 3, 0, 0, 1};
-    dsp_image img = {4, 1, px};
+    dsp_image img = {.width = 4, .height = 1, .rgba = px};
     float o[4];
     dsp__sample_rgba(&img, -0.5f, 0, DSP__CLAMP, DSP__CLAMP, o);
     CHECK_NEAR(o[0], 0, 0);

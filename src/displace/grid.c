@@ -37,15 +37,64 @@ int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
             t += 6;
         }
     g->height = NULL;
+    g->mesh = NULL;
+    g->uv_version++;
     return 1;
 }
 
 void dsp__grid_free(dsp__grid *g)
 {
+    unsigned version = g->uv_version;
     for (int k = 0; k < 3; k++) { free(g->pos[k]); free(g->nrm[k]); }
     for (int k = 0; k < 2; k++) free(g->uv[k]);
     free(g->idx);
     memset(g, 0, sizeof *g);
+    g->uv_version = version + 1;
+}
+
+dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const dsp_image *height,
+                              float strength, float midlevel)
+{
+    dsp_mesh d;
+    dsp_result r = dsp_mesh_displace(m, subdiv, height, strength, midlevel, &d, NULL, 0);
+    if (r != DSP_OK) return r;
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (uint32_t v = 0; v < m->nverts; v++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fminf(lo[k], m->pos[3 * (size_t)v + k]);
+            hi[k] = fmaxf(hi[k], m->pos[3 * (size_t)v + k]);
+        }
+    float c[3], r2 = 0;
+    for (int k = 0; k < 3; k++) { c[k] = 0.5f * (lo[k] + hi[k]); r2 += 0.25f * (hi[k] - lo[k]) * (hi[k] - lo[k]); }
+    float scale = r2 > 0 ? 1.0f / sqrtf(r2) : 1.0f;
+    dsp__grid_free(g);
+    size_t n = d.nverts;
+    int ok = 1;
+    for (int k = 0; k < 3; k++) {
+        ok &= (g->pos[k] = malloc(n * sizeof(float))) != NULL;
+        ok &= (g->nrm[k] = malloc(n * sizeof(float))) != NULL;
+    }
+    for (int k = 0; k < 2; k++) ok &= (g->uv[k] = malloc(n * sizeof(float))) != NULL;
+    ok &= (g->idx = malloc((size_t)d.ntris * 3 * sizeof(uint32_t))) != NULL;
+    if (!ok) { dsp__grid_free(g); dsp_mesh_free(&d); return DSP_ERR_NOMEM; }
+    for (size_t v = 0; v < n; v++) {
+        for (int k = 0; k < 3; k++) {
+            g->pos[k][v] = (d.pos[3 * v + k] - c[k]) * scale;
+            g->nrm[k][v] = d.nrm[3 * v + k];
+        }
+        g->uv[0][v] = d.uv[2 * v];
+        g->uv[1][v] = d.uv[2 * v + 1];
+    }
+    memcpy(g->idx, d.idx, (size_t)d.ntris * 3 * sizeof(uint32_t));
+    g->nverts = (int)n;
+    g->ntris = d.ntris;
+    g->mesh = m;
+    g->subdiv = subdiv;
+    g->height = height;
+    g->strength = strength;
+    g->midlevel = midlevel;
+    dsp_mesh_free(&d);
+    return DSP_OK;
 }
 
 static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }

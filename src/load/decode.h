@@ -11,6 +11,10 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
                            dsp_image *out, char *err, size_t err_size);
 dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *name,
                             dsp_image *out, char *err, size_t err_size);
+dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *name,
+                            dsp_image *out, char *err, size_t err_size);
+dsp_result dsp__decode_exr(const unsigned char *data, size_t size, const char *name,
+                           dsp_image *out, char *err, size_t err_size);
 dsp_result dsp__decode_hdr(const unsigned char *data, size_t size, const char *name,
                            dsp_image *out, char *err, size_t err_size);
 

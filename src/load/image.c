@@ -1,6 +1,7 @@
 /* image.c - dsp_image_load(): reads a file whole and hands it to the decoder
  * its signature names. Knows no format's internals. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -46,6 +47,25 @@ void dsp_image_free(dsp_image *img)
     memset(img, 0, sizeof *img);
 }
 
+void dsp_image_normalize(dsp_image *img, const float range[2])
+{
+    if (!img || !img->rgba || (!range && !img->float_samples)) return;
+    size_t n = (size_t)img->width * img->height;
+    float lo = range ? range[0] : INFINITY, hi = range ? range[1] : -INFINITY;
+    for (size_t i = 0; !range && i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            float v = img->rgba[i * 4 + c];
+            if (isfinite(v)) { lo = v < lo ? v : lo; hi = v > hi ? v : hi; }
+        }
+    float k = hi > lo ? 1.0f / (hi - lo) : 0.0f;
+    for (size_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            float v = (img->rgba[i * 4 + c] - lo) * k;
+            img->rgba[i * 4 + c] = isfinite(v) ? v : 0.0f;
+        }
+    img->float_samples = false;
+}
+
 dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name,
                                  dsp_image *out, char *err, size_t err_size)
 {
@@ -58,8 +78,13 @@ dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name
         return dsp__decode_jpeg(d, size, name, out, err, err_size);
     if (size >= 2 && d[0] == '#' && d[1] == '?')
         return dsp__decode_hdr(d, size, name, out, err, err_size);
+    if (size >= 4 && ((d[0] == 'I' && d[1] == 'I' && d[2] == 42 && d[3] == 0) ||
+                      (d[0] == 'M' && d[1] == 'M' && d[2] == 0 && d[3] == 42)))
+        return dsp__decode_tiff(d, size, name, out, err, err_size);
+    if (size >= 4 && d[0] == 0x76 && d[1] == 0x2f && d[2] == 0x31 && d[3] == 0x01)
+        return dsp__decode_exr(d, size, name, out, err, err_size);
     return dsp__fail(err, err_size, DSP_ERR_FORMAT,
-                     "%s: not a PNG, JPEG or Radiance HDR image", name);
+                     "%s: not a PNG, JPEG, Radiance HDR, TIFF or OpenEXR image", name);
 }
 
 dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size)

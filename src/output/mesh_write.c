@@ -1,0 +1,198 @@
+/* mesh_write.c - OBJ (text), binary little-endian PLY, binary STL and glTF
+ * 2.0 binary (.glb) writers, and dsp_mesh_write(). Each writer makes passes
+ * over a dsp__mesh_src and writes as it goes: memory does not grow with the
+ * mesh. OBJ and PLY store v upwards (their convention), glTF downwards like
+ * ours. */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <strings.h>
+
+#include "output/atomic.h"
+#include "output/mesh_write.h"
+
+enum { FMT_OBJ = 1, FMT_PLY, FMT_STL, FMT_GLB };
+
+int dsp__mesh_format(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    if (!dot) return 0;
+    if (!strcasecmp(dot, ".obj")) return FMT_OBJ;
+    if (!strcasecmp(dot, ".ply")) return FMT_PLY;
+    if (!strcasecmp(dot, ".stl")) return FMT_STL;
+    if (!strcasecmp(dot, ".glb")) return FMT_GLB;
+    return 0;
+}
+
+static void put32(FILE *f, uint32_t v)
+{
+    unsigned char b[4] = {(unsigned char)v, (unsigned char)(v >> 8), (unsigned char)(v >> 16), (unsigned char)(v >> 24)};
+    fwrite(b, 1, 4, f);
+}
+
+static void putf(FILE *f, float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, 4);
+    put32(f, u);
+}
+
+static void write_obj(FILE *f, const dsp__mesh_src *s)
+{
+    fprintf(f, "# displace: %llu vertices, %llu triangles\n", (unsigned long long)s->nverts,
+            (unsigned long long)s->ntris);
+    for (uint64_t k = 0; k < s->nverts; k++) {
+        float p[3], q[3], uv[2] = {0, 0};
+        s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
+        fprintf(f, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\n", p[0], p[1], p[2], q[0], q[1], q[2]);
+        if (s->has_uv) fprintf(f, "vt %.9g %.9g\n", uv[0], 1.0f - uv[1]);
+    }
+    for (uint64_t t = 0; t < s->ntris; t++) {
+        uint32_t i[3];
+        s->triangle(s->ctx, t, i);
+        if (s->has_uv)
+            fprintf(f, "f %u/%u/%u %u/%u/%u %u/%u/%u\n", i[0] + 1, i[0] + 1, i[0] + 1, i[1] + 1, i[1] + 1,
+                    i[1] + 1, i[2] + 1, i[2] + 1, i[2] + 1);
+        else
+            fprintf(f, "f %u//%u %u//%u %u//%u\n", i[0] + 1, i[0] + 1, i[1] + 1, i[1] + 1, i[2] + 1, i[2] + 1);
+    }
+}
+
+static void write_ply(FILE *f, const dsp__mesh_src *s)
+{
+    fprintf(f, "ply\nformat binary_little_endian 1.0\ncomment displace\nelement vertex %llu\n"
+               "property float x\nproperty float y\nproperty float z\n"
+               "property float nx\nproperty float ny\nproperty float nz\n%s"
+               "element face %llu\nproperty list uchar uint vertex_indices\nend_header\n",
+            (unsigned long long)s->nverts, s->has_uv ? "property float s\nproperty float t\n" : "",
+            (unsigned long long)s->ntris);
+    for (uint64_t k = 0; k < s->nverts; k++) {
+        float p[3], q[3], uv[2];
+        s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
+        float rec[8] = {p[0], p[1], p[2], q[0], q[1], q[2], uv[0], 1.0f - uv[1]};
+        for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(f, rec[c]);
+    }
+    for (uint64_t t = 0; t < s->ntris; t++) {
+        uint32_t i[3];
+        s->triangle(s->ctx, t, i);
+        fputc(3, f);
+        put32(f, i[0]); put32(f, i[1]); put32(f, i[2]);
+    }
+}
+
+static void write_stl(FILE *f, const dsp__mesh_src *s)
+{
+    char header[80];
+    memset(header, 0, sizeof header);
+    snprintf(header, sizeof header, "displace binary STL");
+    fwrite(header, 1, 80, f);
+    put32(f, (uint32_t)s->ntris);
+    for (uint64_t t = 0; t < s->ntris; t++) {
+        uint32_t i[3];
+        float p[3][3];
+        s->triangle(s->ctx, t, i);
+        for (int k = 0; k < 3; k++) s->vertex(s->ctx, i[k], p[k], NULL, NULL);
+        double e1[3], e2[3];
+        for (int c = 0; c < 3; c++) { e1[c] = p[1][c] - p[0][c]; e2[c] = p[2][c] - p[0][c]; }
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int c = 0; c < 3; c++) putf(f, l > 0 ? (float)(n[c] / l) : 0.0f);
+        for (int k = 0; k < 3; k++)
+            for (int c = 0; c < 3; c++) putf(f, p[k][c]);
+        fputc(0, f); fputc(0, f);
+    }
+}
+
+/* One interleaved buffer: position, normal, uv (32 bytes a vertex, 24 without
+ * uv), then the indices. */
+static int write_glb(FILE *f, const dsp__mesh_src *s)
+{
+    float lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
+    for (uint64_t k = 0; k < s->nverts; k++) {
+        float p[3];
+        s->vertex(s->ctx, k, p, NULL, NULL);
+        for (int c = 0; c < 3; c++) { lo[c] = fminf(lo[c], p[c]); hi[c] = fmaxf(hi[c], p[c]); }
+    }
+    uint64_t stride = s->has_uv ? 32 : 24, vbytes = s->nverts * stride, ibytes = s->ntris * 12;
+    uint64_t bin = vbytes + ibytes;
+    char json[4096], uv_accessor[160] = "";
+    if (s->has_uv)
+        snprintf(uv_accessor, sizeof uv_accessor,
+                 "{\"bufferView\":0,\"byteOffset\":24,\"componentType\":5126,\"count\":%llu,\"type\":\"VEC2\"},",
+                 (unsigned long long)s->nverts);
+    int len = snprintf(json, sizeof json,
+        "{\"asset\":{\"version\":\"2.0\",\"generator\":\"displace\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
+        "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"NORMAL\":1%s},"
+        "\"indices\":%d,\"mode\":4}]}],\"buffers\":[{\"byteLength\":%llu}],\"bufferViews\":["
+        "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":%llu,\"byteStride\":%llu,\"target\":34962},"
+        "{\"buffer\":0,\"byteOffset\":%llu,\"byteLength\":%llu,\"target\":34963}],\"accessors\":["
+        "{\"bufferView\":0,\"byteOffset\":0,\"componentType\":5126,\"count\":%llu,\"type\":\"VEC3\","
+        "\"min\":[%.9g,%.9g,%.9g],\"max\":[%.9g,%.9g,%.9g]},"
+        "{\"bufferView\":0,\"byteOffset\":12,\"componentType\":5126,\"count\":%llu,\"type\":\"VEC3\"},"
+        "%s{\"bufferView\":1,\"byteOffset\":0,\"componentType\":5125,\"count\":%llu,\"type\":\"SCALAR\"}]}",
+        s->has_uv ? ",\"TEXCOORD_0\":2" : "", s->has_uv ? 3 : 2, (unsigned long long)bin,
+        (unsigned long long)vbytes, (unsigned long long)stride, (unsigned long long)vbytes,
+        (unsigned long long)ibytes, (unsigned long long)s->nverts, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2],
+        (unsigned long long)s->nverts, uv_accessor, (unsigned long long)s->ntris * 3);
+    if (len <= 0 || len >= (int)sizeof json - 4) return 0;
+    while (len % 4) json[len++] = ' ';
+    uint64_t total = 12 + 8 + (uint64_t)len + 8 + bin;
+    if (total > 0xffffffffu) return 0;
+    fwrite("glTF", 1, 4, f); put32(f, 2); put32(f, (uint32_t)total);
+    put32(f, (uint32_t)len); fwrite("JSON", 1, 4, f); fwrite(json, 1, (size_t)len, f);
+    put32(f, (uint32_t)bin); fwrite("BIN\0", 1, 4, f);
+    for (uint64_t k = 0; k < s->nverts; k++) {
+        float p[3], q[3], uv[2];
+        s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
+        float rec[8] = {p[0], p[1], p[2], q[0], q[1], q[2], uv[0], uv[1]};
+        for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(f, rec[c]);
+    }
+    for (uint64_t t = 0; t < s->ntris; t++) {
+        uint32_t i[3];
+        s->triangle(s->ctx, t, i);
+        put32(f, i[0]); put32(f, i[1]); put32(f, i[2]);
+    }
+    return 1;
+}
+
+dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *src, char *err, size_t n)
+{
+    int fmt = dsp__mesh_format(path);
+    if (!fmt) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
+    if (src->nverts > 0xffffffffu || src->ntris > 0xffffffffu)
+        return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: too many vertices or triangles", path);
+    dsp__atomic a;
+    dsp_result r = dsp__atomic_open(&a, path, err, n);
+    if (r != DSP_OK) return r;
+    int ok = 1;
+    if (fmt == FMT_OBJ) write_obj(a.f, src);
+    else if (fmt == FMT_PLY) write_ply(a.f, src);
+    else if (fmt == FMT_STL) write_stl(a.f, src);
+    else if (!write_glb(a.f, src)) {
+        dsp__atomic_close(&a, 0, NULL, 0);
+        return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: above the 4 GiB of a .glb file", path);
+    }
+    return dsp__atomic_close(&a, ok, err, n);
+}
+
+/* ---- an in-memory mesh as a source ---- */
+
+static void mesh_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
+{
+    const dsp_mesh *m = ctx;
+    memcpy(pos, m->pos + 3 * k, sizeof(float) * 3);
+    if (nrm) memcpy(nrm, m->nrm + 3 * k, sizeof(float) * 3);
+    if (uv) memcpy(uv, m->uv + 2 * k, sizeof(float) * 2);
+}
+
+static void mesh_triangle(void *ctx, uint64_t t, uint32_t idx[3])
+{
+    const dsp_mesh *m = ctx;
+    memcpy(idx, m->idx + 3 * t, sizeof(uint32_t) * 3);
+}
+
+dsp_result dsp_mesh_write(const char *path, const dsp_mesh *m, char *err, size_t n)
+{
+    dsp__mesh_src src = {m->nverts, m->ntris, m->uv != NULL, (void *)m, mesh_vertex, mesh_triangle};
+    return dsp__write_mesh_src(path, &src, err, n);
+}

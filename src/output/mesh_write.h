@@ -1,0 +1,28 @@
+/* mesh_write.h - mesh writers reading from a source of vertices and
+ * triangles, so an in-memory mesh and a procedural grid too big for memory
+ * (streamed row by row) go through the same code. */
+#ifndef DSP_MESH_WRITE_H
+#define DSP_MESH_WRITE_H
+
+#include <stdint.h>
+
+#include "core/error.h"
+
+typedef struct dsp__mesh_src {
+    uint64_t nverts, ntris;
+    int has_uv;
+    void *ctx;
+    /* Vertex k; nrm and uv may be NULL when not wanted. Called in order of
+     * k in each pass, and at random for STL. */
+    void (*vertex)(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2]);
+    void (*triangle)(void *ctx, uint64_t t, uint32_t idx[3]);
+} dsp__mesh_src;
+
+/* Writes OBJ, binary PLY, binary STL or .glb by the extension of path,
+ * atomically. */
+dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *src, char *err, size_t n);
+
+/* The format of a mesh output name: 0 when not one we write. */
+int dsp__mesh_format(const char *path);
+
+#endif
