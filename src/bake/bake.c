@@ -29,38 +29,43 @@ typedef struct grid_src {
     float *z[ZROWS];           /* displaced z of cached rows */
     int zrow[ZROWS];
     unsigned long zuse[ZROWS], clock;
+    int last;                  /* slot of the last row asked for */
     float *nrm;                /* normals of row nrm_row */
     int nrm_row;
 } grid_src;
 
 static const float *grid_z(grid_src *g, int j)
 {
+    if (g->zrow[g->last] == j) return g->z[g->last];   /* the common case: same row again */
     int victim = 0;
     for (int s = 0; s < ZROWS; s++) {
-        if (g->zrow[s] == j) { g->zuse[s] = ++g->clock; return g->z[s]; }
+        if (g->zrow[s] == j) { g->zuse[s] = ++g->clock; g->last = s; return g->z[s]; }
         if (g->zuse[s] < g->zuse[victim]) victim = s;
     }
     dsp__grid_height_row(g->height, g->nx, g->ny, j, g->z[victim]);
     for (int i = 0; i < g->nx; i++) g->z[victim][i] = g->strength * (g->z[victim][i] - g->mid);
     g->zrow[victim] = j;
     g->zuse[victim] = ++g->clock;
+    g->last = victim;
     return g->z[victim];
 }
 
 static void grid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
 {
     grid_src *g = ctx;
-    int i = (int)(k % (uint64_t)g->nx), j = (int)(k / (uint64_t)g->nx);
+    uint32_t kk = (uint32_t)k, i = kk % (uint32_t)g->nx, j = kk / (uint32_t)g->nx;   /* < 2^32 vertices */
     float u = (float)i / (float)(g->nx - 1), v = (float)j / (float)(g->ny - 1);
     pos[0] = 2.0f * u - 1.0f;
     pos[1] = g->aspect - 2.0f * g->aspect * v;
-    pos[2] = grid_z(g, j)[i];
+    pos[2] = grid_z(g, (int)j)[i];
     if (uv) { uv[0] = u; uv[1] = v; }
     if (!nrm) return;
-    if (g->nrm_row != j) {
-        const float *up = grid_z(g, j > 0 ? j - 1 : j), *mid = grid_z(g, j), *dn = grid_z(g, j + 1 < g->ny ? j + 1 : j);
-        dsp__grid_normal_row(g->nx, g->ny, g->aspect, j, up, mid, dn, g->nrm, g->nrm + 1, g->nrm + 2, 3);
-        g->nrm_row = j;
+    if (g->nrm_row != (int)j) {
+        int jj = (int)j;
+        const float *up = grid_z(g, jj > 0 ? jj - 1 : jj), *mid = grid_z(g, jj);
+        const float *dn = grid_z(g, jj + 1 < g->ny ? jj + 1 : jj);
+        dsp__grid_normal_row(g->nx, g->ny, g->aspect, jj, up, mid, dn, g->nrm, g->nrm + 1, g->nrm + 2, 3);
+        g->nrm_row = jj;
     }
     memcpy(nrm, g->nrm + 3 * (size_t)i, sizeof(float) * 3);
 }
@@ -221,7 +226,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
 
     grid_src g = {v.height, v.grid_x, v.grid_y, (float)v.logo->height / (float)v.logo->width, v.strength,
-                  s->midlevel, {0}, {0}, {0}, 0, NULL, -1};
+                  s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
     int ok = (g.nrm = malloc(sizeof(float) * 3 * (size_t)g.nx)) != NULL;
     for (int k = 0; k < ZROWS; k++) { g.zrow[k] = -1; ok &= (g.z[k] = malloc(sizeof(float) * (size_t)g.nx)) != NULL; }
     uint64_t nv = (uint64_t)g.nx * (uint64_t)g.ny, nt = 2ull * (uint64_t)(g.nx - 1) * (uint64_t)(g.ny - 1);

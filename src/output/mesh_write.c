@@ -5,6 +5,7 @@
  * ours. */
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
@@ -24,17 +25,35 @@ int dsp__mesh_format(const char *path)
     return 0;
 }
 
-static void put32(FILE *f, uint32_t v)
+/* Binary output through a 64 KiB buffer: a vertex is a handful of 4-byte
+ * fields, and stdio per field would cost more than making the vertex. */
+typedef struct outbuf { FILE *f; size_t n; unsigned char b[1 << 16]; } outbuf;
+
+static void flush(outbuf *o)
 {
-    unsigned char b[4] = {(unsigned char)v, (unsigned char)(v >> 8), (unsigned char)(v >> 16), (unsigned char)(v >> 24)};
-    fwrite(b, 1, 4, f);
+    fwrite(o->b, 1, o->n, o->f);
+    o->n = 0;
 }
 
-static void putf(FILE *f, float v)
+static inline void put_bytes(outbuf *o, const void *p, size_t k)
+{
+    if (o->n + k > sizeof o->b) flush(o);
+    memcpy(o->b + o->n, p, k);
+    o->n += k;
+}
+
+/* Little-endian 32-bit: the machines we build for are little-endian. */
+static inline void put32(outbuf *o, uint32_t v)
+{
+    unsigned char b[4] = {(unsigned char)v, (unsigned char)(v >> 8), (unsigned char)(v >> 16), (unsigned char)(v >> 24)};
+    put_bytes(o, b, 4);
+}
+
+static inline void putf(outbuf *o, float v)
 {
     uint32_t u;
     memcpy(&u, &v, 4);
-    put32(f, u);
+    put32(o, u);
 }
 
 static void write_obj(FILE *f, const dsp__mesh_src *s)
@@ -58,8 +77,9 @@ static void write_obj(FILE *f, const dsp__mesh_src *s)
     }
 }
 
-static void write_ply(FILE *f, const dsp__mesh_src *s)
+static void write_ply(outbuf *o, const dsp__mesh_src *s)
 {
+    FILE *f = o->f;
     fprintf(f, "ply\nformat binary_little_endian 1.0\ncomment displace\nelement vertex %llu\n"
                "property float x\nproperty float y\nproperty float z\n"
                "property float nx\nproperty float ny\nproperty float nz\n%s"
@@ -70,42 +90,44 @@ static void write_ply(FILE *f, const dsp__mesh_src *s)
         float p[3], q[3], uv[2];
         s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
         float rec[8] = {p[0], p[1], p[2], q[0], q[1], q[2], uv[0], 1.0f - uv[1]};
-        for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(f, rec[c]);
+        for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(o, rec[c]);
     }
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
         s->triangle(s->ctx, t, i);
-        fputc(3, f);
-        put32(f, i[0]); put32(f, i[1]); put32(f, i[2]);
+        put_bytes(o, "\3", 1);
+        put32(o, i[0]); put32(o, i[1]); put32(o, i[2]);
     }
+    flush(o);
 }
 
-static void write_stl(FILE *f, const dsp__mesh_src *s)
+static void write_stl(outbuf *o, const dsp__mesh_src *s)
 {
     char header[80];
     memset(header, 0, sizeof header);
     snprintf(header, sizeof header, "displace binary STL");
-    fwrite(header, 1, 80, f);
-    put32(f, (uint32_t)s->ntris);
+    put_bytes(o, header, 80);
+    put32(o, (uint32_t)s->ntris);
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
         float p[3][3];
         s->triangle(s->ctx, t, i);
         for (int k = 0; k < 3; k++) s->vertex(s->ctx, i[k], p[k], NULL, NULL);
-        double e1[3], e2[3];
+        float e1[3], e2[3], rec[12];
         for (int c = 0; c < 3; c++) { e1[c] = p[1][c] - p[0][c]; e2[c] = p[2][c] - p[0][c]; }
-        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-        double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        for (int c = 0; c < 3; c++) putf(f, l > 0 ? (float)(n[c] / l) : 0.0f);
-        for (int k = 0; k < 3; k++)
-            for (int c = 0; c < 3; c++) putf(f, p[k][c]);
-        fputc(0, f); fputc(0, f);
+        float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        float l = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), r = l > 0.0f ? 1.0f / l : 0.0f;
+        for (int c = 0; c < 3; c++) rec[c] = n[c] * r;
+        memcpy(rec + 3, p, sizeof p);
+        put_bytes(o, rec, sizeof rec);     /* little-endian floats, as put32 writes */
+        put_bytes(o, "\0\0", 2);
     }
+    flush(o);
 }
 
 /* One interleaved buffer: position, normal, uv (32 bytes a vertex, 24 without
  * uv), then the indices. */
-static int write_glb(FILE *f, const dsp__mesh_src *s)
+static int write_glb(outbuf *o, const dsp__mesh_src *s)
 {
     float lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
     for (uint64_t k = 0; k < s->nverts; k++) {
@@ -138,20 +160,21 @@ static int write_glb(FILE *f, const dsp__mesh_src *s)
     while (len % 4) json[len++] = ' ';
     uint64_t total = 12 + 8 + (uint64_t)len + 8 + bin;
     if (total > 0xffffffffu) return 0;
-    fwrite("glTF", 1, 4, f); put32(f, 2); put32(f, (uint32_t)total);
-    put32(f, (uint32_t)len); fwrite("JSON", 1, 4, f); fwrite(json, 1, (size_t)len, f);
-    put32(f, (uint32_t)bin); fwrite("BIN\0", 1, 4, f);
+    put_bytes(o, "glTF", 4); put32(o, 2); put32(o, (uint32_t)total);
+    put32(o, (uint32_t)len); put_bytes(o, "JSON", 4); put_bytes(o, json, (size_t)len);
+    put32(o, (uint32_t)bin); put_bytes(o, "BIN\0", 4);
     for (uint64_t k = 0; k < s->nverts; k++) {
         float p[3], q[3], uv[2];
         s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
         float rec[8] = {p[0], p[1], p[2], q[0], q[1], q[2], uv[0], uv[1]};
-        for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(f, rec[c]);
+        for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(o, rec[c]);
     }
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
         s->triangle(s->ctx, t, i);
-        put32(f, i[0]); put32(f, i[1]); put32(f, i[2]);
+        put32(o, i[0]); put32(o, i[1]); put32(o, i[2]);
     }
+    flush(o);
     return 1;
 }
 
@@ -164,15 +187,23 @@ dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *src, char 
     dsp__atomic a;
     dsp_result r = dsp__atomic_open(&a, path, err, n);
     if (r != DSP_OK) return r;
+    outbuf *o = fmt == FMT_OBJ ? NULL : malloc(sizeof *o);
+    if (fmt != FMT_OBJ && !o) {
+        dsp__atomic_close(&a, 0, NULL, 0);
+        return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
+    }
+    if (o) { o->f = a.f; o->n = 0; }
     int ok = 1;
     if (fmt == FMT_OBJ) write_obj(a.f, src);
-    else if (fmt == FMT_PLY) write_ply(a.f, src);
-    else if (fmt == FMT_STL) write_stl(a.f, src);
-    else if (!write_glb(a.f, src)) {
+    else if (fmt == FMT_PLY) write_ply(o, src);
+    else if (fmt == FMT_STL) write_stl(o, src);
+    else ok = write_glb(o, src);
+    free(o);
+    if (!ok) {
         dsp__atomic_close(&a, 0, NULL, 0);
         return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: above the 4 GiB of a .glb file", path);
     }
-    return dsp__atomic_close(&a, ok, err, n);
+    return dsp__atomic_close(&a, 1, err, n);
 }
 
 /* ---- an in-memory mesh as a source ---- */

@@ -1,0 +1,68 @@
+#!/bin/sh
+# test_bake.sh DISPLACE PEAK_RSS - `displace bake` end to end: a streamed
+# 4096x4096 grid (33.5 M triangles) to binary PLY and STL within 256 MB of
+# resident memory, with the exact file sizes of those formats; the CLI's
+# mesh path and its errors.
+set -u
+BIN=$1
+RSS=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+
+for ext in ply stl; do
+    out=$("$RSS" "$BIN" bake -q --grid 4096x4096 --strength 0.1 -o "$T/big.$ext" | tail -1)
+    rc=$?
+    kib=${out% *}
+    secs=${out#* }
+    check '[ "$rc" -eq 0 ]' "4096x4096 $ext bake failed"
+    check '[ "$kib" -lt 262144 ]' "4096x4096 $ext bake peaked at $kib KiB (bound 262144)"
+    size=$(stat -c %s "$T/big.$ext")
+    if [ "$ext" = ply ]; then
+        header=$(head -c 400 "$T/big.ply" | awk '/end_header/ { print NR; exit }')
+        hbytes=$(head -n "$header" "$T/big.ply" | wc -c)
+        want=$((hbytes + 4096 * 4096 * 32 + 2 * 4095 * 4095 * 13))
+    else
+        want=$((84 + 2 * 4095 * 4095 * 50))
+    fi
+    check '[ "$size" -eq "$want" ]' "$ext size $size, want $want"
+    echo "bake 4096x4096 -> $ext: $kib KiB peak, ${secs}s, $(awk "BEGIN { printf \"%.1f\", 2 * 4095 * 4095 / $secs / 1e6 }") M triangles/s"
+    rm -f "$T/big.$ext"
+done
+
+# Meshes through the CLI.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n' > "$T/tri.obj"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > "$T/nouv.obj"
+out=$("$BIN" bake --mesh "$T/tri.obj" --subdiv 3 -o "$T/tri.glb")
+check 'echo "$out" | grep -q "64 triangles"' "mesh bake: $out"
+"$BIN" render --mesh "$T/tri.obj" --subdiv 2 --size 64x48 -o "$T/tri.png" 2> "$T/err"
+check '[ $? -eq 0 ]' "render --mesh: $(cat "$T/err")"
+"$BIN" bake --mesh "$T/nouv.obj" -o "$T/x.ply" 2> "$T/err"
+check '[ $? -eq 1 ] && grep -q "uv" "$T/err" && [ ! -e "$T/x.ply" ]' "mesh without uv: $(cat "$T/err")"
+"$BIN" render --mesh "$T/missing.obj" -o "$T/x.png" 2> "$T/err"
+check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "missing mesh: $(cat "$T/err")"
+printf 'not a mesh at all' > "$T/junk.obj"
+"$BIN" bake --mesh "$T/junk.obj" -o "$T/x.ply" 2> "$T/err"
+check '[ $? -eq 1 ] && [ ! -e "$T/x.ply" ]' "junk mesh: $(cat "$T/err")"
+for args in "--grid 1x1" "--grid 20000x2" "--subdiv 9" "--max-error 0" "--max-error 2" "--base -1" \
+            "--max-triangles 0" "--height-range 1,0" "-o $T/x.txt" "--mesh $T/tri.obj --base 1"; do
+    rm -f "$T/x.ply"
+    case $args in
+        -o*) "$BIN" bake $args > /dev/null 2> "$T/err" ;;
+        *) "$BIN" bake $args -o "$T/x.ply" > /dev/null 2> "$T/err" ;;
+    esac
+    rc=$?
+    check '[ "$rc" -eq 2 ] && [ "$(wc -l < "$T/err")" -eq 1 ] && [ ! -e "$T/x.ply" ]' "bake $args -> $rc: $(cat "$T/err")"
+done
+rm -f "$T/x.ply"
+"$BIN" bake --grid 5000x5000 --max-error 0.01 -o "$T/x.ply" 2> "$T/err"
+check '[ $? -eq 1 ] && [ ! -e "$T/x.ply" ]' "simplifying a 5000^2 grid: $(cat "$T/err")"
+"$BIN" bake --grid 64x64 -o /nonexistent/x.stl 2> "$T/err"
+check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "unwritable bake output: $(cat "$T/err")"
+
+echo "test_bake: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
