@@ -8,13 +8,17 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 option(DSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(DSP_FUZZ "Build the libFuzzer harnesses (clang; implies ASan + UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
                     -fno-math-errno -fno-trapping-math)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
-if(DSP_SANITIZE)
+if(DSP_SANITIZE OR DSP_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(DSP_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PNG REQUIRED)
@@ -26,6 +30,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
@@ -39,7 +44,7 @@ set(DSP_SOURCES
   src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
   src/output/atomic.c src/output/png_write.c src/output/mesh_write.c
-  src/mesh/mesh_load.c src/mesh/subdiv.c src/bake/bake.c
+  src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/bake/bake.c
   src/scene.c src/kernels.c src/render.c)
 
 add_library(displace_objects OBJECT ${DSP_SOURCES})
@@ -59,7 +64,7 @@ add_library(displace_shared SHARED ${DSP_OBJECTS})
 foreach(lib displace_static displace_shared)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME displace)
   target_include_directories(${lib} PUBLIC include)
-  target_link_libraries(${lib} PUBLIC PNG::PNG JPEG::JPEG PkgConfig::ASSIMP PkgConfig::TIFF PkgConfig::OPENEXR
+  target_link_libraries(${lib} PUBLIC PNG::PNG JPEG::JPEG PkgConfig::ASSIMP PkgConfig::TIFF PkgConfig::OPENEXR PkgConfig::CJSON
                         meshoptimizer::meshoptimizer
                         Threads::Threads m)
 endforeach()
@@ -70,4 +75,7 @@ add_executable(displace cli/main.c cli/options.c cli/anim.c cli/render.c cli/ani
 target_link_libraries(displace PRIVATE displace_static PkgConfig::SNDFILE)
 
 enable_testing()
-add_subdirectory(tests)
+if(NOT DSP_FUZZ)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(fuzz)

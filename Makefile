@@ -30,6 +30,7 @@ test-release: build
 
 test-asan: build-asan
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	    LSAN_OPTIONS=suppressions=$(CURDIR)/fuzz/lsan.supp \
 	    ctest --output-on-failure -j $(JOBS)
 
 test: test-release test-asan

@@ -103,6 +103,10 @@ typedef struct dsp_mesh {
  * assimp: polygons triangulated, node transforms applied, identical vertices
  * welded, missing normals computed (area-weighted). */
 dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t err_size);
+/* Same, from memory; `hint` is the format's extension ("obj", "ply", "glb",
+ * "gltf"), `name` is used in messages only. */
+dsp_result dsp_mesh_load_memory(const void *data, size_t size, const char *hint, const char *name,
+                                dsp_mesh *out, char *err, size_t err_size);
 void dsp_mesh_free(dsp_mesh *m);
 
 /* SPEC 9: `levels` uniform subdivisions (x4 triangles each), then every

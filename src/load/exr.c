@@ -27,6 +27,7 @@ static void quiet(exr_const_context_t c, exr_result_t code, const char *msg) { (
 dsp_result dsp__decode_exr(const unsigned char *data, size_t size, const char *name, dsp_image *out,
                            char *err, size_t n)
 {
+    memset(out, 0, sizeof *out);   /* the error paths free it */
     mem m = {data, size};
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.user_data = &m;

@@ -63,6 +63,7 @@ static int read_scanline(const unsigned char *d, size_t size, size_t *pos, int w
 dsp_result dsp__decode_hdr(const unsigned char *d, size_t size, const char *name,
                            dsp_image *out, char *err, size_t err_size)
 {
+    memset(out, 0, sizeof *out);   /* the error paths free it */
     char line[256];
     size_t pos = 0;
     if (!next_line(d, size, &pos, line, sizeof line) ||

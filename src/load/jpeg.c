@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <jerror.h>
 #include <jpeglib.h>
@@ -40,6 +41,7 @@ static void on_message(j_common_ptr cinfo, int level)
 dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *name,
                             dsp_image *out, char *err, size_t err_size)
 {
+    memset(out, 0, sizeof *out);   /* the error paths free it */
     struct jpeg_decompress_struct cinfo;
     jpeg_ctx c;
     JSAMPLE *volatile row = NULL;

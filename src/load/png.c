@@ -40,6 +40,7 @@ static void on_warning(png_structp png, png_const_charp msg) { (void)png; (void)
 dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name,
                            dsp_image *out, char *err, size_t err_size)
 {
+    memset(out, 0, sizeof *out);   /* the error paths free it */
     /* IHDR comes first in every PNG: refuse a huge declared size before
      * libpng reads further (it would otherwise report the missing data). */
     if (size >= 24 && memcmp(data + 12, "IHDR", 4) == 0) {

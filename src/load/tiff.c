@@ -48,6 +48,7 @@ static float sample(const unsigned char *p, int bits, int fmt)
 dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *name, dsp_image *out,
                             char *err, size_t n)
 {
+    memset(out, 0, sizeof *out);   /* the error paths free it */
     TIFFSetErrorHandler(quiet);
     TIFFSetWarningHandler(quiet);
     mem m = {data, size, 0};

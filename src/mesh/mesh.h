@@ -11,6 +11,14 @@
 /* Allocates nverts / ntris (uv when with_uv); 0 when too big or no memory. */
 int dsp__mesh_alloc(dsp_mesh *m, uint64_t nverts, uint64_t ntris, int with_uv);
 
+/* glTF / GLB structure checks before assimp reads it (gltf_check.c); dir is
+ * the folder for external buffers, NULL to refuse them. */
+dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *dir, const char *name,
+                           char *err, size_t err_size);
+
+/* PLY header and body checks before assimp reads it (ply_check.c). */
+dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *name, char *err, size_t err_size);
+
 /* group[v] = the lowest-numbered vertex at the same position as v. NULL
  * when out of memory. */
 uint32_t *dsp__position_groups(const dsp_mesh *m);

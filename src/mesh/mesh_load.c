@@ -7,6 +7,7 @@
 #include <assimp/scene.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "mesh/mesh.h"
 
@@ -31,23 +32,71 @@ int dsp__mesh_alloc(dsp_mesh *m, uint64_t nverts, uint64_t ntris, int with_uv)
     return 1;
 }
 
+/* Not aiProcess_Triangulate: assimp 5.2 aborts in it on malformed polygon
+ * lists; polygons are split into fans below, faces of fewer than 3 corners
+ * (points, lines) skipped. */
+static const unsigned import_flags = aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
+                                     aiProcess_FlipUVs;
+
+static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mesh *out, char *err, size_t n);
+
+/* Formats we check before assimp (its readers trust the file): by extension. */
+static dsp_result precheck(const char *ext, const unsigned char *d, size_t size, const char *dir, const char *name,
+                           char *err, size_t n)
+{
+    if (!strcasecmp(ext, "gltf") || !strcasecmp(ext, "glb")) return dsp__gltf_check(d, size, dir, name, err, n);
+    if (!strcasecmp(ext, "ply")) return dsp__ply_check(d, size, name, err, n);
+    return DSP_OK;
+}
+
 dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
 {
     memset(out, 0, sizeof *out);
     FILE *f = fopen(path, "rb");
     if (!f) return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot open", path);
+    const char *dot = strrchr(path, '.');
+    if (dot && (!strcasecmp(dot, ".gltf") || !strcasecmp(dot, ".glb") || !strcasecmp(dot, ".ply"))) {
+        long size = -1;
+        if (fseek(f, 0, SEEK_END) == 0) size = ftell(f);
+        unsigned char *buf = size > 0 && size < (1L << 30) && fseek(f, 0, SEEK_SET) == 0 ? malloc((size_t)size) : NULL;
+        int ok = buf && fread(buf, 1, (size_t)size, f) == (size_t)size;
+        char dir[4096];
+        snprintf(dir, sizeof dir, "%s", path);
+        char *slash = strrchr(dir, '/');
+        if (slash) *slash = 0; else snprintf(dir, sizeof dir, ".");
+        dsp_result r = ok ? precheck(dot + 1, buf, (size_t)size, dir, path, err, n)
+                          : dsp__fail(err, n, DSP_ERR_IO, "%s: cannot read", path);
+        free(buf);
+        if (r != DSP_OK) { fclose(f); return r; }
+    }
     fclose(f);
-    unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
-                     aiProcess_FlipUVs | aiProcess_SortByPType | aiProcess_FindDegenerates;
-    const struct aiScene *sc = aiImportFile(path, flags);
+    const struct aiScene *sc = aiImportFile(path, import_flags);
     if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", path, aiGetErrorString());
+    return from_scene(sc, path, out, err, n);
+}
+
+dsp_result dsp_mesh_load_memory(const void *data, size_t size, const char *hint, const char *name, dsp_mesh *out,
+                                char *err, size_t n)
+{
+    memset(out, 0, sizeof *out);
+    if (size == 0 || size > 0x7fffffffu) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: empty or too large", name);
+    dsp_result pr = hint ? precheck(hint, data, size, NULL, name, err, n) : DSP_OK;
+    if (pr != DSP_OK) return pr;
+    const struct aiScene *sc = aiImportFileFromMemory(data, (unsigned)size, import_flags, hint);
+    if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", name, aiGetErrorString());
+    return from_scene(sc, name, out, err, n);
+}
+
+/* Merges the scene's triangle meshes into one; releases the scene. */
+static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mesh *out, char *err, size_t n)
+{
     uint64_t nv = 0, nt = 0;
     int all_uv = 1, all_normals = 1;
     for (unsigned i = 0; i < sc->mNumMeshes; i++) {
         const struct aiMesh *m = sc->mMeshes[i];
-        if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
         nv += m->mNumVertices;
-        for (unsigned k = 0; k < m->mNumFaces; k++) nt += m->mFaces[k].mNumIndices == 3;
+        for (unsigned k = 0; k < m->mNumFaces; k++)
+            nt += m->mFaces[k].mNumIndices >= 3 ? m->mFaces[k].mNumIndices - 2 : 0;
         all_uv &= m->mTextureCoords[0] != NULL;
         all_normals &= m->mNormals != NULL;
     }
@@ -67,7 +116,6 @@ dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
     uint32_t base = 0, t = 0;
     for (unsigned i = 0; i < sc->mNumMeshes; i++) {
         const struct aiMesh *m = sc->mMeshes[i];
-        if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
         for (unsigned v = 0; v < m->mNumVertices; v++) {
             float *p = out->pos + 3 * (size_t)(base + v), *q = out->nrm + 3 * (size_t)(base + v);
             p[0] = m->mVertices[v].x; p[1] = m->mVertices[v].y; p[2] = m->mVertices[v].z;
@@ -79,9 +127,18 @@ dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
         }
         for (unsigned k = 0; k < m->mNumFaces; k++) {
             const struct aiFace *fc = &m->mFaces[k];
-            if (fc->mNumIndices != 3) continue;
-            for (int c = 0; c < 3; c++) out->idx[3 * (size_t)t + c] = base + fc->mIndices[c];
-            t++;
+            for (unsigned c = 0; c < fc->mNumIndices; c++)
+                if (fc->mIndices[c] >= m->mNumVertices) {
+                    aiReleaseImport(sc);
+                    dsp_mesh_free(out);
+                    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a face names a missing vertex", path);
+                }
+            for (unsigned c = 2; c < fc->mNumIndices; c++) {   /* a fan: (0, c-1, c) */
+                out->idx[3 * (size_t)t] = base + fc->mIndices[0];
+                out->idx[3 * (size_t)t + 1] = base + fc->mIndices[c - 1];
+                out->idx[3 * (size_t)t + 2] = base + fc->mIndices[c];
+                t++;
+            }
         }
         base += m->mNumVertices;
     }

@@ -1,0 +1,34 @@
+# The fuzz harnesses. Always: each harness with replay.c as a plain program,
+# run by CTest over its seed corpus and its regressions (under ASan + UBSan
+# in the sanitizer build). With DSP_FUZZ=ON (clang): libFuzzer binaries,
+# run by `make fuzz` (see the top Makefile).
+set(DSP_FUZZ_DECODERS png jpeg hdr tiff exr)
+set(DSP_FUZZ_MESHES obj ply glb gltf)
+
+function(dsp_harness name source)
+  if(DSP_FUZZ)
+    add_executable(fuzz_${name} ${source})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${name} ${source} replay.c)
+    set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+      list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    endif()
+    add_test(NAME fuzz_replay_${name} COMMAND fuzz_${name} ${inputs})
+  endif()
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/cli)
+  target_link_libraries(fuzz_${name} PRIVATE displace_static)
+  set(cdefs ${ARGN})
+  target_compile_definitions(fuzz_${name} PRIVATE ${cdefs})
+endfunction()
+
+foreach(f ${DSP_FUZZ_DECODERS})
+  dsp_harness(${f} fuzz_decode.c FUZZ_FORMAT=${f})
+endforeach()
+foreach(f ${DSP_FUZZ_MESHES})
+  dsp_harness(${f} fuzz_mesh.c FUZZ_HINT=${f})
+endforeach()
+dsp_harness(cli fuzz_cli.c)
+target_sources(fuzz_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/options.c ${CMAKE_SOURCE_DIR}/cli/anim.c)
+target_link_libraries(fuzz_cli PRIVATE PkgConfig::SNDFILE)

@@ -1,0 +1,202 @@
+/* gltf_check.c - structural validation of glTF 2.0 (.gltf JSON, .glb) before
+ * it reaches assimp, whose glTF importer (5.2) trusts the file: it reads
+ * accessors past their buffer views and indices past the vertices. Checked
+ * here: the GLB container (header, chunk lengths), buffers against the bytes
+ * there are (the BIN chunk or a base64 data URI; external files by size when
+ * loading from a path), buffer views inside their buffers, accessors inside
+ * their views (offset + stride (count - 1) + element size), no sparse
+ * accessors, and index values below the vertex count of their primitive. */
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "mesh/mesh.h"
+
+#define FAIL(...) do { dsp__fail(err, n, DSP_ERR_FORMAT, __VA_ARGS__); goto done; } while (0)
+
+typedef struct buffer_bytes { const unsigned char *data; uint64_t size; unsigned char *owned; } buffer_bytes;
+
+static int b64(int c)
+{
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    return c == '+' ? 62 : c == '/' ? 63 : -1;
+}
+
+/* Decodes a "data:...;base64," URI; NULL when it is not one. */
+static unsigned char *decode_data_uri(const char *uri, uint64_t *size)
+{
+    const char *comma = strstr(uri, ";base64,");
+    if (strncmp(uri, "data:", 5) != 0 || !comma) return NULL;
+    const char *p = comma + 8;
+    size_t len = strlen(p);
+    unsigned char *out = malloc(len / 4 * 3 + 3);
+    if (!out) return NULL;
+    uint64_t k = 0;
+    unsigned acc = 0;
+    int bits = 0;
+    for (; *p && *p != '='; p++) {
+        int v = b64((unsigned char)*p);
+        if (v < 0) { free(out); return NULL; }
+        acc = (acc << 6) | (unsigned)v;
+        bits += 6;
+        if (bits >= 8) { bits -= 8; out[k++] = (unsigned char)(acc >> bits); }
+    }
+    *size = k;
+    return out;
+}
+
+/* A number member; dflt when absent. Values beyond +-2^40 (or NaN) read as
+ * -1, so every later cast to an integer is defined and every range test
+ * fails on them. */
+static double num(const cJSON *o, const char *key, double dflt)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    if (!cJSON_IsNumber(v)) return dflt;
+    double d = v->valuedouble;
+    return d == d && d > -1099511627776.0 && d < 1099511627776.0 ? d : -1;
+}
+
+static int components(const char *type)
+{
+    static const char *const names[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
+    static const int counts[] = {1, 2, 3, 4, 4, 9, 16};
+    for (int i = 0; i < 7; i++) if (!strcmp(type, names[i])) return counts[i];
+    return 0;
+}
+
+static int component_size(int ct)
+{
+    return ct == 5120 || ct == 5121 ? 1 : ct == 5122 || ct == 5123 ? 2 : ct == 5125 || ct == 5126 ? 4 : 0;
+}
+
+dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *dir, const char *name,
+                           char *err, size_t n)
+{
+    dsp_result r = DSP_ERR_FORMAT;
+    cJSON *root = NULL;
+    buffer_bytes *bufs = NULL;
+    int nbufs = 0;
+    const unsigned char *json = data, *bin = NULL;
+    uint64_t json_len = size, bin_len = 0;
+    if (size >= 4 && !memcmp(data, "glTF", 4)) {
+        if (size < 20) FAIL("%s: truncated GLB header", name);
+        uint32_t total, jl, jt;
+        memcpy(&total, data + 8, 4); memcpy(&jl, data + 12, 4); memcpy(&jt, data + 16, 4);
+        if (total > size || total < 20 || jt != 0x4e4f534au || (uint64_t)jl > total - 20)
+            FAIL("%s: corrupt GLB container", name);
+        json = data + 20;
+        json_len = jl;
+        uint64_t at = 20 + (uint64_t)jl;
+        if (at + 8 <= total) {
+            uint32_t bl, bt;
+            memcpy(&bl, data + at, 4); memcpy(&bt, data + at + 4, 4);
+            if (bt == 0x004e4942u) {
+                if ((uint64_t)bl > total - at - 8) FAIL("%s: GLB binary chunk runs past the file", name);
+                bin = data + at + 8;
+                bin_len = bl;
+            }
+        }
+    }
+    root = cJSON_ParseWithLength((const char *)json, (size_t)json_len);
+    if (!root) FAIL("%s: glTF JSON does not parse", name);
+    const cJSON *buffers = cJSON_GetObjectItemCaseSensitive(root, "buffers");
+    const cJSON *views = cJSON_GetObjectItemCaseSensitive(root, "bufferViews");
+    const cJSON *accessors = cJSON_GetObjectItemCaseSensitive(root, "accessors");
+    const cJSON *meshes = cJSON_GetObjectItemCaseSensitive(root, "meshes");
+    nbufs = cJSON_GetArraySize(buffers);
+    bufs = calloc((size_t)nbufs + 1, sizeof *bufs);
+    if (!bufs) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name); goto done; }
+    for (int i = 0; i < nbufs; i++) {
+        const cJSON *b = cJSON_GetArrayItem(buffers, i);
+        double len = num(b, "byteLength", -1);
+        const cJSON *uri = cJSON_GetObjectItemCaseSensitive(b, "uri");
+        if (!(len >= 0 && len <= 4e9)) FAIL("%s: buffer %d has no valid byteLength", name, i);
+        if (!cJSON_IsString(uri)) {
+            if (i != 0 || !bin) FAIL("%s: buffer %d has no data", name, i);
+            bufs[i].data = bin;
+            bufs[i].size = bin_len;
+        } else if (!strncmp(uri->valuestring, "data:", 5)) {
+            bufs[i].owned = decode_data_uri(uri->valuestring, &bufs[i].size);
+            if (!bufs[i].owned) FAIL("%s: buffer %d: bad data URI", name, i);
+            bufs[i].data = bufs[i].owned;
+        } else {
+            struct stat st;
+            char path[4096];
+            if (!dir || strstr(uri->valuestring, "..") || strchr(uri->valuestring, '%'))
+                FAIL("%s: buffer %d: external file \"%s\" not allowed here", name, i, uri->valuestring);
+            snprintf(path, sizeof path, "%s/%s", dir, uri->valuestring);
+            if (stat(path, &st) != 0) FAIL("%s: buffer %d: cannot find %s", name, i, path);
+            bufs[i].size = (uint64_t)st.st_size;   /* data not read: the index check skips it */
+        }
+        if ((uint64_t)len > bufs[i].size) FAIL("%s: buffer %d claims %.0f bytes, has %llu", name, i, len,
+                                               (unsigned long long)bufs[i].size);
+        bufs[i].size = (uint64_t)len;
+    }
+    int nviews = cJSON_GetArraySize(views);
+    for (int i = 0; i < nviews; i++) {
+        const cJSON *v = cJSON_GetArrayItem(views, i);
+        double b = num(v, "buffer", -1), off = num(v, "byteOffset", 0), len = num(v, "byteLength", -1);
+        double stride = num(v, "byteStride", 0);
+        if (!(b >= 0 && b < nbufs) || !(off >= 0) || !(len >= 0) || off + len > (double)bufs[(int)b].size ||
+            (stride != 0 && !(stride >= 4 && stride <= 252)))
+            FAIL("%s: buffer view %d is outside its buffer", name, i);
+    }
+    int nacc = cJSON_GetArraySize(accessors);
+    for (int i = 0; i < nacc; i++) {
+        const cJSON *a = cJSON_GetArrayItem(accessors, i), *type = cJSON_GetObjectItemCaseSensitive(a, "type");
+        if (cJSON_GetObjectItemCaseSensitive(a, "sparse")) FAIL("%s: sparse accessors are not supported", name);
+        double view = num(a, "bufferView", -1), off = num(a, "byteOffset", 0), count = num(a, "count", -1);
+        int ct = (int)num(a, "componentType", 0), comps = cJSON_IsString(type) ? components(type->valuestring) : 0;
+        if (!(count >= 0 && count <= 1e9) || !comps || !component_size(ct) || !(off >= 0))
+            FAIL("%s: accessor %d is malformed", name, i);
+        if (view < 0) continue;   /* all zeros: no bytes read */
+        if (!(view < nviews)) FAIL("%s: accessor %d names no buffer view", name, i);
+        const cJSON *v = cJSON_GetArrayItem(views, (int)view);
+        double elem = comps * component_size(ct), stride = num(v, "byteStride", 0);
+        if (stride == 0) stride = elem;
+        if (count > 0 && off + stride * (count - 1) + elem > num(v, "byteLength", 0))
+            FAIL("%s: accessor %d reads past its buffer view", name, i);
+    }
+    /* Index values below the vertex count of their primitive. */
+    for (int m = 0; m < cJSON_GetArraySize(meshes); m++) {
+        const cJSON *prims = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(meshes, m), "primitives");
+        for (int p = 0; p < cJSON_GetArraySize(prims); p++) {
+            const cJSON *pr = cJSON_GetArrayItem(prims, p);
+            const cJSON *attrs = cJSON_GetObjectItemCaseSensitive(pr, "attributes");
+            double pos = num(attrs, "POSITION", -1), ind = num(pr, "indices", -1);
+            if (!(pos >= 0 && pos < nacc)) FAIL("%s: a primitive has no POSITION accessor", name);
+            for (const cJSON *at = attrs ? attrs->child : NULL; at; at = at->next)
+                if (!cJSON_IsNumber(at) || !(at->valuedouble >= 0 && at->valuedouble < nacc))
+                    FAIL("%s: a primitive names a missing accessor", name);
+            if (ind < 0) continue;
+            if (!(ind < nacc)) FAIL("%s: a primitive names a missing index accessor", name);
+            double vcount = num(cJSON_GetArrayItem(accessors, (int)pos), "count", 0);
+            const cJSON *a = cJSON_GetArrayItem(accessors, (int)ind);
+            int ct = (int)num(a, "componentType", 0), cs = component_size(ct);
+            double view = num(a, "bufferView", -1), count = num(a, "count", 0), off = num(a, "byteOffset", 0);
+            if (view < 0 || (ct != 5121 && ct != 5123 && ct != 5125)) FAIL("%s: bad index accessor", name);
+            const cJSON *v = cJSON_GetArrayItem(views, (int)view);
+            const buffer_bytes *bb = &bufs[(int)num(v, "buffer", 0)];
+            if (!bb->data) continue;   /* an external file: assimp reads it; its size was checked */
+            double stride = num(v, "byteStride", 0);
+            if (stride == 0) stride = cs;
+            const unsigned char *base = bb->data + (size_t)num(v, "byteOffset", 0) + (size_t)off;
+            for (double k = 0; k < count; k++) {
+                const unsigned char *q = base + (size_t)(k * stride);
+                uint32_t idx = cs == 1 ? q[0] : cs == 2 ? (uint32_t)(q[0] | q[1] << 8)
+                                                        : (uint32_t)q[0] | (uint32_t)q[1] << 8 |
+                                                          (uint32_t)q[2] << 16 | (uint32_t)q[3] << 24;
+                if ((double)idx >= vcount) FAIL("%s: index %u is past the %.0f vertices", name, idx, vcount);
+            }
+        }
+    }
+    r = DSP_OK;
+done:
+    for (int i = 0; bufs && i < nbufs; i++) free(bufs[i].owned);
+    free(bufs);
+    cJSON_Delete(root);
+    return r;
+}

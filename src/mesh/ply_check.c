@@ -1,0 +1,151 @@
+/* ply_check.c - structural validation of PLY before it reaches assimp,
+ * whose PLY reader (5.2) crashes on malformed headers and on binary bodies
+ * shorter than the header promises. Checked here: every header line is one
+ * the format defines, types are PLY types, counts are sane, and a binary
+ * body holds every element the header declares (list lengths included). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "mesh/mesh.h"
+
+static int type_size(const char *t)
+{
+    static const char *const names[] = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                        "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+    static const int sizes[] = {1, 1, 2, 2, 4, 4, 4, 8, 1, 1, 2, 2, 4, 4, 4, 8};
+    for (int i = 0; i < 16; i++) if (!strcmp(t, names[i])) return sizes[i];
+    return 0;
+}
+
+enum { MAX_ELEMS = 16, MAX_PROPS = 32 };
+typedef struct prop { int size, list_count_size, is_signed; } prop;
+typedef struct elem { unsigned long long count; int nprops, is_vertex, is_face; prop props[MAX_PROPS]; } elem;
+
+static int type_signed(const char *t) { return t[0] != 'u'; }
+
+/* Reads an index of `size` bytes, signed or not; negative gives ~0. */
+static unsigned long long read_index(const unsigned char *p, int size, int is_signed, int big)
+{
+    unsigned long long v = 0;
+    for (int i = 0; i < size; i++) v |= (unsigned long long)p[big ? size - 1 - i : i] << (8 * i);
+    if (is_signed && size < 8 && (v >> (8 * size - 1)) & 1) return ~0ull;
+    return v;
+}
+
+/* Reads an unsigned list length of `size` bytes. */
+static unsigned long long read_count(const unsigned char *p, int size, int big)
+{
+    unsigned long long v = 0;
+    for (int i = 0; i < size; i++) v |= (unsigned long long)p[big ? size - 1 - i : i] << (8 * i);
+    if (size < 8 && (v >> (8 * size - 1)) & 1) v |= ~0ull << (8 * size);   /* negative as signed */
+    return v;
+}
+
+dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *name, char *err, size_t n)
+{
+    const char *end_marker = "end_header\n";
+    const unsigned char *hdr_end = NULL;
+    for (size_t i = 0; i + 11 <= size && i < 65536; i++)
+        if (!memcmp(data + i, end_marker, 11) && (i == 0 || data[i - 1] == '\n')) { hdr_end = data + i + 11; break; }
+    if (size < 4 || memcmp(data, "ply\n", 4) || !hdr_end)
+        return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: not a PLY file (no header)", name);
+    size_t hlen = (size_t)(hdr_end - data);
+    for (size_t i = 0; i < hlen; i++)   /* text only: a NUL would end the line scan below */
+        if ((data[i] < 0x20 && data[i] != '\n' && data[i] != '\r' && data[i] != '\t') || data[i] >= 0x7f)
+            return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: malformed PLY header", name);
+    char *h = malloc(hlen + 1);
+    if (!h) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name);
+    memcpy(h, data, hlen);
+    h[hlen] = 0;
+    elem e[MAX_ELEMS];
+    int ne = 0, format = -1;   /* 0 ascii, 1 little, 2 big */
+    dsp_result r = DSP_OK;
+    char *save = NULL;
+    for (char *line = strtok_r(h, "\n", &save); line && r == DSP_OK; line = strtok_r(NULL, "\n", &save)) {
+        char w[4][64];
+        int k = sscanf(line, "%63s %63s %63s %63s", w[0], w[1], w[2], w[3]);
+        if (k < 1) { r = DSP_ERR_FORMAT; break; }
+        if (!strcmp(w[0], "ply") || !strcmp(w[0], "end_header") || !strcmp(w[0], "comment") ||
+            !strcmp(w[0], "obj_info")) continue;
+        if (!strcmp(w[0], "format") && k >= 3) {
+            format = !strcmp(w[1], "ascii") ? 0 : !strcmp(w[1], "binary_little_endian") ? 1
+                   : !strcmp(w[1], "binary_big_endian") ? 2 : -1;
+            if (format < 0 || strcmp(w[2], "1.0")) r = DSP_ERR_UNSUPPORTED;
+        } else if (!strcmp(w[0], "element") && k == 3 && ne < MAX_ELEMS) {
+            char *end;
+            unsigned long long c = strtoull(w[2], &end, 10);
+            if (*end || w[2][0] == '-' || c > DSP_MAX_MESH_TRIANGLES * 4ull) r = DSP_ERR_FORMAT;
+            e[ne].count = c;
+            e[ne].is_vertex = !strcmp(w[1], "vertex");
+            e[ne].is_face = !strcmp(w[1], "face");
+            e[ne++].nprops = 0;
+        } else if (!strcmp(w[0], "property") && ne > 0 && e[ne - 1].nprops < MAX_PROPS) {
+            prop *p = &e[ne - 1].props[e[ne - 1].nprops++];
+            if (k == 3 && type_size(w[1])) { p->size = type_size(w[1]); p->list_count_size = 0; }
+            else if (k >= 4 && !strcmp(w[1], "list") && type_size(w[2]) && type_size(w[3]) && type_size(w[2]) <= 4) {
+                p->list_count_size = type_size(w[2]);
+                p->size = type_size(w[3]);
+                p->is_signed = type_signed(w[3]);
+            } else r = DSP_ERR_FORMAT;
+        } else {
+            r = DSP_ERR_FORMAT;
+        }
+    }
+    free(h);
+    if (r == DSP_OK && format < 0) r = DSP_ERR_FORMAT;
+    if (r != DSP_OK)
+        return dsp__fail(err, n, r, "%s: %s PLY header", name, r == DSP_ERR_UNSUPPORTED ? "unsupported" : "malformed");
+    /* Faces index vertices: every index must name one. */
+    unsigned long long nverts = 0;
+    for (int i = 0; i < ne; i++) if (e[i].is_vertex) nverts = e[i].count;
+    if (format == 0) {
+        /* ASCII: skip to the face lines; each starts with its list count. */
+        const char *q = (const char *)hdr_end, *qend = (const char *)data + size;
+        for (int i = 0; i < ne; i++)
+            for (unsigned long long c = 0; c < e[i].count && q < qend; c++) {
+                const char *nl = memchr(q, '\n', (size_t)(qend - q));
+                const char *line_end = nl ? nl : qend;
+                if (e[i].is_face) {
+                    char buf[1024];
+                    size_t len = (size_t)(line_end - q) < sizeof buf - 1 ? (size_t)(line_end - q) : sizeof buf - 1;
+                    memcpy(buf, q, len);
+                    buf[len] = 0;
+                    char *s = buf, *t;
+                    long cnt = strtol(s, &t, 10);
+                    if (t == s || cnt < 0 || cnt > 64) goto bad_index;
+                    for (long k = 0; k < cnt; k++) {
+                        s = t;
+                        long long v = strtoll(s, &t, 10);
+                        if (t == s || v < 0 || (unsigned long long)v >= nverts) goto bad_index;
+                    }
+                }
+                q = nl ? nl + 1 : qend;
+            }
+        return DSP_OK;
+    }
+    /* Binary: walk the body, list lengths included; it must hold it all. */
+    const unsigned char *p = hdr_end, *end = data + size;
+    for (int i = 0; i < ne; i++)
+        for (unsigned long long c = 0; c < e[i].count; c++)
+            for (int q = 0; q < e[i].nprops; q++) {
+                const prop *pr = &e[i].props[q];
+                size_t need = (size_t)(pr->list_count_size ? pr->list_count_size : pr->size);
+                if ((size_t)(end - p) < need) goto short_body;
+                if (pr->list_count_size) {
+                    unsigned long long len = read_count(p, pr->list_count_size, format == 2);
+                    p += pr->list_count_size;
+                    if (len > 64 || (size_t)(end - p) < len * (size_t)pr->size) goto short_body;
+                    for (unsigned long long k = 0; e[i].is_face && k < len; k++)
+                        if (read_index(p + k * (size_t)pr->size, pr->size, pr->is_signed, format == 2) >= nverts)
+                            goto bad_index;
+                    p += len * (size_t)pr->size;
+                } else {
+                    p += pr->size;
+                }
+            }
+    return DSP_OK;
+short_body:
+    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: PLY body shorter than its header says (truncated?)", name);
+bad_index:
+    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY face names a missing vertex", name);
+}
