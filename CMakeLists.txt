@@ -31,11 +31,12 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
 set(DSP_SOURCES
-  src/core/error.c src/core/mathx.c src/core/pool.c
+  src/core/error.c src/core/limits.c src/core/mathx.c src/core/pool.c
   src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/exr.c
   src/assets/builtin.c
   src/displace/grid.c
@@ -47,6 +48,13 @@ set(DSP_SOURCES
   src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/bake/bake.c
   src/scene.c src/kernels.c src/render.c)
 
+# The OpenGL backend needs libepoxy (EGL + GL loading); without it a stub refuses.
+if(EPOXY_FOUND)
+  list(APPEND DSP_SOURCES src/gl/gl_backend.c)
+else()
+  list(APPEND DSP_SOURCES src/gl/gl_none.c)
+  message(STATUS "libepoxy not found: the OpenGL backend is left out")
+endif()
 add_library(displace_objects OBJECT ${DSP_SOURCES})
 # The kernels again, for AVX2 + FMA; chosen at run time (src/kernels.c).
 add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/shade/shade_row.c)
@@ -55,7 +63,7 @@ target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
 foreach(obj displace_objects displace_avx2)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS}
-                             ${ASSIMP_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS} ${OPENEXR_INCLUDE_DIRS})
+                             ${ASSIMP_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS} ${OPENEXR_INCLUDE_DIRS} ${EPOXY_INCLUDE_DIRS})
 endforeach()
 
 set(DSP_OBJECTS $<TARGET_OBJECTS:displace_objects> $<TARGET_OBJECTS:displace_avx2>)
@@ -67,6 +75,9 @@ foreach(lib displace_static displace_shared)
   target_link_libraries(${lib} PUBLIC PNG::PNG JPEG::JPEG PkgConfig::ASSIMP PkgConfig::TIFF PkgConfig::OPENEXR PkgConfig::CJSON
                         meshoptimizer::meshoptimizer
                         Threads::Threads m)
+  if(EPOXY_FOUND)
+    target_link_libraries(${lib} PUBLIC PkgConfig::EPOXY)
+  endif()
 endforeach()
 set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 

@@ -1,8 +1,10 @@
 # Quick start: `make demo` renders the built-in scene to demo.png;
-# `make test` runs the whole suite (Release, then ASan + UBSan).
+# `make test` runs the whole suite (Release, ASan + UBSan, a short fuzz run).
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps build build-asan demo test test-release test-asan bench clean
+.PHONY: all deps build build-asan build-fuzz demo test test-release test-asan fuzz fuzz-smoke bench clean
+FUZZ_SECONDS ?= 300
+FUZZ_SMOKE_SECONDS ?= 20
 
 all: build
 
@@ -33,10 +35,23 @@ test-asan: build-asan
 	    LSAN_OPTIONS=suppressions=$(CURDIR)/fuzz/lsan.supp \
 	    ctest --output-on-failure -j $(JOBS)
 
-test: test-release test-asan
+# libFuzzer harnesses (clang, ASan + UBSan): `make fuzz` runs each for
+# FUZZ_SECONDS; `make test` runs each for FUZZ_SMOKE_SECONDS. A crash is
+# saved to fuzz/regressions/ and fails the run.
+build-fuzz: deps
+	@CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDSP_FUZZ=ON >/dev/null
+	@cmake --build build-fuzz -j $(JOBS)
+
+fuzz: build-fuzz
+	sh scripts/fuzz.sh $(FUZZ_SECONDS)
+
+fuzz-smoke: build-fuzz
+	sh scripts/fuzz.sh $(FUZZ_SMOKE_SECONDS)
+
+test: test-release test-asan fuzz-smoke
 
 bench: build
 	./build/displace bench
 
 clean:
-	rm -rf build build-asan demo.png demo.mp4
+	rm -rf build build-asan build-fuzz demo.png demo.mp4

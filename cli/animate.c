@@ -225,9 +225,10 @@ int cmd_animate(int argc, char **argv)
         return rc;
     }
     uint8_t *rgba = malloc((size_t)w * h * 4);
-    dsp_renderer *r = NULL;
-    if (!rgba || dsp_renderer_create(&(dsp_renderer_desc){.threads = o.threads}, &r) != DSP_OK) {
-        fprintf(stderr, "displace animate: out of memory\n");
+    dsp_renderer *r = cli_renderer(&o, o.threads, "animate");
+    if (!rgba || !r) {
+        if (!rgba) fprintf(stderr, "displace animate: out of memory\n");
+        dsp_renderer_destroy(r);
         free(rgba);
         cli_options_free(&o);
         return EXIT_FAIL;

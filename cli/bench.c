@@ -99,7 +99,7 @@ int cmd_bench(int argc, char **argv)
     static const int sizes[3][2] = {{640, 480}, {1280, 720}, {1920, 1080}};
     long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     int all = cpus < 1 ? 1 : (cpus > 256 ? 256 : (int)cpus);
-    int thread_list[2] = {1, all}, nthreads = all > 1 ? 2 : 1;
+    int thread_list[2] = {1, all}, nthreads = all > 1 && o.backend != DSP_BACKEND_GL ? 2 : 1;
     if (o.threads_given) { thread_list[0] = o.threads; nthreads = 1; }
     int frames = o.frames ? o.frames : 30;
     const dsp_image *hm = o.scene.height_map ? o.scene.height_map : dsp_builtin_height();
@@ -108,9 +108,8 @@ int cmd_bench(int argc, char **argv)
     result results[3 * 2 * 2];
     int n = 0;
     for (int ti = 0; ti < nthreads && !rc; ti++) {
-        dsp_renderer *r;
-        if (dsp_renderer_create(&(dsp_renderer_desc){.threads = thread_list[ti]}, &r) != DSP_OK) {
-            fprintf(stderr, "displace bench: cannot create a renderer\n");
+        dsp_renderer *r = cli_renderer(&o, thread_list[ti], "bench");
+        if (!r) {
             rc = EXIT_FAIL;
             break;
         }
@@ -130,16 +129,17 @@ int cmd_bench(int argc, char **argv)
         printf("[");
         for (int i = 0; i < n; i++) {
             const result *r = &results[i];
-            printf("%s\n  {\"size\": \"%dx%d\", \"grid\": \"%dx%d\", \"threads\": %d, \"mode\": \"%s\", "
+            printf("%s\n  {\"backend\": \"%s\", \"size\": \"%dx%d\", \"grid\": \"%dx%d\", \"threads\": %d, \"mode\": \"%s\", "
                    "\"frames\": %d, \"median_ms\": %.4f, \"fps\": %.2f, \"stages_ms\": {\"displace\": %.4f, "
                    "\"vertex\": %.4f, \"bin\": %.4f, \"raster\": %.4f}}",
-                   i ? "," : "", r->w, r->h, gx, gy, r->threads, r->animated ? "animated" : "static", r->frames,
+                   i ? "," : "", o.backend == DSP_BACKEND_GL ? "gl" : "cpu", r->w, r->h, gx, gy, r->threads, r->animated ? "animated" : "static", r->frames,
                    r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0], r->stage_ms[1], r->stage_ms[2],
                    r->stage_ms[3]);
         }
         printf("\n]\n");
     } else if (!rc) {
-        printf("displace bench: grid %dx%d, %d frames per case after 3 warm-up, median\n\n", gx, gy, frames);
+        printf("displace bench: %s backend, grid %dx%d, %d frames per case after 3 warm-up, median\n\n",
+               o.backend == DSP_BACKEND_GL ? "gl" : "cpu", gx, gy, frames);
         printf("%-10s %7s %-8s %10s %9s | %9s %8s %8s %8s\n", "size", "threads", "mode", "ms/frame", "frames/s",
                "displace", "vertex", "bin", "raster");
         for (int i = 0; i < n; i++) {

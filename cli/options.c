@@ -38,6 +38,8 @@ static const char scene_help[] =
     "Output:\n"
     "  --size WxH             pixels, up to 16384 a side (default 1280x720)\n"
     "  --threads N            worker threads (default: all online CPUs)\n"
+    "  --backend cpu|gl       the CPU renderer (default) or OpenGL 3.3 through EGL, headless\n"
+    "  --max-memory MB        refuse inputs whose decoding would need more (default 4096)\n"
     "Meshes (SPEC 9):\n"
     "  --mesh FILE            draw an OBJ, PLY or glTF mesh with uv instead of the quad\n"
     "  --subdiv L             subdivide it L times (x4 triangles each) before displacing (default 0)\n"
@@ -154,7 +156,7 @@ static const flag_info flags[] = {
     {"--height", M_ALL | M_K, 1}, {"--logo", M_ALL | M_K, 1}, {"--env", M_ALL, 1}, {"--background", M_ALL, 1},
     {"--size", M_ALL, 1}, {"--grid", M_ALL | M_K, 1}, {"--strength", M_ALL | M_K, 1},
     {"--midlevel", M_ALL | M_K, 1}, {"--mesh", M_ALL | M_K, 1}, {"--subdiv", M_ALL | M_K, 1},
-    {"--height-range", M_ALL | M_K, 1}, {"--base", M_K, 1}, {"--max-error", M_K, 1}, {"--max-triangles", M_K, 1},
+    {"--height-range", M_ALL | M_K, 1}, {"--max-memory", M_ALL | M_K, 1}, {"--backend", M_ALL, 1}, {"--base", M_K, 1}, {"--max-error", M_K, 1}, {"--max-triangles", M_K, 1},
     {"--material", M_ALL, 1}, {"--fresnel", M_ALL, 1}, {"--cutoff", M_ALL, 1}, {"--eye", M_ALL, 1},
     {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
     {"--far", M_ALL, 1}, {"--time", M_R | M_B, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
@@ -214,6 +216,14 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             int t;
             if (!parse_int(val, &t, 1, 2000000000)) return bad(cmd, flag, "expected a count >= 1", val);
             o->bake.max_triangles = (uint32_t)t;
+        } else if (!strcmp(flag, "--backend")) {
+            if (!strcmp(val, "cpu")) o->backend = DSP_BACKEND_CPU;
+            else if (!strcmp(val, "gl")) o->backend = DSP_BACKEND_GL;
+            else return bad(cmd, flag, "expected cpu or gl", val);
+        } else if (!strcmp(flag, "--max-memory")) {
+            int mb;
+            if (!parse_int(val, &mb, 16, 1 << 30)) return bad(cmd, flag, "expected megabytes, 16 or more", val);
+            dsp_set_memory_limit((uint64_t)mb << 20);
         } else if (!strcmp(flag, "--height-range")) {
             if (!parse_floats(val, o->height_range, 2) || !(o->height_range[1] > o->height_range[0]))
                 return bad(cmd, flag, "expected LO,HI with LO < HI", val);
@@ -372,4 +382,17 @@ void cli_options_free(cli_options *o)
     dsp_image_free(&o->logo);
     dsp_image_free(&o->env);
     dsp_image_free(&o->background);
+}
+
+dsp_renderer *cli_renderer(const cli_options *o, int threads, const char *cmd)
+{
+    dsp_renderer *r = NULL;
+    dsp_result e = dsp_renderer_create(&(dsp_renderer_desc){.threads = threads, .backend = o->backend}, &r);
+    if (e == DSP_OK) return r;
+    if (o->backend == DSP_BACKEND_GL)
+        fprintf(stderr, "displace %s: --backend gl: no OpenGL 3.3 context through EGL (%s); "
+                        "install Mesa (libegl-mesa0 libgl1-mesa-dri) or use --backend cpu\n", cmd, dsp_result_str(e));
+    else
+        fprintf(stderr, "displace %s: cannot create the renderer: %s\n", cmd, dsp_result_str(e));
+    return NULL;
 }

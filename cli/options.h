@@ -36,6 +36,7 @@ typedef struct cli_options {
     float height_range[2];   /* --height-range LO,HI */
     dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles */
     int threads;             /* 0 = all online CPUs */
+    dsp_backend backend;     /* --backend cpu|gl */
     int frames;              /* bench: frames per case, 0 = default */
     int json;                /* bench */
     int first, last;         /* animate --frames A-B, last = -1: to the end */
@@ -54,5 +55,8 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
  * failure and returns the exit status (0 when fine). */
 int cli_prepare(cli_options *o, const char *cmd);
 void cli_options_free(cli_options *o);
+/* The renderer the options ask for; prints one line and returns NULL when it
+ * cannot be made (no GL context, say). */
+dsp_renderer *cli_renderer(const cli_options *o, int threads, const char *cmd);
 
 #endif

@@ -31,9 +31,13 @@ int cmd_render(int argc, char **argv)
     int w, h;
     dsp_scene_size(&scene, &w, &h);
     uint8_t *rgba = malloc((size_t)w * h * 4);
-    dsp_renderer *r = NULL;
-    dsp_result res = rgba ? dsp_renderer_create(&(dsp_renderer_desc){.threads = o.threads}, &r) : DSP_ERR_NOMEM;
-    if (res == DSP_OK) res = dsp_render(r, &scene, rgba);
+    dsp_renderer *r = cli_renderer(&o, o.threads, "render");
+    if (!r) {
+        free(rgba);
+        cli_options_free(&o);
+        return EXIT_FAIL;
+    }
+    dsp_result res = rgba ? dsp_render(r, &scene, rgba) : DSP_ERR_NOMEM;
     char err[512];
     if (res != DSP_OK) {
         fprintf(stderr, "displace render: %s\n", dsp_result_str(res));

@@ -48,6 +48,16 @@ typedef enum dsp_result {
 
 const char *dsp_result_str(dsp_result r);
 
+/* ---- resource limits ------------------------------------------------------- */
+
+/* A budget for the largest allocations (decoded images, meshes, subdivision,
+ * the displaced grid), checked before allocating: a file that declares more
+ * is refused with DSP_ERR_TOO_LARGE instead of exhausting memory. Process-
+ * wide; default 4 GiB; 0 restores the default. */
+#define DSP_DEFAULT_MEMORY_LIMIT (4ull << 30)
+void dsp_set_memory_limit(uint64_t bytes);
+uint64_t dsp_memory_limit(void);
+
 /* ---- images ------------------------------------------------------------ */
 
 /* Limits on loaded images (SPEC 1 inputs). A file declaring more is refused
@@ -211,8 +221,16 @@ dsp_result dsp_bake_grid(const dsp_scene *scene, const dsp_bake_desc *desc, cons
 
 /* ---- the renderer -------------------------------------------------------- */
 
+typedef enum dsp_backend {
+    DSP_BACKEND_DEFAULT = 0,   /* the CPU renderer */
+    DSP_BACKEND_CPU,
+    DSP_BACKEND_GL             /* OpenGL 3.3 core, headless through EGL */
+} dsp_backend;
+
 typedef struct dsp_renderer_desc {
-    int threads;   /* 0 = all online CPUs; 1 = render on the calling thread */
+    int threads;          /* CPU: 0 = all online CPUs; 1 = render on the calling thread */
+    dsp_backend backend;  /* GL: dsp_renderer_create gives DSP_ERR_UNSUPPORTED without a GL 3.3
+                             context; call dsp_render from the thread that created it */
 } dsp_renderer_desc;
 
 typedef struct dsp_renderer dsp_renderer;
@@ -220,6 +238,7 @@ typedef struct dsp_renderer dsp_renderer;
 dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out);
 void dsp_renderer_destroy(dsp_renderer *r);
 int dsp_renderer_threads(const dsp_renderer *r);
+dsp_backend dsp_renderer_backend(const dsp_renderer *r);
 
 /* Renders one frame into `rgba` (width * height * 4 bytes, row 0 at the top,
  * A = 255). The displaced grid is kept between calls and recomputed only when

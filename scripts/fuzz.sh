@@ -12,6 +12,8 @@ list=${*:-"png jpeg hdr tiff exr obj ply glb gltf cli"}
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=$root/build-fuzz/fuzz
 failed=0
+passed=0
+bad=0
 for h in $list; do
     work=$root/build-fuzz/work/$h
     mkdir -p "$work" "$root/build-fuzz/crashes"
@@ -28,6 +30,7 @@ for h in $list; do
     stats=$(grep -E "^#[0-9]+.*(DONE|cov:)" "$log" | tail -1)
     runs=$(grep -E "stat::number_of_executed_units" "$log" | awk '{print $2}')
     echo "fuzz_$h: ${secs}s, ${runs:-?} runs, $stats"
+    if [ "$rc" -eq 0 ]; then passed=$((passed + 1)); else bad=$((bad + 1)); fi
     if [ "$rc" -ne 0 ]; then
         failed=1
         mkdir -p "$root/fuzz/regressions/$h"
@@ -37,4 +40,5 @@ for h in $list; do
         grep -E "ERROR|SUMMARY" "$log" | head -5 | sed 's/^/  /'
     fi
 done
+echo "fuzz: $passed passed, $bad failed"
 exit $failed

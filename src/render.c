@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "core/pool.h"
+#include "gl/gl_backend.h"
 #include "pipeline.h"
 #include "scene.h"
 
@@ -26,6 +27,7 @@ struct dsp_renderer {
     float class_cutoff;
     const dsp_image *class_logo;
     const dsp__kernels *kernels;
+    dsp__gl *gl;                   /* the GL backend, when asked for */
 };
 
 dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
@@ -39,6 +41,14 @@ dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out
     }
     dsp_renderer *r = calloc(1, sizeof *r);
     if (!r) return DSP_ERR_NOMEM;
+    if (desc && desc->backend == DSP_BACKEND_GL) {
+        dsp_result e = dsp__gl_create(&r->gl);
+        if (e != DSP_OK) { free(r); return e; }
+        threads = 1;
+    } else if (desc && desc->backend > DSP_BACKEND_GL) {
+        free(r);
+        return DSP_ERR_INVALID_ARG;
+    }
     r->njobs = threads;
     r->kernels = dsp__kernels_select();
     r->pool = dsp__pool_create(threads);
@@ -56,6 +66,7 @@ void dsp_renderer_destroy(dsp_renderer *r)
 {
     if (!r) return;
     if (r->pool) dsp__pool_destroy(r->pool);
+    dsp__gl_destroy(r->gl);
     dsp__grid_free(&r->grid);
     dsp__verts_free(&r->verts);
     dsp__mask_free(&r->mask);
@@ -67,6 +78,7 @@ void dsp_renderer_destroy(dsp_renderer *r)
 }
 
 int dsp_renderer_threads(const dsp_renderer *r) { return dsp__pool_threads(r->pool); }
+dsp_backend dsp_renderer_backend(const dsp_renderer *r) { return r->gl ? DSP_BACKEND_GL : DSP_BACKEND_CPU; }
 
 void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out) { *out = r->times; }
 
@@ -185,6 +197,13 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
     dsp__frame f;
     setup_frame(r, s, &v, &f);
+    if (r->gl) {
+        double g0 = now_ms();
+        dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba);
+        memset(&r->times, 0, sizeof r->times);
+        r->times.raster_ms = now_ms() - g0;   /* one number: the GPU's whole frame */
+        return e;
+    }
     int threads = dsp__pool_threads(r->pool);
     frame_ctx c = {r, &f, v.height, rgba, 0, 0};
 

@@ -19,6 +19,7 @@ dsp_test(test_mesh scenes.c)
 target_include_directories(test_mesh PRIVATE ${TIFF_INCLUDE_DIRS})
 target_link_libraries(test_images PRIVATE ZLIB::ZLIB)
 dsp_test(test_reference reference.c scenes.c)
+dsp_test(test_gl reference.c scenes.c)
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:displace> ${DSP_SHARED_DATA})
 
 # The animation parameters live in the CLI (cli/anim.c).

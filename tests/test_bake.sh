@@ -61,6 +61,9 @@ done
 rm -f "$T/x.ply"
 "$BIN" bake --grid 5000x5000 --max-error 0.01 -o "$T/x.ply" 2> "$T/err"
 check '[ $? -eq 1 ] && [ ! -e "$T/x.ply" ]' "simplifying a 5000^2 grid: $(cat "$T/err")"
+"$BIN" bake --grid 5x5 -o "$T/g5.obj" > /dev/null            # 32 triangles: 2 M after 8 levels
+"$BIN" bake --mesh "$T/g5.obj" --subdiv 8 --max-memory 16 -o "$T/x.ply" 2> "$T/err"
+check '[ $? -eq 1 ] && grep -q "memory" "$T/err" && [ ! -e "$T/x.ply" ]' "subdivision over --max-memory: $(cat "$T/err")"
 "$BIN" bake --grid 64x64 -o /nonexistent/x.stl 2> "$T/err"
 check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "unwritable bake output: $(cat "$T/err")"
 

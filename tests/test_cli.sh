@@ -99,6 +99,10 @@ expect 1 --env "$T/text.png"
 expect 1 --height "$T/empty.png"
 expect 1 --height "$T/zero.png"
 expect 1 --height "$T/huge.png"
+printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000\013\270\000\000\013\270\010\000\000\000\000\000\000\000\000' > "$T/3000.png"
+expect 1 --height "$T/3000.png" --max-memory 100
+grep -q "memory limit" "$T/stderr" && ok || bad "--max-memory refusal does not say so: $(cat "$T/stderr")"
+expect 2 --max-memory 1
 expect 1 --background "$T/missing.png"
 if [ -d "$DATA" ]; then
     head -c 20000 "$DATA/decal-ferris.png" > "$T/cut.png"

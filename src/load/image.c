@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/limits.h"
 #include "load/decode.h"
 
 /* A file bigger than this cannot hold an image within the pixel limit in any
@@ -22,6 +23,9 @@ dsp_result dsp__check_size(long w, long h, const char *name, char *err, size_t e
         return dsp__fail(err, err_size, DSP_ERR_TOO_LARGE,
                          "%s: image is %ldx%ld, above the limit (sides up to %d, %u pixels)",
                          name, w, h, DSP_MAX_IMAGE_SIDE, DSP_MAX_IMAGE_PIXELS);
+    if (!dsp__fits_memory((uint64_t)w * (uint64_t)h * 16))
+        return dsp__fail(err, err_size, DSP_ERR_TOO_LARGE, "%s: a %ldx%ld image needs %llu MiB, above the memory limit",
+                         name, w, h, (unsigned long long)((uint64_t)w * (uint64_t)h * 16 >> 20));
     return DSP_OK;
 }
 

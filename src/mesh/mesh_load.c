@@ -9,6 +9,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "core/limits.h"
 #include "mesh/mesh.h"
 
 void dsp_mesh_free(dsp_mesh *m)
@@ -22,6 +23,7 @@ int dsp__mesh_alloc(dsp_mesh *m, uint64_t nverts, uint64_t ntris, int with_uv)
 {
     memset(m, 0, sizeof *m);
     if (nverts > 0xffffffffu || ntris > DSP_MAX_MESH_TRIANGLES * 4ull) return 0;
+    if (!dsp__fits_memory(nverts * (with_uv ? 32 : 24) + ntris * 12)) return 0;
     m->pos = malloc(sizeof(float) * 3 * (nverts ? nverts : 1));
     m->nrm = malloc(sizeof(float) * 3 * (nverts ? nverts : 1));
     m->uv = with_uv ? malloc(sizeof(float) * 2 * (nverts ? nverts : 1)) : NULL;

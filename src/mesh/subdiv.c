@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/limits.h"
 #include "mesh/mesh.h"
 #include "shade/texture.h"
 
@@ -152,6 +153,12 @@ dsp_result dsp_mesh_displace(const dsp_mesh *in, int levels, const dsp_image *he
     if ((uint64_t)in->ntris << (2 * levels) > DSP_MAX_MESH_TRIANGLES)
         return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "subdiv: %u triangles x 4^%d is above the limit of %u",
                          in->ntris, levels, DSP_MAX_MESH_TRIANGLES);
+    /* The last level holds the mesh before and after (vertices bounded by
+     * the old vertices plus three midpoints a triangle), plus its tables. */
+    uint64_t tris = (uint64_t)in->ntris << (2 * levels), verts = in->nverts + 3 * (tris / 4);
+    if (!dsp__fits_memory(tris * 12 * 2 + verts * 32 * 2 + tris / 4 * 3 * 24))
+        return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "subdiv: %d levels of %u triangles exceed the memory limit "
+                         "(--max-memory)", levels, in->ntris);
     for (uint32_t i = 0; i < 3 * in->ntris; i++)
         if (in->idx[i] >= in->nverts) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "mesh: index out of range");
     dsp_mesh cur;

@@ -1,0 +1,17 @@
+/* gl_backend.h - the OpenGL backend behind dsp_renderer (render.c): the same
+ * resolved scene and frame as the CPU pipeline, drawn by GL. Without
+ * libepoxy at build time, gl_none.c stands in and refuses. */
+#ifndef DSP_GL_BACKEND_H
+#define DSP_GL_BACKEND_H
+
+#include "pipeline.h"
+#include "scene.h"
+
+typedef struct dsp__gl dsp__gl;
+
+dsp_result dsp__gl_create(dsp__gl **out);   /* DSP_ERR_UNSUPPORTED: no GL 3.3 context */
+void dsp__gl_destroy(dsp__gl *g);
+dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v, const dsp__frame *f,
+                          uint8_t *rgba);
+
+#endif

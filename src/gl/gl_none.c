@@ -1,0 +1,10 @@
+/* gl_none.c - the OpenGL backend when libepoxy was not found at build time. */
+#include "gl/gl_backend.h"
+
+dsp_result dsp__gl_create(dsp__gl **out) { *out = NULL; return DSP_ERR_UNSUPPORTED; }
+void dsp__gl_destroy(dsp__gl *g) { (void)g; }
+dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v, const dsp__frame *f, uint8_t *rgba)
+{
+    (void)g; (void)s; (void)v; (void)f; (void)rgba;
+    return DSP_ERR_UNSUPPORTED;
+}
