@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
 .PHONY: all deps build build-asan build-fuzz demo test test-release test-asan fuzz fuzz-smoke bench clean
 FUZZ_SECONDS ?= 300
-FUZZ_SMOKE_SECONDS ?= 20
+FUZZ_SMOKE_RUNS ?= 3000
 
 all: build
 
@@ -36,8 +36,8 @@ test-asan: build-asan
 	    ctest --output-on-failure -j $(JOBS)
 
 # libFuzzer harnesses (clang, ASan + UBSan): `make fuzz` runs each for
-# FUZZ_SECONDS; `make test` runs each for FUZZ_SMOKE_SECONDS. A crash is
-# saved to fuzz/regressions/ and fails the run.
+# FUZZ_SECONDS; `make test` makes a deterministic run of FUZZ_SMOKE_RUNS
+# inputs each (seed 1). A crash is saved to fuzz/regressions/ and fails.
 build-fuzz: deps
 	@CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDSP_FUZZ=ON >/dev/null
 	@cmake --build build-fuzz -j $(JOBS)
@@ -46,7 +46,7 @@ fuzz: build-fuzz
 	sh scripts/fuzz.sh $(FUZZ_SECONDS)
 
 fuzz-smoke: build-fuzz
-	sh scripts/fuzz.sh $(FUZZ_SMOKE_SECONDS)
+	sh scripts/fuzz.sh $(FUZZ_SMOKE_RUNS)runs
 
 test: test-release test-asan fuzz-smoke
 

@@ -7,5 +7,6 @@ int cmd_render(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_animate(int argc, char **argv);
 int cmd_bake(int argc, char **argv);
+int cmd_view(int argc, char **argv);   /* without SDL2 at build time: a clear refusal */
 
 #endif

@@ -15,6 +15,7 @@ static void usage(FILE *out)
             "  displace render [options] -o OUT.png   render one frame to a PNG\n"
             "  displace animate [options] --duration S -o OUT\n"
             "                                         frames or a video (.mp4 .webm .gif)\n"
+            "  displace view [options]                a window, in real time (SDL2)\n"
             "  displace bake [options] -o OUT.obj|.ply|.stl|.glb\n"
             "                                         the displaced surface as a mesh\n"
             "  displace bench [options]               time the renderer (ms/frame, frames/s)\n"
@@ -43,6 +44,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "bench")) return cmd_bench(argc, argv);
     if (!strcmp(cmd, "animate")) return cmd_animate(argc, argv);
     if (!strcmp(cmd, "bake")) return cmd_bake(argc, argv);
+    if (!strcmp(cmd, "view")) return cmd_view(argc, argv);
     fprintf(stderr, "displace: unknown command \"%s\" (see displace --help)\n", cmd);
     return 2;
 }

@@ -60,7 +60,7 @@ static const char anim_help[] =
 void cli_print_options(cli_mode mode)
 {
     fputs(scene_help, stdout);
-    if (mode != CLI_BENCH) fputs(anim_help, stdout);
+    if (mode == CLI_RENDER || mode == CLI_ANIMATE) fputs(anim_help, stdout);
 }
 
 static int bad(const char *cmd, const char *flag, const char *what, const char *value)
@@ -151,7 +151,8 @@ typedef struct flag_info { const char *name; unsigned modes; int takes_value; } 
 #define M_A (1u << CLI_ANIMATE)
 #define M_B (1u << CLI_BENCH)
 #define M_K (1u << CLI_BAKE)
-#define M_ALL (M_R | M_A | M_B)
+#define M_V (1u << CLI_VIEW)
+#define M_ALL (M_R | M_A | M_B | M_V)
 static const flag_info flags[] = {
     {"--height", M_ALL | M_K, 1}, {"--logo", M_ALL | M_K, 1}, {"--env", M_ALL, 1}, {"--background", M_ALL, 1},
     {"--size", M_ALL, 1}, {"--grid", M_ALL | M_K, 1}, {"--strength", M_ALL | M_K, 1},
@@ -159,11 +160,12 @@ static const flag_info flags[] = {
     {"--height-range", M_ALL | M_K, 1}, {"--max-memory", M_ALL | M_K, 1}, {"--backend", M_ALL, 1}, {"--base", M_K, 1}, {"--max-error", M_K, 1}, {"--max-triangles", M_K, 1},
     {"--material", M_ALL, 1}, {"--fresnel", M_ALL, 1}, {"--cutoff", M_ALL, 1}, {"--eye", M_ALL, 1},
     {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
-    {"--far", M_ALL, 1}, {"--time", M_R | M_B, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
-    {"--threads", M_ALL, 1}, {"-o", M_R | M_A | M_K, 1}, {"--output", M_R | M_A | M_K, 1},
+    {"--far", M_ALL, 1}, {"--time", M_R | M_B | M_V, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
+    {"--threads", M_ALL, 1}, {"-o", M_R | M_A | M_K | M_V, 1}, {"--output", M_R | M_A | M_K | M_V, 1},
+    {"--pause", M_V, 0}, {"--screenshot-after", M_V, 1},
     {"--frames", M_A | M_B, 1},
-    {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A, 1},
-    {"--pulse", M_R | M_A, 1}, {"--pulse-audio", M_R | M_A, 1}, {"--fade", M_R | M_A, 0},
+    {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A | M_V, 1},
+    {"--pulse", M_R | M_A | M_V, 1}, {"--pulse-audio", M_R | M_A | M_V, 1}, {"--fade", M_R | M_A, 0},
     {"-v", M_A | M_K, 0}, {"--verbose", M_A | M_K, 0}, {"-q", M_A | M_K, 0}, {"--quiet", M_A | M_K, 0},
 };
 
@@ -195,6 +197,7 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             if (!strcmp(flag, "--json")) o->json = 1;
             else if (!strcmp(flag, "--fade")) o->anim.fade = 1;
             else if (!strcmp(flag, "-v") || !strcmp(flag, "--verbose")) o->verbose = 1;
+            else if (!strcmp(flag, "--pause")) o->pause = 1;
             else o->quiet = 1;
             continue;
         }
@@ -220,6 +223,8 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             if (!strcmp(val, "cpu")) o->backend = DSP_BACKEND_CPU;
             else if (!strcmp(val, "gl")) o->backend = DSP_BACKEND_GL;
             else return bad(cmd, flag, "expected cpu or gl", val);
+        } else if (!strcmp(flag, "--screenshot-after")) {
+            if (!parse_int(val, &o->screenshot_after, 1, 1000000)) return bad(cmd, flag, "expected frames >= 1", val);
         } else if (!strcmp(flag, "--max-memory")) {
             int mb;
             if (!parse_int(val, &mb, 16, 1 << 30)) return bad(cmd, flag, "expected megabytes, 16 or more", val);

@@ -8,7 +8,7 @@
 
 enum { EXIT_USAGE = 2, EXIT_FAIL = 1 };
 
-typedef enum cli_mode { CLI_RENDER, CLI_ANIMATE, CLI_BENCH, CLI_BAKE } cli_mode;
+typedef enum cli_mode { CLI_RENDER, CLI_ANIMATE, CLI_BENCH, CLI_BAKE, CLI_VIEW } cli_mode;
 
 /* What changes with time (anim.c). */
 typedef struct cli_anim {
@@ -41,6 +41,7 @@ typedef struct cli_options {
     int json;                /* bench */
     int first, last;         /* animate --frames A-B, last = -1: to the end */
     int verbose, quiet;      /* animate, bake */
+    int pause, screenshot_after;   /* view: start paused; save -o after N frames and exit */
     int size_given, threads_given, time_given;
 } cli_options;
 

@@ -4,7 +4,8 @@
 set -e
 PKGS="gcc make cmake pkg-config libpng-dev libjpeg62-turbo-dev zlib1g-dev libsndfile1-dev ffmpeg
       libassimp-dev assimp-utils libmeshoptimizer-dev libtiff-dev libopenexr-dev libcjson-dev
-      clang libclang-rt-14-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri"
+      clang libclang-rt-14-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
+      libsdl2-dev xvfb xauth xdotool"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

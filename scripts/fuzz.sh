@@ -1,6 +1,8 @@
 #!/bin/sh
 # fuzz.sh SECONDS [HARNESS...] - runs each libFuzzer harness of build-fuzz
-# for SECONDS from its seed corpus (fuzz/corpus) and dictionary (fuzz/dict),
+# for SECONDS from its seed corpus (fuzz/corpus) and dictionary (fuzz/dict);
+# SECONDS given as "Nruns" instead makes a deterministic run of N inputs from
+# seed 1 (what `make test` does, so CI repeats what passed here);
 # growing a working corpus in build-fuzz/work. Prints each harness's closing
 # stats (coverage: cov = edges, ft = features). A crash, leak, timeout or
 # out-of-memory input is copied to fuzz/regressions/HARNESS/ (replayed by
@@ -23,13 +25,17 @@ for h in $list; do
     [ -f "$root/fuzz/dict/$h.dict" ] && dict="-dict=$root/fuzz/dict/$h.dict"
     log=$root/build-fuzz/fuzz-$h.log
     ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 LSAN_OPTIONS=suppressions=$root/fuzz/lsan.supp \
-    "$bin/fuzz_$h" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+    case $secs in
+        *runs) limit="-runs=${secs%runs} -seed=1" ;;
+        *) limit="-max_total_time=$secs" ;;
+    esac
+    "$bin/fuzz_$h" $limit -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
         -print_final_stats=1 $quiet $dict -artifact_prefix="$root/build-fuzz/crashes/$h-" \
         "$work" "$root/fuzz/corpus/$h" > "$log" 2>&1
     rc=$?
     stats=$(grep -E "^#[0-9]+.*(DONE|cov:)" "$log" | tail -1)
     runs=$(grep -E "stat::number_of_executed_units" "$log" | awk '{print $2}')
-    echo "fuzz_$h: ${secs}s, ${runs:-?} runs, $stats"
+    echo "fuzz_$h: $secs, ${runs:-?} runs, $stats"
     if [ "$rc" -eq 0 ]; then passed=$((passed + 1)); else bad=$((bad + 1)); fi
     if [ "$rc" -ne 0 ]; then
         failed=1

@@ -34,3 +34,9 @@ add_test(NAME test_animate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.s
 add_executable(peak_rss peak_rss.c)
 add_test(NAME test_bake COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_bake.sh $<TARGET_FILE:displace>
          $<TARGET_FILE:peak_rss>)
+add_executable(compare_png compare_png.c reference.c)
+target_include_directories(compare_png PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(compare_png PRIVATE displace_static)
+add_test(NAME test_view COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_view.sh $<TARGET_FILE:displace>
+         $<TARGET_FILE:compare_png>)
+set_tests_properties(test_view PROPERTIES SKIP_RETURN_CODE 77)

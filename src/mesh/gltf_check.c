@@ -59,6 +59,13 @@ static double num(const cJSON *o, const char *key, double dflt)
     return d == d && d > -1099511627776.0 && d < 1099511627776.0 ? d : -1;
 }
 
+/* A member that must be a small non-negative integer: -1 otherwise. */
+static int inum(const cJSON *o, const char *key, int dflt)
+{
+    double d = num(o, key, dflt);
+    return d >= 0 && d <= 2147483647.0 ? (int)d : -1;
+}
+
 static int components(const char *type)
 {
     static const char *const names[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
@@ -149,7 +156,7 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
         const cJSON *a = cJSON_GetArrayItem(accessors, i), *type = cJSON_GetObjectItemCaseSensitive(a, "type");
         if (cJSON_GetObjectItemCaseSensitive(a, "sparse")) FAIL("%s: sparse accessors are not supported", name);
         double view = num(a, "bufferView", -1), off = num(a, "byteOffset", 0), count = num(a, "count", -1);
-        int ct = (int)num(a, "componentType", 0), comps = cJSON_IsString(type) ? components(type->valuestring) : 0;
+        int ct = inum(a, "componentType", 0), comps = cJSON_IsString(type) ? components(type->valuestring) : 0;
         if (!(count >= 0 && count <= 1e9) || !comps || !component_size(ct) || !(off >= 0))
             FAIL("%s: accessor %d is malformed", name, i);
         if (view < 0) continue;   /* all zeros: no bytes read */
@@ -175,11 +182,11 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
             if (!(ind < nacc)) FAIL("%s: a primitive names a missing index accessor", name);
             double vcount = num(cJSON_GetArrayItem(accessors, (int)pos), "count", 0);
             const cJSON *a = cJSON_GetArrayItem(accessors, (int)ind);
-            int ct = (int)num(a, "componentType", 0), cs = component_size(ct);
+            int ct = inum(a, "componentType", 0), cs = component_size(ct);
             double view = num(a, "bufferView", -1), count = num(a, "count", 0), off = num(a, "byteOffset", 0);
             if (view < 0 || (ct != 5121 && ct != 5123 && ct != 5125)) FAIL("%s: bad index accessor", name);
             const cJSON *v = cJSON_GetArrayItem(views, (int)view);
-            const buffer_bytes *bb = &bufs[(int)num(v, "buffer", 0)];
+            const buffer_bytes *bb = &bufs[inum(v, "buffer", 0)];
             if (!bb->data) continue;   /* an external file: assimp reads it; its size was checked */
             double stride = num(v, "byteStride", 0);
             if (stride == 0) stride = cs;

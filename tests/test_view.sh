@@ -1,0 +1,69 @@
+#!/bin/sh
+# test_view.sh DISPLACE COMPARE_PNG - `displace view` under Xvfb: the
+# window's pixels after N frames at a fixed time match `displace render` of
+# the same time and options (SPEC 8), for both backends; keys sent through
+# xdotool change the state (the viewer prints each change); no display gives
+# one clear error. Skips (77) without xvfb-run/xdotool unless DSP_REQUIRE_GL.
+set -u
+BIN=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+CMP=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+if ! command -v xvfb-run > /dev/null || ! command -v xdotool > /dev/null; then
+    echo "SKIP: xvfb-run or xdotool not installed"
+    [ -n "${DSP_REQUIRE_GL:-}" ] && exit 1
+    exit 77
+fi
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+
+OPTS="--size 240x160 --time 1.3 --strength 0.1 --background env"
+: > "$T/cmp"
+for backend in cpu gl; do
+    timeout 120 xvfb-run -a -s "-screen 0 640x480x24" "$BIN" view $OPTS --backend $backend --pause \
+        --screenshot-after 3 -o "$T/view-$backend.png" > "$T/out" 2> "$T/err"
+    check '[ $? -eq 0 ] && [ -f "$T/view-$backend.png" ]' "view --backend $backend: $(cat "$T/err")"
+    "$BIN" render $OPTS --backend $backend -o "$T/render-$backend.png"
+    check '"$CMP" "$T/view-$backend.png" "$T/render-$backend.png" > "$T/cmp"' \
+          "view and render differ ($backend): $(cat "$T/cmp")"
+    echo "view vs render, $backend: $(cat "$T/cmp")"
+done
+
+# Keys through xdotool: each changes the state, which the viewer prints.
+cat > "$T/keys.sh" <<KEYS
+"$BIN" view --size 160x120 --pause > "$T/keys.out" 2> "$T/keys.err" &
+pid=\$!
+n=0
+while ! xdotool search --name displace > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
+win=\$(xdotool search --name displace | head -1)
+for k in Up Up Down bracketright bracketleft bracketleft b e space space s; do
+    xdotool key --window "\$win" \$k
+    sleep 0.15
+done
+xdotool key --window "\$win" q
+n=0
+while kill -0 \$pid 2> /dev/null && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
+kill \$pid 2> /dev/null
+wait \$pid
+echo "exit \$?" >> "$T/keys.out"
+KEYS
+(cd "$T" && timeout 120 xvfb-run -a -s "-screen 0 640x480x24" sh "$T/keys.sh")
+out=$(cat "$T/keys.out")
+check 'echo "$out" | grep -q "^strength x1.250"' "Up did not raise the strength: $out"
+check 'echo "$out" | grep -q "^strength x1.56" && echo "$out" | grep -q "^strength x1.250$"' "Up/Down: $out"
+check 'echo "$out" | grep -q "^fresnel power 2.25" && echo "$out" | grep -q "^fresnel power 1.75"' "[ ]: $out"
+check 'echo "$out" | grep -q "^background env"' "B: $out"
+check 'echo "$out" | grep -q "^env yaw +15"' "E: $out"
+check 'echo "$out" | grep -q "^running" && echo "$out" | grep -q "^paused"' "Space: $out"
+check 'echo "$out" | grep -q "^screenshot displace-view-0.png" && [ -f "$T/displace-view-0.png" ]' "S: $out"
+check 'echo "$out" | grep -q "^exit 0"' "Q did not quit cleanly: $out $(cat "$T/keys.err")"
+
+# No display: one clear line, exit 1.
+env -u DISPLAY -u WAYLAND_DISPLAY "$BIN" view --size 64x48 > /dev/null 2> "$T/err"
+check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "no display: $(cat "$T/err")"
+
+echo "test_view: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
