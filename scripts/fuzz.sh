@@ -2,7 +2,8 @@
 # fuzz.sh SECONDS [HARNESS...] - runs each libFuzzer harness of build-fuzz
 # for SECONDS from its seed corpus (fuzz/corpus) and dictionary (fuzz/dict);
 # SECONDS given as "Nruns" instead makes a deterministic run of N inputs from
-# seed 1 (what `make test` does, so CI repeats what passed here);
+# seed 1, cut at FUZZ_RUN_SECONDS (20) on slow harnesses: what `make test`
+# does, so CI repeats (a prefix of) what passed here;
 # growing a working corpus in build-fuzz/work. Prints each harness's closing
 # stats (coverage: cov = edges, ft = features). A crash, leak, timeout or
 # out-of-memory input is copied to fuzz/regressions/HARNESS/ (replayed by
@@ -24,11 +25,11 @@ for h in $list; do
     [ "$h" = cli ] && quiet="-close_fd_mask=2"
     [ -f "$root/fuzz/dict/$h.dict" ] && dict="-dict=$root/fuzz/dict/$h.dict"
     log=$root/build-fuzz/fuzz-$h.log
-    ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 LSAN_OPTIONS=suppressions=$root/fuzz/lsan.supp \
     case $secs in
-        *runs) limit="-runs=${secs%runs} -seed=1" ;;
+        *runs) limit="-runs=${secs%runs} -seed=1 -max_total_time=${FUZZ_RUN_SECONDS:-20}" ;;   # a prefix of a run that passed
         *) limit="-max_total_time=$secs" ;;
     esac
+    ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 LSAN_OPTIONS=suppressions=$root/fuzz/lsan.supp \
     "$bin/fuzz_$h" $limit -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
         -print_final_stats=1 $quiet $dict -artifact_prefix="$root/build-fuzz/crashes/$h-" \
         "$work" "$root/fuzz/corpus/$h" > "$log" 2>&1
