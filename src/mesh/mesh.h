@@ -19,6 +19,10 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
 /* PLY header and body checks before assimp reads it (ply_check.c). */
 dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *name, char *err, size_t err_size);
 
+/* Merges vertices equal in position, normal and uv (bit for bit) and
+ * renumbers the triangles; 0 when out of memory. */
+int dsp__mesh_weld(dsp_mesh *m);
+
 /* group[v] = the lowest-numbered vertex at the same position as v. NULL
  * when out of memory. */
 uint32_t *dsp__position_groups(const dsp_mesh *m);

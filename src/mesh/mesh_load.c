@@ -34,11 +34,11 @@ int dsp__mesh_alloc(dsp_mesh *m, uint64_t nverts, uint64_t ntris, int with_uv)
     return 1;
 }
 
-/* Not aiProcess_Triangulate: assimp 5.2 aborts in it on malformed polygon
- * lists; polygons are split into fans below, faces of fewer than 3 corners
- * (points, lines) skipped. */
-static const unsigned import_flags = aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
-                                     aiProcess_FlipUVs;
+/* Not aiProcess_Triangulate nor JoinIdenticalVertices: assimp 5.2 aborts or
+ * crashes in them on malformed files (found by fuzzing). Polygons are split
+ * into fans below, faces of fewer than 3 corners (points, lines) skipped,
+ * and identical vertices welded by dsp__mesh_weld. */
+static const unsigned import_flags = aiProcess_PreTransformVertices | aiProcess_FlipUVs;
 
 static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mesh *out, char *err, size_t n);
 
@@ -151,5 +151,9 @@ static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mes
             return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a position or uv is not finite", path);
         }
     if (!all_normals) dsp__mesh_normals(out);
+    if (!dsp__mesh_weld(out)) {
+        dsp_mesh_free(out);
+        return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
+    }
     return DSP_OK;
 }

@@ -3,6 +3,7 @@
  * shorter than the header promises. Checked here: every header line is one
  * the format defines, types are PLY types, counts are sane, and a binary
  * body holds every element the header declares (list lengths included). */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -18,10 +19,58 @@ static int type_size(const char *t)
 }
 
 enum { MAX_ELEMS = 16, MAX_PROPS = 32 };
-typedef struct prop { int size, list_count_size, is_signed; } prop;
-typedef struct elem { unsigned long long count; int nprops, is_vertex, is_face; prop props[MAX_PROPS]; } elem;
+typedef struct prop { int size, list_count_size, is_signed, is_float; } prop;
+typedef struct elem {
+    unsigned long long count;
+    int nprops, is_vertex, is_face;
+    prop props[MAX_PROPS];
+    char names[MAX_PROPS][64];
+} elem;
+
+static int has(const elem *e, const char *name)
+{
+    for (int i = 0; i < e->nprops; i++) if (!strcmp(e->names[i], name)) return 1;
+    return 0;
+}
+
+/* assimp's reader and its vertex welding assume whole attribute sets: x y z,
+ * all of nx ny nz or none, both coordinates of a uv pair or neither, and
+ * red green blue together; no name twice; no lists among the vertices. */
+static int vertex_sets_ok(const elem *e)
+{
+    static const char *const sets[][3] = {{"x", "y", "z"}, {"nx", "ny", "nz"}, {"red", "green", "blue"},
+                                          {"s", "t", NULL}, {"u", "v", NULL}, {"texture_u", "texture_v", NULL},
+                                          {"texture_s", "texture_t", NULL}};
+    for (int i = 0; i < e->nprops; i++) {
+        if (e->props[i].list_count_size) return 0;
+        for (int j = 0; j < i; j++) if (!strcmp(e->names[i], e->names[j])) return 0;
+    }
+    for (size_t k = 0; k < sizeof sets / sizeof *sets; k++) {
+        int n = 0, of = sets[k][2] ? 3 : 2;
+        for (int c = 0; c < of; c++) n += has(e, sets[k][c]);
+        if (n != 0 && n != of) return 0;
+        if (k == 0 && n != of) return 0;   /* positions are required */
+    }
+    return 1;
+}
 
 static int type_signed(const char *t) { return t[0] != 'u'; }
+
+/* The next whitespace-separated token of [*q, end) as a finite number. */
+static int ascii_number(const char **q, const char *end, double *v)
+{
+    const char *p = *q;
+    while (p < end && (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) p++;
+    char tok[64];
+    size_t n = 0;
+    while (p < end && *p != ' ' && *p != '\t' && *p != '\n' && *p != '\r' && n < sizeof tok - 1) tok[n++] = *p++;
+    tok[n] = 0;
+    *q = p;
+    if (!n) return 0;
+    char *stop;
+    *v = strtod(tok, &stop);
+    return *stop == 0 && *v == *v && *v > -1e30 && *v < 1e30;
+}
 
 /* Reads an index of `size` bytes, signed or not; negative gives ~0. */
 static unsigned long long read_index(const unsigned char *p, int size, int is_signed, int big)
@@ -58,16 +107,27 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
     memcpy(h, data, hlen);
     h[hlen] = 0;
     elem e[MAX_ELEMS];
-    int ne = 0, format = -1;   /* 0 ascii, 1 little, 2 big */
+    int ne = 0, format = -1, formats = 0;   /* format: 0 ascii, 1 little, 2 big */
     dsp_result r = DSP_OK;
-    char *save = NULL;
-    for (char *line = strtok_r(h, "\n", &save); line && r == DSP_OK; line = strtok_r(NULL, "\n", &save)) {
-        char w[4][64];
-        int k = sscanf(line, "%63s %63s %63s %63s", w[0], w[1], w[2], w[3]);
+    /* Strict, as assimp's reader needs: "ply", one format line, then only
+     * comment, obj_info, element and property lines, "end_header" last; no
+     * blank lines, no words beyond a line's own. */
+    int lineno = 0;
+    for (char *line = h, *nl; r == DSP_OK && (nl = strchr(line, '\n')); line = nl + 1, lineno++) {
+        *nl = 0;
+        if (nl > line && nl[-1] == '\r') nl[-1] = 0;
+        char w[6][64];
+        int k = sscanf(line, "%63s %63s %63s %63s %63s %63s", w[0], w[1], w[2], w[3], w[4], w[5]);
         if (k < 1) { r = DSP_ERR_FORMAT; break; }
-        if (!strcmp(w[0], "ply") || !strcmp(w[0], "end_header") || !strcmp(w[0], "comment") ||
-            !strcmp(w[0], "obj_info")) continue;
+        int is_end = !strcmp(w[0], "end_header");
+        if ((lineno == 0) != !strcmp(w[0], "ply") || (lineno == 0 && k != 1) || (is_end && (k != 1 || nl + 1 != h + hlen))) {
+            r = DSP_ERR_FORMAT;
+            break;
+        }
+        if (lineno == 0 || is_end || !strcmp(w[0], "comment") || !strcmp(w[0], "obj_info")) continue;
+        if (lineno == 1 && strcmp(w[0], "format")) { r = DSP_ERR_FORMAT; break; }
         if (!strcmp(w[0], "format") && k >= 3) {
+            if (formats++ || ne) { r = DSP_ERR_FORMAT; break; }   /* once, before the elements */
             format = !strcmp(w[1], "ascii") ? 0 : !strcmp(w[1], "binary_little_endian") ? 1
                    : !strcmp(w[1], "binary_big_endian") ? 2 : -1;
             if (format < 0 || strcmp(w[2], "1.0")) r = DSP_ERR_UNSUPPORTED;
@@ -80,9 +140,16 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
             e[ne].is_face = !strcmp(w[1], "face");
             e[ne++].nprops = 0;
         } else if (!strcmp(w[0], "property") && ne > 0 && e[ne - 1].nprops < MAX_PROPS) {
-            prop *p = &e[ne - 1].props[e[ne - 1].nprops++];
-            if (k == 3 && type_size(w[1])) { p->size = type_size(w[1]); p->list_count_size = 0; }
-            else if (k >= 4 && !strcmp(w[1], "list") && type_size(w[2]) && type_size(w[3]) && type_size(w[2]) <= 4) {
+            elem *el = &e[ne - 1];
+            int list = !strcmp(w[1], "list");
+            snprintf(el->names[el->nprops], sizeof el->names[0], "%s", list ? (k >= 5 ? w[4] : "") : w[2]);
+            prop *p = &el->props[el->nprops++];
+            if (k == 3 && !list && type_size(w[1])) {
+                p->size = type_size(w[1]);
+                p->list_count_size = 0;
+                p->is_float = !strncmp(w[1], "float", 5) || !strcmp(w[1], "double");
+            }
+            else if (k == 5 && list && type_size(w[2]) && type_size(w[3]) && type_size(w[2]) <= 4) {
                 p->list_count_size = type_size(w[2]);
                 p->size = type_size(w[3]);
                 p->is_signed = type_signed(w[3]);
@@ -93,34 +160,35 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
     }
     free(h);
     if (r == DSP_OK && format < 0) r = DSP_ERR_FORMAT;
+    for (int i = 0; r == DSP_OK && i < ne; i++)
+        if (e[i].is_vertex && !vertex_sets_ok(&e[i])) r = DSP_ERR_FORMAT;
     if (r != DSP_OK)
         return dsp__fail(err, n, r, "%s: %s PLY header", name, r == DSP_ERR_UNSUPPORTED ? "unsupported" : "malformed");
     /* Faces index vertices: every index must name one. */
     unsigned long long nverts = 0;
     for (int i = 0; i < ne; i++) if (e[i].is_vertex) nverts = e[i].count;
     if (format == 0) {
-        /* ASCII: skip to the face lines; each starts with its list count. */
+        /* ASCII: the body as a stream of numbers, as the reader takes it:
+         * every property of every record must be there, lists included. */
         const char *q = (const char *)hdr_end, *qend = (const char *)data + size;
         for (int i = 0; i < ne; i++)
-            for (unsigned long long c = 0; c < e[i].count && q < qend; c++) {
-                const char *nl = memchr(q, '\n', (size_t)(qend - q));
-                const char *line_end = nl ? nl : qend;
-                if (e[i].is_face) {
-                    char buf[1024];
-                    size_t len = (size_t)(line_end - q) < sizeof buf - 1 ? (size_t)(line_end - q) : sizeof buf - 1;
-                    memcpy(buf, q, len);
-                    buf[len] = 0;
-                    char *s = buf, *t;
-                    long cnt = strtol(s, &t, 10);
-                    if (t == s || cnt < 0 || cnt > 64) goto bad_index;
-                    for (long k = 0; k < cnt; k++) {
-                        s = t;
-                        long long v = strtoll(s, &t, 10);
-                        if (t == s || v < 0 || (unsigned long long)v >= nverts) goto bad_index;
+            for (unsigned long long c = 0; c < e[i].count; c++)
+                for (int pi = 0; pi < e[i].nprops; pi++) {
+                    const prop *pr = &e[i].props[pi];
+                    long long len = 1;
+                    if (pr->list_count_size) {
+                        double v;
+                        if (!ascii_number(&q, qend, &v) || v != floor(v) || v < 0 || v > 64) goto short_body;
+                        len = (long long)v;
+                        if (e[i].is_face && len < 3) goto bad_index;
+                    }
+                    for (long long k = 0; k < len; k++) {
+                        double v;
+                        if (!ascii_number(&q, qend, &v)) goto short_body;
+                        if (pr->list_count_size && e[i].is_face && !(v >= 0 && v < (double)nverts && v == floor(v)))
+                            goto bad_index;
                     }
                 }
-                q = nl ? nl + 1 : qend;
-            }
         return DSP_OK;
     }
     /* Binary: walk the body, list lengths included; it must hold it all. */
@@ -135,11 +203,28 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
                     unsigned long long len = read_count(p, pr->list_count_size, format == 2);
                     p += pr->list_count_size;
                     if (len > 64 || (size_t)(end - p) < len * (size_t)pr->size) goto short_body;
+                    if (e[i].is_face && len < 3) goto bad_index;   /* points and lines: not polygons */
                     for (unsigned long long k = 0; e[i].is_face && k < len; k++)
                         if (read_index(p + k * (size_t)pr->size, pr->size, pr->is_signed, format == 2) >= nverts)
                             goto bad_index;
                     p += len * (size_t)pr->size;
                 } else {
+                    if (e[i].is_vertex && pr->is_float) {   /* finite coordinates only */
+                        double d;
+                        if (pr->size == 4) {
+                            float f;
+                            unsigned char b[4];
+                            for (int k = 0; k < 4; k++) b[k] = p[format == 2 ? 3 - k : k];
+                            memcpy(&f, b, 4);
+                            d = f;
+                        } else {
+                            unsigned char b[8];
+                            for (int k = 0; k < 8; k++) b[k] = p[format == 2 ? 7 - k : k];
+                            memcpy(&d, b, 8);
+                        }
+                        if (!(d == d && d > -1e30 && d < 1e30))
+                            return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY vertex value is not finite", name);
+                    }
                     p += pr->size;
                 }
             }
@@ -147,5 +232,5 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
 short_body:
     return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: PLY body shorter than its header says (truncated?)", name);
 bad_index:
-    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY face names a missing vertex", name);
+    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY face names a missing vertex or has under 3", name);
 }

@@ -47,6 +47,50 @@ uint32_t *dsp__position_groups(const dsp_mesh *m)
     return group;
 }
 
+int dsp__mesh_weld(dsp_mesh *m)
+{
+    enum { K = 8 };   /* floats compared: position, normal, uv */
+    size_t cap = table_size(m->nverts);
+    uint32_t *slot = malloc(cap * sizeof *slot), *remap = malloc(sizeof *remap * (m->nverts ? m->nverts : 1));
+    if (!slot || !remap) { free(slot); free(remap); return 0; }
+    memset(slot, 0xff, cap * sizeof *slot);
+    uint32_t kept = 0;
+    for (uint32_t v = 0; v < m->nverts; v++) {
+        float key[K] = {0};
+        memcpy(key, m->pos + 3 * (size_t)v, 12);
+        memcpy(key + 3, m->nrm + 3 * (size_t)v, 12);
+        if (m->uv) memcpy(key + 6, m->uv + 2 * (size_t)v, 8);
+        uint64_t h = 0;
+        for (int k = 0; k < K; k++) {
+            uint32_t b;
+            memcpy(&b, key + k, 4);
+            h = mix64(h ^ b);
+        }
+        size_t at = h & (cap - 1);
+        for (;; at = (at + 1) & (cap - 1)) {
+            if (slot[at] == 0xffffffffu) {   /* new: move it down to its kept place */
+                memmove(m->pos + 3 * (size_t)kept, key, 12);
+                memmove(m->nrm + 3 * (size_t)kept, key + 3, 12);
+                if (m->uv) memmove(m->uv + 2 * (size_t)kept, key + 6, 8);
+                slot[at] = kept;
+                remap[v] = kept++;
+                break;
+            }
+            uint32_t o = slot[at];
+            float other[K] = {0};
+            memcpy(other, m->pos + 3 * (size_t)o, 12);
+            memcpy(other + 3, m->nrm + 3 * (size_t)o, 12);
+            if (m->uv) memcpy(other + 6, m->uv + 2 * (size_t)o, 8);
+            if (!memcmp(key, other, sizeof key)) { remap[v] = o; break; }
+        }
+    }
+    for (size_t i = 0; i < 3 * (size_t)m->ntris; i++) m->idx[i] = remap[m->idx[i]];
+    m->nverts = kept;
+    free(slot);
+    free(remap);
+    return 1;
+}
+
 int dsp__mesh_normals(dsp_mesh *m)
 {
     uint32_t *group = dsp__position_groups(m);
