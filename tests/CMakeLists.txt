@@ -40,3 +40,8 @@ target_link_libraries(compare_png PRIVATE displace_static)
 add_test(NAME test_view COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_view.sh $<TARGET_FILE:displace>
          $<TARGET_FILE:compare_png>)
 set_tests_properties(test_view PROPERTIES SKIP_RETURN_CODE 77)
+# The portable kernels too (AVX2 is chosen on this CPU otherwise).
+add_test(NAME test_reference_generic COMMAND test_reference)
+set_tests_properties(test_reference_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=generic SKIP_RETURN_CODE 77)
+add_test(NAME test_images_generic COMMAND test_images)
+set_tests_properties(test_images_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=generic SKIP_RETURN_CODE 77)

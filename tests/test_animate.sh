@@ -6,13 +6,7 @@
 set -u
 BIN=$1
 MAKE_WAV=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+. "$(dirname "$0")/lib.sh"
 
 "$MAKE_WAV" "$T/beat.wav" || bad "make_wav"
 OPTS="--size 96x64 --fps 10 --duration 2 --rotate 0,0,0:20,40,0 --env-yaw 0:90 --fade"
@@ -99,5 +93,4 @@ check '[ $? -eq 1 ] && [ ! -e "$T/z" ]' "missing WAV: $(cat "$T/err")"
 PATH=/nonexistent "$BIN" animate --duration 1 -o "$T/np.mp4" 2> "$T/err"
 check '[ $? -eq 1 ] && [ ! -e "$T/np.mp4" ] && grep -q ffmpeg "$T/err"' "no ffmpeg: $(cat "$T/err")"
 
-echo "test_animate: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish test_animate

@@ -6,13 +6,7 @@
 set -u
 BIN=$1
 RSS=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+. "$(dirname "$0")/lib.sh"
 
 for ext in ply stl; do
     out=$("$RSS" "$BIN" bake -q --grid 4096x4096 --strength 0.1 -o "$T/big.$ext" | tail -1)
@@ -67,5 +61,4 @@ check '[ $? -eq 1 ] && grep -q "memory" "$T/err" && [ ! -e "$T/x.ply" ]' "subdiv
 "$BIN" bake --grid 64x64 -o /nonexistent/x.stl 2> "$T/err"
 check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "unwritable bake output: $(cat "$T/err")"
 
-echo "test_bake: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish test_bake

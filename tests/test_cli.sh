@@ -5,13 +5,7 @@
 set -u
 BIN=$1
 DATA=$2
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
+. "$(dirname "$0")/lib.sh"
 
 # expect CODE ARGS...: runs `displace render ARGS -o $T/out.png` next to an
 # existing output, checks status, a single stderr line, output untouched.
@@ -136,5 +130,4 @@ chmod 700 "$T"
 sig=$(od -An -tx1 -N24 "$T/good.png" | tr -d ' \n')
 [ "$sig" = "89504e470d0a1a0a0000000d494844520000006000000028" ] && ok || bad "PNG header $sig"
 
-echo "test_cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish test_cli

@@ -7,18 +7,12 @@
 set -u
 BIN=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 CMP=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
 if ! command -v xvfb-run > /dev/null || ! command -v xdotool > /dev/null; then
     echo "SKIP: xvfb-run or xdotool not installed"
     [ -n "${DSP_REQUIRE_GL:-}" ] && exit 1
     exit 77
 fi
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAILED: $*" >&2; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+. "$(dirname "$0")/lib.sh"
 
 OPTS="--size 240x160 --time 1.3 --strength 0.1 --background env"
 : > "$T/cmp"
@@ -65,5 +59,4 @@ check 'echo "$out" | grep -q "^exit 0"' "Q did not quit cleanly: $out $(cat "$T/
 env -u DISPLAY -u WAYLAND_DISPLAY "$BIN" view --size 64x48 > /dev/null 2> "$T/err"
 check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "no display: $(cat "$T/err")"
 
-echo "test_view: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish test_view

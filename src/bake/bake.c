@@ -230,7 +230,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     int ok = (g.nrm = malloc(sizeof(float) * 3 * (size_t)g.nx)) != NULL;
     for (int k = 0; k < ZROWS; k++) { g.zrow[k] = -1; ok &= (g.z[k] = malloc(sizeof(float) * (size_t)g.nx)) != NULL; }
     uint64_t nv = (uint64_t)g.nx * (uint64_t)g.ny, nt = 2ull * (uint64_t)(g.nx - 1) * (uint64_t)(g.ny - 1);
-    dsp__mesh_src grid = {nv, nt, 1, &g, grid_vertex, grid_triangle}, top = grid;
+    dsp__mesh_src grid = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL}, top = grid;
     float *zall = NULL, *xyz = NULL;
     uint32_t *idx = NULL, *simple = NULL, *remap = NULL, *old_id = NULL, *ring = NULL;
     compact_src cs = {&g, NULL, NULL, 0, 0};
@@ -284,7 +284,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         cs.idx = simple;
         cs.nverts = used;
         cs.ntris = count / 3;
-        top = (dsp__mesh_src){cs.nverts, cs.ntris, 1, &cs, compact_vertex, compact_triangle};
+        top = (dsp__mesh_src){cs.nverts, cs.ntris, 1, &cs, compact_vertex, compact_triangle, NULL, NULL};
         st.simplified = 1;
     }
     solid_src solid;
@@ -299,8 +299,11 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         ring = grid_ring(g.nx, g.ny, st.simplified ? remap : NULL, &nring);
         if (!ring) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
         solid = (solid_src){&top, ring, nring, zmin - d.base};
-        out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle};
+        out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle,
+                              NULL, NULL};
     }
+    out.progress = d.progress;   /* the write: the last 40% with simplification, all of it without */
+    out.user = d.user;
     r = dsp__write_mesh_src(path, &out, err, n);
     st.vertices = out.nverts;
     st.triangles = out.ntris;

@@ -62,12 +62,14 @@ static void write_obj(FILE *f, const dsp__mesh_src *s)
             (unsigned long long)s->ntris);
     for (uint64_t k = 0; k < s->nverts; k++) {
         float p[3], q[3], uv[2] = {0, 0};
+        dsp__mesh_progress(s, k, s->nverts, 0, 2);
         s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
         fprintf(f, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\n", p[0], p[1], p[2], q[0], q[1], q[2]);
         if (s->has_uv) fprintf(f, "vt %.9g %.9g\n", uv[0], 1.0f - uv[1]);
     }
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
+        dsp__mesh_progress(s, t, s->ntris, 1, 2);
         s->triangle(s->ctx, t, i);
         if (s->has_uv)
             fprintf(f, "f %u/%u/%u %u/%u/%u %u/%u/%u\n", i[0] + 1, i[0] + 1, i[0] + 1, i[1] + 1, i[1] + 1,
@@ -88,12 +90,14 @@ static void write_ply(outbuf *o, const dsp__mesh_src *s)
             (unsigned long long)s->ntris);
     for (uint64_t k = 0; k < s->nverts; k++) {
         float p[3], q[3], uv[2];
+        dsp__mesh_progress(s, k, s->nverts, 0, 2);
         s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
         float rec[8] = {p[0], p[1], p[2], q[0], q[1], q[2], uv[0], 1.0f - uv[1]};
         for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(o, rec[c]);
     }
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
+        dsp__mesh_progress(s, t, s->ntris, 1, 2);
         s->triangle(s->ctx, t, i);
         put_bytes(o, "\3", 1);
         put32(o, i[0]); put32(o, i[1]); put32(o, i[2]);
@@ -111,6 +115,7 @@ static void write_stl(outbuf *o, const dsp__mesh_src *s)
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
         float p[3][3];
+        dsp__mesh_progress(s, t, s->ntris, 0, 1);
         s->triangle(s->ctx, t, i);
         for (int k = 0; k < 3; k++) s->vertex(s->ctx, i[k], p[k], NULL, NULL);
         float e1[3], e2[3], rec[12];
@@ -132,6 +137,7 @@ static int write_glb(outbuf *o, const dsp__mesh_src *s)
     float lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
     for (uint64_t k = 0; k < s->nverts; k++) {
         float p[3];
+        dsp__mesh_progress(s, k, s->nverts, 0, 3);
         s->vertex(s->ctx, k, p, NULL, NULL);
         for (int c = 0; c < 3; c++) { lo[c] = fminf(lo[c], p[c]); hi[c] = fmaxf(hi[c], p[c]); }
     }
@@ -165,12 +171,14 @@ static int write_glb(outbuf *o, const dsp__mesh_src *s)
     put32(o, (uint32_t)bin); put_bytes(o, "BIN\0", 4);
     for (uint64_t k = 0; k < s->nverts; k++) {
         float p[3], q[3], uv[2];
+        dsp__mesh_progress(s, k, s->nverts, 1, 3);
         s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
         float rec[8] = {p[0], p[1], p[2], q[0], q[1], q[2], uv[0], uv[1]};
         for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(o, rec[c]);
     }
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
+        dsp__mesh_progress(s, t, s->ntris, 2, 3);
         s->triangle(s->ctx, t, i);
         put32(o, i[0]); put32(o, i[1]); put32(o, i[2]);
     }
@@ -224,6 +232,6 @@ static void mesh_triangle(void *ctx, uint64_t t, uint32_t idx[3])
 
 dsp_result dsp_mesh_write(const char *path, const dsp_mesh *m, char *err, size_t n)
 {
-    dsp__mesh_src src = {m->nverts, m->ntris, m->uv != NULL, (void *)m, mesh_vertex, mesh_triangle};
+    dsp__mesh_src src = {m->nverts, m->ntris, m->uv != NULL, (void *)m, mesh_vertex, mesh_triangle, NULL, NULL};
     return dsp__write_mesh_src(path, &src, err, n);
 }

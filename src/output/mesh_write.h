@@ -16,7 +16,17 @@ typedef struct dsp__mesh_src {
      * k in each pass, and at random for STL. */
     void (*vertex)(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2]);
     void (*triangle)(void *ctx, uint64_t t, uint32_t idx[3]);
+    /* optional: told the share written so far, every 64 Ki items */
+    void (*progress)(void *user, double fraction);
+    void *user;
 } dsp__mesh_src;
+
+/* Calls src->progress for item k of a pass that is `pass` of `passes`. */
+static inline void dsp__mesh_progress(const dsp__mesh_src *s, uint64_t k, uint64_t n, int pass, int passes)
+{
+    if (s->progress && (k & 0xffff) == 0 && n)
+        s->progress(s->user, ((double)pass + (double)k / (double)n) / (double)passes);
+}
 
 /* Writes OBJ, binary PLY, binary STL or .glb by the extension of path,
  * atomically. */
