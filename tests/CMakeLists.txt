@@ -45,3 +45,8 @@ add_test(NAME test_reference_generic COMMAND test_reference)
 set_tests_properties(test_reference_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=generic SKIP_RETURN_CODE 77)
 add_test(NAME test_images_generic COMMAND test_images)
 set_tests_properties(test_images_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=generic SKIP_RETURN_CODE 77)
+# Mesa's driver (unloaded before LeakSanitizer looks: "unknown module") and
+# SDL's dbus leak on their own at exit; our code is leak-checked by every
+# other test, these two are checked for memory errors only.
+set_tests_properties(test_gl test_view PROPERTIES ENVIRONMENT
+                     "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
