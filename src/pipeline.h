@@ -126,6 +126,7 @@ struct dsp__frame {
     dsp_background background;     /* never DEFAULT here */
     vec3 background_color;
     const dsp_image *background_image;
+    uint8_t background_rgba8[4];   /* the colour background as output bytes */
     const dsp__kernels *kernels;
 };
 
@@ -160,7 +161,8 @@ struct dsp__kernels {
     const char *name;
     /* Vertices [begin, end) of the grid (SPEC 5). */
     void (*vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end);
-    /* n pixels of a tile row: vis entries p0.., pixels (px0.., py), RGBA8 to dst (SPEC 6). */
+    /* n pixels of a tile row: vis entries p0.. (vis NULL: no surface in the
+     * tile), pixels (px0.., py), RGBA8 to dst (SPEC 6). */
     void (*shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst);
 };
 

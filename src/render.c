@@ -184,6 +184,12 @@ static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved
     f->background = v->background;
     f->background_color = v->background_color;
     f->background_image = s->background_image;
+    const float bc[3] = {f->background_color.x, f->background_color.y, f->background_color.z};
+    for (int c = 0; c < 3; c++) {   /* SPEC 6 rounding, as the row kernel does it */
+        float x = bc[c] > 0.0f ? (bc[c] < 1.0f ? bc[c] : 1.0f) : 0.0f;
+        f->background_rgba8[c] = (uint8_t)(int)(x * 255.0f + 0.5f);
+    }
+    f->background_rgba8[3] = 255;
     f->kernels = r->kernels;
 }
 

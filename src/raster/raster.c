@@ -121,8 +121,11 @@ void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *
     int tx0 = (tile % f->tiles_x) * DSP__TILE, ty0 = (tile / f->tiles_x) * DSP__TILE;
     int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
     int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
-    for (int p = 0; p < DSP__TILE * DSP__TILE; p++) vis->z[p] = 1.0f;
     vis->covered = 0;
+    uint32_t items = 0;
+    for (int j = 0; j < njobs; j++) items += jobs[j].bins[tile].count;
+    if (!items) return;   /* nothing here: shade.c fills the background without reading z */
+    for (int p = 0; p < DSP__TILE * DSP__TILE; p++) vis->z[p] = 1.0f;
     frag_ctx c = {.f = f, .vis = vis};
     for (int j = 0; j < njobs; j++) {
         const dsp__bin *b = &jobs[j].bins[tile];

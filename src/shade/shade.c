@@ -7,6 +7,7 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
     int tx0 = (tile % f->tiles_x) * DSP__TILE, ty0 = (tile / f->tiles_x) * DSP__TILE;
     int n = f->width - tx0 < DSP__TILE ? f->width - tx0 : DSP__TILE;
     int ty1 = ty0 + DSP__TILE < f->height ? ty0 + DSP__TILE : f->height;
-    for (int py = ty0; py < ty1; py++)
-        f->kernels->shade_row(f, vis, (py - ty0) * DSP__TILE, tx0, py, n, rgba + ((size_t)py * f->width + tx0) * 4);
+    for (int py = ty0; py < ty1; py++)   /* vis NULL: the tile has no surface */
+        f->kernels->shade_row(f, vis->covered ? vis : NULL, (py - ty0) * DSP__TILE, tx0, py, n,
+                              rgba + ((size_t)py * f->width + tx0) * 4);
 }

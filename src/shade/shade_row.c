@@ -105,7 +105,7 @@ static void env_n(const dsp__env *env, const float *dx, const float *dy, const f
 static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *bg)
 {
     if (f->background == DSP_BACKGROUND_ENV) {
-        float dx[N], dy[N], dz[N];
+        float dx[N] = {0}, dy[N] = {0}, dz[N] = {0};   /* n <= N; zeros keep the analysis quiet */
         const float y = (1.0f - 2.0f * ((float)py + 0.5f) / (float)f->height) * f->tan_half_fov;
         for (int k = 0; k < n; k++) {
             float x = (((float)(px0 + k) + 0.5f) * (2.0f / (float)f->width) - 1.0f) * f->tan_half_fov * f->aspect;
@@ -132,10 +132,14 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
 void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst)
 {
     dsp__v4 bg[N], e[N], l[N];
-    background_n(f, px0, py, n, bg);
-    const float *z = vis->z + p0;
+    const float *z = vis ? vis->z + p0 : NULL;
     int any = 0;
-    for (int k = 0; k < n; k++) any |= z[k] < 1.0f;
+    for (int k = 0; z && k < n; k++) any |= z[k] < 1.0f;
+    if (!any && f->background == DSP_BACKGROUND_COLOR) {   /* nothing but the colour: its 4 bytes */
+        for (int k = 0; k < n; k++) memcpy(dst + 4 * k, f->background_rgba8, 4);
+        return;
+    }
+    background_n(f, px0, py, n, bg);
     if (any) {
         const float *rx = vis->attr[DSP__A_RX] + p0, *ry = vis->attr[DSP__A_RY] + p0;
         const float *rz = vis->attr[DSP__A_RZ] + p0, *fr = vis->attr[DSP__A_F] + p0;
