@@ -195,6 +195,14 @@ static void compact_triangle(void *ctx, uint64_t t, uint32_t idx[3])
 
 /* ---- the front end ---- */
 
+typedef struct progress_map { void (*fn)(void *, double); void *user; double from; } progress_map;
+
+static void mapped_progress(void *user, double f)
+{
+    const progress_map *m = user;
+    m->fn(m->user, m->from + (1.0 - m->from) * f);
+}
+
 static dsp_result check(const dsp_scene *s, const dsp__resolved *v, const dsp_bake_desc *d, char *err, size_t n)
 {
     if (!v->height || !v->logo) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
@@ -302,8 +310,9 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle,
                               NULL, NULL};
     }
-    out.progress = d.progress;   /* the write: the last 40% with simplification, all of it without */
-    out.user = d.user;
+    /* The write is all of the progress, or its last 40% after simplifying. */
+    progress_map pm = {d.progress, d.user, st.simplified ? 0.6 : 0.0};
+    if (d.progress) { out.progress = mapped_progress; out.user = &pm; }
     r = dsp__write_mesh_src(path, &out, err, n);
     st.vertices = out.nverts;
     st.triangles = out.ntris;
