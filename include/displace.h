@@ -2,7 +2,10 @@
  *
  * libdisplace renders the displacement effect of SPEC.md: a quad subdivided
  * into a vertex grid, every vertex moved along +z by a height map, shaded per
- * pixel with an environment reflection, a fresnel blend and an RGBA decal.
+ * pixel with an environment reflection, a fresnel blend and an RGBA decal;
+ * or any mesh subdivided and displaced (SPEC 9). It also writes the displaced
+ * surface as mesh files. Two backends take the same scene: the CPU renderer
+ * and OpenGL 3.3 (headless EGL).
  *
  * Conventions (after sokol_gfx.h):
  *   - every public name starts with dsp_, private ones with dsp__;
@@ -10,8 +13,9 @@
  *     a legal value but not the default, a has_* flag says the field is set;
  *   - enums have 0 = default;
  *   - memory is owned by the caller: images are borrowed, the output buffer
- *     is the caller's, and a renderer allocates only when it is created or
- *     when the scene's size grows, never per frame.
+ *     is the caller's; for the quad grid a renderer allocates only when it is
+ *     created or the scene grows, never per frame (a mesh whose displacement
+ *     changes is subdivided again, with its own buffers).
  *
  * Minimal use:
  *     dsp_renderer *r;
