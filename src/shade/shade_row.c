@@ -133,8 +133,9 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
 {
     dsp__v4 bg[N], e[N], l[N];
     const float *z = vis ? vis->z + p0 : NULL;
-    int any = 0;
-    for (int k = 0; z && k < n; k++) any |= z[k] < 1.0f;
+    int any = 0, k0 = n, k1 = -1;   /* the covered span [k0, k1] */
+    for (int k = 0; z && k < n; k++)
+        if (z[k] < 1.0f) { any = 1; k0 = k < k0 ? k : k0; k1 = k; }
     if (!any && f->background == DSP_BACKGROUND_COLOR) {   /* nothing but the colour: its 4 bytes */
         for (int k = 0; k < n; k++) memcpy(dst + 4 * k, f->background_rgba8, 4);
         return;
@@ -154,10 +155,13 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             lx[k] = s ? tu[k] * (float)logo->width - 0.5f : 0.0f;
             ly[k] = s ? tv[k] * (float)logo->height - 0.5f : 0.0f;
         }
-        env_n(&f->env, dx, dy, dz, n, e);
-        taps(logo, 0, 0, logo->width, logo->height, lx, ly, n, 0, l);
+        /* Texture work only over the covered span (the row's ends at a
+         * silhouette are background). */
+        int m = k1 - k0 + 1;
+        env_n(&f->env, dx + k0, dy + k0, dz + k0, m, e + k0);
+        taps(logo, 0, 0, logo->width, logo->height, lx + k0, ly + k0, m, 0, l + k0);
         const dsp__v4 mat = {f->material.x, f->material.y, f->material.z, 0};
-        for (int k = 0; k < n; k++) {
+        for (int k = k0; k <= k1; k++) {
             int surf = z[k] < 1.0f;      /* elsewhere vis holds stale values */
             float F = surf ? fr[k] : 0.0f, a = surf ? l[k][3] : 0.0f;
             dsp__v4 c1 = F * mat + (1.0f - F) * (e[k] * mat);
