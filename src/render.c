@@ -200,7 +200,6 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     if (res != DSP_OK) return res;
     dsp__resolved v;
     dsp__scene_resolve(s, &v);
-    if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
     dsp__frame f;
     setup_frame(r, s, &v, &f);
     if (r->gl) {
@@ -210,6 +209,8 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
         r->times.raster_ms = now_ms() - g0;   /* one number: the GPU's whole frame */
         return e;
     }
+    /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
+    if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
     int threads = dsp__pool_threads(r->pool);
     frame_ctx c = {r, &f, v.height, rgba, 0, 0};
 
