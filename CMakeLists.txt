@@ -10,7 +10,9 @@ endif()
 option(DSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DSP_FUZZ "Build the libFuzzer harnesses (clang; implies ASan + UBSan)" OFF)
 
-add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
+# -Wno-psabi: core/simd.h passes 32-byte vectors between static functions,
+# which never cross an ABI boundary, in the portable build too.
+add_compile_options(-Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wno-psabi
                     -fno-math-errno -fno-trapping-math)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 if(DSP_SANITIZE OR DSP_FUZZ)
@@ -42,7 +44,7 @@ set(DSP_SOURCES
   src/displace/grid.c
   src/vertex/vertex.c src/vertex/vertex_stage.c
   src/bin/bin.c
-  src/raster/raster.c src/raster/mask.c
+  src/raster/setup.c src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
   src/output/atomic.c src/output/png_write.c src/output/mesh_write.c
   src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/bake/bake.c
@@ -57,7 +59,7 @@ else()
 endif()
 add_library(displace_objects OBJECT ${DSP_SOURCES})
 # The kernels again, for AVX2 + FMA; chosen at run time (src/kernels.c).
-add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/shade/shade_row.c)
+add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/raster/raster.c src/shade/shade_row.c)
 target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma)
 target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
 foreach(obj displace_objects displace_avx2)

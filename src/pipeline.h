@@ -132,15 +132,19 @@ struct dsp__frame {
 
 /* Per-thread visibility buffer of one tile: depth and the interpolated
  * attributes of the nearest surviving fragment; z = 1 (the clear value,
- * which test LESS never writes) means no surface. */
+ * which test LESS never writes) means no surface. Each array has a spare
+ * row and 8 floats more for the masked-off lanes of the rasterizer's pixel
+ * blocks (raster_loop.h), which read and write back what they find. */
+#define DSP__VIS_STRIDE (DSP__TILE * (DSP__TILE + 1) + 8)
 struct dsp__vis {
-    float z[DSP__TILE * DSP__TILE];
-    float attr[DSP__NATTR][DSP__TILE * DSP__TILE];
+    float z[DSP__VIS_STRIDE];
+    float attr[DSP__NATTR][DSP__VIS_STRIDE];
     int covered;                   /* some pixel has a surface */
 };
 
 /* ---- kernels --------------------------------------------------------------
- * The hot loops (vertex/vertex_stage.c, shade/shade_row.c) are compiled twice:
+ * The hot loops (vertex/vertex_stage.c, raster/raster.c, shade/shade_row.c)
+ * are compiled twice:
  * portable, and with AVX2 + FMA (DSP__BUILD_AVX2); DSP__KERNEL names each
  * build's copy and kernels.c picks one set at run time. */
 #ifdef DSP__BUILD_AVX2
@@ -152,6 +156,8 @@ struct dsp__vis {
 #define DSP__DECLARE_KERNELS(suffix)                                                              \
     void dsp__vertex_stage_##suffix(dsp__verts *v, const dsp__grid *g, const dsp__frame *f,      \
                                     int begin, int end);                                          \
+    void dsp__raster_tile_##suffix(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, \
+                                   const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);  \
     void dsp__shade_row_##suffix(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, \
                                  int n, uint8_t *dst);
 DSP__DECLARE_KERNELS(generic)
@@ -161,6 +167,9 @@ struct dsp__kernels {
     const char *name;
     /* Vertices [begin, end) of the grid (SPEC 5). */
     void (*vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end);
+    /* Rasterizes tile `tile` into vis (SPEC 4 coverage, depth, mask). */
+    void (*raster_tile)(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, const dsp__binjob *jobs,
+                        int njobs, int tile, dsp__vis *vis);
     /* n pixels of a tile row: vis entries p0.. (vis NULL: no surface in the
      * tile), pixels (px0.., py), RGBA8 to dst (SPEC 6). */
     void (*shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst);
@@ -262,10 +271,6 @@ int dsp__mask_build(dsp__mask *m, const dsp_image *logo);
 void dsp__mask_free(dsp__mask *m);
 /* How the mask treats a triangle with these vertex texture coordinates. */
 dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float u[3], const float v[3]);
-
-/* raster/raster.c: rasterizes tile t into vis. */
-void dsp__raster_tile(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,
-                      const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);
 
 /* shade/shade.c: shades tile t from vis into the RGBA8 image. */
 void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t *rgba);

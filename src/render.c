@@ -53,7 +53,7 @@ dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out
     r->kernels = dsp__kernels_select();
     r->pool = dsp__pool_create(threads);
     r->jobs = calloc((size_t)r->njobs, sizeof *r->jobs);
-    r->vis = malloc((size_t)threads * sizeof *r->vis);
+    r->vis = calloc((size_t)threads, sizeof *r->vis);   /* the padding stays defined */
     if (!r->pool || !r->jobs || !r->vis) {
         dsp_renderer_destroy(r);
         return DSP_ERR_NOMEM;
@@ -148,7 +148,7 @@ static void task_tile(void *p, int task, int worker)
 {
     frame_ctx *c = p;
     dsp_renderer *r = c->r;
-    dsp__raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, task, &r->vis[worker]);
+    r->kernels->raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, task, &r->vis[worker]);
     dsp__shade_tile(c->f, task, &r->vis[worker], c->rgba);
 }
 

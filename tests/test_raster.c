@@ -6,11 +6,19 @@
 #include <string.h>
 
 #include "check.h"
+#include "core/simd.h"
 #include "raster/setup.h"
 
+/* +1 on every covered lane of a block (raster_loop.h's layout). */
+static void count_block(uint8_t *count, v8i in, int p, int h)
+{
+    for (int l = 0; l < 8; l++)
+        if (in[l]) count[l < 4 ? p + l : p + h + l - 4]++;
+}
+
 #define DSP__RASTER_NAME raster_count
-#define DSP__RASTER_ARGS uint8_t *count
-#define DSP__RASTER_FRAGMENT (void)px, (void)py, count[p]++
+#define DSP__RASTER_CTX uint8_t *
+#define DSP__RASTER_FRAGMENT (void)x, (void)y, count_block(ctx, in, p, h)
 #include "raster/raster_loop.h"
 
 enum { W = 160, H = 120 };
@@ -50,7 +58,7 @@ static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *co
         dsp__bin_triangles(&jobs[j], &v, g->idx, f);
     }
     memset(count, 0, (size_t)f->width * f->height);
-    uint8_t tile[DSP__TILE * DSP__TILE];
+    uint8_t tile[DSP__VIS_STRIDE];   /* with the padding the blocks may touch */
     for (int t = 0; t < ntiles; t++) {
         int tx0 = (t % f->tiles_x) * DSP__TILE, ty0 = (t / f->tiles_x) * DSP__TILE;
         int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;

@@ -24,35 +24,44 @@ static inline float atan2_bf(float y, float x)
     return y < 0.0f ? -r : r;
 }
 
-/* Texel pairs and weights for n coordinates, clamped to the edge. */
-static void pairs_clamp(const float *x, int n, int size, int *i0, int *i1, float *w)
+/* Texel pairs for n coordinates, clamped to the edge: the float offsets of
+ * texels i and i + 1 (index times `scale`) and the weight of the second.
+ * Plain min / max steps, so that the loop vectorizes. */
+static void pairs_clamp(const float *x, int n, int size, int scale, int *i0, int *i1, float *w)
 {
     const float fs = (float)size;
     for (int k = 0; k < n; k++) {
         float v = x[k];
-        v = v > -1.0f ? (v < fs ? v : fs) : -1.0f;            /* NaN -> -1 */
-        int a = dsp__ifloor(v);
+        v = v > -1.0f ? v : -1.0f;                   /* NaN -> -1 */
+        v = v < fs ? v : fs;
+        int a = dsp__ifloor(v);                      /* -1 .. size */
         w[k] = v - (float)a;
         int b = a + 1;
-        i0[k] = a < 0 ? 0 : (a > size - 1 ? size - 1 : a);
-        i1[k] = b > size - 1 ? size - 1 : b;
+        a = a > 0 ? a : 0;
+        a = a < size - 1 ? a : size - 1;
+        b = b < size - 1 ? b : size - 1;
+        i0[k] = a * scale;
+        i1[k] = b * scale;
     }
 }
 
 /* The same, repeating. */
-static void pairs_repeat(const float *x, int n, int size, int *i0, int *i1, float *w)
+static void pairs_repeat(const float *x, int n, int size, int scale, int *i0, int *i1, float *w)
 {
     const float fs = (float)size, inv = 1.0f / fs;
     for (int k = 0; k < n; k++) {
         float v = x[k];
-        v = v > -1e7f ? (v < 1e7f ? v : 1e7f) : -1e7f;     /* NaN -> -1e7 */
-        v -= fs * (float)dsp__ifloor(v * inv);                     /* [0, size] */
+        v = v > -1e7f ? v : -1e7f;                   /* NaN -> -1e7 */
+        v = v < 1e7f ? v : 1e7f;
+        v -= fs * (float)dsp__ifloor(v * inv);       /* [0, size] */
         int a = dsp__ifloor(v);
         w[k] = v - (float)a;
         a = a >= size ? a - size : a;
+        a = a > 0 ? a : 0;
         int b = a + 1;
-        i0[k] = a < 0 ? 0 : a;
-        i1[k] = b >= size ? b - size : b;
+        b = b >= size ? b - size : b;
+        i0[k] = a * scale;
+        i1[k] = b * scale;
     }
 }
 
@@ -62,15 +71,14 @@ static void taps(const dsp_image *img, int ox, int oy, int w, int h, const float
 {
     int xa[N], xb[N], ya[N], yb[N];
     float fx[N], fy[N];
-    if (repeat_x) pairs_repeat(x, n, w, xa, xb, fx);
-    else pairs_clamp(x, n, w, xa, xb, fx);
-    pairs_clamp(y, n, h, ya, yb, fy);
-    const size_t stride = (size_t)img->width * 4;
+    if (repeat_x) pairs_repeat(x, n, w, 4, xa, xb, fx);
+    else pairs_clamp(x, n, w, 4, xa, xb, fx);
+    pairs_clamp(y, n, h, img->width * 4, ya, yb, fy);
     const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4;
     for (int k = 0; k < n; k++) {
-        const float *r0 = base + ya[k] * stride, *r1 = base + yb[k] * stride;
-        dsp__v4 a = dsp__load4(r0 + xa[k] * 4), b = dsp__load4(r0 + xb[k] * 4);
-        dsp__v4 c = dsp__load4(r1 + xa[k] * 4), d = dsp__load4(r1 + xb[k] * 4);
+        const float *r0 = base + ya[k], *r1 = base + yb[k];
+        dsp__v4 a = dsp__load4(r0 + xa[k]), b = dsp__load4(r0 + xb[k]);
+        dsp__v4 c = dsp__load4(r1 + xa[k]), d = dsp__load4(r1 + xb[k]);
         dsp__v4 top = a + (b - a) * fx[k], bot = c + (d - c) * fx[k];
         out[k] = top + (bot - top) * fy[k];
     }
@@ -147,13 +155,15 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         const float *tu = vis->attr[DSP__A_U] + p0, *tv = vis->attr[DSP__A_V] + p0;
         float dx[N], dy[N], dz[N], lx[N], ly[N];
         const dsp_image *logo = f->logo;
-        for (int k = 0; k < n; k++) {       /* no surface: any finite values will do */
+        const float lw = (float)logo->width, lh = (float)logo->height;
+        for (int k = 0; k < n; k++) {       /* no surface: stale values, replaced by finite ones */
             int s = z[k] < 1.0f;
-            dx[k] = s ? rx[k] : 0.0f;
-            dy[k] = s ? ry[k] : 0.0f;
-            dz[k] = s ? rz[k] : -1.0f;
-            lx[k] = s ? tu[k] * (float)logo->width - 0.5f : 0.0f;
-            ly[k] = s ? tv[k] * (float)logo->height - 0.5f : 0.0f;
+            float a = rx[k], b = ry[k], c = rz[k], u = tu[k] * lw - 0.5f, v = tv[k] * lh - 0.5f;
+            dx[k] = s ? a : 0.0f;
+            dy[k] = s ? b : 0.0f;
+            dz[k] = s ? c : -1.0f;
+            lx[k] = s ? u : 0.0f;
+            ly[k] = s ? v : 0.0f;
         }
         /* Texture work only over the covered span (the row's ends at a
          * silhouette are background). */
@@ -163,7 +173,9 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         const dsp__v4 mat = {f->material.x, f->material.y, f->material.z, 0};
         for (int k = k0; k <= k1; k++) {
             int surf = z[k] < 1.0f;      /* elsewhere vis holds stale values */
-            float F = surf ? fr[k] : 0.0f, a = surf ? l[k][3] : 0.0f;
+            float F = fr[k], a = l[k][3];
+            F = surf ? F : 0.0f;
+            a = surf ? a : 0.0f;
             dsp__v4 c1 = F * mat + (1.0f - F) * (e[k] * mat);
             dsp__v4 shade = c1 + l[k] * (0.5f * c1 - c1);
             bg[k] = a * shade + (1.0f - a) * bg[k];

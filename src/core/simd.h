@@ -1,0 +1,63 @@
+/* simd.h - eight-lane vectors for the rasterizer's pixel blocks, written
+ * with the GCC/Clang vector extension so one source serves both kernel
+ * builds: SSE2 pairs in the portable one, single AVX2 registers in the other.
+ * Lane masks are v8i with every bit of a lane set (true) or clear. */
+#ifndef DSP_SIMD_H
+#define DSP_SIMD_H
+
+#include <stdint.h>
+#include <string.h>
+
+typedef float v4f __attribute__((vector_size(16)));
+typedef float v8f __attribute__((vector_size(32)));
+typedef int32_t v8i __attribute__((vector_size(32)));
+typedef double v4d __attribute__((vector_size(32)));
+typedef int64_t v4l __attribute__((vector_size(32)));
+typedef int32_t v4i __attribute__((vector_size(16)));
+
+static inline v8f v8f_set1(float x) { return (v8f){x, x, x, x, x, x, x, x}; }
+static inline v8i v8i_set1(int32_t x) { return (v8i){x, x, x, x, x, x, x, x}; }
+
+/* mask ? a : b */
+static inline v8f v8f_select(v8i mask, v8f a, v8f b)
+{
+#ifdef __AVX__
+    return __builtin_ia32_blendvps256(b, a, (v8f)mask);
+#else
+    return (v8f)(((v8i)a & mask) | ((v8i)b & ~mask));
+#endif
+}
+static inline v8f v8f_max0(v8f a) { return (v8f)((v8i)a & (a > 0.0f)); }
+
+/* Lanes 0-3 from lo, 4-7 from hi (masks of 64-bit lanes to 32-bit ones). */
+static inline v8i v8i_join(v4l lo, v4l hi)
+{
+    return __builtin_shufflevector(__builtin_convertvector(lo, v4i), __builtin_convertvector(hi, v4i), 0, 1, 2,
+                                   3, 4, 5, 6, 7);
+}
+
+static inline int v8i_any(v8i m)
+{
+    uint64_t q[4];
+    memcpy(q, &m, sizeof q);
+    return (q[0] | q[1] | q[2] | q[3]) != 0;
+}
+
+/* Eight floats as two runs of four: lanes 0-3 at p, lanes 4-7 at p + h
+ * (h = 4: eight in a row; h = a row's stride: a 4 x 2 block). */
+static inline v8f v8f_load2(const float *p, int h)
+{
+    v4f lo, hi;
+    memcpy(&lo, p, 16);
+    memcpy(&hi, p + h, 16);
+    return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);   /* in registers, not via memory */
+}
+
+static inline void v8f_store2(float *p, int h, v8f x)
+{
+    v4f lo = __builtin_shufflevector(x, x, 0, 1, 2, 3), hi = __builtin_shufflevector(x, x, 4, 5, 6, 7);
+    memcpy(p, &lo, 16);
+    memcpy(p + h, &hi, 16);
+}
+
+#endif
