@@ -60,7 +60,9 @@ endif()
 add_library(displace_objects OBJECT ${DSP_SOURCES})
 # The kernels again, for AVX2 + FMA; chosen at run time (src/kernels.c).
 add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/raster/raster.c src/shade/shade_row.c)
-target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma)
+# -ffp-contract=fast: a * b + c as one FMA, which C11 mode leaves off; the
+# portable build keeps separate roundings (both are checked to the SPEC).
+target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma -ffp-contract=fast)
 target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
 foreach(obj displace_objects displace_avx2)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -33,8 +33,7 @@ static inline void fragments(const frag_ctx *c, v8i in, int p, int h, v8f x, v8f
     dsp__vis *vis = c->vis;
     v8f z = s->zc + s->zdx * x + s->zdy * y;      /* no division before the depth test */
     v8f zold = v8f_load2(vis->z + p, h);
-    v8i pass = in & (z < zold);
-    if (!v8i_any(pass)) return;
+    v8i pass = in & (z < zold);   /* rarely empty: no branch, which would be hard to predict */
     /* Screen-space weights. A pixel that snapping adds at an edge may have a
      * weight slightly below 0: depth extrapolates by a hair there, the
      * attributes use weights clamped to >= 0. */
@@ -51,7 +50,6 @@ static inline void fragments(const frag_ctx *c, v8i in, int p, int h, v8f x, v8f
         v8f v = c->a0[DSP__A_V] + b1 * c->d1[DSP__A_V] + b2 * c->d2[DSP__A_V];
         for (int l = 0; l < 8; l++)
             if (pass[l] && !(logo_alpha(f->logo, u[l], v[l]) > f->cutoff)) pass[l] = 0;
-        if (!v8i_any(pass)) return;
     }
     v8f_store2(vis->z + p, h, v8f_select(pass, z, zold));
     for (int k = 0; k < DSP__NATTR; k++) {
