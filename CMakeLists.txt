@@ -44,7 +44,7 @@ set(DSP_SOURCES
   src/displace/grid.c
   src/vertex/vertex.c src/vertex/vertex_stage.c
   src/bin/bin.c
-  src/raster/setup.c src/raster/raster.c src/raster/mask.c
+  src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
   src/output/atomic.c src/output/png_write.c src/output/mesh_write.c
   src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/bake/bake.c
