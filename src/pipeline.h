@@ -96,7 +96,7 @@ typedef struct dsp__binjob {
 } dsp__binjob;
 
 /* The logo's alpha in blocks: see raster/mask.c. */
-#define DSP__MASK_BLOCK 8
+#define DSP__MASK_BLOCK 2
 typedef struct dsp__mask {
     const dsp_image *logo;         /* what it was built from */
     int bw, bh;

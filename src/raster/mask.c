@@ -1,5 +1,7 @@
-/* mask.c - the logo's alpha summarised in blocks of 8x8 texels (min and max
- * alpha of each), so the rasterizer can decide the SPEC 6 mask for a whole
+/* mask.c - the logo's alpha summarised in blocks of 2x2 texels (min and max
+ * alpha of each; a grid triangle's taps span 2 to 3 texels a side, and
+ * 8x8 blocks left a fifth of the pixel blocks testing alpha per fragment
+ * for the built-in logo), so the rasterizer can decide the SPEC 6 mask for a whole
  * triangle from its texture-coordinate box: every tap above the cutoff (no
  * per-fragment test), every tap at or below it (the triangle is discarded),
  * or mixed (test each fragment). */
