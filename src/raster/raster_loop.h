@@ -26,29 +26,32 @@
  * Edges of small triangles (setup.h) are int32 lanes; others, up to the
  * guard band, have values below 2^50 (pipeline.h bounds them by 2^49, a lane
  * is at most 16 pixels, 16 * 2^32, past the box), exact in double lanes. */
+/* Blocks go column by column (a triangle's pixels are disjoint, so the
+ * order within one does not matter); most triangles have one column. */
 static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__raster_setup *s, int tx0, int ty0, DSP__RASTER_CTX ctx)
 {
     dsp__blocks b;
     dsp__blocks_init(&b, s, tx0);
-    const int32_t sx0 = (int32_t)s->step_x[0], sx1 = (int32_t)s->step_x[1], sx2 = (int32_t)s->step_x[2];
-    const int32_t sy0 = (int32_t)s->step_y[0], sy1 = (int32_t)s->step_y[1], sy2 = (int32_t)s->step_y[2];
     const v8i lx = b.lx + b.ox0;
-    v8i r0 = (int32_t)s->e_row[0] + lx * sx0 + b.ly * sy0;
-    v8i r1 = (int32_t)s->e_row[1] + lx * sx1 + b.ly * sy1;
-    v8i r2 = (int32_t)s->e_row[2] + lx * sx2 + b.ly * sy2;
-    for (int oy = 0; oy <= b.ny; oy += b.bh) {
-        v8i e0 = r0, e1 = r1, e2 = r2;
-        int p = (s->py0 + oy - ty0) * DSP__TILE + s->px0 + b.ox0 - tx0;
-        for (int ox = b.ox0; ox <= b.nx; ox += b.bw, p += b.bw) {
-            v8i in = ((e0 | e1 | e2) >= 0) & (b.lx + ox <= b.last);
+    v8i c0 = s->e32[0] + lx * s->sx32[0] + b.ly * s->sy32[0];
+    v8i c1 = s->e32[1] + lx * s->sx32[1] + b.ly * s->sy32[1];
+    v8i c2 = s->e32[2] + lx * s->sx32[2] + b.ly * s->sy32[2];
+    const v8i dy0 = v8i_set1(b.bh * s->sy32[0]), dy1 = v8i_set1(b.bh * s->sy32[1]), dy2 = v8i_set1(b.bh * s->sy32[2]);
+    const int p0 = (s->py0 - ty0) * DSP__TILE + s->px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
+    for (int ox = b.ox0; ox <= b.nx; ox += b.bw) {
+        v8i e0 = c0, e1 = c1, e2 = c2;
+        const v8i cols = b.lx + ox <= b.last;
+        const v8f x = b.fx + (float)ox;
+        int p = p0 + ox;
+        for (int oy = 0; oy <= b.ny; oy += b.bh, p += prow) {
+            v8i in = ((e0 | e1 | e2) >= 0) & cols;
             if (v8i_any(in)) {
-                const int h = b.h;
-                const v8f x = b.fx + (float)ox, y = b.fy + (float)oy;
+                const v8f y = b.fy + (float)oy;
                 DSP__RASTER_FRAGMENT;
             }
-            e0 += b.bw * sx0; e1 += b.bw * sx1; e2 += b.bw * sx2;
+            e0 += dy0; e1 += dy1; e2 += dy2;
         }
-        r0 += b.bh * sy0; r1 += b.bh * sy1; r2 += b.bh * sy2;
+        c0 += b.bw * s->sx32[0]; c1 += b.bw * s->sx32[1]; c2 += b.bw * s->sx32[2];
     }
 }
 
@@ -62,25 +65,27 @@ static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__raster_setup *s, int t
     const v4d yh = __builtin_convertvector(__builtin_shufflevector(b.ly, b.ly, 4, 5, 6, 7), v4d);
     const double sx0 = (double)s->step_x[0], sx1 = (double)s->step_x[1], sx2 = (double)s->step_x[2];
     const double sy0 = (double)s->step_y[0], sy1 = (double)s->step_y[1], sy2 = (double)s->step_y[2];
-    v4d r0l = (double)s->e_row[0] + xl * sx0, r0h = (double)s->e_row[0] + xh * sx0 + yh * sy0;
-    v4d r1l = (double)s->e_row[1] + xl * sx1, r1h = (double)s->e_row[1] + xh * sx1 + yh * sy1;
-    v4d r2l = (double)s->e_row[2] + xl * sx2, r2h = (double)s->e_row[2] + xh * sx2 + yh * sy2;
-    for (int oy = 0; oy <= b.ny; oy += b.bh) {
-        v4d e0l = r0l, e1l = r1l, e2l = r2l, e0h = r0h, e1h = r1h, e2h = r2h;
-        int p = (s->py0 + oy - ty0) * DSP__TILE + s->px0 + b.ox0 - tx0;
-        for (int ox = b.ox0; ox <= b.nx; ox += b.bw, p += b.bw) {
+    v4d c0l = (double)s->e_row[0] + xl * sx0, c0h = (double)s->e_row[0] + xh * sx0 + yh * sy0;
+    v4d c1l = (double)s->e_row[1] + xl * sx1, c1h = (double)s->e_row[1] + xh * sx1 + yh * sy1;
+    v4d c2l = (double)s->e_row[2] + xl * sx2, c2h = (double)s->e_row[2] + xh * sx2 + yh * sy2;
+    const int p0 = (s->py0 - ty0) * DSP__TILE + s->px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
+    for (int ox = b.ox0; ox <= b.nx; ox += b.bw) {
+        v4d e0l = c0l, e1l = c1l, e2l = c2l, e0h = c0h, e1h = c1h, e2h = c2h;
+        const v8i cols = b.lx + ox <= b.last;
+        const v8f x = b.fx + (float)ox;
+        int p = p0 + ox;
+        for (int oy = 0; oy <= b.ny; oy += b.bh, p += prow) {
             v8i in = v8i_join((e0l >= 0.0) & (e1l >= 0.0) & (e2l >= 0.0), (e0h >= 0.0) & (e1h >= 0.0) & (e2h >= 0.0)) &
-                     (b.lx + ox <= b.last);
+                     cols;
             if (v8i_any(in)) {
-                const int h = b.h;
-                const v8f x = b.fx + (float)ox, y = b.fy + (float)oy;
+                const v8f y = b.fy + (float)oy;
                 DSP__RASTER_FRAGMENT;
             }
-            e0l += b.bw * sx0; e1l += b.bw * sx1; e2l += b.bw * sx2;
-            e0h += b.bw * sx0; e1h += b.bw * sx1; e2h += b.bw * sx2;
+            e0l += b.bh * sy0; e1l += b.bh * sy1; e2l += b.bh * sy2;
+            e0h += b.bh * sy0; e1h += b.bh * sy1; e2h += b.bh * sy2;
         }
-        r0l += b.bh * sy0; r1l += b.bh * sy1; r2l += b.bh * sy2;
-        r0h += b.bh * sy0; r1h += b.bh * sy1; r2h += b.bh * sy2;
+        c0l += b.bw * sx0; c1l += b.bw * sx1; c2l += b.bw * sx2;
+        c0h += b.bw * sx0; c1h += b.bw * sx1; c2h += b.bw * sx2;
     }
 }
 

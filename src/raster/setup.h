@@ -26,8 +26,10 @@ typedef struct dsp__raster_setup {
      * when all three are >= 0. */
     int64_t e_row[3], step_x[3], step_y[3];
     /* The snapped triangle spans at most DSP__SMALL_SPAN sub-pixels each
-     * way: its edge values fit int32 (raster_loop.h). */
+     * way: its edge values fit int32 (raster_loop.h), and setup fills these
+     * instead of the three above. */
     int small;
+    int32_t e32[3], sx32[3], sy32[3];
     /* Screen-space weights of vertices 1 and 2 (index order) at pixel
      * (px0 + X, py0 + Y): w = c + dx X + dy Y; window depth, linear in
      * them, the same way. */
@@ -86,15 +88,22 @@ static inline int dsp__raster_setup_triangle(const dsp__rvert *const t[3], int r
     s->py1 = box[3] < ry1 ? box[3] : ry1;
     if (s->px0 > s->px1 || s->py0 > s->py1) return 0;
 
-    /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2. */
+    /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2;
+     * in int32 for small triangles (DSP__SMALL_SPAN), else int64. */
     const int32_t half = DSP__SUBPIXEL / 2;
     int32_t cx = s->px0 * DSP__SUBPIXEL + half, cy = s->py0 * DSP__SUBPIXEL + half;
     for (int k = 0; k < 3; k++) {
         int a = (k + 1) % 3, b = (k + 2) % 3;
-        int32_t dx = x[b] - x[a], dy = y[b] - y[a];
-        s->e_row[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - (dsp__top_left(dx, dy) ? 0 : 1);
-        s->step_x[k] = -(int64_t)dy * DSP__SUBPIXEL;
-        s->step_y[k] = (int64_t)dx * DSP__SUBPIXEL;
+        int32_t dx = x[b] - x[a], dy = y[b] - y[a], bias = !dsp__top_left(dx, dy);
+        if (s->small) {
+            s->e32[k] = dx * (cy - y[a]) - dy * (cx - x[a]) - bias;
+            s->sx32[k] = -dy * DSP__SUBPIXEL;
+            s->sy32[k] = dx * DSP__SUBPIXEL;
+        } else {
+            s->e_row[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - bias;
+            s->step_x[k] = -(int64_t)dy * DSP__SUBPIXEL;
+            s->step_y[k] = (int64_t)dx * DSP__SUBPIXEL;
+        }
     }
     /* Interpolation from the unsnapped positions; a sliver that has area
      * only after snapping falls back to the snapped ones. */
