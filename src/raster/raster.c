@@ -14,9 +14,14 @@ typedef struct frag_ctx {
     dsp__vis *vis;
     const dsp__raster_setup *s;
     int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
-    /* attribute k = a0[k] + b1 d1[k] + b2 d2[k], b perspective weights */
-    float a0[DSP__NATTR], d1[DSP__NATTR], d2[DSP__NATTR];
+    const float *a[3];             /* the vertices' attributes */
 } frag_ctx;
+
+/* Attribute k at perspective weights b0, b1, b2. */
+static inline v8f attribute(const frag_ctx *c, int k, v8f b0, v8f b1, v8f b2)
+{
+    return b0 * c->a[0][k] + b1 * c->a[1][k] + b2 * c->a[2][k];
+}
 
 /* The logo's alpha at texture coordinates (u, v), bilinear, clamped. */
 static inline float logo_alpha(const dsp_image *logo, float u, float v)
@@ -43,17 +48,16 @@ static inline void fragments(const frag_ctx *c, v8i in, int p, int h, v8f x, v8f
     w2 = v8f_max0(w2);
     v8f q0 = w0 * s->iw[0], q1 = w1 * s->iw[1], q2 = w2 * s->iw[2];
     v8f r = 1.0f / (q0 + q1 + q2);
-    v8f b1 = q1 * r, b2 = q2 * r;
+    v8f b0 = q0 * r, b1 = q1 * r, b2 = q2 * r;
     if (c->test_mask) {
         const dsp__frame *f = c->f;
-        v8f u = c->a0[DSP__A_U] + b1 * c->d1[DSP__A_U] + b2 * c->d2[DSP__A_U];
-        v8f v = c->a0[DSP__A_V] + b1 * c->d1[DSP__A_V] + b2 * c->d2[DSP__A_V];
+        v8f u = attribute(c, DSP__A_U, b0, b1, b2), v = attribute(c, DSP__A_V, b0, b1, b2);
         for (int l = 0; l < 8; l++)
             if (pass[l] && !(logo_alpha(f->logo, u[l], v[l]) > f->cutoff)) pass[l] = 0;
     }
     v8f_store2(vis->z + p, h, v8f_select(pass, z, zold));
     for (int k = 0; k < DSP__NATTR; k++) {
-        v8f a = c->a0[k] + b1 * c->d1[k] + b2 * c->d2[k];
+        v8f a = attribute(c, k, b0, b1, b2);
         v8f_store2(vis->attr[k] + p, h, v8f_select(pass, a, v8f_load2(vis->attr[k] + p, h)));
     }
     vis->covered = 1;
@@ -83,11 +87,7 @@ void DSP__KERNEL(dsp__raster_tile)(const dsp__frame *f, const dsp__verts *v, con
             const dsp__rvert *t[3];
             dsp__tri_verts(v, idx, &jobs[j], b->items[k], t);
             if (!dsp__raster_setup_triangle(t, tx0, ty0, tx1, ty1, &s)) continue;
-            for (int a = 0; a < DSP__NATTR; a++) {
-                c.a0[a] = t[0]->attr[a];
-                c.d1[a] = t[1]->attr[a] - t[0]->attr[a];
-                c.d2[a] = t[2]->attr[a] - t[0]->attr[a];
-            }
+            for (int a = 0; a < 3; a++) c.a[a] = t[a]->attr;
             uint32_t item = b->items[k];
             c.test_mask = (item & DSP__ITEM_CLIPPED ? jobs[j].ctris[item & ~DSP__ITEM_CLIPPED].mask_class
                                                     : f->tri_class[item]) == DSP__MASK_TEST;
