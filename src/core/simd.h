@@ -7,6 +7,9 @@
 
 #include <stdint.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <immintrin.h>   /* the __v4di / __v4sf types of the builtins below */
+#endif
 
 typedef float v4f __attribute__((vector_size(16)));
 typedef float v8f __attribute__((vector_size(32)));
@@ -38,9 +41,16 @@ static inline v8i v8i_join(v4l lo, v4l hi)
 
 static inline int v8i_any(v8i m)
 {
+#ifdef __AVX__
+    return !__builtin_ia32_ptestz256((__v4di)m, (__v4di)m);
+#elif defined(__SSE2__)
+    v4i lo = __builtin_shufflevector(m, m, 0, 1, 2, 3), hi = __builtin_shufflevector(m, m, 4, 5, 6, 7);
+    return __builtin_ia32_movmskps((__v4sf)(lo | hi)) != 0;
+#else
     uint64_t q[4];
     memcpy(q, &m, sizeof q);
     return (q[0] | q[1] | q[2] | q[3]) != 0;
+#endif
 }
 
 /* Eight floats as two runs of four: lanes 0-3 at p, lanes 4-7 at p + h
