@@ -1,11 +1,14 @@
 /* shade_row.c - the pixel stage of SPEC 6 for one row of a tile, written as
  * branch-free loops over structure-of-arrays so the compiler vectorizes them
- * across pixels; built portable and for AVX2 + FMA (pipeline.h, kernels). Texel fetches stay per pixel: an RGBA texel is one 16-byte
- * load, cheaper than four gathers.
+ * across pixels; built portable and for AVX2 + FMA (pipeline.h, kernels). Texel
+ * fetches stay per pixel: an RGBA texel is one 16-byte load, cheaper than
+ * four gathers.
  *
  * Per pixel: E = env(R) material, C1 = F material + (1 - F) E,
  * shade = C1 + L.rgb (C1 / 2 - C1), out = L.a shade + (1 - L.a) bg, where bg
- * is the background and L.a = 0 where the rasterizer left no surface. */
+ * is the background and L.a = 0 where the rasterizer left no surface.
+ * With a colour background only the row's covered span is computed; the
+ * rest is the colour's bytes. */
 #include "pipeline.h"
 
 enum { N = DSP__TILE };
@@ -124,39 +127,64 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
         env_n(&f->env, dx, dy, dz, n, bg);
     } else if (f->background == DSP_BACKGROUND_IMAGE) {
         const dsp_image *img = f->background_image;
-        float x[N], y[N];
+        float x[N] = {0}, y[N] = {0};   /* as above */
         const float yy = ((float)py + 0.5f) / (float)f->height * (float)img->height - 0.5f;
         for (int k = 0; k < n; k++) {
             x[k] = ((float)(px0 + k) + 0.5f) / (float)f->width * (float)img->width - 0.5f;
             y[k] = yy;
         }
         taps(img, 0, 0, img->width, img->height, x, y, n, 0, bg);
-    } else {
-        const dsp__v4 c = {f->background_color.x, f->background_color.y, f->background_color.z, 0};
-        for (int k = 0; k < n; k++) bg[k] = c;
     }
+}
+
+/* RGBA8 of n colours (SPEC 6 rounding; alpha 1). */
+static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
+{
+    for (int k = 0; k < n; k++)
+        for (int i = 0; i < 4; i++) {
+            float v = i == 3 ? 1.0f : c[k][i];
+            v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;   /* NaN goes to 0 */
+            dst[k * 4 + i] = (uint8_t)(int)(v * 255.0f + 0.5f);
+        }
 }
 
 void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst)
 {
     dsp__v4 bg[N], e[N], l[N];
     const float *z = vis ? vis->z + p0 : NULL;
-    int any = 0, k0 = n, k1 = -1;   /* the covered span [k0, k1] */
-    for (int k = 0; z && k < n; k++)
-        if (z[k] < 1.0f) { any = 1; k0 = k < k0 ? k : k0; k1 = k; }
-    if (!any && f->background == DSP_BACKGROUND_COLOR) {   /* nothing but the colour: its 4 bytes */
-        for (int k = 0; k < n; k++) memcpy(dst + 4 * k, f->background_rgba8, 4);
-        return;
+    int k0 = n, k1 = -1;   /* the covered span [k0, k1], by min / max reductions that vectorize */
+    if (z)
+        for (int k = 0; k < n; k++) {
+            int s = z[k] < 1.0f;
+            int lo = s ? k : n, hi = s ? k : -1;
+            k0 = lo < k0 ? lo : k0;
+            k1 = hi > k1 ? hi : k1;
+        }
+    const int colour = f->background == DSP_BACKGROUND_COLOR;
+    if (colour) {   /* outside the span: the colour's 4 bytes */
+        const uint8_t *c8 = f->background_rgba8;
+        if (k1 < 0) {
+            for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
+            return;
+        }
+        for (int k = 0; k < k0; k++) memcpy(dst + 4 * k, c8, 4);
+        for (int k = k1 + 1; k < n; k++) memcpy(dst + 4 * k, c8, 4);
+        const dsp__v4 c = {f->background_color.x, f->background_color.y, f->background_color.z, 0};
+        for (int k = k0; k <= k1; k++) bg[k] = c;
+    } else {
+        background_n(f, px0, py, n, bg);
     }
-    background_n(f, px0, py, n, bg);
-    if (any) {
+    if (k1 >= 0) {
         const float *rx = vis->attr[DSP__A_RX] + p0, *ry = vis->attr[DSP__A_RY] + p0;
         const float *rz = vis->attr[DSP__A_RZ] + p0, *fr = vis->attr[DSP__A_F] + p0;
         const float *tu = vis->attr[DSP__A_U] + p0, *tv = vis->attr[DSP__A_V] + p0;
         float dx[N], dy[N], dz[N], lx[N], ly[N];
         const dsp_image *logo = f->logo;
         const float lw = (float)logo->width, lh = (float)logo->height;
-        for (int k = 0; k < n; k++) {       /* no surface: stale values, replaced by finite ones */
+        /* Texture work only over the covered span (the row's ends at a
+         * silhouette are background); holes in it have stale values,
+         * replaced by finite ones. */
+        for (int k = k0; k <= k1; k++) {
             int s = z[k] < 1.0f;
             float a = rx[k], b = ry[k], c = rz[k], u = tu[k] * lw - 0.5f, v = tv[k] * lh - 0.5f;
             dx[k] = s ? a : 0.0f;
@@ -165,26 +193,20 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             lx[k] = s ? u : 0.0f;
             ly[k] = s ? v : 0.0f;
         }
-        /* Texture work only over the covered span (the row's ends at a
-         * silhouette are background). */
         int m = k1 - k0 + 1;
         env_n(&f->env, dx + k0, dy + k0, dz + k0, m, e + k0);
         taps(logo, 0, 0, logo->width, logo->height, lx + k0, ly + k0, m, 0, l + k0);
+        /* C1 = F M + (1 - F) E M = M (F + (1 - F) E); shade = C1 (1 - L / 2);
+         * out = bg + A (shade - bg) */
         const dsp__v4 mat = {f->material.x, f->material.y, f->material.z, 0};
         for (int k = k0; k <= k1; k++) {
-            int surf = z[k] < 1.0f;      /* elsewhere vis holds stale values */
-            float F = fr[k], a = l[k][3];
-            F = surf ? F : 0.0f;
-            a = surf ? a : 0.0f;
-            dsp__v4 c1 = F * mat + (1.0f - F) * (e[k] * mat);
-            dsp__v4 shade = c1 + l[k] * (0.5f * c1 - c1);
-            bg[k] = a * shade + (1.0f - a) * bg[k];
+            float F = fr[k], A = l[k][3];
+            A = z[k] < 1.0f ? A : 0.0f;            /* elsewhere vis holds stale values */
+            F = A > 0.0f ? F : 0.0f;
+            dsp__v4 shade = mat * (F + (1.0f - F) * e[k]) * (1.0f - 0.5f * l[k]);
+            bg[k] = bg[k] + A * (shade - bg[k]);
         }
     }
-    for (int k = 0; k < n; k++)
-        for (int c = 0; c < 4; c++) {
-            float v = c == 3 ? 1.0f : bg[k][c];
-            v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;   /* NaN goes to 0 */
-            dst[k * 4 + c] = (uint8_t)(int)(v * 255.0f + 0.5f);
-        }
+    if (colour) to_rgba8(bg + k0, k1 - k0 + 1, dst + 4 * k0);
+    else to_rgba8(bg, n, dst);
 }
