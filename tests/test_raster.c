@@ -1,5 +1,6 @@
 /* test_raster.c - rasterizer rules through the real vertex stage, binning
- * and triangle setup, with a +1 counter variant of the pixel loop: full
+ * and triangle setup (eight-lane and scalar), with a +1 counter variant of
+ * the tile loop: full
  * screen covered exactly once, fans with vertices on pixel centres, the flat
  * 256x256 grid seen at an angle, and near/far clipping of a ground plane. */
 #include <stdlib.h>
@@ -18,7 +19,8 @@ static void count_block(uint8_t *count, v8i in, int p, int h)
 
 #define DSP__RASTER_NAME raster_count
 #define DSP__RASTER_CTX uint8_t *
-#define DSP__RASTER_FRAGMENT (void)x, (void)y, count_block(ctx, in, p, h)
+#define DSP__RASTER_TRIANGLE (void)t, (void)item
+#define DSP__RASTER_FRAGMENT (void)s, (void)x, (void)y, count_block(ctx, in, p, h)
 #include "raster/raster_loop.h"
 
 enum { W = 160, H = 120 };
@@ -64,14 +66,7 @@ static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *co
         int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
         int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
         memset(tile, 0, sizeof tile);
-        for (int j = 0; j < njobs; j++)
-            for (uint32_t k = 0; k < jobs[j].bins[t].count; k++) {
-                const dsp__rvert *tri[3];
-                dsp__raster_setup s;
-                dsp__tri_verts(&v, g->idx, &jobs[j], jobs[j].bins[t].items[k], tri);
-                if (dsp__raster_setup_triangle(tri, tx0, ty0, tx1, ty1, &s))
-                    raster_count(&s, tx0, ty0, tile);
-            }
+        raster_count(f, &v, g->idx, jobs, njobs, t, tile);
         for (int py = ty0; py <= ty1; py++)
             for (int px = tx0; px <= tx1; px++)
                 count[py * f->width + px] = tile[(py - ty0) * DSP__TILE + px - tx0];

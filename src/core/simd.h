@@ -30,6 +30,7 @@ static inline v8f v8f_select(v8i mask, v8f a, v8f b)
     return (v8f)(((v8i)a & mask) | ((v8i)b & ~mask));
 #endif
 }
+static inline v8f v8f_abs(v8f a) { return (v8f)((v8i)a & 0x7fffffff); }
 static inline v8f v8f_max0(v8f a) { return (v8f)((v8i)a & (a > 0.0f)); }
 
 /* Lanes 0-3 from lo, 4-7 from hi (masks of 64-bit lanes to 32-bit ones). */

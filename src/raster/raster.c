@@ -12,7 +12,6 @@
 typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
-    const dsp__raster_setup *s;
     int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
     const float *a[3];             /* the vertices' attributes */
 } frag_ctx;
@@ -32,9 +31,8 @@ static inline float logo_alpha(const dsp_image *logo, float u, float v)
 
 /* The covered lanes `in` of one block: depth LESS, then the mask, then the
  * visibility buffer. */
-static inline void fragments(const frag_ctx *c, v8i in, int p, int h, v8f x, v8f y)
+static inline void fragments(const frag_ctx *c, const dsp__raster_setup *s, v8i in, int p, int h, v8f x, v8f y)
 {
-    const dsp__raster_setup *s = c->s;
     dsp__vis *vis = c->vis;
     v8f z = s->zc + s->zdx * x + s->zdy * y;      /* no division before the depth test */
     v8f zold = v8f_load2(vis->z + p, h);
@@ -63,35 +61,28 @@ static inline void fragments(const frag_ctx *c, v8i in, int p, int h, v8f x, v8f
     vis->covered = 1;
 }
 
+/* Per triangle: its attributes and whether the mask tests each fragment. */
+static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const dsp__binjob *job, uint32_t item)
+{
+    for (int k = 0; k < 3; k++) c->a[k] = t[k]->attr;
+    c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
+                                             : c->f->tri_class[item]) == DSP__MASK_TEST;
+}
+
 #define DSP__RASTER_NAME raster_visibility
 #define DSP__RASTER_CTX frag_ctx *
-#define DSP__RASTER_FRAGMENT fragments(ctx, in, p, h, x, y)
+#define DSP__RASTER_TRIANGLE triangle(ctx, t, job, item)
+#define DSP__RASTER_FRAGMENT fragments(ctx, s, in, p, h, x, y)
 #include "raster/raster_loop.h"
 
 void DSP__KERNEL(dsp__raster_tile)(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,
                                    const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis)
 {
-    int tx0 = (tile % f->tiles_x) * DSP__TILE, ty0 = (tile / f->tiles_x) * DSP__TILE;
-    int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
-    int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
     vis->covered = 0;
     uint32_t items = 0;
     for (int j = 0; j < njobs; j++) items += jobs[j].bins[tile].count;
     if (!items) return;   /* nothing here: shade.c fills the background without reading z */
     for (int p = 0; p < DSP__TILE * DSP__TILE; p++) vis->z[p] = 1.0f;
-    dsp__raster_setup s;
-    frag_ctx c = {.f = f, .vis = vis, .s = &s};
-    for (int j = 0; j < njobs; j++) {
-        const dsp__bin *b = &jobs[j].bins[tile];
-        for (uint32_t k = 0; k < b->count; k++) {
-            const dsp__rvert *t[3];
-            dsp__tri_verts(v, idx, &jobs[j], b->items[k], t);
-            if (!dsp__raster_setup_triangle(t, tx0, ty0, tx1, ty1, &s)) continue;
-            for (int a = 0; a < 3; a++) c.a[a] = t[a]->attr;
-            uint32_t item = b->items[k];
-            c.test_mask = (item & DSP__ITEM_CLIPPED ? jobs[j].ctris[item & ~DSP__ITEM_CLIPPED].mask_class
-                                                    : f->tri_class[item]) == DSP__MASK_TEST;
-            raster_visibility(&s, tx0, ty0, &c);
-        }
-    }
+    frag_ctx c = {.f = f, .vis = vis};
+    raster_visibility(f, v, idx, jobs, njobs, tile, &c);
 }

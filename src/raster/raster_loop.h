@@ -1,14 +1,18 @@
-/* raster_loop.h - template of the coverage loop over one set-up triangle,
+/* raster_loop.h - template of a tile's rasterization loop: the tile's bins
+ * in SPEC order, setup eight triangles at a time (setup.h), and coverage,
  * eight pixel centres (lanes) at a time. Include after defining:
  *   DSP__RASTER_NAME      the function's name
  *   DSP__RASTER_CTX       the type of its last parameter, `ctx`
+ *   DSP__RASTER_TRIANGLE  the statement run for each set-up triangle before
+ *                         its blocks; it sees `t` (its vertices), `item` (its
+ *                         bin item), `job` and `ctx`
  *   DSP__RASTER_FRAGMENT  the statement run for each block with a covered
- *                         centre; it sees `in` (v8i lane mask), `p` (tile
- *                         index of lane 0: lanes 0-3 are at p + 0..3, lanes
- *                         4-7 at p + h + 0..3) and `x`, `y` (v8f: each lane's
- *                         pixel minus (px0, py0))
+ *                         centre; it sees `s` (the setup), `in` (v8i lane
+ *                         mask), `p` (tile index of lane 0: lanes 0-3 are at
+ *                         p + 0..3, lanes 4-7 at p + h + 0..3), `x`, `y` (v8f:
+ *                         each lane's pixel minus (px0, py0)) and `ctx`
  * raster.c instantiates the visibility-buffer variant, the tests a +1
- * counter, so both run the same coverage code.
+ * counter, so both run the same setup and coverage code.
  *
  * Blocks are 8 x 1 pixels, or 4 x 2 (two 2x2 quads) when the triangle's
  * pixels fit one column of four: most grid triangles span 2 to 5 pixels a
@@ -89,11 +93,35 @@ static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__raster_setup *s, int t
     }
 }
 
-static void DSP__RASTER_NAME(const dsp__raster_setup *s, int tx0, int ty0, DSP__RASTER_CTX ctx)
+static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, const dsp__binjob *jobs,
+                             int njobs, int tile, DSP__RASTER_CTX ctx)
 {
-    if (s->small) DSP__CAT(DSP__RASTER_NAME, _small)(s, tx0, ty0, ctx);
-    else DSP__CAT(DSP__RASTER_NAME, _large)(s, tx0, ty0, ctx);
+    int tx0 = (tile % f->tiles_x) * DSP__TILE, ty0 = (tile / f->tiles_x) * DSP__TILE;
+    int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
+    int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
+    for (int j = 0; j < njobs; j++) {
+        const dsp__binjob *job = &jobs[j];
+        const dsp__bin *bin = &job->bins[tile];
+        for (uint32_t k0 = 0; k0 < bin->count; k0 += 8) {
+            int n = bin->count - k0 < 8 ? (int)(bin->count - k0) : 8;
+            const dsp__rvert *tris[8][3];
+            for (int l = 0; l < n; l++) dsp__tri_verts(v, idx, job, bin->items[k0 + l], tris[l]);
+            dsp__raster_setup setups[8];
+            int ok[8];
+            dsp__raster_setup8(tris, n, tx0, ty0, tx1, ty1, setups, ok);
+            for (int l = 0; l < n; l++) {
+                const dsp__rvert *const *t = tris[l];
+                const dsp__raster_setup *s = &setups[l];
+                if (!ok[l] || (ok[l] < 0 && !dsp__raster_setup_triangle(t, tx0, ty0, tx1, ty1, &setups[l]))) continue;
+                const uint32_t item = bin->items[k0 + l];
+                DSP__RASTER_TRIANGLE;
+                if (s->small) DSP__CAT(DSP__RASTER_NAME, _small)(s, tx0, ty0, ctx);
+                else DSP__CAT(DSP__RASTER_NAME, _large)(s, tx0, ty0, ctx);
+            }
+        }
+    }
 }
 #undef DSP__RASTER_NAME
 #undef DSP__RASTER_CTX
+#undef DSP__RASTER_TRIANGLE
 #undef DSP__RASTER_FRAGMENT

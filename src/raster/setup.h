@@ -122,6 +122,102 @@ static inline int dsp__raster_setup_triangle(const dsp__rvert *const t[3], int r
     return 1;
 }
 
+/* ---- eight at a time -------------------------------------------------------
+ * The same setup for up to eight small triangles in the lanes of vectors:
+ * a tile's bin holds runs of neighbouring grid triangles, nearly all small,
+ * and per-triangle scalar setup was a third of the rasterizer's work. Lanes
+ * whose triangle is not small are left to dsp__raster_setup_triangle(). */
+
+static inline v8i dsp__v8i_min(v8i a, v8i b) { v8i m = a < b; return (a & m) | (b & ~m); }
+static inline v8i dsp__v8i_max(v8i a, v8i b) { v8i m = a > b; return (a & m) | (b & ~m); }
+static inline v8i dsp__v8i_sel(v8i m, v8i a, v8i b) { return (a & m) | (b & ~m); }
+
+/* Lane values of the vertices t[0..n)[v]: field FIELD of type T. */
+#define DSP__GATHER8(T, FIELD, v, out)                                                           \
+    do {                                                                                         \
+        T g_[8];                                                                                 \
+        for (int l_ = 0; l_ < 8; l_++) g_[l_] = t[l_ < n ? l_ : n - 1][v]->FIELD;                \
+        memcpy(&(out), g_, sizeof g_);                                                           \
+    } while (0)
+
+/* Sets up triangles t[0..n), 1 <= n <= 8, for the pixels of [rx0, rx1] x
+ * [ry0, ry1]: ok[l] = 1 and s[l] filled, 0 when the triangle covers no pixel
+ * centre there (or has zero area), -1 when it is not small. */
+static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int rx0, int ry0, int rx1, int ry1,
+                                      dsp__raster_setup s[8], int ok[8])
+{
+    v8i x[3], y[3];
+    v8f wx[3], wy[3], z[3], iw[3];
+    for (int v = 0; v < 3; v++) {
+        DSP__GATHER8(int32_t, sx, v, x[v]);
+        DSP__GATHER8(int32_t, sy, v, y[v]);
+        DSP__GATHER8(float, wx, v, wx[v]);
+        DSP__GATHER8(float, wy, v, wy[v]);
+        DSP__GATHER8(float, z, v, z[v]);
+        DSP__GATHER8(float, iw, v, iw[v]);
+    }
+    v8i minx = dsp__v8i_min(x[0], dsp__v8i_min(x[1], x[2])), maxx = dsp__v8i_max(x[0], dsp__v8i_max(x[1], x[2]));
+    v8i miny = dsp__v8i_min(y[0], dsp__v8i_min(y[1], y[2])), maxy = dsp__v8i_max(y[0], dsp__v8i_max(y[1], y[2]));
+    const v8i small = (maxx - minx <= DSP__SMALL_SPAN) & (maxy - miny <= DSP__SMALL_SPAN);
+    /* Other lanes go to the scalar setup; zero their coordinates here so
+     * that no product below can overflow. */
+    for (int v = 0; v < 3; v++) { x[v] &= small; y[v] &= small; }
+    v8i area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    /* Clockwise order for the edges: swap vertices 1 and 2 where area < 0. */
+    v8i neg = area < 0;
+    v8i ex[3] = {x[0], dsp__v8i_sel(neg, x[2], x[1]), dsp__v8i_sel(neg, x[1], x[2])};
+    v8i ey[3] = {y[0], dsp__v8i_sel(neg, y[2], y[1]), dsp__v8i_sel(neg, y[1], y[2])};
+    const int32_t half = DSP__SUBPIXEL / 2;
+    v8i px0 = dsp__v8i_max((minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(rx0));
+    v8i py0 = dsp__v8i_max((miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(ry0));
+    v8i px1 = dsp__v8i_min((maxx - half) >> DSP__SUBPIXEL_BITS, v8i_set1(rx1));
+    v8i py1 = dsp__v8i_min((maxy - half) >> DSP__SUBPIXEL_BITS, v8i_set1(ry1));
+    v8i live = (area != 0) & (px0 <= px1) & (py0 <= py1);
+    v8i cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
+    v8i e[3], sx[3], sy[3];
+    for (int k = 0; k < 3; k++) {
+        int a = (k + 1) % 3, b = (k + 2) % 3;
+        v8i dx = ex[b] - ex[a], dy = ey[b] - ey[a];
+        v8i top_left = (dy < 0) | ((dy == 0) & (dx > 0));
+        e[k] = dx * (cy - ey[a]) - dy * (cx - ex[a]) - (~top_left & 1);
+        sx[k] = -dy * DSP__SUBPIXEL;
+        sy[k] = dx * DSP__SUBPIXEL;
+    }
+    /* Weight planes from the unsnapped positions, or the snapped ones for a
+     * sliver that has area only after snapping. */
+    const v8f fcx = __builtin_convertvector(px0, v8f) + 0.5f, fcy = __builtin_convertvector(py0, v8f) + 0.5f;
+    v8f x1 = wx[1] - wx[0], y1 = wy[1] - wy[0], x2 = wx[2] - wx[0], y2 = wy[2] - wy[0];
+    v8i flat = ~(v8f_abs(x1 * y2 - y1 * x2) > 0.0f);
+    if (v8i_any(flat & live)) {
+        const float k = 1.0f / (float)DSP__SUBPIXEL;
+        for (int v = 0; v < 3; v++) {
+            wx[v] = v8f_select(flat, __builtin_convertvector(x[v], v8f) * k, wx[v]);
+            wy[v] = v8f_select(flat, __builtin_convertvector(y[v], v8f) * k, wy[v]);
+        }
+        x1 = wx[1] - wx[0]; y1 = wy[1] - wy[0]; x2 = wx[2] - wx[0]; y2 = wy[2] - wy[0];
+    }
+    v8f area_f = x1 * y2 - y1 * x2;
+    v8i nonzero = area_f != 0.0f;
+    v8f r = v8f_select(nonzero, 1.0f / v8f_select(nonzero, area_f, v8f_set1(1.0f)), v8f_set1(0.0f));
+    v8f qx = fcx - wx[0], qy = fcy - wy[0];
+    v8f w1dx = y2 * r, w1dy = -x2 * r, w2dx = -y1 * r, w2dy = x1 * r;
+    v8f w1c = (qx * y2 - qy * x2) * r, w2c = (x1 * qy - y1 * qx) * r;
+    v8f dz1 = z[1] - z[0], dz2 = z[2] - z[0];
+    v8f zc = z[0] + w1c * dz1 + w2c * dz2, zdx = w1dx * dz1 + w2dx * dz2, zdy = w1dy * dz1 + w2dy * dz2;
+    for (int l = 0; l < n; l++) {
+        ok[l] = !small[l] ? -1 : live[l] != 0;
+        dsp__raster_setup *o = &s[l];
+        o->px0 = px0[l]; o->py0 = py0[l]; o->px1 = px1[l]; o->py1 = py1[l];
+        o->small = 1;
+        for (int k = 0; k < 3; k++) { o->e32[k] = e[k][l]; o->sx32[k] = sx[k][l]; o->sy32[k] = sy[k][l]; }
+        o->w1c = w1c[l]; o->w1dx = w1dx[l]; o->w1dy = w1dy[l];
+        o->w2c = w2c[l]; o->w2dx = w2dx[l]; o->w2dy = w2dy[l];
+        o->zc = zc[l]; o->zdx = zdx[l]; o->zdy = zdy[l];
+        o->iw[0] = iw[0][l]; o->iw[1] = iw[1][l]; o->iw[2] = iw[2][l];
+    }
+}
+#undef DSP__GATHER8
+
 /* The block layout raster_loop.h walks a triangle's box with. */
 typedef struct dsp__blocks {
     int ox0;                       /* first column, -3..0 from px0: a multiple of 4 in the tile */
