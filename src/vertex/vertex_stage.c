@@ -25,9 +25,16 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
     uint16_t *restrict out = v->outcode;
     dsp__rvert *restrict rv = v->rv;
     for (int n0 = begin; n0 < end; n0 += CHUNK) {
-        int n1 = n0 + CHUNK < end ? n0 + CHUNK : end;
-        float xs[CHUNK];                       /* clamp(1 - c), for the fresnel pass */
-        for (int n = n0; n < n1; n++) {
+        const int cnt = n0 + CHUNK < end ? CHUNK : end - n0;
+        /* Vertex math into chunk-sized local arrays, one vectorized loop
+         * (GCC checks aliasing only for restrict parameters, not these
+         * restrict locals, and gives up on a loop storing to them; and it
+         * turns some selects here into branches); the outputs are filled
+         * afterwards. */
+        float Rx[CHUNK], Ry[CHUNK], Rz[CHUNK], xs[CHUNK], W[4][CHUNK], iws[CHUNK], C[4][CHUNK];
+        int32_t sx[CHUNK], sy[CHUNK];
+        for (int k = 0; k < cnt; k++) {
+            const int n = n0 + k;
             /* Pw = M P, Nw = normalize(M N), V = normalize(eye - Pw) */
             float x = r[0][0] * px[n] + r[1][0] * py[n] + r[2][0] * pz[n];
             float y = r[0][1] * px[n] + r[1][1] * py[n] + r[2][1] * pz[n];
@@ -36,59 +43,78 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             float b = r[0][1] * nx[n] + r[1][1] * ny[n] + r[2][1] * nz[n];
             float c = r[0][2] * nx[n] + r[1][2] * ny[n] + r[2][2] * nz[n];
             float l2 = a * a + b * b + c * c;
-            float k = l2 > 0.0f ? 1.0f / sqrtf(l2 > 0.0f ? l2 : 1.0f) : 0.0f;
-            a *= k; b *= k; c *= k;
+            float kk = 1.0f / sqrtf(l2 > 0.0f ? l2 : 1.0f);
+            kk = l2 > 0.0f ? kk : 0.0f;
+            a *= kk; b *= kk; c *= kk;
             float vx = ex - x, vy = ey - y, vz = ez - z;
             l2 = vx * vx + vy * vy + vz * vz;
-            k = l2 > 0.0f ? 1.0f / sqrtf(l2 > 0.0f ? l2 : 1.0f) : 0.0f;
-            vx *= k; vy *= k; vz *= k;
+            kk = 1.0f / sqrtf(l2 > 0.0f ? l2 : 1.0f);
+            kk = l2 > 0.0f ? kk : 0.0f;
+            vx *= kk; vy *= kk; vz *= kk;
             /* c = N.V, R = 2 c N - V */
             float cv = a * vx + b * vy + c * vz;
-            dsp__rvert *o = &rv[n];
-            o->attr[DSP__A_RX] = 2.0f * cv * a - vx;
-            o->attr[DSP__A_RY] = 2.0f * cv * b - vy;
-            o->attr[DSP__A_RZ] = 2.0f * cv * c - vz;
-            o->attr[DSP__A_U] = tu[n];
-            o->attr[DSP__A_V] = tv[n];
+            Rx[k] = 2.0f * cv * a - vx;
+            Ry[k] = 2.0f * cv * b - vy;
+            Rz[k] = 2.0f * cv * c - vz;
             float t = 1.0f - cv;
-            xs[n - n0] = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
+            t = t > 0.0f ? t : 0.0f;
+            xs[k] = t < 1.0f ? t : 1.0f;
 
             float cx = m[0][0] * x + m[1][0] * y + m[2][0] * z + m[3][0];
             float cy = m[0][1] * x + m[1][1] * y + m[2][1] * z + m[3][1];
             float cz = m[0][2] * x + m[1][2] * y + m[2][2] * z + m[3][2];
             float cw = m[0][3] * x + m[1][3] * y + m[2][3] * z + m[3][3];
-            qx[n] = cx; qy[n] = cy; qz[n] = cz; qw[n] = cw;
-            int oc = (cz < -cw) * DSP__OUT_NEAR | (cz > cw) * DSP__OUT_FAR |
-                     (cx < -gx * cw) * DSP__OUT_GX0 | (cx > gx * cw) * DSP__OUT_GX1 |
-                     (cy < -gy * cw) * DSP__OUT_GY0 | (cy > gy * cw) * DSP__OUT_GY1 |
-                     (cx < -cw) * DSP__OUT_X0 | (cx > cw) * DSP__OUT_X1 |
-                     (cy < -cw) * DSP__OUT_Y0 | (cy > cw) * DSP__OUT_Y1;
-            out[n] = (uint16_t)oc;
+            C[0][k] = cx; C[1][k] = cy; C[2][k] = cz; C[3][k] = cw;
             /* Window position; meaningless (but finite) for a vertex that
              * needs clipping, whose triangles are clipped in bin.c. */
-            int clip = (oc & DSP__OUT_CLIP) != 0;
-            float iw = 1.0f / (clip ? 1.0f : cw);
-            float wx = clip ? 0.0f : (cx * iw + 1.0f) * hw, wy = clip ? 0.0f : (1.0f - cy * iw) * hh;
-            o->iw = iw;
-            o->wx = wx;
-            o->wy = wy;
-            o->sx = dsp__ifloor(wx * (float)DSP__SUBPIXEL + 0.5f);
-            o->sy = dsp__ifloor(wy * (float)DSP__SUBPIXEL + 0.5f);
-            o->z = (cz * iw + 1.0f) * 0.5f;
+            int clip = (cz < -cw) | (cz > cw) | (cx < -gx * cw) | (cx > gx * cw) | (cy < -gy * cw) | (cy > gy * cw);
+            float iw = 1.0f / cw;
+            iw = clip ? 1.0f : iw;
+            float wx = (cx * iw + 1.0f) * hw, wy = (1.0f - cy * iw) * hh;
+            const float keep = (float)!clip;    /* a product, not a select: see above */
+            wx *= keep;
+            wy *= keep;
+            iws[k] = iw;
+            W[0][k] = wx;
+            W[1][k] = wy;
+            W[2][k] = (cz * iw + 1.0f) * 0.5f;
+            sx[k] = dsp__ifloor(wx * (float)DSP__SUBPIXEL + 0.5f);
+            sy[k] = dsp__ifloor(wy * (float)DSP__SUBPIXEL + 0.5f);
         }
         /* F = clamp(bias + scale (1 - c)^power); 0^power = 0 for power > 0. */
         const float bias = f->fresnel_bias, scale = f->fresnel_scale, power = f->fresnel_power;
-        float fr[CHUNK];
+        float *fr = W[3];
         if (power == 2.0f) {
-            for (int k = 0; k < n1 - n0; k++) fr[k] = xs[k] * xs[k];
+            for (int k = 0; k < cnt; k++) fr[k] = xs[k] * xs[k];
         } else if (power == 1.0f) {
-            for (int k = 0; k < n1 - n0; k++) fr[k] = xs[k];
+            for (int k = 0; k < cnt; k++) fr[k] = xs[k];
         } else {
-            for (int k = 0; k < n1 - n0; k++) fr[k] = xs[k] > 0.0f ? powf(xs[k], power) : 0.0f;
+            for (int k = 0; k < cnt; k++) fr[k] = xs[k] > 0.0f ? powf(xs[k], power) : 0.0f;
         }
-        for (int k = 0; k < n1 - n0; k++) {
+        for (int k = 0; k < cnt; k++) {
             float F = bias + scale * fr[k];
-            rv[n0 + k].attr[DSP__A_F] = F < 0.0f ? 0.0f : (F > 1.0f ? 1.0f : F);
+            F = F > 0.0f ? F : 0.0f;
+            fr[k] = F < 1.0f ? F : 1.0f;
+        }
+        memcpy(qx + n0, C[0], sizeof(float) * (size_t)cnt);
+        memcpy(qy + n0, C[1], sizeof(float) * (size_t)cnt);
+        memcpy(qz + n0, C[2], sizeof(float) * (size_t)cnt);
+        memcpy(qw + n0, C[3], sizeof(float) * (size_t)cnt);
+        for (int k = 0; k < cnt; k++) {
+            float cx = C[0][k], cy = C[1][k], cz = C[2][k], cw = C[3][k];
+            out[n0 + k] = (uint16_t)((cz < -cw) * DSP__OUT_NEAR | (cz > cw) * DSP__OUT_FAR |
+                                     (cx < -gx * cw) * DSP__OUT_GX0 | (cx > gx * cw) * DSP__OUT_GX1 |
+                                     (cy < -gy * cw) * DSP__OUT_GY0 | (cy > gy * cw) * DSP__OUT_GY1 |
+                                     (cx < -cw) * DSP__OUT_X0 | (cx > cw) * DSP__OUT_X1 |
+                                     (cy < -cw) * DSP__OUT_Y0 | (cy > cw) * DSP__OUT_Y1);
+        }
+        for (int k = 0; k < cnt; k++) {
+            dsp__rvert *o = &rv[n0 + k];
+            o->sx = sx[k]; o->sy = sy[k];
+            o->wx = W[0][k]; o->wy = W[1][k]; o->z = W[2][k]; o->iw = iws[k];
+            o->attr[DSP__A_RX] = Rx[k]; o->attr[DSP__A_RY] = Ry[k]; o->attr[DSP__A_RZ] = Rz[k];
+            o->attr[DSP__A_F] = fr[k];
+            o->attr[DSP__A_U] = tu[n0 + k]; o->attr[DSP__A_V] = tv[n0 + k];
         }
     }
 }
