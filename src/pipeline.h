@@ -58,18 +58,18 @@ typedef struct dsp__grid {
 
 /* A vertex as the rasterizer reads it: one 64-byte cache line, where the
  * structure-of-arrays form would touch twelve per vertex. Vertices made by
- * clipping have the same form. */
+ * clipping have the same form (their clip[] unused). */
 typedef struct dsp__rvert {
     _Alignas(64) int32_t sx, sy;   /* snapped window position (when no clip bit) */
     float wx, wy;                  /* the same unsnapped, for interpolation */
     float z, iw;                   /* window depth, 1 / w */
     float attr[DSP__NATTR];
+    float clip[4];                 /* clip-space x, y, z, w, for clipping (bin.c) */
 } dsp__rvert;
 
 /* Vertex stage output, one entry per grid vertex. */
 typedef struct dsp__verts {
     int cap;
-    float *clip[4];                /* clip-space x, y, z, w, for binning and clipping */
     uint16_t *outcode;
     dsp__rvert *rv;
 } dsp__verts;

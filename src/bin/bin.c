@@ -116,7 +116,7 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
     float buf[2][MAX_POLY][CV_N];
     int n = 3, cur = 0;
     for (int k = 0; k < 3; k++) {
-        for (int c = 0; c < 4; c++) buf[0][k][c] = v->clip[c][tri[k]];
+        for (int c = 0; c < 4; c++) buf[0][k][c] = v->rv[tri[k]].clip[c];
         for (int a = 0; a < DSP__NATTR; a++) buf[0][k][CV_ATTR + a] = v->rv[tri[k]].attr[a];
     }
     for (int plane = 0; plane < 6 && n >= 3; plane++) {

@@ -10,7 +10,6 @@ int dsp__verts_reserve(dsp__verts *v, int n)
     if (v->cap >= n) return 1;
     dsp__verts_free(v);
     int ok = 1;
-    for (int k = 0; k < 4; k++) ok &= (v->clip[k] = malloc((size_t)n * sizeof(float))) != NULL;
     ok &= (v->outcode = malloc((size_t)n * sizeof(uint16_t))) != NULL;
     ok &= (v->rv = aligned_alloc(64, (size_t)n * sizeof(dsp__rvert))) != NULL;
     if (!ok) { dsp__verts_free(v); return 0; }
@@ -20,7 +19,6 @@ int dsp__verts_reserve(dsp__verts *v, int n)
 
 void dsp__verts_free(dsp__verts *v)
 {
-    for (int k = 0; k < 4; k++) free(v->clip[k]);
     free(v->outcode);
     free(v->rv);
     memset(v, 0, sizeof *v);

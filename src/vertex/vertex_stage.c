@@ -21,7 +21,6 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
     const float *restrict px = g->pos[0], *restrict py = g->pos[1], *restrict pz = g->pos[2];
     const float *restrict nx = g->nrm[0], *restrict ny = g->nrm[1], *restrict nz = g->nrm[2];
     const float *restrict tu = g->uv[0], *restrict tv = g->uv[1];
-    float *restrict qx = v->clip[0], *restrict qy = v->clip[1], *restrict qz = v->clip[2], *restrict qw = v->clip[3];
     uint16_t *restrict out = v->outcode;
     dsp__rvert *restrict rv = v->rv;
     for (int n0 = begin; n0 < end; n0 += CHUNK) {
@@ -96,10 +95,6 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             F = F > 0.0f ? F : 0.0f;
             fr[k] = F < 1.0f ? F : 1.0f;
         }
-        memcpy(qx + n0, C[0], sizeof(float) * (size_t)cnt);
-        memcpy(qy + n0, C[1], sizeof(float) * (size_t)cnt);
-        memcpy(qz + n0, C[2], sizeof(float) * (size_t)cnt);
-        memcpy(qw + n0, C[3], sizeof(float) * (size_t)cnt);
         for (int k = 0; k < cnt; k++) {
             float cx = C[0][k], cy = C[1][k], cz = C[2][k], cw = C[3][k];
             out[n0 + k] = (uint16_t)((cz < -cw) * DSP__OUT_NEAR | (cz > cw) * DSP__OUT_FAR |
@@ -115,6 +110,7 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             o->attr[DSP__A_RX] = Rx[k]; o->attr[DSP__A_RY] = Ry[k]; o->attr[DSP__A_RZ] = Rz[k];
             o->attr[DSP__A_F] = fr[k];
             o->attr[DSP__A_U] = tu[n0 + k]; o->attr[DSP__A_V] = tv[n0 + k];
+            o->clip[0] = C[0][k]; o->clip[1] = C[1][k]; o->clip[2] = C[2][k]; o->clip[3] = C[3][k];
         }
     }
 }
