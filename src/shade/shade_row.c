@@ -137,15 +137,17 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
     }
 }
 
-/* RGBA8 of n colours (SPEC 6 rounding; alpha 1). */
+/* RGBA8 of n colours (SPEC 6 rounding; alpha 1), as one flat loop over
+ * 4 n floats so that it vectorizes into packed bytes. */
 static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
 {
-    for (int k = 0; k < n; k++)
-        for (int i = 0; i < 4; i++) {
-            float v = i == 3 ? 1.0f : c[k][i];
-            v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;   /* NaN goes to 0 */
-            dst[k * 4 + i] = (uint8_t)(int)(v * 255.0f + 0.5f);
-        }
+    const float *v = (const float *)c;
+    for (int i = 0; i < 4 * n; i++) {
+        float x = (i & 3) == 3 ? 1.0f : v[i];
+        x = x > 0.0f ? x : 0.0f;                    /* NaN goes to 0 */
+        x = x < 1.0f ? x : 1.0f;
+        dst[i] = (uint8_t)(int)(x * 255.0f + 0.5f);
+    }
 }
 
 void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst)
