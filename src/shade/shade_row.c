@@ -9,6 +9,11 @@
  * is the background and L.a = 0 where the rasterizer left no surface.
  * With a colour background only the row's covered span is computed; the
  * rest is the colour's bytes. */
+#include <stdint.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 #include "pipeline.h"
 
 enum { N = DSP__TILE };
@@ -137,6 +142,24 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
     }
 }
 
+/* A row's n RGBA8 pixels to the image. The image is written once and not
+ * read back by the renderer, so where it is aligned the stores stream past
+ * the cache: its lines are then not read from memory first (shade.c fences
+ * them at the end of the tile). */
+static void store_row(uint8_t *dst, const uint8_t *src, int n)
+{
+    int k = 0;
+#if defined(__SSE2__)
+    if (((uintptr_t)dst & 15) == 0)
+        for (; k + 4 <= n; k += 4) {
+            __m128i q;
+            memcpy(&q, src + 4 * k, 16);
+            _mm_stream_si128((__m128i *)(void *)(dst + 4 * k), q);
+        }
+#endif
+    memcpy(dst + 4 * k, src + 4 * k, 4 * (size_t)(n - k));
+}
+
 /* RGBA8 of n colours (SPEC 6 rounding; alpha 1), as one flat loop over
  * 4 n floats so that it vectorizes into packed bytes. */
 static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
@@ -150,9 +173,10 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
     }
 }
 
-void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst)
+void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *out)
 {
     dsp__v4 bg[N], e[N], l[N];
+    uint8_t dst[4 * N];
     const float *z = vis ? vis->z + p0 : NULL;
     int k0 = n, k1 = -1;   /* the covered span [k0, k1], by min / max reductions that vectorize */
     if (z)
@@ -167,6 +191,7 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         const uint8_t *c8 = f->background_rgba8;
         if (k1 < 0) {
             for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
+            store_row(out, dst, n);
             return;
         }
         for (int k = 0; k < k0; k++) memcpy(dst + 4 * k, c8, 4);
@@ -211,4 +236,5 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
     }
     if (colour) to_rgba8(bg + k0, k1 - k0 + 1, dst + 4 * k0);
     else to_rgba8(bg, n, dst);
+    store_row(out, dst, n);
 }
