@@ -47,6 +47,7 @@ typedef struct dsp__grid {
     int nx, ny, nverts;
     uint32_t ntris;
     float *pos[3], *nrm[3], *uv[2];
+    float *h;                      /* height samples h(u, v), before strength and midlevel */
     uint32_t *idx;                 /* 3 per triangle, in SPEC 3 order */
     /* what the displaced positions were computed from */
     const dsp_image *height;
@@ -245,7 +246,8 @@ void dsp__grid_free(dsp__grid *g);
  * so an animated strength does not move it). */
 dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const dsp_image *height,
                               float strength, float midlevel);
-/* Heights and positions of rows [row0, row1). */
+/* Positions of rows [row0, row1), sampling the heights from `height`
+ * first, or with the samples of the last call when it is NULL. */
 void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1);
 /* Normals of rows [row0, row1), once all positions are in place. */
 void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1);

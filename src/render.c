@@ -94,7 +94,7 @@ static double now_ms(void)
 typedef struct frame_ctx {
     dsp_renderer *r;
     const dsp__frame *f;
-    const dsp_image *height;
+    const dsp_image *height;       /* the height map to sample, or NULL: samples kept */
     uint8_t *rgba;
     int rows_per_task, verts_per_task;
 } frame_ctx;
@@ -212,7 +212,7 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
     if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
     int threads = dsp__pool_threads(r->pool);
-    frame_ctx c = {r, &f, v.height, rgba, 0, 0};
+    frame_ctx c = {r, &f, NULL, rgba, 0, 0};
 
     double t0 = now_ms();
     dsp__grid *g = &r->grid;
@@ -228,6 +228,9 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
                g->strength != v.strength || g->midlevel != s->midlevel) {
         if (!dsp__grid_reserve(g, v.grid_x, v.grid_y) || !dsp__verts_reserve(&r->verts, g->nverts))
             return DSP_ERR_NOMEM;
+        /* The height samples stay while the map and grid do: an animated
+         * strength or midlevel recomputes positions and normals only. */
+        c.height = g->height != v.height || g->aspect != aspect ? v.height : NULL;
         g->aspect = aspect;
         g->strength = v.strength;
         g->midlevel = s->midlevel;

@@ -19,6 +19,7 @@ int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
         ok &= (g->nrm[k] = malloc(n * sizeof(float))) != NULL;
     }
     for (int k = 0; k < 2; k++) ok &= (g->uv[k] = malloc(n * sizeof(float))) != NULL;
+    ok &= (g->h = malloc(n * sizeof(float))) != NULL;
     ok &= (g->idx = malloc(ntris * 3 * sizeof(uint32_t))) != NULL;
     if (!ok) { dsp__grid_free(g); return 0; }
     g->nx = nx; g->ny = ny; g->nverts = (int)n; g->ntris = (uint32_t)ntris;
@@ -47,6 +48,7 @@ void dsp__grid_free(dsp__grid *g)
     unsigned version = g->uv_version;
     for (int k = 0; k < 3; k++) { free(g->pos[k]); free(g->nrm[k]); }
     for (int k = 0; k < 2; k++) free(g->uv[k]);
+    free(g->h);
     free(g->idx);
     memset(g, 0, sizeof *g);
     g->uv_version = version + 1;
@@ -141,16 +143,18 @@ void dsp__grid_normal_row(int nx, int ny, float aspect, int j, const float *z_up
 
 void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1)
 {
-    float a = g->aspect, k = g->strength;
+    const float a = g->aspect, k = g->strength, mid = g->midlevel;
     for (int j = row0; j < row1; j++) {
-        float *pz = g->pos[2] + (size_t)j * g->nx;
-        dsp__grid_height_row(height, g->nx, g->ny, j, pz);
-        for (int i = 0; i < g->nx; i++) {
-            int n = j * g->nx + i;
-            g->pos[0][n] = 2.0f * g->uv[0][n] - 1.0f;
-            g->pos[1][n] = a - 2.0f * a * g->uv[1][n];
-            pz[i] = k * (pz[i] - g->midlevel);
+        const size_t n0 = (size_t)j * g->nx;
+        float *h = g->h + n0, *pz = g->pos[2] + n0;
+        if (height) {
+            dsp__grid_height_row(height, g->nx, g->ny, j, h);
+            for (int i = 0; i < g->nx; i++) {
+                g->pos[0][n0 + i] = 2.0f * g->uv[0][n0 + i] - 1.0f;
+                g->pos[1][n0 + i] = a - 2.0f * a * g->uv[1][n0 + i];
+            }
         }
+        for (int i = 0; i < g->nx; i++) pz[i] = k * (h[i] - mid);
     }
 }
 
