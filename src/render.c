@@ -256,7 +256,9 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     }
     f.tri_class = r->tri_class;
     double t1 = now_ms();
-    c.verts_per_task = 4096;
+    /* One contiguous range per thread, as the binning jobs have: the
+     * vertices a job's triangles read are then mostly its own thread's. */
+    c.verts_per_task = (g->nverts + threads - 1) / threads;
     dsp__pool_run(r->pool, task_vertex, &c, (g->nverts + c.verts_per_task - 1) / c.verts_per_task);
     double t2 = now_ms();
 
