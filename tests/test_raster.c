@@ -20,7 +20,7 @@ static void count_block(uint8_t *count, v8i in, int p, int h)
 #define DSP__RASTER_NAME raster_count
 #define DSP__RASTER_CTX uint8_t *
 #define DSP__RASTER_TRIANGLE (void)t, (void)item
-#define DSP__RASTER_FRAGMENT (void)s, (void)x, (void)y, count_block(ctx, in, p, h)
+#define DSP__RASTER_FRAGMENT (void)S, (void)l, (void)x, (void)y, count_block(ctx, in, p, h)
 #include "raster/raster_loop.h"
 
 enum { W = 160, H = 120 };

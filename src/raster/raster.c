@@ -31,27 +31,27 @@ static inline float logo_alpha(const dsp_image *logo, float u, float v)
 
 /* The covered lanes `in` of one block: depth LESS, then the mask, then the
  * visibility buffer. */
-static inline void fragments(const frag_ctx *c, const dsp__raster_setup *s, v8i in, int p, int h, v8f x, v8f y)
+static inline void fragments(const frag_ctx *c, const dsp__setup8 *S, int l, v8i in, int p, int h, v8f x, v8f y)
 {
     dsp__vis *vis = c->vis;
-    v8f z = s->zc + s->zdx * x + s->zdy * y;      /* no division before the depth test */
+    v8f z = S->zc[l] + S->zdx[l] * x + S->zdy[l] * y;   /* no division before the depth test */
     v8f zold = v8f_load2(vis->z + p, h);
     v8i pass = in & (z < zold);   /* rarely empty: no branch, which would be hard to predict */
     /* Screen-space weights. A pixel that snapping adds at an edge may have a
      * weight slightly below 0: depth extrapolates by a hair there, the
      * attributes use weights clamped to >= 0. */
-    v8f w1 = s->w1c + s->w1dx * x + s->w1dy * y, w2 = s->w2c + s->w2dx * x + s->w2dy * y;
+    v8f w1 = S->w1c[l] + S->w1dx[l] * x + S->w1dy[l] * y, w2 = S->w2c[l] + S->w2dx[l] * x + S->w2dy[l] * y;
     v8f w0 = v8f_max0(1.0f - w1 - w2);
     w1 = v8f_max0(w1);
     w2 = v8f_max0(w2);
-    v8f q0 = w0 * s->iw[0], q1 = w1 * s->iw[1], q2 = w2 * s->iw[2];
+    v8f q0 = w0 * S->iw[0][l], q1 = w1 * S->iw[1][l], q2 = w2 * S->iw[2][l];
     v8f r = 1.0f / (q0 + q1 + q2);
     v8f b0 = q0 * r, b1 = q1 * r, b2 = q2 * r;
     if (c->test_mask) {
         const dsp__frame *f = c->f;
         v8f u = attribute(c, DSP__A_U, b0, b1, b2), v = attribute(c, DSP__A_V, b0, b1, b2);
-        for (int l = 0; l < 8; l++)
-            if (pass[l] && !(logo_alpha(f->logo, u[l], v[l]) > f->cutoff)) pass[l] = 0;
+        for (int i = 0; i < 8; i++)
+            if (pass[i] && !(logo_alpha(f->logo, u[i], v[i]) > f->cutoff)) pass[i] = 0;
     }
     v8f_store2(vis->z + p, h, v8f_select(pass, z, zold));
     for (int k = 0; k < DSP__NATTR; k++) {
@@ -72,7 +72,7 @@ static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const dsp
 #define DSP__RASTER_NAME raster_visibility
 #define DSP__RASTER_CTX frag_ctx *
 #define DSP__RASTER_TRIANGLE triangle(ctx, t, job, item)
-#define DSP__RASTER_FRAGMENT fragments(ctx, s, in, p, h, x, y)
+#define DSP__RASTER_FRAGMENT fragments(ctx, S, l, in, p, h, x, y)
 #include "raster/raster_loop.h"
 
 void DSP__KERNEL(dsp__raster_tile)(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,

@@ -7,7 +7,8 @@
  *                         its blocks; it sees `t` (its vertices), `item` (its
  *                         bin item), `job` and `ctx`
  *   DSP__RASTER_FRAGMENT  the statement run for each block with a covered
- *                         centre; it sees `s` (the setup), `in` (v8i lane
+ *                         centre; it sees `S`, `l` (the setup and its lane,
+ *                         setup.h), `in` (v8i lane
  *                         mask), `p` (tile index of lane 0: lanes 0-3 are at
  *                         p + 0..3, lanes 4-7 at p + h + 0..3), `x`, `y` (v8f:
  *                         each lane's pixel minus (px0, py0)) and `ctx`
@@ -32,16 +33,18 @@
  * is at most 16 pixels, 16 * 2^32, past the box), exact in double lanes. */
 /* Blocks go column by column (a triangle's pixels are disjoint, so the
  * order within one does not matter); most triangles have one column. */
-static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__raster_setup *s, int tx0, int ty0, DSP__RASTER_CTX ctx)
+static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int tx0, int ty0, DSP__RASTER_CTX ctx)
 {
     dsp__blocks b;
-    dsp__blocks_init(&b, s, tx0);
+    dsp__blocks_init(&b, S, l, tx0);
+    const int32_t sx0 = S->sx[0][l], sx1 = S->sx[1][l], sx2 = S->sx[2][l];
+    const int32_t sy0 = S->sy[0][l], sy1 = S->sy[1][l], sy2 = S->sy[2][l];
     const v8i lx = b.lx + b.ox0;
-    v8i c0 = s->e32[0] + lx * s->sx32[0] + b.ly * s->sy32[0];
-    v8i c1 = s->e32[1] + lx * s->sx32[1] + b.ly * s->sy32[1];
-    v8i c2 = s->e32[2] + lx * s->sx32[2] + b.ly * s->sy32[2];
-    const v8i dy0 = v8i_set1(b.bh * s->sy32[0]), dy1 = v8i_set1(b.bh * s->sy32[1]), dy2 = v8i_set1(b.bh * s->sy32[2]);
-    const int p0 = (s->py0 - ty0) * DSP__TILE + s->px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
+    v8i c0 = S->e[0][l] + lx * sx0 + b.ly * sy0;
+    v8i c1 = S->e[1][l] + lx * sx1 + b.ly * sy1;
+    v8i c2 = S->e[2][l] + lx * sx2 + b.ly * sy2;
+    const v8i dy0 = v8i_set1(b.bh * sy0), dy1 = v8i_set1(b.bh * sy1), dy2 = v8i_set1(b.bh * sy2);
+    const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
     for (int ox = b.ox0; ox <= b.nx; ox += b.bw) {
         v8i e0 = c0, e1 = c1, e2 = c2;
         const v8i cols = b.lx + ox <= b.last;
@@ -55,24 +58,25 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__raster_setup *s, int t
             }
             e0 += dy0; e1 += dy1; e2 += dy2;
         }
-        c0 += b.bw * s->sx32[0]; c1 += b.bw * s->sx32[1]; c2 += b.bw * s->sx32[2];
+        c0 += b.bw * sx0; c1 += b.bw * sx1; c2 += b.bw * sx2;
     }
 }
 
-static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__raster_setup *s, int tx0, int ty0, DSP__RASTER_CTX ctx)
+static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__setup8 *S, int l, const dsp__edges64 *E, int tx0, int ty0,
+                                               DSP__RASTER_CTX ctx)
 {
     dsp__blocks b;
-    dsp__blocks_init(&b, s, tx0);
+    dsp__blocks_init(&b, S, l, tx0);
     /* lanes 0-3 (_l) lie in the block's first row, lanes 4-7 (_h) may not */
     const v4d xl = __builtin_convertvector(__builtin_shufflevector(b.lx, b.lx, 0, 1, 2, 3), v4d) + b.ox0;
     const v4d xh = __builtin_convertvector(__builtin_shufflevector(b.lx, b.lx, 4, 5, 6, 7), v4d) + b.ox0;
     const v4d yh = __builtin_convertvector(__builtin_shufflevector(b.ly, b.ly, 4, 5, 6, 7), v4d);
-    const double sx0 = (double)s->step_x[0], sx1 = (double)s->step_x[1], sx2 = (double)s->step_x[2];
-    const double sy0 = (double)s->step_y[0], sy1 = (double)s->step_y[1], sy2 = (double)s->step_y[2];
-    v4d c0l = (double)s->e_row[0] + xl * sx0, c0h = (double)s->e_row[0] + xh * sx0 + yh * sy0;
-    v4d c1l = (double)s->e_row[1] + xl * sx1, c1h = (double)s->e_row[1] + xh * sx1 + yh * sy1;
-    v4d c2l = (double)s->e_row[2] + xl * sx2, c2h = (double)s->e_row[2] + xh * sx2 + yh * sy2;
-    const int p0 = (s->py0 - ty0) * DSP__TILE + s->px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
+    const double sx0 = (double)E->sx[0], sx1 = (double)E->sx[1], sx2 = (double)E->sx[2];
+    const double sy0 = (double)E->sy[0], sy1 = (double)E->sy[1], sy2 = (double)E->sy[2];
+    v4d c0l = (double)E->e[0] + xl * sx0, c0h = (double)E->e[0] + xh * sx0 + yh * sy0;
+    v4d c1l = (double)E->e[1] + xl * sx1, c1h = (double)E->e[1] + xh * sx1 + yh * sy1;
+    v4d c2l = (double)E->e[2] + xl * sx2, c2h = (double)E->e[2] + xh * sx2 + yh * sy2;
+    const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
     for (int ox = b.ox0; ox <= b.nx; ox += b.bw) {
         v4d e0l = c0l, e1l = c1l, e2l = c2l, e0h = c0h, e1h = c1h, e2h = c2h;
         const v8i cols = b.lx + ox <= b.last;
@@ -99,6 +103,7 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
     int tx0 = (tile % f->tiles_x) * DSP__TILE, ty0 = (tile / f->tiles_x) * DSP__TILE;
     int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
     int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
+    dsp__edges64 E = {{0}, {0}, {0}};   /* of the current large triangle */
     for (int j = 0; j < njobs; j++) {
         const dsp__binjob *job = &jobs[j];
         const dsp__bin *bin = &job->bins[tile];
@@ -106,17 +111,15 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
             int n = bin->count - k0 < 8 ? (int)(bin->count - k0) : 8;
             const dsp__rvert *tris[8][3];
             for (int l = 0; l < n; l++) dsp__tri_verts(v, idx, job, bin->items[k0 + l], tris[l]);
-            dsp__raster_setup setups[8];
-            int ok[8];
-            dsp__raster_setup8(tris, n, tx0, ty0, tx1, ty1, setups, ok);
+            dsp__setup8 S;
+            dsp__raster_setup8(tris, n, tx0, ty0, tx1, ty1, &S);
             for (int l = 0; l < n; l++) {
                 const dsp__rvert *const *t = tris[l];
-                const dsp__raster_setup *s = &setups[l];
-                if (!ok[l] || (ok[l] < 0 && !dsp__raster_setup_triangle(t, tx0, ty0, tx1, ty1, &setups[l]))) continue;
+                if (!S.ok[l] || (S.ok[l] < 0 && !dsp__setup_large(t, tx0, ty0, tx1, ty1, &S, l, &E))) continue;
                 const uint32_t item = bin->items[k0 + l];
                 DSP__RASTER_TRIANGLE;
-                if (s->small) DSP__CAT(DSP__RASTER_NAME, _small)(s, tx0, ty0, ctx);
-                else DSP__CAT(DSP__RASTER_NAME, _large)(s, tx0, ty0, ctx);
+                if (S.ok[l] > 0) DSP__CAT(DSP__RASTER_NAME, _small)(&S, l, tx0, ty0, ctx);
+                else DSP__CAT(DSP__RASTER_NAME, _large)(&S, l, &E, tx0, ty0, ctx);
             }
         }
     }

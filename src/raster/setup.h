@@ -1,10 +1,15 @@
-/* setup.h - triangle setup for the tile rasterizer: the pixel box within the
- * tile, three integer edge functions with their fill-rule bias, the weight
- * planes for interpolation and the block layout the pixel loop walks
- * (raster_loop.h). Coverage uses integer
- * edge functions on the snapped vertices (exact, watertight, top-left fill
- * rule); interpolation uses weight planes from the unsnapped positions, so
- * attributes do not move with the 1/256-pixel snapping. */
+/* setup.h - triangle setup for the tile rasterizer, eight triangles at a
+ * time: the pixel box within the tile, three integer edge functions with
+ * their fill-rule bias, and the weight planes for interpolation, in the
+ * lanes of a dsp__setup8 that the pixel loop (raster_loop.h) reads lane by
+ * lane. A tile's bin holds runs of neighbouring grid triangles, nearly all
+ * small, and scalar setup was a third of the rasterizer's work; the rare
+ * large triangle gets int64 edges from a scalar setup.
+ *
+ * Coverage uses integer edge functions on the snapped vertices (exact,
+ * watertight, top-left fill rule); interpolation uses weight planes from the
+ * unsnapped positions, so attributes do not move with the 1/256-pixel
+ * snapping. */
 #ifndef DSP_RASTER_SETUP_H
 #define DSP_RASTER_SETUP_H
 
@@ -16,123 +21,33 @@
 /* A snapped triangle at most 2^14 sub-pixels (64 pixels) wide and high has
  * |dx|, |dy| <= 2^14 on every edge; the rasterizer evaluates edges at pixel
  * centres at most 3 pixels before and 16 after its box, so |p - a| < 2^14 +
- * 16 * 256 < 2^15, and |E| <= 2 * 2^14 * 2^15 + 1 < 2^31. */
+ * 16 * 256 < 2^15, and |E| <= 2 * 2^14 * 2^15 + 1 < 2^31: int32 holds it. */
 #define DSP__SMALL_SPAN (1 << 14)
 
-typedef struct dsp__raster_setup {
-    int px0, px1, py0, py1;        /* pixels to visit, inclusive */
-    /* Edge k of the clockwise-ordered triangle; e_row[k] is its value at
-     * pixel (px0, py0) minus its fill-rule bias, so a pixel centre is inside
-     * when all three are >= 0. */
-    int64_t e_row[3], step_x[3], step_y[3];
-    /* The snapped triangle spans at most DSP__SMALL_SPAN sub-pixels each
-     * way: its edge values fit int32 (raster_loop.h), and setup fills these
-     * instead of the three above. */
-    int small;
-    int32_t e32[3], sx32[3], sy32[3];
-    /* Screen-space weights of vertices 1 and 2 (index order) at pixel
-     * (px0 + X, py0 + Y): w = c + dx X + dy Y; window depth, linear in
-     * them, the same way. */
-    float w1c, w1dx, w1dy, w2c, w2dx, w2dy;
-    float zc, zdx, zdy;
-    float iw[3];
-} dsp__raster_setup;
+/* Eight set-up triangles, structure of arrays. Edge k belongs to the
+ * clockwise-ordered triangle; its value at the centre of pixel (px0, py0),
+ * minus its fill-rule bias, is e[k], and a pixel centre is inside when all
+ * three are >= 0. Weights of vertices 1 and 2 (index order) at pixel
+ * (px0 + X, py0 + Y) are w = c + dx X + dy Y; window depth is linear in
+ * them, the same way. */
+typedef struct dsp__setup8 {
+    int ok[8];                     /* 1: set up; 0: covers no pixel centre here; -1: large (dsp__edges64) */
+    int32_t px0[8], py0[8], px1[8], py1[8];   /* pixels to visit, inclusive */
+    int32_t e[3][8], sx[3][8], sy[3][8];      /* per pixel step in x and y */
+    float w1c[8], w1dx[8], w1dy[8], w2c[8], w2dx[8], w2dy[8];
+    float zc[8], zdx[8], zdy[8];
+    float iw[3][8];
+} dsp__setup8;
 
-/* Edge a->b is top or left (y down, clockwise triangle): it owns the pixel
- * centres lying exactly on it. */
-static inline int dsp__top_left(int32_t dx, int32_t dy) { return dy < 0 || (dy == 0 && dx > 0); }
-
-/* max - min of three snapped coordinates */
-static inline int32_t dsp__span3(const int32_t v[3])
-{
-    int32_t lo = v[0] < v[1] ? v[0] : v[1], hi = v[0] < v[1] ? v[1] : v[0];
-    return (hi > v[2] ? hi : v[2]) - (lo < v[2] ? lo : v[2]);
-}
-
-/* Weight planes of vertices 1 and 2 from positions (x, y) in pixels, taken
- * relative to vertex 0; returns 0 (planes all zero) when the area is zero. */
-static inline int dsp__weight_planes(const float x[3], const float y[3], float cx, float cy, dsp__raster_setup *s)
-{
-    float x1 = x[1] - x[0], y1 = y[1] - y[0], x2 = x[2] - x[0], y2 = y[2] - y[0];
-    float area = x1 * y2 - y1 * x2;
-    int ok = fabsf(area) > 0.0f;
-    float r = ok ? 1.0f / area : 0.0f, px = cx - x[0], py = cy - y[0];
-    /* w1 = cross(p, e2) / area, w2 = cross(e1, p) / area */
-    s->w1dx = y2 * r;  s->w1dy = -x2 * r;
-    s->w2dx = -y1 * r; s->w2dy = x1 * r;
-    s->w1c = (px * y2 - py * x2) * r;
-    s->w2c = (x1 * py - y1 * px) * r;
-    return ok;
-}
-
-/* Sets up the triangle of vertices t (index order) for the pixels of
- * [rx0, rx1] x [ry0, ry1]; returns 0 when it covers no pixel centre there
- * (or has zero area). Inline: the tile loop (raster.c) runs it per binned
- * triangle, and keeps the result in registers. */
-static inline int dsp__raster_setup_triangle(const dsp__rvert *const t[3], int rx0, int ry0, int rx1, int ry1,
-                                             dsp__raster_setup *s)
-{
-    int32_t tx[3] = {t[0]->sx, t[1]->sx, t[2]->sx}, ty[3] = {t[0]->sy, t[1]->sy, t[2]->sy};
-    int64_t area = dsp__area2(tx, ty);
-    if (area == 0) return 0;
-    /* Both faces are drawn: walk the edges of the clockwise order. */
-    int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;
-    int32_t x[3] = {tx[0], tx[o1], tx[o2]}, y[3] = {ty[0], ty[o1], ty[o2]};
-
-    int box[4];
-    dsp__pixel_box(x, y, box);
-    s->small = dsp__span3(x) <= DSP__SMALL_SPAN && dsp__span3(y) <= DSP__SMALL_SPAN;
-    s->px0 = box[0] > rx0 ? box[0] : rx0;
-    s->py0 = box[1] > ry0 ? box[1] : ry0;
-    s->px1 = box[2] < rx1 ? box[2] : rx1;
-    s->py1 = box[3] < ry1 ? box[3] : ry1;
-    if (s->px0 > s->px1 || s->py0 > s->py1) return 0;
-
-    /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2;
-     * in int32 for small triangles (DSP__SMALL_SPAN), else int64. */
-    const int32_t half = DSP__SUBPIXEL / 2;
-    int32_t cx = s->px0 * DSP__SUBPIXEL + half, cy = s->py0 * DSP__SUBPIXEL + half;
-    for (int k = 0; k < 3; k++) {
-        int a = (k + 1) % 3, b = (k + 2) % 3;
-        int32_t dx = x[b] - x[a], dy = y[b] - y[a], bias = !dsp__top_left(dx, dy);
-        if (s->small) {
-            s->e32[k] = dx * (cy - y[a]) - dy * (cx - x[a]) - bias;
-            s->sx32[k] = -dy * DSP__SUBPIXEL;
-            s->sy32[k] = dx * DSP__SUBPIXEL;
-        } else {
-            s->e_row[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - bias;
-            s->step_x[k] = -(int64_t)dy * DSP__SUBPIXEL;
-            s->step_y[k] = (int64_t)dx * DSP__SUBPIXEL;
-        }
-    }
-    /* Interpolation from the unsnapped positions; a sliver that has area
-     * only after snapping falls back to the snapped ones. */
-    float fcx = (float)s->px0 + 0.5f, fcy = (float)s->py0 + 0.5f;
-    float wx[3] = {t[0]->wx, t[1]->wx, t[2]->wx}, wy[3] = {t[0]->wy, t[1]->wy, t[2]->wy};
-    if (!dsp__weight_planes(wx, wy, fcx, fcy, s)) {
-        const float k = 1.0f / (float)DSP__SUBPIXEL;
-        float sx[3] = {tx[0] * k, tx[1] * k, tx[2] * k}, sy[3] = {ty[0] * k, ty[1] * k, ty[2] * k};
-        dsp__weight_planes(sx, sy, fcx, fcy, s);
-    }
-    float dz1 = t[1]->z - t[0]->z, dz2 = t[2]->z - t[0]->z;
-    s->zc = t[0]->z + s->w1c * dz1 + s->w2c * dz2;
-    s->zdx = s->w1dx * dz1 + s->w2dx * dz2;
-    s->zdy = s->w1dy * dz1 + s->w2dy * dz2;
-    for (int k = 0; k < 3; k++) s->iw[k] = t[k]->iw;
-    return 1;
-}
-
-/* ---- eight at a time -------------------------------------------------------
- * The same setup for up to eight small triangles in the lanes of vectors:
- * a tile's bin holds runs of neighbouring grid triangles, nearly all small,
- * and per-triangle scalar setup was a third of the rasterizer's work. Lanes
- * whose triangle is not small are left to dsp__raster_setup_triangle(). */
+/* The edges of a large triangle (any size in the guard band; bounds in
+ * pipeline.h). */
+typedef struct dsp__edges64 { int64_t e[3], sx[3], sy[3]; } dsp__edges64;
 
 static inline v8i dsp__v8i_min(v8i a, v8i b) { v8i m = a < b; return (a & m) | (b & ~m); }
 static inline v8i dsp__v8i_max(v8i a, v8i b) { v8i m = a > b; return (a & m) | (b & ~m); }
 static inline v8i dsp__v8i_sel(v8i m, v8i a, v8i b) { return (a & m) | (b & ~m); }
 
-/* Lane values of the vertices t[0..n)[v]: field FIELD of type T. */
+/* Lane values of field FIELD (type T) of vertex v of triangles t[0..n). */
 #define DSP__GATHER8(T, FIELD, v, out)                                                           \
     do {                                                                                         \
         T g_[8];                                                                                 \
@@ -140,11 +55,119 @@ static inline v8i dsp__v8i_sel(v8i m, v8i a, v8i b) { return (a & m) | (b & ~m);
         memcpy(&(out), g_, sizeof g_);                                                           \
     } while (0)
 
+/* Weight planes and depth plane of lanes from positions wx, wy (pixels) of
+ * the three vertices, at the centres of pixels (px0, py0). */
+static inline void dsp__planes8(dsp__setup8 *S, const v8f wx[3], const v8f wy[3], const v8f z[3], v8i px0,
+                                v8i py0)
+{
+    const v8f fcx = __builtin_convertvector(px0, v8f) + 0.5f, fcy = __builtin_convertvector(py0, v8f) + 0.5f;
+    v8f x1 = wx[1] - wx[0], y1 = wy[1] - wy[0], x2 = wx[2] - wx[0], y2 = wy[2] - wy[0];
+    v8f area = x1 * y2 - y1 * x2;
+    v8i nonzero = area != 0.0f;
+    v8f r = v8f_select(nonzero, 1.0f / v8f_select(nonzero, area, v8f_set1(1.0f)), v8f_set1(0.0f));
+    v8f qx = fcx - wx[0], qy = fcy - wy[0];
+    /* w1 = cross(q, e2) / area, w2 = cross(e1, q) / area */
+    v8f w1dx = y2 * r, w1dy = -x2 * r, w2dx = -y1 * r, w2dy = x1 * r;
+    v8f w1c = (qx * y2 - qy * x2) * r, w2c = (x1 * qy - y1 * qx) * r;
+    v8f dz1 = z[1] - z[0], dz2 = z[2] - z[0];
+    v8f zc = z[0] + w1c * dz1 + w2c * dz2, zdx = w1dx * dz1 + w2dx * dz2, zdy = w1dy * dz1 + w2dy * dz2;
+    memcpy(S->w1c, &w1c, 32); memcpy(S->w1dx, &w1dx, 32); memcpy(S->w1dy, &w1dy, 32);
+    memcpy(S->w2c, &w2c, 32); memcpy(S->w2dx, &w2dx, 32); memcpy(S->w2dy, &w2dy, 32);
+    memcpy(S->zc, &zc, 32); memcpy(S->zdx, &zdx, 32); memcpy(S->zdy, &zdy, 32);
+}
+
+/* Snapped x, y of the three vertices to the box, edges and planes of the
+ * lanes; `small` lanes only (the others' coordinates must be zero here, so
+ * that no product overflows). Positions wx, wy are replaced by the snapped
+ * ones where the unsnapped triangle has no area (a sliver that has area
+ * only after snapping). */
+static inline void dsp__setup8_lanes(dsp__setup8 *S, v8i x[3], v8i y[3], v8f wx[3], v8f wy[3], const v8f z[3],
+                                     int rx0, int ry0, int rx1, int ry1)
+{
+    v8i minx = dsp__v8i_min(x[0], dsp__v8i_min(x[1], x[2])), maxx = dsp__v8i_max(x[0], dsp__v8i_max(x[1], x[2]));
+    v8i miny = dsp__v8i_min(y[0], dsp__v8i_min(y[1], y[2])), maxy = dsp__v8i_max(y[0], dsp__v8i_max(y[1], y[2]));
+    v8i area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    /* Both faces are drawn: the edges of the clockwise order, vertices 1
+     * and 2 swapped where area < 0. */
+    v8i neg = area < 0;
+    v8i ex[3] = {x[0], dsp__v8i_sel(neg, x[2], x[1]), dsp__v8i_sel(neg, x[1], x[2])};
+    v8i ey[3] = {y[0], dsp__v8i_sel(neg, y[2], y[1]), dsp__v8i_sel(neg, y[1], y[2])};
+    /* The pixels whose centres (p * 256 + 128) lie in the box (as dsp__pixel_box) */
+    const int32_t half = DSP__SUBPIXEL / 2;
+    v8i px0 = dsp__v8i_max((minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(rx0));
+    v8i py0 = dsp__v8i_max((miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(ry0));
+    v8i px1 = dsp__v8i_min((maxx - half) >> DSP__SUBPIXEL_BITS, v8i_set1(rx1));
+    v8i py1 = dsp__v8i_min((maxy - half) >> DSP__SUBPIXEL_BITS, v8i_set1(ry1));
+    v8i live = (area != 0) & (px0 <= px1) & (py0 <= py1);
+    v8i cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
+    for (int k = 0; k < 3; k++) {
+        /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2 */
+        int a = (k + 1) % 3, b = (k + 2) % 3;
+        v8i dx = ex[b] - ex[a], dy = ey[b] - ey[a];
+        v8i top_left = (dy < 0) | ((dy == 0) & (dx > 0));   /* owns the centres on it */
+        v8i e = dx * (cy - ey[a]) - dy * (cx - ex[a]) - (~top_left & 1);
+        v8i sx = -dy * DSP__SUBPIXEL, sy = dx * DSP__SUBPIXEL;
+        memcpy(S->e[k], &e, 32); memcpy(S->sx[k], &sx, 32); memcpy(S->sy[k], &sy, 32);
+    }
+    v8i flat = ~(v8f_abs((wx[1] - wx[0]) * (wy[2] - wy[0]) - (wy[1] - wy[0]) * (wx[2] - wx[0])) > 0.0f);
+    if (v8i_any(flat & live)) {
+        const float k = 1.0f / (float)DSP__SUBPIXEL;
+        for (int v = 0; v < 3; v++) {
+            wx[v] = v8f_select(flat, __builtin_convertvector(x[v], v8f) * k, wx[v]);
+            wy[v] = v8f_select(flat, __builtin_convertvector(y[v], v8f) * k, wy[v]);
+        }
+    }
+    dsp__planes8(S, wx, wy, z, px0, py0);
+    memcpy(S->px0, &px0, 32); memcpy(S->py0, &py0, 32); memcpy(S->px1, &px1, 32); memcpy(S->py1, &py1, 32);
+    memcpy(S->ok, &live, 32);   /* -1 / 0 for now */
+}
+
+/* The large triangle of lane l again, with int64 edges into E; returns 0
+ * when it covers no pixel centre of [rx0, rx1] x [ry0, ry1]. */
+static inline int dsp__setup_large(const dsp__rvert *const t[3], int rx0, int ry0, int rx1, int ry1,
+                                   dsp__setup8 *S, int l, dsp__edges64 *E)
+{
+    int32_t tx[3] = {t[0]->sx, t[1]->sx, t[2]->sx}, ty[3] = {t[0]->sy, t[1]->sy, t[2]->sy};
+    int64_t area = dsp__area2(tx, ty);
+    if (area == 0) return 0;
+    int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;
+    int32_t x[3] = {tx[0], tx[o1], tx[o2]}, y[3] = {ty[0], ty[o1], ty[o2]};
+    int box[4];
+    dsp__pixel_box(x, y, box);
+    int px0 = box[0] > rx0 ? box[0] : rx0, py0 = box[1] > ry0 ? box[1] : ry0;
+    int px1 = box[2] < rx1 ? box[2] : rx1, py1 = box[3] < ry1 ? box[3] : ry1;
+    if (px0 > px1 || py0 > py1) return 0;
+    S->px0[l] = px0; S->py0[l] = py0; S->px1[l] = px1; S->py1[l] = py1;
+    const int32_t half = DSP__SUBPIXEL / 2;
+    int32_t cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
+    for (int k = 0; k < 3; k++) {
+        int a = (k + 1) % 3, b = (k + 2) % 3;
+        int32_t dx = x[b] - x[a], dy = y[b] - y[a];
+        int bias = !(dy < 0 || (dy == 0 && dx > 0));
+        E->e[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - bias;
+        E->sx[k] = -(int64_t)dy * DSP__SUBPIXEL;
+        E->sy[k] = (int64_t)dx * DSP__SUBPIXEL;
+    }
+    /* planes in all lanes from this triangle, kept in lane l only */
+    dsp__setup8 one;
+    v8f wx[3], wy[3], z[3];
+    int flat = !(fabsf((t[1]->wx - t[0]->wx) * (t[2]->wy - t[0]->wy) - (t[1]->wy - t[0]->wy) * (t[2]->wx - t[0]->wx)) > 0.0f);
+    for (int v = 0; v < 3; v++) {
+        wx[v] = v8f_set1(flat ? (float)t[v]->sx / (float)DSP__SUBPIXEL : t[v]->wx);
+        wy[v] = v8f_set1(flat ? (float)t[v]->sy / (float)DSP__SUBPIXEL : t[v]->wy);
+        z[v] = v8f_set1(t[v]->z);
+    }
+    dsp__planes8(&one, wx, wy, z, v8i_set1(px0), v8i_set1(py0));
+    S->w1c[l] = one.w1c[0]; S->w1dx[l] = one.w1dx[0]; S->w1dy[l] = one.w1dy[0];
+    S->w2c[l] = one.w2c[0]; S->w2dx[l] = one.w2dx[0]; S->w2dy[l] = one.w2dy[0];
+    S->zc[l] = one.zc[0]; S->zdx[l] = one.zdx[0]; S->zdy[l] = one.zdy[0];
+    return 1;
+}
+
 /* Sets up triangles t[0..n), 1 <= n <= 8, for the pixels of [rx0, rx1] x
- * [ry0, ry1]: ok[l] = 1 and s[l] filled, 0 when the triangle covers no pixel
- * centre there (or has zero area), -1 when it is not small. */
+ * [ry0, ry1]: S->ok[l] as in dsp__setup8. */
 static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int rx0, int ry0, int rx1, int ry1,
-                                      dsp__raster_setup s[8], int ok[8])
+                                      dsp__setup8 *S)
 {
     v8i x[3], y[3];
     v8f wx[3], wy[3], z[3], iw[3];
@@ -155,71 +178,20 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
         DSP__GATHER8(float, wy, v, wy[v]);
         DSP__GATHER8(float, z, v, z[v]);
         DSP__GATHER8(float, iw, v, iw[v]);
+        memcpy(S->iw[v], &iw[v], 32);
     }
     v8i minx = dsp__v8i_min(x[0], dsp__v8i_min(x[1], x[2])), maxx = dsp__v8i_max(x[0], dsp__v8i_max(x[1], x[2]));
     v8i miny = dsp__v8i_min(y[0], dsp__v8i_min(y[1], y[2])), maxy = dsp__v8i_max(y[0], dsp__v8i_max(y[1], y[2]));
     const v8i small = (maxx - minx <= DSP__SMALL_SPAN) & (maxy - miny <= DSP__SMALL_SPAN);
-    /* Other lanes go to the scalar setup; zero their coordinates here so
-     * that no product below can overflow. */
     for (int v = 0; v < 3; v++) { x[v] &= small; y[v] &= small; }
-    v8i area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-    /* Clockwise order for the edges: swap vertices 1 and 2 where area < 0. */
-    v8i neg = area < 0;
-    v8i ex[3] = {x[0], dsp__v8i_sel(neg, x[2], x[1]), dsp__v8i_sel(neg, x[1], x[2])};
-    v8i ey[3] = {y[0], dsp__v8i_sel(neg, y[2], y[1]), dsp__v8i_sel(neg, y[1], y[2])};
-    const int32_t half = DSP__SUBPIXEL / 2;
-    v8i px0 = dsp__v8i_max((minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(rx0));
-    v8i py0 = dsp__v8i_max((miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(ry0));
-    v8i px1 = dsp__v8i_min((maxx - half) >> DSP__SUBPIXEL_BITS, v8i_set1(rx1));
-    v8i py1 = dsp__v8i_min((maxy - half) >> DSP__SUBPIXEL_BITS, v8i_set1(ry1));
-    v8i live = (area != 0) & (px0 <= px1) & (py0 <= py1);
-    v8i cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
-    v8i e[3], sx[3], sy[3];
-    for (int k = 0; k < 3; k++) {
-        int a = (k + 1) % 3, b = (k + 2) % 3;
-        v8i dx = ex[b] - ex[a], dy = ey[b] - ey[a];
-        v8i top_left = (dy < 0) | ((dy == 0) & (dx > 0));
-        e[k] = dx * (cy - ey[a]) - dy * (cx - ex[a]) - (~top_left & 1);
-        sx[k] = -dy * DSP__SUBPIXEL;
-        sy[k] = dx * DSP__SUBPIXEL;
-    }
-    /* Weight planes from the unsnapped positions, or the snapped ones for a
-     * sliver that has area only after snapping. */
-    const v8f fcx = __builtin_convertvector(px0, v8f) + 0.5f, fcy = __builtin_convertvector(py0, v8f) + 0.5f;
-    v8f x1 = wx[1] - wx[0], y1 = wy[1] - wy[0], x2 = wx[2] - wx[0], y2 = wy[2] - wy[0];
-    v8i flat = ~(v8f_abs(x1 * y2 - y1 * x2) > 0.0f);
-    if (v8i_any(flat & live)) {
-        const float k = 1.0f / (float)DSP__SUBPIXEL;
-        for (int v = 0; v < 3; v++) {
-            wx[v] = v8f_select(flat, __builtin_convertvector(x[v], v8f) * k, wx[v]);
-            wy[v] = v8f_select(flat, __builtin_convertvector(y[v], v8f) * k, wy[v]);
-        }
-        x1 = wx[1] - wx[0]; y1 = wy[1] - wy[0]; x2 = wx[2] - wx[0]; y2 = wy[2] - wy[0];
-    }
-    v8f area_f = x1 * y2 - y1 * x2;
-    v8i nonzero = area_f != 0.0f;
-    v8f r = v8f_select(nonzero, 1.0f / v8f_select(nonzero, area_f, v8f_set1(1.0f)), v8f_set1(0.0f));
-    v8f qx = fcx - wx[0], qy = fcy - wy[0];
-    v8f w1dx = y2 * r, w1dy = -x2 * r, w2dx = -y1 * r, w2dy = x1 * r;
-    v8f w1c = (qx * y2 - qy * x2) * r, w2c = (x1 * qy - y1 * qx) * r;
-    v8f dz1 = z[1] - z[0], dz2 = z[2] - z[0];
-    v8f zc = z[0] + w1c * dz1 + w2c * dz2, zdx = w1dx * dz1 + w2dx * dz2, zdy = w1dy * dz1 + w2dy * dz2;
-    for (int l = 0; l < n; l++) {
-        ok[l] = !small[l] ? -1 : live[l] != 0;
-        dsp__raster_setup *o = &s[l];
-        o->px0 = px0[l]; o->py0 = py0[l]; o->px1 = px1[l]; o->py1 = py1[l];
-        o->small = 1;
-        for (int k = 0; k < 3; k++) { o->e32[k] = e[k][l]; o->sx32[k] = sx[k][l]; o->sy32[k] = sy[k][l]; }
-        o->w1c = w1c[l]; o->w1dx = w1dx[l]; o->w1dy = w1dy[l];
-        o->w2c = w2c[l]; o->w2dx = w2dx[l]; o->w2dy = w2dy[l];
-        o->zc = zc[l]; o->zdx = zdx[l]; o->zdy = zdy[l];
-        o->iw[0] = iw[0][l]; o->iw[1] = iw[1][l]; o->iw[2] = iw[2][l];
-    }
+    dsp__setup8_lanes(S, x, y, wx, wy, z, rx0, ry0, rx1, ry1);
+    for (int l = 0; l < n; l++) S->ok[l] = small[l] ? S->ok[l] != 0 : -1;   /* -1: dsp__setup_large() */
 }
 #undef DSP__GATHER8
 
-/* The block layout raster_loop.h walks a triangle's box with. */
+/* The block layout raster_loop.h walks a lane's box with. */
 typedef struct dsp__blocks {
+    int px0, py0;
     int ox0;                       /* first column, -3..0 from px0: a multiple of 4 in the tile */
     int nx, ny;                    /* last pixel of the box, from (px0, py0) */
     int bw, bh, h;                 /* block size; lanes 4-7 are h floats after lanes 0-3 */
@@ -228,16 +200,18 @@ typedef struct dsp__blocks {
     v8f fx, fy;
 } dsp__blocks;
 
-static inline void dsp__blocks_init(dsp__blocks *b, const dsp__raster_setup *s, int tx0)
+static inline void dsp__blocks_init(dsp__blocks *b, const dsp__setup8 *S, int l, int tx0)
 {
-    b->ox0 = (s->px0 & ~3) - s->px0;
-    b->nx = s->px1 - s->px0;
-    b->ny = s->py1 - s->py0;
+    b->px0 = S->px0[l];
+    b->py0 = S->py0[l];
+    b->ox0 = (b->px0 & ~3) - b->px0;
+    b->nx = S->px1[l] - b->px0;
+    b->ny = S->py1[l] - b->py0;
     int wide = b->nx - b->ox0 >= 4;
     b->bw = wide ? 8 : 4;
     b->bh = wide ? 1 : 2;
     b->h = wide ? 4 : DSP__TILE;
-    b->last = tx0 + DSP__TILE - 1 - s->px0;
+    b->last = tx0 + DSP__TILE - 1 - b->px0;
     b->lx = wide ? (v8i){0, 1, 2, 3, 4, 5, 6, 7} : (v8i){0, 1, 2, 3, 0, 1, 2, 3};
     b->ly = wide ? (v8i){0, 0, 0, 0, 0, 0, 0, 0} : (v8i){0, 0, 0, 0, 1, 1, 1, 1};
     b->fx = __builtin_convertvector(b->lx, v8f);
