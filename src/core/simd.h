@@ -30,6 +30,9 @@ static inline v8f v8f_select(v8i mask, v8f a, v8f b)
     return (v8f)(((v8i)a & mask) | ((v8i)b & ~mask));
 #endif
 }
+static inline v8i v8i_select(v8i mask, v8i a, v8i b) { return (a & mask) | (b & ~mask); }
+static inline v8i v8i_min(v8i a, v8i b) { return v8i_select(a < b, a, b); }
+static inline v8i v8i_max(v8i a, v8i b) { return v8i_select(a > b, a, b); }
 static inline v8f v8f_abs(v8f a) { return (v8f)((v8i)a & 0x7fffffff); }
 static inline v8f v8f_max0(v8f a) { return (v8f)((v8i)a & (a > 0.0f)); }
 

@@ -43,9 +43,6 @@ typedef struct dsp__setup8 {
  * pipeline.h). */
 typedef struct dsp__edges64 { int64_t e[3], sx[3], sy[3]; } dsp__edges64;
 
-static inline v8i dsp__v8i_min(v8i a, v8i b) { v8i m = a < b; return (a & m) | (b & ~m); }
-static inline v8i dsp__v8i_max(v8i a, v8i b) { v8i m = a > b; return (a & m) | (b & ~m); }
-static inline v8i dsp__v8i_sel(v8i m, v8i a, v8i b) { return (a & m) | (b & ~m); }
 
 /* Lane values of field FIELD (type T) of vertex v of triangles t[0..n). */
 #define DSP__GATHER8(T, FIELD, v, out)                                                           \
@@ -84,20 +81,20 @@ static inline void dsp__planes8(dsp__setup8 *S, const v8f wx[3], const v8f wy[3]
 static inline void dsp__setup8_lanes(dsp__setup8 *S, v8i x[3], v8i y[3], v8f wx[3], v8f wy[3], const v8f z[3],
                                      int rx0, int ry0, int rx1, int ry1)
 {
-    v8i minx = dsp__v8i_min(x[0], dsp__v8i_min(x[1], x[2])), maxx = dsp__v8i_max(x[0], dsp__v8i_max(x[1], x[2]));
-    v8i miny = dsp__v8i_min(y[0], dsp__v8i_min(y[1], y[2])), maxy = dsp__v8i_max(y[0], dsp__v8i_max(y[1], y[2]));
+    v8i minx = v8i_min(x[0], v8i_min(x[1], x[2])), maxx = v8i_max(x[0], v8i_max(x[1], x[2]));
+    v8i miny = v8i_min(y[0], v8i_min(y[1], y[2])), maxy = v8i_max(y[0], v8i_max(y[1], y[2]));
     v8i area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     /* Both faces are drawn: the edges of the clockwise order, vertices 1
      * and 2 swapped where area < 0. */
     v8i neg = area < 0;
-    v8i ex[3] = {x[0], dsp__v8i_sel(neg, x[2], x[1]), dsp__v8i_sel(neg, x[1], x[2])};
-    v8i ey[3] = {y[0], dsp__v8i_sel(neg, y[2], y[1]), dsp__v8i_sel(neg, y[1], y[2])};
+    v8i ex[3] = {x[0], v8i_select(neg, x[2], x[1]), v8i_select(neg, x[1], x[2])};
+    v8i ey[3] = {y[0], v8i_select(neg, y[2], y[1]), v8i_select(neg, y[1], y[2])};
     /* The pixels whose centres (p * 256 + 128) lie in the box (as dsp__pixel_box) */
     const int32_t half = DSP__SUBPIXEL / 2;
-    v8i px0 = dsp__v8i_max((minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(rx0));
-    v8i py0 = dsp__v8i_max((miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(ry0));
-    v8i px1 = dsp__v8i_min((maxx - half) >> DSP__SUBPIXEL_BITS, v8i_set1(rx1));
-    v8i py1 = dsp__v8i_min((maxy - half) >> DSP__SUBPIXEL_BITS, v8i_set1(ry1));
+    v8i px0 = v8i_max((minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(rx0));
+    v8i py0 = v8i_max((miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(ry0));
+    v8i px1 = v8i_min((maxx - half) >> DSP__SUBPIXEL_BITS, v8i_set1(rx1));
+    v8i py1 = v8i_min((maxy - half) >> DSP__SUBPIXEL_BITS, v8i_set1(ry1));
     v8i live = (area != 0) & (px0 <= px1) & (py0 <= py1);
     v8i cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
     for (int k = 0; k < 3; k++) {
@@ -180,8 +177,8 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
         DSP__GATHER8(float, iw, v, iw[v]);
         memcpy(S->iw[v], &iw[v], 32);
     }
-    v8i minx = dsp__v8i_min(x[0], dsp__v8i_min(x[1], x[2])), maxx = dsp__v8i_max(x[0], dsp__v8i_max(x[1], x[2]));
-    v8i miny = dsp__v8i_min(y[0], dsp__v8i_min(y[1], y[2])), maxy = dsp__v8i_max(y[0], dsp__v8i_max(y[1], y[2]));
+    v8i minx = v8i_min(x[0], v8i_min(x[1], x[2])), maxx = v8i_max(x[0], v8i_max(x[1], x[2]));
+    v8i miny = v8i_min(y[0], v8i_min(y[1], y[2])), maxy = v8i_max(y[0], v8i_max(y[1], y[2]));
     const v8i small = (maxx - minx <= DSP__SMALL_SPAN) & (maxy - miny <= DSP__SMALL_SPAN);
     for (int v = 0; v < 3; v++) { x[v] &= small; y[v] &= small; }
     dsp__setup8_lanes(S, x, y, wx, wy, z, rx0, ry0, rx1, ry1);
