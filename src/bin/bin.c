@@ -99,8 +99,11 @@ static int push_ctri(dsp__binjob *job, const dsp__rvert *a, const dsp__rvert *b,
 {
     if (job->nctris == job->cap_ctris) {
         uint32_t cap = job->cap_ctris ? job->cap_ctris * 2 : 64;
-        dsp__ctri *p = realloc(job->ctris, (size_t)cap * sizeof *p);
+        /* aligned as dsp__rvert asks (64 bytes), which realloc does not promise */
+        dsp__ctri *p = aligned_alloc(_Alignof(dsp__ctri), (size_t)cap * sizeof *p);
         if (!p) { job->nomem = 1; return -1; }
+        if (job->nctris) memcpy(p, job->ctris, (size_t)job->nctris * sizeof *p);
+        free(job->ctris);
         job->ctris = p;
         job->cap_ctris = cap;
     }

@@ -14,12 +14,14 @@
 typedef float v4f __attribute__((vector_size(16)));
 typedef float v8f __attribute__((vector_size(32)));
 typedef int32_t v8i __attribute__((vector_size(32)));
+typedef uint32_t v8u __attribute__((vector_size(32)));
 typedef double v4d __attribute__((vector_size(32)));
 typedef int64_t v4l __attribute__((vector_size(32)));
 typedef int32_t v4i __attribute__((vector_size(16)));
 
 static inline v8f v8f_set1(float x) { return (v8f){x, x, x, x, x, x, x, x}; }
 static inline v8i v8i_set1(int32_t x) { return (v8i){x, x, x, x, x, x, x, x}; }
+static inline v8u v8u_set1(uint32_t x) { return (v8u){x, x, x, x, x, x, x, x}; }
 
 /* mask ? a : b */
 static inline v8f v8f_select(v8i mask, v8f a, v8f b)

@@ -37,28 +37,33 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
 {
     dsp__blocks b;
     dsp__blocks_init(&b, S, l, tx0);
-    const int32_t sx0 = S->sx[0][l], sx1 = S->sx[1][l], sx2 = S->sx[2][l];
-    const int32_t sy0 = S->sy[0][l], sy1 = S->sy[1][l], sy2 = S->sy[2][l];
-    const v8i lx = b.lx + b.ox0;
-    v8i c0 = S->e[0][l] + lx * sx0 + b.ly * sy0;
-    v8i c1 = S->e[1][l] + lx * sx1 + b.ly * sy1;
-    v8i c2 = S->e[2][l] + lx * sx2 + b.ly * sy2;
-    const v8i dy0 = v8i_set1(b.bh * sy0), dy1 = v8i_set1(b.bh * sy1), dy2 = v8i_set1(b.bh * sy2);
+    /* Edge values in uint32 lanes, read as int32 for the sign: they stay
+     * in int32 range (setup.h), and unsigned arithmetic sidesteps a GCC 12
+     * miscompile of signed vector adds in these loops under
+     * -fsanitize=signed-integer-overflow (the CI's UBSan build). */
+    const uint32_t sx0 = (uint32_t)S->sx[0][l], sx1 = (uint32_t)S->sx[1][l], sx2 = (uint32_t)S->sx[2][l];
+    const uint32_t sy0 = (uint32_t)S->sy[0][l], sy1 = (uint32_t)S->sy[1][l], sy2 = (uint32_t)S->sy[2][l];
+    const v8u lx = (v8u)(b.lx + b.ox0), ly = (v8u)b.ly;
+    v8u c0 = (uint32_t)S->e[0][l] + lx * sx0 + ly * sy0;
+    v8u c1 = (uint32_t)S->e[1][l] + lx * sx1 + ly * sy1;
+    v8u c2 = (uint32_t)S->e[2][l] + lx * sx2 + ly * sy2;
+    const uint32_t bh = (uint32_t)b.bh, bw = (uint32_t)b.bw;
+    const v8u dy0 = v8u_set1(bh * sy0), dy1 = v8u_set1(bh * sy1), dy2 = v8u_set1(bh * sy2);
     const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
     for (int ox = b.ox0; ox <= b.nx; ox += b.bw) {
-        v8i e0 = c0, e1 = c1, e2 = c2;
+        v8u e0 = c0, e1 = c1, e2 = c2;
         const v8i cols = b.lx + ox <= b.last;
         const v8f x = b.fx + (float)ox;
         int p = p0 + ox;
         for (int oy = 0; oy <= b.ny; oy += b.bh, p += prow) {
-            v8i in = ((e0 | e1 | e2) >= 0) & cols;
+            v8i in = ((v8i)(e0 | e1 | e2) >= 0) & cols;
             if (v8i_any(in)) {
                 const v8f y = b.fy + (float)oy;
                 DSP__RASTER_FRAGMENT;
             }
             e0 += dy0; e1 += dy1; e2 += dy2;
         }
-        c0 += b.bw * sx0; c1 += b.bw * sx1; c2 += b.bw * sx2;
+        c0 += bw * sx0; c1 += bw * sx1; c2 += bw * sx2;
     }
 }
 
