@@ -97,6 +97,11 @@ static inline void dsp__setup8_lanes(dsp__setup8 *S, v8i x[3], v8i y[3], v8f wx[
     v8i py1 = v8i_min((maxy - half) >> DSP__SUBPIXEL_BITS, v8i_set1(ry1));
     v8i live = (area != 0) & (px0 <= px1) & (py0 <= py1);
     v8i cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
+    /* Boxes of at most 2 x 2 pixels (most triangles at 640 x 480): which of
+     * the (up to) four centres each edge keeps, so that a triangle covering
+     * none skips the pixel loop. */
+    const v8i wide = px1 > px0, tall = py1 > py0;
+    v8i c00 = v8i_set1(-1), c10 = wide, c01 = tall, c11 = wide & tall;
     for (int k = 0; k < 3; k++) {
         /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2 */
         int a = (k + 1) % 3, b = (k + 2) % 3;
@@ -105,7 +110,13 @@ static inline void dsp__setup8_lanes(dsp__setup8 *S, v8i x[3], v8i y[3], v8f wx[
         v8i e = dx * (cy - ey[a]) - dy * (cx - ex[a]) - (~top_left & 1);
         v8i sx = -dy * DSP__SUBPIXEL, sy = dx * DSP__SUBPIXEL;
         memcpy(S->e[k], &e, 32); memcpy(S->sx[k], &sx, 32); memcpy(S->sy[k], &sy, 32);
+        c00 &= e >= 0;
+        c10 &= e + sx >= 0;
+        c01 &= e + sy >= 0;
+        c11 &= e + sx + sy >= 0;
     }
+    const v8i tiny = (px1 - px0 <= 1) & (py1 - py0 <= 1);
+    live &= ~tiny | c00 | c10 | c01 | c11;
     v8i flat = ~(v8f_abs((wx[1] - wx[0]) * (wy[2] - wy[0]) - (wy[1] - wy[0]) * (wx[2] - wx[0])) > 0.0f);
     if (v8i_any(flat & live)) {
         const float k = 1.0f / (float)DSP__SUBPIXEL;
