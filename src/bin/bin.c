@@ -43,20 +43,26 @@ static void push(dsp__binjob *job, int tile, uint32_t item)
     b->items[b->count++] = item;
 }
 
-/* Bins a triangle by the pixel centres its bounding box can cover. */
+/* Bins a triangle by the pixel centres its bounding box can cover. A
+ * zero-area triangle is binned all the same: the rasterizer's setup drops
+ * it, and here the test would cost more than it saves. */
 static void bin_triangle(dsp__binjob *job, const dsp__frame *f, const int32_t x[3],
                          const int32_t y[3], uint32_t item)
 {
-    if (dsp__area2(x, y) == 0) return;
     int box[4];
     dsp__pixel_box(x, y, box);
     int px0 = box[0] > 0 ? box[0] : 0, py0 = box[1] > 0 ? box[1] : 0;
     int px1 = box[2] < f->width - 1 ? box[2] : f->width - 1;
     int py1 = box[3] < f->height - 1 ? box[3] : f->height - 1;
     if (px0 > px1 || py0 > py1) return;
-    for (int ty = py0 >> DSP__TILE_SHIFT; ty <= py1 >> DSP__TILE_SHIFT; ty++)
-        for (int tx = px0 >> DSP__TILE_SHIFT; tx <= px1 >> DSP__TILE_SHIFT; tx++)
-            push(job, ty * f->tiles_x + tx, item);
+    int tx0 = px0 >> DSP__TILE_SHIFT, tx1 = px1 >> DSP__TILE_SHIFT;
+    int ty0 = py0 >> DSP__TILE_SHIFT, ty1 = py1 >> DSP__TILE_SHIFT;
+    if (tx0 == tx1 && ty0 == ty1) {   /* most triangles: one tile */
+        push(job, ty0 * f->tiles_x + tx0, item);
+        return;
+    }
+    for (int ty = ty0; ty <= ty1; ty++)
+        for (int tx = tx0; tx <= tx1; tx++) push(job, ty * f->tiles_x + tx, item);
 }
 
 /* ---- clipping ------------------------------------------------------------ */
@@ -136,7 +142,7 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
     }
     for (int k = 1; k + 1 < n; k++) {
         int32_t x[3] = {cv[0].sx, cv[k].sx, cv[k + 1].sx}, y[3] = {cv[0].sy, cv[k].sy, cv[k + 1].sy};
-        if (dsp__area2(x, y) == 0) continue;
+        if (dsp__area2(x, y) == 0) continue;   /* before it takes a slot in ctris */
         int id = push_ctri(job, &cv[0], &cv[k], &cv[k + 1], mask_class);
         if (id >= 0) bin_triangle(job, f, x, y, DSP__ITEM_CLIPPED | (uint32_t)id);
     }
