@@ -31,7 +31,7 @@ static inline float logo_alpha(const dsp_image *logo, float u, float v)
 
 /* The covered lanes `in` of one block: depth LESS, then the mask, then the
  * visibility buffer. */
-static inline void fragments(const frag_ctx *c, const dsp__setup8 *S, int l, v8i in, int p, int h, v8f x, v8f y)
+static inline __attribute__((always_inline)) void fragments(const frag_ctx *c, const dsp__setup8 *S, int l, v8i in, int p, int h, v8f x, v8f y)
 {
     dsp__vis *vis = c->vis;
     v8f z = S->zc[l] + S->zdx[l] * x + S->zdy[l] * y;   /* no division before the depth test */
