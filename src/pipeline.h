@@ -61,7 +61,8 @@ typedef struct dsp__grid {
  * structure-of-arrays form would touch twelve per vertex. Vertices made by
  * clipping have the same form (their clip[] unused). */
 typedef struct dsp__rvert {
-    _Alignas(64) int32_t sx, sy;   /* snapped window position (when no clip bit) */
+    _Alignas(64) int32_t sx;       /* snapped window position (when no clip bit); */
+    int32_t sy;                    /* (_Alignas on "sx, sy" would align both) */
     float wx, wy;                  /* the same unsnapped, for interpolation */
     float z, iw;                   /* window depth, 1 / w */
     float attr[DSP__NATTR];

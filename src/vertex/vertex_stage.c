@@ -3,11 +3,38 @@
  * F, clip-space position, outcode and the window position. Knows nothing of
  * triangles. Branch-free over structure-of-arrays, so it vectorizes across
  * vertices; built portable and for AVX2 + FMA like every kernel (kernels.h). */
+#include <stddef.h>
 #include <string.h>
 
+#include "core/simd.h"
 #include "pipeline.h"
 
 enum { CHUNK = 256 };
+
+/* The fields of dsp__rvert in memory order, 4-byte each, no padding. */
+_Static_assert(sizeof(dsp__rvert) == 64 && offsetof(dsp__rvert, attr) == 24 && offsetof(dsp__rvert, clip) == 48,
+               "dsp__rvert is 16 packed 4-byte fields");
+
+static inline v4f load4(const void *p)
+{
+    v4f x;
+    memcpy(&x, p, sizeof x);
+    return x;
+}
+
+/* Records o[0..3] from entries k..k+3 of the 16 field arrays. */
+static inline void store_records4(dsp__rvert *o, const void *const fields[16], int k)
+{
+    for (int q = 0; q < 4; q++) {
+        v4f a = load4((const float *)fields[4 * q] + k), b = load4((const float *)fields[4 * q + 1] + k);
+        v4f c = load4((const float *)fields[4 * q + 2] + k), d = load4((const float *)fields[4 * q + 3] + k);
+        v4f t0 = __builtin_shufflevector(a, b, 0, 4, 1, 5), t1 = __builtin_shufflevector(a, b, 2, 6, 3, 7);
+        v4f t2 = __builtin_shufflevector(c, d, 0, 4, 1, 5), t3 = __builtin_shufflevector(c, d, 2, 6, 3, 7);
+        v4f r[4] = {__builtin_shufflevector(t0, t2, 0, 1, 4, 5), __builtin_shufflevector(t0, t2, 2, 3, 6, 7),
+                    __builtin_shufflevector(t1, t3, 0, 1, 4, 5), __builtin_shufflevector(t1, t3, 2, 3, 6, 7)};
+        for (int i = 0; i < 4; i++) memcpy((char *)&o[i] + 16 * q, &r[i], 16);
+    }
+}
 
 void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end)
 {
@@ -103,14 +130,16 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
                                      (cx < -cw) * DSP__OUT_X0 | (cx > cw) * DSP__OUT_X1 |
                                      (cy < -cw) * DSP__OUT_Y0 | (cy > cw) * DSP__OUT_Y1);
         }
-        for (int k = 0; k < cnt; k++) {
-            dsp__rvert *o = &rv[n0 + k];
-            o->sx = sx[k]; o->sy = sy[k];
-            o->wx = W[0][k]; o->wy = W[1][k]; o->z = W[2][k]; o->iw = iws[k];
-            o->attr[DSP__A_RX] = Rx[k]; o->attr[DSP__A_RY] = Ry[k]; o->attr[DSP__A_RZ] = Rz[k];
-            o->attr[DSP__A_F] = fr[k];
-            o->attr[DSP__A_U] = tu[n0 + k]; o->attr[DSP__A_V] = tv[n0 + k];
-            o->clip[0] = C[0][k]; o->clip[1] = C[1][k]; o->clip[2] = C[2][k]; o->clip[3] = C[3][k];
+        /* Vertex records as 4 x 4 transposes: 16-byte stores, where field
+         * by field they were 16 scalar stores a vertex. */
+        const void *const fields[16] = {sx, sy, W[0], W[1], W[2], iws, Rx, Ry, Rz, fr, tu + n0, tv + n0,
+                                        C[0], C[1], C[2], C[3]};
+        int k = 0;
+        for (; k + 4 <= cnt; k += 4) store_records4(&rv[n0 + k], fields, k);
+        for (; k < cnt; k++) {
+            float rec[16];
+            for (int q = 0; q < 16; q++) memcpy(&rec[q], (const float *)fields[q] + k, 4);
+            memcpy(&rv[n0 + k], rec, sizeof rec);
         }
     }
 }
