@@ -76,4 +76,18 @@ static inline void v8f_store2(float *p, int h, v8f x)
     memcpy(p + h, &hi, 16);
 }
 
+/* v8f_store2 of the lanes of x where mask is set; the others keep what
+ * memory holds (AVX: masked stores, no load of the old values). */
+static inline void v8f_store2_masked(float *p, int h, v8i mask, v8f x)
+{
+#ifdef __AVX__
+    v4i mlo = __builtin_shufflevector(mask, mask, 0, 1, 2, 3), mhi = __builtin_shufflevector(mask, mask, 4, 5, 6, 7);
+    v4f lo = __builtin_shufflevector(x, x, 0, 1, 2, 3), hi = __builtin_shufflevector(x, x, 4, 5, 6, 7);
+    __builtin_ia32_maskstoreps((__v4sf *)(void *)p, (__v4si)mlo, (__v4sf)lo);
+    __builtin_ia32_maskstoreps((__v4sf *)(void *)(p + h), (__v4si)mhi, (__v4sf)hi);
+#else
+    v8f_store2(p, h, v8f_select(mask, x, v8f_load2(p, h)));
+#endif
+}
+
 #endif

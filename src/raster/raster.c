@@ -6,6 +6,8 @@
  * perspective-correct attributes to the visibility buffer; colour is
  * computed afterwards, once per pixel, by shade.c. A kernel: built portable
  * and for AVX2 (pipeline.h). */
+#include <string.h>
+
 #include "core/simd.h"
 #include "raster/setup.h"
 
@@ -13,7 +15,8 @@ typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
     int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
-    const float *a[3];             /* the vertices' attributes */
+    float a[3][DSP__NATTR];        /* the vertices' attributes, copied: through pointers
+                                    * each would be reloaded after every store to vis */
 } frag_ctx;
 
 /* Attribute k at perspective weights b0, b1, b2. */
@@ -55,8 +58,7 @@ static inline __attribute__((always_inline)) void fragments(const frag_ctx *c, c
     }
     v8f_store2(vis->z + p, h, v8f_select(pass, z, zold));
     for (int k = 0; k < DSP__NATTR; k++) {
-        v8f a = attribute(c, k, b0, b1, b2);
-        v8f_store2(vis->attr[k] + p, h, v8f_select(pass, a, v8f_load2(vis->attr[k] + p, h)));
+        v8f_store2_masked(vis->attr[k] + p, h, pass, attribute(c, k, b0, b1, b2));
     }
     vis->covered = 1;
 }
@@ -64,7 +66,7 @@ static inline __attribute__((always_inline)) void fragments(const frag_ctx *c, c
 /* Per triangle: its attributes and whether the mask tests each fragment. */
 static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const dsp__binjob *job, uint32_t item)
 {
-    for (int k = 0; k < 3; k++) c->a[k] = t[k]->attr;
+    for (int k = 0; k < 3; k++) memcpy(c->a[k], t[k]->attr, sizeof c->a[k]);
     c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
                                              : c->f->tri_class[item]) == DSP__MASK_TEST;
 }
