@@ -160,17 +160,34 @@ static void store_row(uint8_t *dst, const uint8_t *src, int n)
     memcpy(dst + 4 * k, src + 4 * k, 4 * (size_t)(n - k));
 }
 
-/* RGBA8 of n colours (SPEC 6 rounding; alpha 1), as one flat loop over
- * 4 n floats so that it vectorizes into packed bytes. */
+/* RGBA8 of n colours (SPEC 6 rounding: clamp to [0, 1], NaN to 0, then
+ * (int)(255 x + 0.5); alpha 1). */
 static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
 {
-    const float *v = (const float *)c;
-    for (int i = 0; i < 4 * n; i++) {
-        float x = (i & 3) == 3 ? 1.0f : v[i];
-        x = x > 0.0f ? x : 0.0f;                    /* NaN goes to 0 */
-        x = x < 1.0f ? x : 1.0f;
-        dst[i] = (uint8_t)(int)(x * 255.0f + 0.5f);
+    int k = 0;
+#if defined(__SSE2__)
+    /* Four pixels a step, packed to bytes with saturating packs (the values
+     * are 0..255 already); where GCC vectorizes the scalar loop below it
+     * spends three times the instructions on the narrowing. */
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), s = _mm_set1_ps(255.0f), h = _mm_set1_ps(0.5f);
+    const __m128i alpha = _mm_set1_epi32((int)0xff000000u);
+    for (; k + 4 <= n; k += 4) {
+        __m128i q[4];
+        for (int i = 0; i < 4; i++) {
+            __m128 x = _mm_min_ps(_mm_max_ps((__m128)c[k + i], zero), one);   /* max(NaN, 0) = 0 */
+            q[i] = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(x, s), h));
+        }
+        __m128i b = _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));
+        _mm_storeu_si128((__m128i *)(void *)(dst + 4 * k), _mm_or_si128(b, alpha));
     }
+#endif
+    for (; k < n; k++)
+        for (int i = 0; i < 4; i++) {
+            float x = i == 3 ? 1.0f : c[k][i];
+            x = x > 0.0f ? x : 0.0f;                /* NaN goes to 0 */
+            x = x < 1.0f ? x : 1.0f;
+            dst[4 * k + i] = (uint8_t)(int)(x * 255.0f + 0.5f);
+        }
 }
 
 void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *out)
@@ -187,17 +204,9 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             k1 = hi > k1 ? hi : k1;
         }
     const int colour = f->background == DSP_BACKGROUND_COLOR;
-    if (colour) {   /* outside the span: the colour's 4 bytes */
+    if (colour) {   /* the colour's 4 bytes, the span overwritten below */
         const uint8_t *c8 = f->background_rgba8;
-        if (k1 < 0) {
-            for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
-            store_row(out, dst, n);
-            return;
-        }
-        for (int k = 0; k < k0; k++) memcpy(dst + 4 * k, c8, 4);
-        for (int k = k1 + 1; k < n; k++) memcpy(dst + 4 * k, c8, 4);
-        const dsp__v4 c = {f->background_color.x, f->background_color.y, f->background_color.z, 0};
-        for (int k = k0; k <= k1; k++) bg[k] = c;
+        for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
     } else {
         background_n(f, px0, py, n, bg);
     }
@@ -224,17 +233,24 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         env_n(&f->env, dx + k0, dy + k0, dz + k0, m, e + k0);
         taps(logo, 0, 0, logo->width, logo->height, lx + k0, ly + k0, m, 0, l + k0);
         /* C1 = F M + (1 - F) E M = M (F + (1 - F) E); shade = C1 (1 - L / 2);
-         * out = bg + A (shade - bg) */
+         * out = bg + A (shade - bg), into e. A colour background is read
+         * from one entry (step 0). */
         const dsp__v4 mat = {f->material.x, f->material.y, f->material.z, 0};
+        const dsp__v4 colour_bg = {f->background_color.x, f->background_color.y, f->background_color.z, 0};
+        const dsp__v4 *b = colour ? &colour_bg : bg + k0;
+        const int step = !colour;
         for (int k = k0; k <= k1; k++) {
             float F = fr[k], A = l[k][3];
             A = z[k] < 1.0f ? A : 0.0f;            /* elsewhere vis holds stale values */
             F = A > 0.0f ? F : 0.0f;
-            dsp__v4 shade = mat * (F + (1.0f - F) * e[k]) * (1.0f - 0.5f * l[k]);
-            bg[k] = bg[k] + A * (shade - bg[k]);
+            dsp__v4 shade = mat * (F + (1.0f - F) * e[k]) * (1.0f - 0.5f * l[k]), c = b[(k - k0) * step];
+            e[k] = c + A * (shade - c);
         }
+        to_rgba8(e + k0, m, dst + 4 * k0);
     }
-    if (colour) to_rgba8(bg + k0, k1 - k0 + 1, dst + 4 * k0);
-    else to_rgba8(bg, n, dst);
+    if (!colour) {   /* the background outside the span */
+        to_rgba8(bg, k1 >= 0 ? k0 : n, dst);
+        if (k1 >= 0) to_rgba8(bg + k1 + 1, n - k1 - 1, dst + 4 * (k1 + 1));
+    }
     store_row(out, dst, n);
 }
