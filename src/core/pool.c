@@ -1,7 +1,23 @@
-/* pool.c - pthread worker pool behind dsp__pool_run(). */
+/* pool.c - pthread worker pool behind dsp__pool_run().
+ *
+ * A frame is a handful of short batches (displace, normals, vertex, bin,
+ * tiles), each a fraction of a millisecond to a few. Waking a thread from a
+ * condition variable takes tens of microseconds to 0.1 ms on a virtual
+ * machine, often longer than a batch: the caller then ran the whole batch
+ * alone before the worker arrived (the vertex stage did not scale at all).
+ * So a worker that finishes a batch spins on the batch counter for up to
+ * DSP__POOL_SPIN_NS before it sleeps, and the caller spins the same way for
+ * the workers to finish; an idle pool sleeps, and costs nothing. A pool
+ * with more threads than CPUs does not spin: the spinner would hold a CPU
+ * that a working thread needs. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <time.h>
+#include <unistd.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "core/pool.h"
 
@@ -10,13 +26,46 @@ struct dsp__pool {
     pthread_t *ids;
     pthread_mutex_t lock;
     pthread_cond_t wake, done;
-    unsigned long batch;        /* incremented for every run */
-    int quit, busy;             /* busy: workers still in the current batch */
+    atomic_ulong batch;         /* incremented (under lock) for every run */
+    atomic_int busy;            /* workers still in the current batch */
+    int quit;
+    int spin;                   /* threads <= CPUs */
     dsp__task_fn fn;
     void *ctx;
     int ntasks;
     atomic_int next;
 };
+
+#define DSP__POOL_SPIN_NS 300000L
+
+static long long now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+static inline void cpu_relax(void)
+{
+#if defined(__SSE2__)
+    _mm_pause();
+#endif
+}
+
+/* Spins until done(p, arg) or the spin time is over; returns done(). */
+static int spin_until(const dsp__pool *p, int (*done)(const dsp__pool *, unsigned long), unsigned long arg)
+{
+    if (!p->spin) return done(p, arg);
+    long long t0 = now_ns();
+    for (int i = 1;; i++) {
+        if (done(p, arg)) return 1;
+        cpu_relax();
+        if (i % 256 == 0 && now_ns() - t0 > DSP__POOL_SPIN_NS) return done(p, arg);
+    }
+}
+
+static int new_batch(const dsp__pool *p, unsigned long seen) { return atomic_load(&p->batch) != seen; }
+static int workers_done(const dsp__pool *p, unsigned long unused) { (void)unused; return atomic_load(&p->busy) == 0; }
 
 static void drain(dsp__pool *p, int worker)
 {
@@ -35,17 +84,24 @@ static void *worker_main(void *arg)
     free(arg);
     dsp__pool *p = a.pool;
     unsigned long seen = 0;
-    pthread_mutex_lock(&p->lock);
     for (;;) {
-        while (!p->quit && p->batch == seen) pthread_cond_wait(&p->wake, &p->lock);
-        if (p->quit) break;
-        seen = p->batch;
+        if (!spin_until(p, new_batch, seen)) {
+            pthread_mutex_lock(&p->lock);
+            while (!p->quit && atomic_load(&p->batch) == seen) pthread_cond_wait(&p->wake, &p->lock);
+            pthread_mutex_unlock(&p->lock);
+        }
+        pthread_mutex_lock(&p->lock);   /* fn, ctx and ntasks are written under the lock */
+        int quit = p->quit;
+        seen = atomic_load(&p->batch);
         pthread_mutex_unlock(&p->lock);
+        if (quit) break;
         drain(p, a.index);
-        pthread_mutex_lock(&p->lock);
-        if (--p->busy == 0) pthread_cond_signal(&p->done);
+        if (atomic_fetch_sub(&p->busy, 1) == 1) {   /* the last: wake a caller that sleeps */
+            pthread_mutex_lock(&p->lock);
+            pthread_cond_signal(&p->done);
+            pthread_mutex_unlock(&p->lock);
+        }
     }
-    pthread_mutex_unlock(&p->lock);
     return NULL;
 }
 
@@ -54,6 +110,8 @@ dsp__pool *dsp__pool_create(int threads)
     dsp__pool *p = calloc(1, sizeof *p);
     if (!p) return NULL;
     p->threads = threads < 1 ? 1 : threads;
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    p->spin = cpus >= p->threads;
     pthread_mutex_init(&p->lock, NULL);
     pthread_cond_init(&p->wake, NULL);
     pthread_cond_init(&p->done, NULL);
@@ -79,6 +137,7 @@ void dsp__pool_destroy(dsp__pool *p)
     if (!p) return;
     pthread_mutex_lock(&p->lock);
     p->quit = 1;
+    atomic_fetch_add(&p->batch, 1);   /* spinning workers see it too */
     pthread_cond_broadcast(&p->wake);
     pthread_mutex_unlock(&p->lock);
     for (int i = 1; p->ids && i < p->threads; i++) pthread_join(p->ids[i], NULL);
@@ -102,12 +161,13 @@ void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks)
     p->ctx = ctx;
     p->ntasks = ntasks;
     atomic_store(&p->next, 0);
-    p->busy = p->threads - 1;
-    p->batch++;
+    atomic_store(&p->busy, p->threads - 1);
+    atomic_fetch_add(&p->batch, 1);
     pthread_cond_broadcast(&p->wake);
     pthread_mutex_unlock(&p->lock);
     drain(p, 0);
+    if (spin_until(p, workers_done, 0)) return;
     pthread_mutex_lock(&p->lock);
-    while (p->busy > 0) pthread_cond_wait(&p->done, &p->lock);
+    while (atomic_load(&p->busy) > 0) pthread_cond_wait(&p->done, &p->lock);
     pthread_mutex_unlock(&p->lock);
 }
