@@ -19,6 +19,9 @@ struct dsp_renderer {
     dsp__binjob *jobs;
     int njobs;
     dsp__vis *vis;                 /* one per thread */
+    int *split;                    /* threads + 1 task bounds for dsp__pool_run_owned */
+    int *tile_order, *tile_first;  /* tiles by owning worker (see dsp_render), and where each worker's start */
+    int tile_cap;
     dsp_stage_times times;
     dsp__mask mask;                /* of the last logo */
     uint8_t *tri_class;            /* per triangle, for the grid, logo and cutoff: */
@@ -54,7 +57,9 @@ dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out
     r->pool = dsp__pool_create(threads);
     r->jobs = calloc((size_t)r->njobs, sizeof *r->jobs);
     r->vis = calloc((size_t)threads, sizeof *r->vis);   /* the padding stays defined */
-    if (!r->pool || !r->jobs || !r->vis) {
+    r->split = malloc((size_t)(threads + 1) * sizeof *r->split);
+    r->tile_first = malloc((size_t)(threads + 1) * sizeof *r->tile_first);
+    if (!r->pool || !r->jobs || !r->vis || !r->split || !r->tile_first) {
         dsp_renderer_destroy(r);
         return DSP_ERR_NOMEM;
     }
@@ -74,6 +79,9 @@ void dsp_renderer_destroy(dsp_renderer *r)
     for (int j = 0; r->jobs && j < r->njobs; j++) dsp__binjob_free(&r->jobs[j]);
     free(r->jobs);
     free(r->vis);
+    free(r->split);
+    free(r->tile_first);
+    free(r->tile_order);
     free(r);
 }
 
@@ -148,8 +156,51 @@ static void task_tile(void *p, int task, int worker)
 {
     frame_ctx *c = p;
     dsp_renderer *r = c->r;
-    r->kernels->raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, task, &r->vis[worker]);
-    dsp__shade_tile(c->f, task, &r->vis[worker], c->rgba);
+    int tile = r->tile_order[task];
+    r->kernels->raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, tile, &r->vis[worker]);
+    dsp__shade_tile(c->f, tile, &r->vis[worker], c->rgba);
+}
+
+/* Tasks 0..ntasks-1 in even contiguous runs, one a worker, in r->split:
+ * the per-row and per-vertex stages then give worker w the same part of
+ * the grid each time, and that part stays in w's cache. */
+static const int *split_tasks(dsp_renderer *r, int ntasks)
+{
+    for (int w = 0; w <= r->njobs; w++) r->split[w] = (int)((int64_t)ntasks * w / r->njobs);
+    return r->split;
+}
+
+/* Tiles in the order the workers start on them. Worker w transformed the
+ * vertices of job w and binned its triangles, which are then in w's cache:
+ * it owns the tiles where job w binned the most triangles (most of a
+ * tile's triangles come from one job: they are neighbours on the grid),
+ * and starts on those. Crossing cores costs: with tiles handed out in
+ * plain order the second core read half its vertices from the first's
+ * cache, and the vertex stage on two threads ran no faster than on one.
+ * Which worker draws a tile does not change its pixels. */
+static int order_tiles(dsp_renderer *r, int ntiles)
+{
+    if (r->tile_cap < ntiles) {
+        int *o = realloc(r->tile_order, (size_t)ntiles * sizeof *o);
+        if (!o) return 0;
+        r->tile_order = o;
+        r->tile_cap = ntiles;
+    }
+    int *first = r->tile_first, nw = r->njobs;
+    for (int w = 0; w <= nw; w++) first[w] = 0;
+    for (int pass = 0; pass < 2; pass++) {   /* counts, then places */
+        for (int t = 0; t < ntiles; t++) {
+            int owner = 0;
+            for (int j = 1; j < nw; j++)
+                if (r->jobs[j].bins[t].count > r->jobs[owner].bins[t].count) owner = j;
+            if (pass == 0) first[owner + 1]++;
+            else r->tile_order[first[owner]++] = t;
+        }
+        if (pass == 0) for (int w = 0; w < nw; w++) first[w + 1] += first[w];
+        else for (int w = nw; w > 0; w--) first[w] = first[w - 1];   /* undo the placing's increments */
+    }
+    first[0] = 0;
+    return 1;
 }
 
 /* ---- frame set-up ------------------------------------------------------------ */
@@ -236,8 +287,8 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
         g->midlevel = s->midlevel;
         c.rows_per_task = (g->ny + threads * 4 - 1) / (threads * 4);
         int ntasks = (g->ny + c.rows_per_task - 1) / c.rows_per_task;
-        dsp__pool_run(r->pool, task_displace, &c, ntasks);
-        dsp__pool_run(r->pool, task_normals, &c, ntasks);
+        dsp__pool_run_owned(r->pool, task_displace, &c, ntasks, split_tasks(r, ntasks));
+        dsp__pool_run_owned(r->pool, task_normals, &c, ntasks, split_tasks(r, ntasks));
         g->height = v.height;
     }
     /* Mask classes change with the texture coordinates, logo and cutoff,
@@ -259,7 +310,8 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     /* One contiguous range per thread, as the binning jobs have: the
      * vertices a job's triangles read are then mostly its own thread's. */
     c.verts_per_task = (g->nverts + threads - 1) / threads;
-    dsp__pool_run(r->pool, task_vertex, &c, (g->nverts + c.verts_per_task - 1) / c.verts_per_task);
+    int nvtasks = (g->nverts + c.verts_per_task - 1) / c.verts_per_task;
+    dsp__pool_run_owned(r->pool, task_vertex, &c, nvtasks, split_tasks(r, nvtasks));
     double t2 = now_ms();
 
     int ntiles = f.tiles_x * f.tiles_y;
@@ -269,11 +321,12 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
         job->tri_begin = (uint32_t)((uint64_t)g->ntris * j / r->njobs);
         job->tri_end = (uint32_t)((uint64_t)g->ntris * (j + 1) / r->njobs);
     }
-    dsp__pool_run(r->pool, task_bin, &c, r->njobs);
+    dsp__pool_run_owned(r->pool, task_bin, &c, r->njobs, split_tasks(r, r->njobs));
     for (int j = 0; j < r->njobs; j++)
         if (r->jobs[j].nomem) return DSP_ERR_NOMEM;
+    if (!order_tiles(r, ntiles)) return DSP_ERR_NOMEM;
     double t3 = now_ms();
-    dsp__pool_run(r->pool, task_tile, &c, ntiles);
+    dsp__pool_run_owned(r->pool, task_tile, &c, ntiles, r->tile_first);
     double t4 = now_ms();
     r->times.displace_ms = t1 - t0;
     r->times.vertex_ms = t2 - t1;

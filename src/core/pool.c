@@ -32,8 +32,7 @@ struct dsp__pool {
     int spin;                   /* threads <= CPUs */
     dsp__task_fn fn;
     void *ctx;
-    int ntasks;
-    atomic_int next;
+    struct segment { _Alignas(64) atomic_int next; int end; } *seg;   /* one per worker */
 };
 
 #define DSP__POOL_SPIN_NS 300000L
@@ -67,12 +66,12 @@ static int spin_until(const dsp__pool *p, int (*done)(const dsp__pool *, unsigne
 static int new_batch(const dsp__pool *p, unsigned long seen) { return atomic_load(&p->batch) != seen; }
 static int workers_done(const dsp__pool *p, unsigned long unused) { (void)unused; return atomic_load(&p->busy) == 0; }
 
+/* Worker w's own segment of tasks first, then the others'. */
 static void drain(dsp__pool *p, int worker)
 {
-    for (;;) {
-        int t = atomic_fetch_add(&p->next, 1);
-        if (t >= p->ntasks) return;
-        p->fn(p->ctx, t, worker);
+    for (int k = 0; k < p->threads; k++) {
+        struct segment *s = &p->seg[(worker + k) % p->threads];
+        for (int t; (t = atomic_fetch_add(&s->next, 1)) < s->end;) p->fn(p->ctx, t, worker);
     }
 }
 
@@ -90,7 +89,7 @@ static void *worker_main(void *arg)
             while (!p->quit && atomic_load(&p->batch) == seen) pthread_cond_wait(&p->wake, &p->lock);
             pthread_mutex_unlock(&p->lock);
         }
-        pthread_mutex_lock(&p->lock);   /* fn, ctx and ntasks are written under the lock */
+        pthread_mutex_lock(&p->lock);   /* fn, ctx and the segments are written under the lock */
         int quit = p->quit;
         seen = atomic_load(&p->batch);
         pthread_mutex_unlock(&p->lock);
@@ -116,7 +115,8 @@ dsp__pool *dsp__pool_create(int threads)
     pthread_cond_init(&p->wake, NULL);
     pthread_cond_init(&p->done, NULL);
     p->ids = calloc((size_t)p->threads, sizeof *p->ids);
-    if (!p->ids) { dsp__pool_destroy(p); return NULL; }
+    p->seg = aligned_alloc(64, (size_t)p->threads * sizeof *p->seg);
+    if (!p->ids || !p->seg) { dsp__pool_destroy(p); return NULL; }
     for (int i = 1; i < p->threads; i++) {
         worker_arg *a = malloc(sizeof *a);
         if (!a) { p->threads = i; dsp__pool_destroy(p); return NULL; }
@@ -145,12 +145,13 @@ void dsp__pool_destroy(dsp__pool *p)
     pthread_cond_destroy(&p->wake);
     pthread_cond_destroy(&p->done);
     free(p->ids);
+    free(p->seg);
     free(p);
 }
 
 int dsp__pool_threads(const dsp__pool *p) { return p->threads; }
 
-void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks)
+void dsp__pool_run_owned(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks, const int *first)
 {
     if (p->threads == 1 || ntasks <= 1) {
         for (int t = 0; t < ntasks; t++) fn(ctx, t, 0);
@@ -159,8 +160,10 @@ void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks)
     pthread_mutex_lock(&p->lock);
     p->fn = fn;
     p->ctx = ctx;
-    p->ntasks = ntasks;
-    atomic_store(&p->next, 0);
+    for (int w = 0; w < p->threads; w++) {
+        atomic_store(&p->seg[w].next, first ? first[w] : (w ? ntasks : 0));
+        p->seg[w].end = first ? first[w + 1] : (w ? 0 : ntasks);
+    }
     atomic_store(&p->busy, p->threads - 1);
     atomic_fetch_add(&p->batch, 1);
     pthread_cond_broadcast(&p->wake);
@@ -170,4 +173,9 @@ void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks)
     pthread_mutex_lock(&p->lock);
     while (atomic_load(&p->busy) > 0) pthread_cond_wait(&p->done, &p->lock);
     pthread_mutex_unlock(&p->lock);
+}
+
+void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks)
+{
+    dsp__pool_run_owned(p, fn, ctx, ntasks, NULL);
 }

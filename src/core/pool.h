@@ -14,5 +14,10 @@ void dsp__pool_destroy(dsp__pool *p);
 int dsp__pool_threads(const dsp__pool *p);
 /* Runs fn for tasks 0..ntasks-1 and returns when all are done. */
 void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks);
+/* The same, where worker w first runs tasks first[w] .. first[w + 1] - 1
+ * in order and then helps the others (first has threads + 1 entries, from
+ * 0 to ntasks): work whose data an earlier batch left in w's cache stays on
+ * w, unless w falls behind. */
+void dsp__pool_run_owned(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks, const int *first);
 
 #endif
