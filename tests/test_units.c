@@ -1,11 +1,13 @@
 /* test_units.c - unit tests of the pipeline's math against hand-computed
  * values: matrices and camera, corner-aligned height sampling, normals of
  * tilted planes, the vertex stage (R and the fresnel term), bilinear
- * wrap/clamp, and the equirectangular and cube-map lookups of SPEC 7. */
+ * wrap/clamp, the equirectangular and cube-map lookups of SPEC 7, and the
+ * thread pool's task hand-out. */
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "core/pool.h"
 #include "pipeline.h"
 #include "scenes.h"
 
@@ -261,6 +263,41 @@ static void test_cube(void)
     dsp_image_free(&img);
 }
 
+/* Every task runs exactly once, with owned segments (some empty) or one
+ * shared run, on any number of threads. */
+typedef struct pool_ctx { int runs[200]; int workers; } pool_ctx;
+
+static void count_task(void *p, int task, int worker)
+{
+    pool_ctx *c = p;
+    __atomic_fetch_add(&c->runs[task], 1, __ATOMIC_RELAXED);
+    if (worker < 0 || worker >= c->workers) __atomic_fetch_add(&c->runs[199], 1000, __ATOMIC_RELAXED);
+}
+
+static void test_pool(void)
+{
+    for (int threads = 1; threads <= 5; threads++) {
+        dsp__pool *pool = dsp__pool_create(threads);
+        CHECK(pool != NULL, "pool of %d", threads);
+        if (!pool) continue;
+        for (int mode = 0; mode < 3; mode++)
+            for (int ntasks = 0; ntasks <= 150; ntasks += 37) {
+                pool_ctx c = {.workers = threads};
+                int first[6];
+                for (int w = 0; w <= threads; w++)   /* even, or all to the last worker */
+                    first[w] = mode == 1 ? ntasks * w / threads : (w == threads ? ntasks : 0);
+                if (mode == 0) dsp__pool_run(pool, count_task, &c, ntasks);
+                else dsp__pool_run_owned(pool, count_task, &c, ntasks, first);
+                int bad = c.runs[199] != 0;
+                for (int t = 0; t < ntasks; t++) bad += c.runs[t] != 1;
+                for (int t = ntasks; t < 199; t++) bad += c.runs[t] != 0;
+                CHECK(bad == 0, "%d threads, mode %d, %d tasks: %d tasks run other than once", threads, mode, ntasks,
+                      bad);
+            }
+        dsp__pool_destroy(pool);
+    }
+}
+
 int main(void)
 {
     test_matrices();
@@ -269,5 +306,6 @@ int main(void)
     test_bilinear();
     test_equirect();
     test_cube();
+    test_pool();
     return check_report("test_units");
 }
