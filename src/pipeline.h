@@ -69,10 +69,20 @@ typedef struct dsp__rvert {
     float clip[4];                 /* clip-space x, y, z, w, for clipping (bin.c) */
 } dsp__rvert;
 
+/* A vertex's code: its outcode in the low bits, and from bit
+ * DSP__CODE_TILE_SHIFT up 1 + the index of the screen tile whose
+ * sub-pixel square [64 * 256 tx, 64 * 256 (tx + 1)) x [.. ty ..] holds its
+ * snapped position (0: none, or it needs clipping). A triangle whose three
+ * vertices share a tile has its pixel box in that tile (the box's pixel
+ * centres lie between the vertices), so binning needs nothing more: most
+ * triangles are binned without reading their vertices' records. 20 bits
+ * hold the 65536 tiles of the largest image (DSP_MAX_OUTPUT_SIDE). */
+#define DSP__CODE_TILE_SHIFT 12
+
 /* Vertex stage output, one entry per grid vertex. */
 typedef struct dsp__verts {
     int cap;
-    uint16_t *outcode;
+    uint32_t *code;
     dsp__rvert *rv;
 } dsp__verts;
 

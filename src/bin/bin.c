@@ -157,9 +157,14 @@ void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *i
     for (uint32_t t = job->tri_begin; t < job->tri_end; t++) {
         if (f->tri_class[t] == DSP__MASK_DISCARD) continue;   /* the logo masks it all */
         const uint32_t *tri = idx + 3 * (size_t)t;
-        unsigned o0 = v->outcode[tri[0]], o1 = v->outcode[tri[1]], o2 = v->outcode[tri[2]];
-        if (o0 & o1 & o2) continue;                  /* all outside one plane */
-        unsigned any = (o0 | o1 | o2) & DSP__OUT_CLIP;
+        const uint32_t c0 = v->code[tri[0]], c1 = v->code[tri[1]], c2 = v->code[tri[2]];
+        const uint32_t tile = c0 >> DSP__CODE_TILE_SHIFT, outside = (1u << DSP__CODE_TILE_SHIFT) - 1;
+        if (c0 & c1 & c2 & outside) continue;        /* all outside one plane */
+        if (tile && tile == c1 >> DSP__CODE_TILE_SHIFT && tile == c2 >> DSP__CODE_TILE_SHIFT) {
+            push(job, (int)tile - 1, t);             /* in one tile (pipeline.h) */
+            continue;
+        }
+        unsigned any = (c0 | c1 | c2) & DSP__OUT_CLIP;
         if (any) {
             clip_and_bin(job, v, tri, any, f->tri_class[t], f);
             continue;

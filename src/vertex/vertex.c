@@ -10,7 +10,7 @@ int dsp__verts_reserve(dsp__verts *v, int n)
     if (v->cap >= n) return 1;
     dsp__verts_free(v);
     int ok = 1;
-    ok &= (v->outcode = malloc((size_t)n * sizeof(uint16_t))) != NULL;
+    ok &= (v->code = malloc((size_t)n * sizeof *v->code)) != NULL;
     ok &= (v->rv = aligned_alloc(64, (size_t)n * sizeof(dsp__rvert))) != NULL;
     if (!ok) { dsp__verts_free(v); return 0; }
     v->cap = n;
@@ -19,7 +19,7 @@ int dsp__verts_reserve(dsp__verts *v, int n)
 
 void dsp__verts_free(dsp__verts *v)
 {
-    free(v->outcode);
+    free(v->code);
     free(v->rv);
     memset(v, 0, sizeof *v);
 }

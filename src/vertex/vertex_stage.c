@@ -15,6 +15,10 @@ enum { CHUNK = 256 };
 _Static_assert(sizeof(dsp__rvert) == 64 && offsetof(dsp__rvert, attr) == 24 && offsetof(dsp__rvert, clip) == 48,
                "dsp__rvert is 16 packed 4-byte fields");
 
+_Static_assert((uint64_t)(DSP_MAX_OUTPUT_SIDE / DSP__TILE + 1) * (DSP_MAX_OUTPUT_SIDE / DSP__TILE + 1) <
+                   (1ull << (32 - DSP__CODE_TILE_SHIFT)),
+               "tile codes fit above the outcode bits");
+
 static inline v4f load4(const void *p)
 {
     v4f x;
@@ -48,7 +52,8 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
     const float *restrict px = g->pos[0], *restrict py = g->pos[1], *restrict pz = g->pos[2];
     const float *restrict nx = g->nrm[0], *restrict ny = g->nrm[1], *restrict nz = g->nrm[2];
     const float *restrict tu = g->uv[0], *restrict tv = g->uv[1];
-    uint16_t *restrict out = v->outcode;
+    uint32_t *restrict out = v->code;
+    const int tiles_x = f->tiles_x, tiles_y = f->tiles_y;
     dsp__rvert *restrict rv = v->rv;
     for (int n0 = begin; n0 < end; n0 += CHUNK) {
         const int cnt = n0 + CHUNK < end ? CHUNK : end - n0;
@@ -124,11 +129,15 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
         }
         for (int k = 0; k < cnt; k++) {
             float cx = C[0][k], cy = C[1][k], cz = C[2][k], cw = C[3][k];
-            out[n0 + k] = (uint16_t)((cz < -cw) * DSP__OUT_NEAR | (cz > cw) * DSP__OUT_FAR |
-                                     (cx < -gx * cw) * DSP__OUT_GX0 | (cx > gx * cw) * DSP__OUT_GX1 |
-                                     (cy < -gy * cw) * DSP__OUT_GY0 | (cy > gy * cw) * DSP__OUT_GY1 |
-                                     (cx < -cw) * DSP__OUT_X0 | (cx > cw) * DSP__OUT_X1 |
-                                     (cy < -cw) * DSP__OUT_Y0 | (cy > cw) * DSP__OUT_Y1);
+            uint32_t o = (uint32_t)((cz < -cw) * DSP__OUT_NEAR | (cz > cw) * DSP__OUT_FAR |
+                                    (cx < -gx * cw) * DSP__OUT_GX0 | (cx > gx * cw) * DSP__OUT_GX1 |
+                                    (cy < -gy * cw) * DSP__OUT_GY0 | (cy > gy * cw) * DSP__OUT_GY1 |
+                                    (cx < -cw) * DSP__OUT_X0 | (cx > cw) * DSP__OUT_X1 |
+                                    (cy < -cw) * DSP__OUT_Y0 | (cy > cw) * DSP__OUT_Y1);
+            const int tx = sx[k] >> (DSP__SUBPIXEL_BITS + DSP__TILE_SHIFT);   /* floor */
+            const int ty = sy[k] >> (DSP__SUBPIXEL_BITS + DSP__TILE_SHIFT);
+            const int in = !(o & DSP__OUT_CLIP) & (tx >= 0) & (ty >= 0) & (tx < tiles_x) & (ty < tiles_y);
+            out[n0 + k] = o | (uint32_t)(in * (ty * tiles_x + tx + 1)) << DSP__CODE_TILE_SHIFT;
         }
         /* Vertex records as 4 x 4 transposes: 16-byte stores, where field
          * by field they were 16 scalar stores a vertex. */
