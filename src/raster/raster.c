@@ -56,7 +56,7 @@ static inline __attribute__((always_inline)) void fragments(const frag_ctx *c, c
         for (int i = 0; i < 8; i++)
             if (pass[i] && !(logo_alpha(f->logo, u[i], v[i]) > f->cutoff)) pass[i] = 0;
     }
-    v8f_store2(vis->z + p, h, v8f_select(pass, z, zold));
+    v8f_store2_masked(vis->z + p, h, pass, z);
     for (int k = 0; k < DSP__NATTR; k++) {
         v8f_store2_masked(vis->attr[k] + p, h, pass, attribute(c, k, b0, b1, b2));
     }
