@@ -47,6 +47,7 @@ typedef struct dsp__grid {
     int nx, ny, nverts;
     uint32_t ntris;
     float *pos[3], *nrm[3], *uv[2];
+    float *uvp;                    /* uv again, interleaved: the rasterizer reads a vertex's pair at once */
     float *h;                      /* height samples h(u, v), before strength and midlevel */
     uint32_t *idx;                 /* 3 per triangle, in SPEC 3 order */
     /* what the displaced positions were computed from */
@@ -57,16 +58,19 @@ typedef struct dsp__grid {
     unsigned uv_version;           /* changes whenever uv or triangles change */
 } dsp__grid;
 
-/* A vertex as the rasterizer reads it: one 64-byte cache line, where the
- * structure-of-arrays form would touch twelve per vertex. Vertices made by
- * clipping have the same form (their clip[] unused). */
+/* A vertex as the rasterizer reads it: 32 bytes, two a cache line (the
+ * grid's neighbours share lines; structure of arrays would touch eight lines
+ * per vertex). Its snapped position is dsp__snap() of wx, wy (exact: the
+ * scale is a power of two), its texture coordinates are the grid's (uvp),
+ * constant, and its clip-space position is kept only where it needs
+ * clipping (dsp__verts.clip). Vertices made by clipping have the same
+ * form. */
+enum { DSP__RV_ATTR = DSP__A_U };   /* attributes in the record: R and F */
 typedef struct dsp__rvert {
-    _Alignas(64) int32_t sx;       /* snapped window position (when no clip bit); */
-    int32_t sy;                    /* (_Alignas on "sx, sy" would align both) */
-    float wx, wy;                  /* the same unsnapped, for interpolation */
+    _Alignas(32) float wx;         /* window position, unsnapped */
+    float wy;
     float z, iw;                   /* window depth, 1 / w */
-    float attr[DSP__NATTR];
-    float clip[4];                 /* clip-space x, y, z, w, for clipping (bin.c) */
+    float attr[DSP__RV_ATTR];      /* DSP__A_RX .. DSP__A_F */
 } dsp__rvert;
 
 /* A vertex's code: its outcode in the low bits, and from bit
@@ -84,10 +88,12 @@ typedef struct dsp__verts {
     int cap;
     uint32_t *code;
     dsp__rvert *rv;
+    float (*clip)[4];              /* clip-space x, y, z, w, written only where the outcode needs clipping */
+    const float *uvp;              /* the grid's interleaved texture coordinates (set per frame) */
 } dsp__verts;
 
 /* A triangle made by clipping. */
-typedef struct dsp__ctri { dsp__rvert v[3]; uint8_t mask_class; } dsp__ctri;
+typedef struct dsp__ctri { dsp__rvert v[3]; float uv[3][2]; uint8_t mask_class; } dsp__ctri;
 
 /* A bin item is a triangle index, or DSP__ITEM_CLIPPED | index into the
  * binning job's clipped triangles. */
@@ -223,29 +229,30 @@ static inline int32_t dsp__ifloor(float x)
     return i - ((float)i > x);
 }
 
-/* Clip space to window (SPEC 4): x, y, snapped (round half up) for coverage
- * and unsnapped for interpolation; depth; 1/w. */
+/* The snapped window coordinate (round half up) of w (SPEC 4). */
+static inline int32_t dsp__snap(float w) { return dsp__ifloor(w * (float)DSP__SUBPIXEL + 0.5f); }
+
+/* Clip space to window (SPEC 4): x, y (unsnapped), depth, 1/w. */
 static inline void dsp__to_window(const dsp__frame *f, float cx, float cy, float cz, float cw, dsp__rvert *o)
 {
     float r = 1.0f / cw;
     o->iw = r;
     o->wx = (cx * r + 1.0f) * (0.5f * (float)f->width);
     o->wy = (1.0f - cy * r) * (0.5f * (float)f->height);
-    o->sx = dsp__ifloor(o->wx * (float)DSP__SUBPIXEL + 0.5f);
-    o->sy = dsp__ifloor(o->wy * (float)DSP__SUBPIXEL + 0.5f);
     o->z = (cz * r + 1.0f) * 0.5f;
 }
 
-/* The three vertices of a binned triangle, in index order. */
+/* The three vertices of a binned triangle, in index order, and their
+ * texture coordinates. */
 static inline void dsp__tri_verts(const dsp__verts *v, const uint32_t *idx, const dsp__binjob *job,
-                                  uint32_t item, const dsp__rvert *out[3])
+                                  uint32_t item, const dsp__rvert *out[3], const float *uv[3])
 {
     if (item & DSP__ITEM_CLIPPED) {
         const dsp__ctri *t = &job->ctris[item & ~DSP__ITEM_CLIPPED];
-        out[0] = &t->v[0]; out[1] = &t->v[1]; out[2] = &t->v[2];
+        for (int k = 0; k < 3; k++) { out[k] = &t->v[k]; uv[k] = t->uv[k]; }
     } else {
         const uint32_t *tri = idx + 3 * (size_t)item;
-        out[0] = &v->rv[tri[0]]; out[1] = &v->rv[tri[1]]; out[2] = &v->rv[tri[2]];
+        for (int k = 0; k < 3; k++) { out[k] = &v->rv[tri[k]]; uv[k] = v->uvp + 2 * (size_t)tri[k]; }
     }
 }
 

@@ -310,6 +310,7 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     /* One contiguous range per thread, as the binning jobs have: the
      * vertices a job's triangles read are then mostly its own thread's. */
     c.verts_per_task = (g->nverts + threads - 1) / threads;
+    r->verts.uvp = g->uvp;
     int nvtasks = (g->nverts + c.verts_per_task - 1) / c.verts_per_task;
     dsp__pool_run_owned(r->pool, task_vertex, &c, nvtasks, split_tasks(r, nvtasks));
     double t2 = now_ms();

@@ -19,7 +19,7 @@ static void count_block(uint8_t *count, v8i in, int p, int h)
 
 #define DSP__RASTER_NAME raster_count
 #define DSP__RASTER_CTX uint8_t *
-#define DSP__RASTER_TRIANGLE (void)t, (void)item
+#define DSP__RASTER_TRIANGLE (void)t, (void)uv, (void)item
 #define DSP__RASTER_FRAGMENT (void)S, (void)l, (void)x, (void)y, count_block(ctx, in, p, h)
 #include "raster/raster_loop.h"
 
@@ -50,6 +50,7 @@ static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *co
     dsp__verts v;
     memset(&v, 0, sizeof v);
     dsp__verts_reserve(&v, g->nverts);
+    v.uvp = g->uvp;
     dsp__kernels_select()->vertex_stage(&v, g, f, 0, g->nverts);
     dsp__binjob *jobs = calloc((size_t)njobs, sizeof *jobs);
     int ntiles = f->tiles_x * f->tiles_y;
@@ -89,6 +90,7 @@ static void mesh(dsp__grid *g, int nverts, const float (*p)[3], int ntris, const
         g->nrm[k] = calloc((size_t)nverts, sizeof(float));
     }
     for (int k = 0; k < 2; k++) g->uv[k] = calloc((size_t)nverts, sizeof(float));
+    g->uvp = calloc((size_t)nverts * 2, sizeof(float));
     for (int i = 0; i < nverts; i++) {
         for (int k = 0; k < 3; k++) g->pos[k][i] = p[i][k];
         g->nrm[2][i] = 1;

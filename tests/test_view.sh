@@ -28,6 +28,8 @@ done
 
 # Keys through xdotool: each changes the state, which the viewer prints.
 cat > "$T/keys.sh" <<KEYS
+n=0   # the server answers before the viewer starts (on a loaded machine it once did not)
+while ! xdotool getdisplaygeometry > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
 "$BIN" view --size 160x120 --pause > "$T/keys.out" 2> "$T/keys.err" &
 pid=\$!
 n=0

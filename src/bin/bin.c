@@ -67,8 +67,9 @@ static void bin_triangle(dsp__binjob *job, const dsp__frame *f, const int32_t x[
 
 /* ---- clipping ------------------------------------------------------------ */
 
-/* A polygon vertex while clipping: clip position then attributes. */
-enum { CV_X, CV_Y, CV_Z, CV_W, CV_ATTR, CV_N = CV_ATTR + DSP__NATTR };
+/* A polygon vertex while clipping: clip position, attributes, and which of
+ * the triangle's vertices it is (-1: made by clipping). */
+enum { CV_X, CV_Y, CV_Z, CV_W, CV_ATTR, CV_SRC = CV_ATTR + DSP__NATTR, CV_N };
 #define MAX_POLY (3 + 6)
 
 static float plane_dist(const float *p, int plane, const dsp__frame *f)
@@ -94,14 +95,14 @@ static int clip_plane(float in[][CV_N], int n, float out[][CV_N], int plane, con
         if ((da >= 0.0f) != (db >= 0.0f)) {
             float t = da / (da - db);
             for (int k = 0; k < CV_N; k++) out[m][k] = a[k] + (b[k] - a[k]) * t;
+            out[m][CV_SRC] = -1.0f;
             m++;
         }
     }
     return m;
 }
 
-static int push_ctri(dsp__binjob *job, const dsp__rvert *a, const dsp__rvert *b, const dsp__rvert *c,
-                     uint8_t mask_class)
+static int push_ctri(dsp__binjob *job, const dsp__rvert *const v[3], const float *const uv[3], uint8_t mask_class)
 {
     if (job->nctris == job->cap_ctris) {
         uint32_t cap = job->cap_ctris ? job->cap_ctris * 2 : 64;
@@ -114,7 +115,11 @@ static int push_ctri(dsp__binjob *job, const dsp__rvert *a, const dsp__rvert *b,
         job->cap_ctris = cap;
     }
     dsp__ctri *t = &job->ctris[job->nctris];
-    t->v[0] = *a; t->v[1] = *b; t->v[2] = *c;
+    for (int k = 0; k < 3; k++) {
+        t->v[k] = *v[k];
+        t->uv[k][0] = uv[k][0];
+        t->uv[k][1] = uv[k][1];
+    }
     t->mask_class = mask_class;
     return (int)job->nctris++;
 }
@@ -125,8 +130,21 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
     float buf[2][MAX_POLY][CV_N];
     int n = 3, cur = 0;
     for (int k = 0; k < 3; k++) {
-        for (int c = 0; c < 4; c++) buf[0][k][c] = v->rv[tri[k]].clip[c];
-        for (int a = 0; a < DSP__NATTR; a++) buf[0][k][CV_ATTR + a] = v->rv[tri[k]].attr[a];
+        /* The vertex stage keeps the clip position of the vertices that
+         * need clipping; the others' is rebuilt from the window position
+         * (for the plane distances and the new vertices only: the polygon
+         * keeps their records as they are, so edges shared with unclipped
+         * triangles stay watertight). */
+        const dsp__rvert *r = &v->rv[tri[k]];
+        const float *c = v->clip[tri[k]], w = 1.0f / r->iw;
+        const int kept = (v->code[tri[k]] & DSP__OUT_CLIP) != 0;
+        buf[0][k][CV_SRC] = (float)k;
+        buf[0][k][CV_X] = kept ? c[0] : (r->wx / (0.5f * (float)f->width) - 1.0f) * w;
+        buf[0][k][CV_Y] = kept ? c[1] : (1.0f - r->wy / (0.5f * (float)f->height)) * w;
+        buf[0][k][CV_Z] = kept ? c[2] : (2.0f * r->z - 1.0f) * w;
+        buf[0][k][CV_W] = kept ? c[3] : w;
+        for (int a = 0; a < DSP__RV_ATTR; a++) buf[0][k][CV_ATTR + a] = r->attr[a];
+        for (int a = 0; a < 2; a++) buf[0][k][CV_ATTR + DSP__A_U + a] = v->uvp[2 * (size_t)tri[k] + a];
     }
     for (int plane = 0; plane < 6 && n >= 3; plane++) {
         if (!(planes & (1u << plane))) continue;
@@ -135,15 +153,25 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
     }
     if (n < 3) return;
     dsp__rvert cv[MAX_POLY];
+    int32_t sx[MAX_POLY], sy[MAX_POLY];
     for (int k = 0; k < n; k++) {
         const float *p = buf[cur][k];
-        dsp__to_window(f, p[CV_X], p[CV_Y], p[CV_Z], p[CV_W], &cv[k]);
-        memcpy(cv[k].attr, p + CV_ATTR, sizeof cv[k].attr);
+        if (p[CV_SRC] >= 0.0f) {
+            cv[k] = v->rv[tri[(int)p[CV_SRC]]];
+        } else {
+            dsp__to_window(f, p[CV_X], p[CV_Y], p[CV_Z], p[CV_W], &cv[k]);
+            memcpy(cv[k].attr, p + CV_ATTR, sizeof cv[k].attr);
+        }
+        sx[k] = dsp__snap(cv[k].wx);
+        sy[k] = dsp__snap(cv[k].wy);
     }
     for (int k = 1; k + 1 < n; k++) {
-        int32_t x[3] = {cv[0].sx, cv[k].sx, cv[k + 1].sx}, y[3] = {cv[0].sy, cv[k].sy, cv[k + 1].sy};
+        int32_t x[3] = {sx[0], sx[k], sx[k + 1]}, y[3] = {sy[0], sy[k], sy[k + 1]};
         if (dsp__area2(x, y) == 0) continue;   /* before it takes a slot in ctris */
-        int id = push_ctri(job, &cv[0], &cv[k], &cv[k + 1], mask_class);
+        const dsp__rvert *const tv[3] = {&cv[0], &cv[k], &cv[k + 1]};
+        const float *const tuv[3] = {buf[cur][0] + CV_ATTR + DSP__A_U, buf[cur][k] + CV_ATTR + DSP__A_U,
+                                     buf[cur][k + 1] + CV_ATTR + DSP__A_U};
+        int id = push_ctri(job, tv, tuv, mask_class);
         if (id >= 0) bin_triangle(job, f, x, y, DSP__ITEM_CLIPPED | (uint32_t)id);
     }
 }
@@ -170,7 +198,8 @@ void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *i
             continue;
         }
         const dsp__rvert *a = &v->rv[tri[0]], *b = &v->rv[tri[1]], *c = &v->rv[tri[2]];
-        int32_t x[3] = {a->sx, b->sx, c->sx}, y[3] = {a->sy, b->sy, c->sy};
+        int32_t x[3] = {dsp__snap(a->wx), dsp__snap(b->wx), dsp__snap(c->wx)};
+        int32_t y[3] = {dsp__snap(a->wy), dsp__snap(b->wy), dsp__snap(c->wy)};
         bin_triangle(job, f, x, y, t);
     }
 }

@@ -64,16 +64,21 @@ static inline __attribute__((always_inline)) void fragments(const frag_ctx *c, c
 }
 
 /* Per triangle: its attributes and whether the mask tests each fragment. */
-static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const dsp__binjob *job, uint32_t item)
+static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const float *const uv[3],
+                            const dsp__binjob *job, uint32_t item)
 {
-    for (int k = 0; k < 3; k++) memcpy(c->a[k], t[k]->attr, sizeof c->a[k]);
+    for (int k = 0; k < 3; k++) {
+        memcpy(c->a[k], t[k]->attr, sizeof t[k]->attr);
+        c->a[k][DSP__A_U] = uv[k][0];
+        c->a[k][DSP__A_V] = uv[k][1];
+    }
     c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
                                              : c->f->tri_class[item]) == DSP__MASK_TEST;
 }
 
 #define DSP__RASTER_NAME raster_visibility
 #define DSP__RASTER_CTX frag_ctx *
-#define DSP__RASTER_TRIANGLE triangle(ctx, t, job, item)
+#define DSP__RASTER_TRIANGLE triangle(ctx, t, uv, job, item)
 #define DSP__RASTER_FRAGMENT fragments(ctx, S, l, in, p, h, x, y)
 #include "raster/raster_loop.h"
 

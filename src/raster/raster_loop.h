@@ -4,8 +4,9 @@
  *   DSP__RASTER_NAME      the function's name
  *   DSP__RASTER_CTX       the type of its last parameter, `ctx`
  *   DSP__RASTER_TRIANGLE  the statement run for each set-up triangle before
- *                         its blocks; it sees `t` (its vertices), `item` (its
- *                         bin item), `job` and `ctx`
+ *                         its blocks; it sees `t` (its vertices), `uv` (their
+ *                         texture coordinates), `item` (its bin item), `job`
+ *                         and `ctx`
  *   DSP__RASTER_FRAGMENT  the statement run for each block with a covered
  *                         centre; it sees `S`, `l` (the setup and its lane,
  *                         setup.h), `in` (v8i lane
@@ -115,11 +116,13 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
         for (uint32_t k0 = 0; k0 < bin->count; k0 += 8) {
             int n = bin->count - k0 < 8 ? (int)(bin->count - k0) : 8;
             const dsp__rvert *tris[8][3];
-            for (int l = 0; l < n; l++) dsp__tri_verts(v, idx, job, bin->items[k0 + l], tris[l]);
+            const float *uvs[8][3];
+            for (int l = 0; l < n; l++) dsp__tri_verts(v, idx, job, bin->items[k0 + l], tris[l], uvs[l]);
             dsp__setup8 S;
             dsp__raster_setup8(tris, n, tx0, ty0, tx1, ty1, &S);
             for (int l = 0; l < n; l++) {
                 const dsp__rvert *const *t = tris[l];
+                const float *const *uv = uvs[l];
                 if (!S.ok[l] || (S.ok[l] < 0 && !dsp__setup_large(t, tx0, ty0, tx1, ty1, &S, l, &E))) continue;
                 const uint32_t item = bin->items[k0 + l];
                 DSP__RASTER_TRIANGLE;

@@ -52,6 +52,14 @@ typedef struct dsp__edges64 { int64_t e[3], sx[3], sy[3]; } dsp__edges64;
         memcpy(&(out), g_, sizeof g_);                                                           \
     } while (0)
 
+/* dsp__snap() of eight lanes (the same rounding: w * 256 is exact). */
+static inline v8i dsp__snap8(v8f w)
+{
+    v8f s = w * (float)DSP__SUBPIXEL + 0.5f;
+    v8i i = __builtin_convertvector(s, v8i);
+    return i + (__builtin_convertvector(i, v8f) > s);   /* floor: -1 where truncation went up */
+}
+
 /* Weight planes and depth plane of lanes from positions wx, wy (pixels) of
  * the three vertices, at the centres of pixels (px0, py0). */
 static inline void dsp__planes8(dsp__setup8 *S, const v8f wx[3], const v8f wy[3], const v8f z[3], v8i px0,
@@ -135,7 +143,8 @@ static inline void dsp__setup8_lanes(dsp__setup8 *S, v8i x[3], v8i y[3], v8f wx[
 static inline int dsp__setup_large(const dsp__rvert *const t[3], int rx0, int ry0, int rx1, int ry1,
                                    dsp__setup8 *S, int l, dsp__edges64 *E)
 {
-    int32_t tx[3] = {t[0]->sx, t[1]->sx, t[2]->sx}, ty[3] = {t[0]->sy, t[1]->sy, t[2]->sy};
+    int32_t tx[3] = {dsp__snap(t[0]->wx), dsp__snap(t[1]->wx), dsp__snap(t[2]->wx)};
+    int32_t ty[3] = {dsp__snap(t[0]->wy), dsp__snap(t[1]->wy), dsp__snap(t[2]->wy)};
     int64_t area = dsp__area2(tx, ty);
     if (area == 0) return 0;
     int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;
@@ -161,8 +170,8 @@ static inline int dsp__setup_large(const dsp__rvert *const t[3], int rx0, int ry
     v8f wx[3], wy[3], z[3];
     int flat = !(fabsf((t[1]->wx - t[0]->wx) * (t[2]->wy - t[0]->wy) - (t[1]->wy - t[0]->wy) * (t[2]->wx - t[0]->wx)) > 0.0f);
     for (int v = 0; v < 3; v++) {
-        wx[v] = v8f_set1(flat ? (float)t[v]->sx / (float)DSP__SUBPIXEL : t[v]->wx);
-        wy[v] = v8f_set1(flat ? (float)t[v]->sy / (float)DSP__SUBPIXEL : t[v]->wy);
+        wx[v] = v8f_set1(flat ? (float)tx[v] / (float)DSP__SUBPIXEL : t[v]->wx);
+        wy[v] = v8f_set1(flat ? (float)ty[v] / (float)DSP__SUBPIXEL : t[v]->wy);
         z[v] = v8f_set1(t[v]->z);
     }
     dsp__planes8(&one, wx, wy, z, v8i_set1(px0), v8i_set1(py0));
@@ -180,13 +189,13 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
     v8i x[3], y[3];
     v8f wx[3], wy[3], z[3], iw[3];
     for (int v = 0; v < 3; v++) {
-        DSP__GATHER8(int32_t, sx, v, x[v]);
-        DSP__GATHER8(int32_t, sy, v, y[v]);
         DSP__GATHER8(float, wx, v, wx[v]);
         DSP__GATHER8(float, wy, v, wy[v]);
         DSP__GATHER8(float, z, v, z[v]);
         DSP__GATHER8(float, iw, v, iw[v]);
         memcpy(S->iw[v], &iw[v], 32);
+        x[v] = dsp__snap8(wx[v]);
+        y[v] = dsp__snap8(wy[v]);
     }
     v8i minx = v8i_min(x[0], v8i_min(x[1], x[2])), maxx = v8i_max(x[0], v8i_max(x[1], x[2]));
     v8i miny = v8i_min(y[0], v8i_min(y[1], y[2])), maxy = v8i_max(y[0], v8i_max(y[1], y[2]));

@@ -12,8 +12,7 @@
 enum { CHUNK = 256 };
 
 /* The fields of dsp__rvert in memory order, 4-byte each, no padding. */
-_Static_assert(sizeof(dsp__rvert) == 64 && offsetof(dsp__rvert, attr) == 24 && offsetof(dsp__rvert, clip) == 48,
-               "dsp__rvert is 16 packed 4-byte fields");
+_Static_assert(sizeof(dsp__rvert) == 32 && offsetof(dsp__rvert, attr) == 16, "dsp__rvert is 8 packed 4-byte fields");
 
 _Static_assert((uint64_t)(DSP_MAX_OUTPUT_SIDE / DSP__TILE + 1) * (DSP_MAX_OUTPUT_SIDE / DSP__TILE + 1) <
                    (1ull << (32 - DSP__CODE_TILE_SHIFT)),
@@ -26,12 +25,12 @@ static inline v4f load4(const void *p)
     return x;
 }
 
-/* Records o[0..3] from entries k..k+3 of the 16 field arrays. */
-static inline void store_records4(dsp__rvert *o, const void *const fields[16], int k)
+/* Records o[0..3] from entries k..k+3 of the 8 field arrays. */
+static inline void store_records4(dsp__rvert *o, const float *const fields[8], int k)
 {
-    for (int q = 0; q < 4; q++) {
-        v4f a = load4((const float *)fields[4 * q] + k), b = load4((const float *)fields[4 * q + 1] + k);
-        v4f c = load4((const float *)fields[4 * q + 2] + k), d = load4((const float *)fields[4 * q + 3] + k);
+    for (int q = 0; q < 2; q++) {
+        v4f a = load4(fields[4 * q] + k), b = load4(fields[4 * q + 1] + k);
+        v4f c = load4(fields[4 * q + 2] + k), d = load4(fields[4 * q + 3] + k);
         v4f t0 = __builtin_shufflevector(a, b, 0, 4, 1, 5), t1 = __builtin_shufflevector(a, b, 2, 6, 3, 7);
         v4f t2 = __builtin_shufflevector(c, d, 0, 4, 1, 5), t3 = __builtin_shufflevector(c, d, 2, 6, 3, 7);
         v4f r[4] = {__builtin_shufflevector(t0, t2, 0, 1, 4, 5), __builtin_shufflevector(t0, t2, 2, 3, 6, 7),
@@ -51,7 +50,6 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
     const float hw = 0.5f * (float)f->width, hh = 0.5f * (float)f->height;
     const float *restrict px = g->pos[0], *restrict py = g->pos[1], *restrict pz = g->pos[2];
     const float *restrict nx = g->nrm[0], *restrict ny = g->nrm[1], *restrict nz = g->nrm[2];
-    const float *restrict tu = g->uv[0], *restrict tv = g->uv[1];
     uint32_t *restrict out = v->code;
     const int tiles_x = f->tiles_x, tiles_y = f->tiles_y;
     dsp__rvert *restrict rv = v->rv;
@@ -109,8 +107,8 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             W[0][k] = wx;
             W[1][k] = wy;
             W[2][k] = (cz * iw + 1.0f) * 0.5f;
-            sx[k] = dsp__ifloor(wx * (float)DSP__SUBPIXEL + 0.5f);
-            sy[k] = dsp__ifloor(wy * (float)DSP__SUBPIXEL + 0.5f);
+            sx[k] = dsp__snap(wx);   /* for the tile code */
+            sy[k] = dsp__snap(wy);
         }
         /* F = clamp(bias + scale (1 - c)^power); 0^power = 0 for power > 0. */
         const float bias = f->fresnel_bias, scale = f->fresnel_scale, power = f->fresnel_power;
@@ -127,6 +125,7 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             F = F > 0.0f ? F : 0.0f;
             fr[k] = F < 1.0f ? F : 1.0f;
         }
+        uint32_t clips = 0;
         for (int k = 0; k < cnt; k++) {
             float cx = C[0][k], cy = C[1][k], cz = C[2][k], cw = C[3][k];
             uint32_t o = (uint32_t)((cz < -cw) * DSP__OUT_NEAR | (cz > cw) * DSP__OUT_FAR |
@@ -138,16 +137,20 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp
             const int ty = sy[k] >> (DSP__SUBPIXEL_BITS + DSP__TILE_SHIFT);
             const int in = !(o & DSP__OUT_CLIP) & (tx >= 0) & (ty >= 0) & (tx < tiles_x) & (ty < tiles_y);
             out[n0 + k] = o | (uint32_t)(in * (ty * tiles_x + tx + 1)) << DSP__CODE_TILE_SHIFT;
+            clips |= o & DSP__OUT_CLIP;
         }
+        if (clips)   /* rare: positions for bin.c's clipper */
+            for (int k = 0; k < cnt; k++)
+                if (out[n0 + k] & DSP__OUT_CLIP)
+                    for (int c = 0; c < 4; c++) v->clip[n0 + k][c] = C[c][k];
         /* Vertex records as 4 x 4 transposes: 16-byte stores, where field
-         * by field they were 16 scalar stores a vertex. */
-        const void *const fields[16] = {sx, sy, W[0], W[1], W[2], iws, Rx, Ry, Rz, fr, tu + n0, tv + n0,
-                                        C[0], C[1], C[2], C[3]};
+         * by field they were 8 scalar stores a vertex. */
+        const float *const fields[8] = {W[0], W[1], W[2], iws, Rx, Ry, Rz, fr};
         int k = 0;
         for (; k + 4 <= cnt; k += 4) store_records4(&rv[n0 + k], fields, k);
         for (; k < cnt; k++) {
-            float rec[16];
-            for (int q = 0; q < 16; q++) memcpy(&rec[q], (const float *)fields[q] + k, 4);
+            float rec[8];
+            for (int q = 0; q < 8; q++) rec[q] = fields[q][k];
             memcpy(&rv[n0 + k], rec, sizeof rec);
         }
     }
