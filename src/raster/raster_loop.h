@@ -48,9 +48,18 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
     v8u c0 = (uint32_t)S->e[0][l] + lx * sx0 + ly * sy0;
     v8u c1 = (uint32_t)S->e[1][l] + lx * sx1 + ly * sy1;
     v8u c2 = (uint32_t)S->e[2][l] + lx * sx2 + ly * sy2;
+    const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
+    if (b.nx - b.ox0 < b.bw && b.ny < b.bh) {   /* one block (most triangles at 640 x 480) */
+        const int ox = b.ox0, p = p0 + ox;
+        v8i in = ((v8i)(c0 | c1 | c2) >= 0) & (b.lx + ox <= b.last);
+        if (v8i_any(in)) {
+            const v8f x = b.fx + (float)ox, y = b.fy;
+            DSP__RASTER_FRAGMENT;
+        }
+        return;
+    }
     const uint32_t bh = (uint32_t)b.bh, bw = (uint32_t)b.bw;
     const v8u dy0 = v8u_set1(bh * sy0), dy1 = v8u_set1(bh * sy1), dy2 = v8u_set1(bh * sy2);
-    const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
     for (int ox = b.ox0; ox <= b.nx; ox += b.bw) {
         v8u e0 = c0, e1 = c1, e2 = c2;
         const v8i cols = b.lx + ox <= b.last;
