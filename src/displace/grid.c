@@ -126,6 +126,20 @@ void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, float 
     for (int i = 0; i < nx; i++) h[i] = height_at(height, (float)i / (float)(nx - 1), v);
 }
 
+/* The normal at a column from its neighbour columns l, r and the height
+ * differences (see below): the arithmetic of v3_normalize(v3_cross(T, B)),
+ * written out on scalars so that the row loop vectorizes. */
+static inline void normal_at(int nx, float by, int l, int r, float dzx, float dzy, float *ox, float *oy, float *oz)
+{
+    float tx = (2.0f * ((float)r / (float)(nx - 1)) - 1.0f) - (2.0f * ((float)l / (float)(nx - 1)) - 1.0f);
+    float x = 0.0f * dzy - dzx * by, y = dzx * 0.0f - tx * dzy, z = tx * by - 0.0f * 0.0f;
+    float len = sqrtf(x * x + y * y + z * z);
+    float s = len > 0.0f ? 1.0f / len : 1.0f;
+    *ox = x * s;
+    *oy = y * s;
+    *oz = z * s;
+}
+
 void dsp__grid_normal_row(int nx, int ny, float aspect, int j, const float *z_up, const float *z,
                           const float *z_down, float *ox, float *oy, float *oz, int stride)
 {
@@ -134,13 +148,25 @@ void dsp__grid_normal_row(int nx, int ny, float aspect, int j, const float *z_up
     int ju = j > 0 ? j - 1 : j, jd = j + 1 < ny ? j + 1 : j;
     float by = (aspect - 2.0f * aspect * ((float)ju / (float)(ny - 1))) -
                (aspect - 2.0f * aspect * ((float)jd / (float)(ny - 1)));
-    for (int i = 0; i < nx; i++) {
-        int l = i > 0 ? i - 1 : i, r = i + 1 < nx ? i + 1 : i;
-        float tx = (2.0f * ((float)r / (float)(nx - 1)) - 1.0f) - (2.0f * ((float)l / (float)(nx - 1)) - 1.0f);
-        vec3 n = v3_normalize(v3_cross(v3(tx, 0.0f, z[r] - z[l]), v3(0.0f, by, z_up[i] - z_down[i])));
-        ox[(size_t)i * stride] = n.x;
-        oy[(size_t)i * stride] = n.y;
-        oz[(size_t)i * stride] = n.z;
+    enum { CHUNK = 256 };
+    for (int i0 = 0; i0 < nx; i0 += CHUNK) {
+        const int cnt = nx - i0 < CHUNK ? nx - i0 : CHUNK;
+        float n[3][CHUNK];
+        const int k0 = i0 == 0 ? 1 : 0, k1 = i0 + cnt == nx ? cnt - 1 : cnt;
+        for (int k = k0; k < k1; k++) {   /* interior columns: l = i - 1, r = i + 1 */
+            const int i = i0 + k;
+            normal_at(nx, by, i - 1, i + 1, z[i + 1] - z[i - 1], z_up[i] - z_down[i], &n[0][k], &n[1][k], &n[2][k]);
+        }
+        const int border[2] = {i0 == 0 ? 0 : -1, i0 + cnt == nx ? nx - 1 : -1};   /* one-sided columns */
+        for (int b = 0; b < 2; b++) {
+            const int i = border[b], k = i - i0, l = i > 0 ? i - 1 : i, r = i + 1 < nx ? i + 1 : i;
+            if (i >= 0) normal_at(nx, by, l, r, z[r] - z[l], z_up[i] - z_down[i], &n[0][k], &n[1][k], &n[2][k]);
+        }
+        for (int k = 0; k < cnt; k++) {
+            ox[(size_t)(i0 + k) * stride] = n[0][k];
+            oy[(size_t)(i0 + k) * stride] = n[1][k];
+            oz[(size_t)(i0 + k) * stride] = n[2][k];
+        }
     }
 }
 
