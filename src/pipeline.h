@@ -1,13 +1,14 @@
 /* pipeline.h - the plain data passed between the pipeline stages:
  *
  *   displace/grid.c   height map -> displaced grid (positions, normals, uv)
- *   vertex/vertex.c   grid -> per-vertex clip/window position, R, F
+ *   vertex/           grid -> per-vertex window position, R, F, outcode + tile
  *   bin/bin.c         triangles -> near/far/guard-band clipping -> tile bins
  *   raster/raster.c   one tile: coverage, depth, mask -> visibility buffer
  *   shade/shade.c     visibility buffer -> pixel stage -> RGBA8
  *
- * Every array is structure-of-arrays, allocated when the renderer is created
- * or the scene grows, and reused frame after frame.
+ * Arrays are structure-of-arrays but for the rasterizer's vertex records
+ * (dsp__rvert), allocated when the renderer is created or the scene grows,
+ * and reused frame after frame.
  */
 #ifndef DSP_PIPELINE_H
 #define DSP_PIPELINE_H

@@ -1,9 +1,11 @@
 /* bin.c - setup and binning: rejects triangles outside the view, clips the
  * rest against the near and far planes and the guard band (SPEC 4), and
  * appends each triangle to the bin of every 64x64 tile its pixel bounding box
- * touches. Edge functions are not set up here: most triangles cover a few
- * pixels of one tile, so the rasterizer derives them from the three vertices
- * when it meets the triangle, and bins stay 4 bytes a triangle. */
+ * touches; a triangle whose three vertices lie in one tile goes there by
+ * their codes alone (pipeline.h). Edge functions are not set up here: most
+ * triangles cover a few pixels of one tile, so the rasterizer derives them
+ * from the three vertices when it meets the triangle, and bins stay 4 bytes
+ * a triangle. */
 #include <stdlib.h>
 #include <string.h>
 

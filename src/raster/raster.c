@@ -1,5 +1,5 @@
 /* raster.c - tile rasterization: for each triangle binned to a tile (in SPEC
- * order), coverage from setup.c's integer edge functions (top-left fill
+ * order), coverage from setup.h's integer edge functions (top-left fill
  * rule) through the block loop of raster_loop.h, screen-linear depth with
  * test LESS, then the logo mask (a fragment whose logo alpha <= cutoff is
  * discarded before it can write depth). Survivors write depth and their

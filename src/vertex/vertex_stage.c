@@ -1,8 +1,8 @@
 /* vertex_stage.c - the vertex stage of SPEC 5, once per grid vertex (never
  * per triangle): world position and normal, reflected view vector R, fresnel
- * F, clip-space position, outcode and the window position. Knows nothing of
+ * F, clip-space position, outcode and tile code, the window position. Knows nothing of
  * triangles. Branch-free over structure-of-arrays, so it vectorizes across
- * vertices; built portable and for AVX2 + FMA like every kernel (kernels.h). */
+ * vertices; built portable and for AVX2 + FMA like every kernel (pipeline.h). */
 #include <stddef.h>
 #include <string.h>
 
