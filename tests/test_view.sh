@@ -12,12 +12,18 @@ if ! command -v xvfb-run > /dev/null || ! command -v xdotool > /dev/null; then
     [ -n "${DSP_REQUIRE_GL:-}" ] && exit 1
     exit 77
 fi
+# One X server for the whole test: back-to-back `xvfb-run -a` calls can race
+# for the number of a server that is still shutting down (the key test then
+# found no display, in two CI runs here).
+if [ -z "${DSP_UNDER_XVFB:-}" ]; then
+    DSP_UNDER_XVFB=1 exec timeout 300 xvfb-run -a -s "-screen 0 640x480x24" sh "$0" "$@"
+fi
 . "$(dirname "$0")/lib.sh"
 
 OPTS="--size 240x160 --time 1.3 --strength 0.1 --background env"
 : > "$T/cmp"
 for backend in cpu gl; do
-    timeout 120 xvfb-run -a -s "-screen 0 640x480x24" "$BIN" view $OPTS --backend $backend --pause \
+    timeout 120 "$BIN" view $OPTS --backend $backend --pause \
         --screenshot-after 3 -o "$T/view-$backend.png" > "$T/out" 2> "$T/err"
     check '[ $? -eq 0 ] && [ -f "$T/view-$backend.png" ]' "view --backend $backend: $(cat "$T/err")"
     "$BIN" render $OPTS --backend $backend -o "$T/render-$backend.png"
@@ -28,8 +34,6 @@ done
 
 # Keys through xdotool: each changes the state, which the viewer prints.
 cat > "$T/keys.sh" <<KEYS
-n=0   # the server answers before the viewer starts (on a loaded machine it once did not)
-while ! xdotool getdisplaygeometry > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
 "$BIN" view --size 160x120 --pause > "$T/keys.out" 2> "$T/keys.err" &
 pid=\$!
 n=0
@@ -46,7 +50,7 @@ kill \$pid 2> /dev/null
 wait \$pid
 echo "exit \$?" >> "$T/keys.out"
 KEYS
-(cd "$T" && timeout 120 xvfb-run -a -s "-screen 0 640x480x24" sh "$T/keys.sh")
+(cd "$T" && timeout 120 sh "$T/keys.sh")
 out=$(cat "$T/keys.out")
 check 'echo "$out" | grep -q "^strength x1.250"' "Up did not raise the strength: $out"
 check 'echo "$out" | grep -q "^strength x1.56" && echo "$out" | grep -q "^strength x1.250$"' "Up/Down: $out"
