@@ -47,8 +47,8 @@ enum {
 typedef struct dsp__grid {
     int nx, ny, nverts;
     uint32_t ntris;
-    float *pos[3], *nrm[3], *uv[2];
-    float *uvp;                    /* uv again, interleaved: the rasterizer reads a vertex's pair at once */
+    float *pos[3], *nrm[3];
+    float *uv;                     /* u, v interleaved: the rasterizer reads a vertex's pair at once */
     float *h;                      /* height samples h(u, v), before strength and midlevel */
     uint32_t *idx;                 /* 3 per triangle, in SPEC 3 order */
     /* what the displaced positions were computed from */
@@ -62,7 +62,7 @@ typedef struct dsp__grid {
 /* A vertex as the rasterizer reads it: 32 bytes, two a cache line (the
  * grid's neighbours share lines; structure of arrays would touch eight lines
  * per vertex). Its snapped position is dsp__snap() of wx, wy (exact: the
- * scale is a power of two), its texture coordinates are the grid's (uvp),
+ * scale is a power of two), its texture coordinates are the grid's (uv),
  * constant, and its clip-space position is kept only where it needs
  * clipping (dsp__verts.clip). Vertices made by clipping have the same
  * form. */
@@ -90,7 +90,7 @@ typedef struct dsp__verts {
     uint32_t *code;
     dsp__rvert *rv;
     float (*clip)[4];              /* clip-space x, y, z, w, written only where the outcode needs clipping */
-    const float *uvp;              /* the grid's interleaved texture coordinates (set per frame) */
+    const float *uv;               /* the grid's texture coordinates, interleaved (set per frame) */
 } dsp__verts;
 
 /* A triangle made by clipping. */
@@ -253,7 +253,7 @@ static inline void dsp__tri_verts(const dsp__verts *v, const uint32_t *idx, cons
         for (int k = 0; k < 3; k++) { out[k] = &t->v[k]; uv[k] = t->uv[k]; }
     } else {
         const uint32_t *tri = idx + 3 * (size_t)item;
-        for (int k = 0; k < 3; k++) { out[k] = &v->rv[tri[k]]; uv[k] = v->uvp + 2 * (size_t)tri[k]; }
+        for (int k = 0; k < 3; k++) { out[k] = &v->rv[tri[k]]; uv[k] = v->uv + 2 * (size_t)tri[k]; }
     }
 }
 

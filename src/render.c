@@ -131,8 +131,8 @@ static void task_classify(void *p, int task, int worker)
     uint32_t t0 = (uint32_t)task * 4096, t1 = t0 + 4096 < g->ntris ? t0 + 4096 : g->ntris;
     for (uint32_t t = t0; t < t1; t++) {
         const uint32_t *tri = g->idx + 3 * (size_t)t;
-        float u[3] = {g->uv[0][tri[0]], g->uv[0][tri[1]], g->uv[0][tri[2]]};
-        float v[3] = {g->uv[1][tri[0]], g->uv[1][tri[1]], g->uv[1][tri[2]]};
+        float u[3], v[3];
+        for (int k = 0; k < 3; k++) { u[k] = g->uv[2 * (size_t)tri[k]]; v[k] = g->uv[2 * (size_t)tri[k] + 1]; }
         c->r->tri_class[t] = (uint8_t)dsp__mask_classify(&c->r->mask, c->f->cutoff, u, v);
     }
 }
@@ -178,6 +178,14 @@ static const int *split_tasks(dsp_renderer *r, int ntasks)
  * plain order the second core read half its vertices from the first's
  * cache, and the vertex stage on two threads ran no faster than on one.
  * Which worker draws a tile does not change its pixels. */
+static int tile_owner(const dsp_renderer *r, int tile)
+{
+    int owner = 0;
+    for (int j = 1; j < r->njobs; j++)
+        if (r->jobs[j].bins[tile].count > r->jobs[owner].bins[tile].count) owner = j;
+    return owner;
+}
+
 static int order_tiles(dsp_renderer *r, int ntiles)
 {
     if (r->tile_cap < ntiles) {
@@ -186,20 +194,13 @@ static int order_tiles(dsp_renderer *r, int ntiles)
         r->tile_order = o;
         r->tile_cap = ntiles;
     }
-    int *first = r->tile_first, nw = r->njobs;
-    for (int w = 0; w <= nw; w++) first[w] = 0;
-    for (int pass = 0; pass < 2; pass++) {   /* counts, then places */
-        for (int t = 0; t < ntiles; t++) {
-            int owner = 0;
-            for (int j = 1; j < nw; j++)
-                if (r->jobs[j].bins[t].count > r->jobs[owner].bins[t].count) owner = j;
-            if (pass == 0) first[owner + 1]++;
-            else r->tile_order[first[owner]++] = t;
-        }
-        if (pass == 0) for (int w = 0; w < nw; w++) first[w + 1] += first[w];
-        else for (int w = nw; w > 0; w--) first[w] = first[w - 1];   /* undo the placing's increments */
-    }
-    first[0] = 0;
+    /* A counting sort by owner, stable: each worker's tiles in tile order. */
+    int *first = r->tile_first, *next = r->split, nw = r->njobs;   /* split: free scratch here */
+    memset(first, 0, (size_t)(nw + 1) * sizeof *first);
+    for (int t = 0; t < ntiles; t++) first[tile_owner(r, t) + 1]++;
+    for (int w = 0; w < nw; w++) first[w + 1] += first[w];
+    memcpy(next, first, (size_t)nw * sizeof *next);
+    for (int t = 0; t < ntiles; t++) r->tile_order[next[tile_owner(r, t)]++] = t;
     return 1;
 }
 
@@ -287,8 +288,9 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
         g->midlevel = s->midlevel;
         c.rows_per_task = (g->ny + threads * 4 - 1) / (threads * 4);
         int ntasks = (g->ny + c.rows_per_task - 1) / c.rows_per_task;
-        dsp__pool_run_owned(r->pool, task_displace, &c, ntasks, split_tasks(r, ntasks));
-        dsp__pool_run_owned(r->pool, task_normals, &c, ntasks, split_tasks(r, ntasks));
+        const int *rows = split_tasks(r, ntasks);
+        dsp__pool_run_owned(r->pool, task_displace, &c, ntasks, rows);
+        dsp__pool_run_owned(r->pool, task_normals, &c, ntasks, rows);
         g->height = v.height;
     }
     /* Mask classes change with the texture coordinates, logo and cutoff,
@@ -310,7 +312,7 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     /* One contiguous range per thread, as the binning jobs have: the
      * vertices a job's triangles read are then mostly its own thread's. */
     c.verts_per_task = (g->nverts + threads - 1) / threads;
-    r->verts.uvp = g->uvp;
+    r->verts.uv = g->uv;
     int nvtasks = (g->nverts + c.verts_per_task - 1) / c.verts_per_task;
     dsp__pool_run_owned(r->pool, task_vertex, &c, nvtasks, split_tasks(r, nvtasks));
     double t2 = now_ms();

@@ -50,7 +50,7 @@ static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *co
     dsp__verts v;
     memset(&v, 0, sizeof v);
     dsp__verts_reserve(&v, g->nverts);
-    v.uvp = g->uvp;
+    v.uv = g->uv;
     dsp__kernels_select()->vertex_stage(&v, g, f, 0, g->nverts);
     dsp__binjob *jobs = calloc((size_t)njobs, sizeof *jobs);
     int ntiles = f->tiles_x * f->tiles_y;
@@ -89,8 +89,7 @@ static void mesh(dsp__grid *g, int nverts, const float (*p)[3], int ntris, const
         g->pos[k] = malloc(sizeof(float) * nverts);
         g->nrm[k] = calloc((size_t)nverts, sizeof(float));
     }
-    for (int k = 0; k < 2; k++) g->uv[k] = calloc((size_t)nverts, sizeof(float));
-    g->uvp = calloc((size_t)nverts * 2, sizeof(float));
+    g->uv = calloc((size_t)nverts * 2, sizeof(float));
     for (int i = 0; i < nverts; i++) {
         for (int k = 0; k < 3; k++) g->pos[k][i] = p[i][k];
         g->nrm[2][i] = 1;

@@ -146,7 +146,7 @@ static void clip_and_bin(dsp__binjob *job, const dsp__verts *v, const uint32_t *
         buf[0][k][CV_Z] = kept ? c[2] : (2.0f * r->z - 1.0f) * w;
         buf[0][k][CV_W] = kept ? c[3] : w;
         for (int a = 0; a < DSP__RV_ATTR; a++) buf[0][k][CV_ATTR + a] = r->attr[a];
-        for (int a = 0; a < 2; a++) buf[0][k][CV_ATTR + DSP__A_U + a] = v->uvp[2 * (size_t)tri[k] + a];
+        for (int a = 0; a < 2; a++) buf[0][k][CV_ATTR + DSP__A_U + a] = v->uv[2 * (size_t)tri[k] + a];
     }
     for (int plane = 0; plane < 6 && n >= 3; plane++) {
         if (!(planes & (1u << plane))) continue;

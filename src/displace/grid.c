@@ -18,16 +18,15 @@ int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
         ok &= (g->pos[k] = malloc(n * sizeof(float))) != NULL;
         ok &= (g->nrm[k] = malloc(n * sizeof(float))) != NULL;
     }
-    for (int k = 0; k < 2; k++) ok &= (g->uv[k] = malloc(n * sizeof(float))) != NULL;
-    ok &= (g->uvp = malloc(n * 2 * sizeof(float))) != NULL;
+    ok &= (g->uv = malloc(n * 2 * sizeof(float))) != NULL;
     ok &= (g->h = malloc(n * sizeof(float))) != NULL;
     ok &= (g->idx = malloc(ntris * 3 * sizeof(uint32_t))) != NULL;
     if (!ok) { dsp__grid_free(g); return 0; }
     g->nx = nx; g->ny = ny; g->nverts = (int)n; g->ntris = (uint32_t)ntris;
     for (int j = 0; j < ny; j++)
         for (int i = 0; i < nx; i++) {
-            g->uvp[2 * (j * nx + i)] = g->uv[0][j * nx + i] = (float)i / (float)(nx - 1);
-            g->uvp[2 * (j * nx + i) + 1] = g->uv[1][j * nx + i] = (float)j / (float)(ny - 1);
+            g->uv[2 * (j * nx + i)] = (float)i / (float)(nx - 1);
+            g->uv[2 * (j * nx + i) + 1] = (float)j / (float)(ny - 1);
         }
     /* Cell (i, j): (i,j) (i,j+1) (i+1,j) and (i+1,j) (i,j+1) (i+1,j+1). */
     uint32_t *t = g->idx;
@@ -48,8 +47,7 @@ void dsp__grid_free(dsp__grid *g)
 {
     unsigned version = g->uv_version;
     for (int k = 0; k < 3; k++) { free(g->pos[k]); free(g->nrm[k]); }
-    for (int k = 0; k < 2; k++) free(g->uv[k]);
-    free(g->uvp);
+    free(g->uv);
     free(g->h);
     free(g->idx);
     memset(g, 0, sizeof *g);
@@ -78,8 +76,7 @@ dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const
         ok &= (g->pos[k] = malloc(n * sizeof(float))) != NULL;
         ok &= (g->nrm[k] = malloc(n * sizeof(float))) != NULL;
     }
-    for (int k = 0; k < 2; k++) ok &= (g->uv[k] = malloc(n * sizeof(float))) != NULL;
-    ok &= (g->uvp = malloc(n * 2 * sizeof(float))) != NULL;
+    ok &= (g->uv = malloc(n * 2 * sizeof(float))) != NULL;
     ok &= (g->idx = malloc((size_t)d.ntris * 3 * sizeof(uint32_t))) != NULL;
     if (!ok) { dsp__grid_free(g); dsp_mesh_free(&d); return DSP_ERR_NOMEM; }
     for (size_t v = 0; v < n; v++) {
@@ -87,9 +84,8 @@ dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const
             g->pos[k][v] = (d.pos[3 * v + k] - c[k]) * scale;
             g->nrm[k][v] = d.nrm[3 * v + k];
         }
-        g->uvp[2 * v] = g->uv[0][v] = d.uv[2 * v];
-        g->uvp[2 * v + 1] = g->uv[1][v] = d.uv[2 * v + 1];
     }
+    memcpy(g->uv, d.uv, n * 2 * sizeof(float));
     memcpy(g->idx, d.idx, (size_t)d.ntris * 3 * sizeof(uint32_t));
     g->nverts = (int)n;
     g->ntris = d.ntris;
@@ -179,8 +175,8 @@ void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, in
         if (height) {
             dsp__grid_height_row(height, g->nx, g->ny, j, h);
             for (int i = 0; i < g->nx; i++) {
-                g->pos[0][n0 + i] = 2.0f * g->uv[0][n0 + i] - 1.0f;
-                g->pos[1][n0 + i] = a - 2.0f * a * g->uv[1][n0 + i];
+                g->pos[0][n0 + i] = 2.0f * g->uv[2 * (n0 + i)] - 1.0f;
+                g->pos[1][n0 + i] = a - 2.0f * a * g->uv[2 * (n0 + i) + 1];
             }
         }
         for (int i = 0; i < g->nx; i++) pz[i] = k * (h[i] - mid);

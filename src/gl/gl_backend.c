@@ -230,10 +230,7 @@ static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *
                 a[3 * n + k] = m.pos[k][n];
                 a[3 * (size_t)m.nverts + 3 * n + k] = m.nrm[k][n];
             }
-        for (int n = 0; n < m.nverts; n++) {
-            a[6 * (size_t)m.nverts + 2 * n] = m.uv[0][n];
-            a[6 * (size_t)m.nverts + 2 * n + 1] = m.uv[1][n];
-        }
+        memcpy(a + 6 * (size_t)m.nverts, m.uv, sizeof(float) * 2 * (size_t)m.nverts);
         buffer(g->vbo[0], GL_ARRAY_BUFFER, sizeof(float) * 3 * m.nverts, a);
         buffer(g->vbo[1], GL_ARRAY_BUFFER, sizeof(float) * 3 * m.nverts, a + 3 * (size_t)m.nverts);
         buffer(g->vbo[2], GL_ARRAY_BUFFER, sizeof(float) * 2 * m.nverts, a + 6 * (size_t)m.nverts);
