@@ -47,7 +47,7 @@ set(DSP_SOURCES
   src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
   src/output/atomic.c src/output/png_write.c src/output/mesh_write.c
-  src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/bake/bake.c
+  src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/terrain/terrain.c src/bake/bake.c
   src/scene.c src/kernels.c src/render.c)
 
 # The OpenGL backend needs libepoxy (EGL + GL loading); without it a stub refuses.

@@ -114,6 +114,18 @@ static int parse_int(const char *s, int *out, long lo, long hi)
     return 1;
 }
 
+/* Parses "A,B": two ints in [lo, hi]. */
+static int parse_int_pair(const char *s, int out[2], long lo, long hi)
+{
+    const char *comma = strchr(s, ',');
+    char first[32];
+    if (!comma || comma - s >= (ptrdiff_t)sizeof first) return 0;
+    memcpy(first, s, (size_t)(comma - s));
+    first[comma - s] = 0;
+    return parse_int(first, &out[0], lo, hi) && parse_int(comma + 1, &out[1], lo, hi) && first[0] != '+' &&
+           comma[1] != '+';
+}
+
 static dsp_vec3 vec3_of(const float f[3]) { dsp_vec3 v = {f[0], f[1], f[2]}; return v; }
 
 /* Parses "A,B,C" or, with `range`, "A,B,C:D,E,F" into start and end. */
@@ -158,6 +170,7 @@ static const flag_info flags[] = {
     {"--size", M_ALL, 1}, {"--grid", M_ALL | M_K, 1}, {"--strength", M_ALL | M_K, 1},
     {"--midlevel", M_ALL | M_K, 1}, {"--mesh", M_ALL | M_K, 1}, {"--subdiv", M_ALL | M_K, 1},
     {"--height-range", M_ALL | M_K, 1}, {"--max-memory", M_ALL | M_K, 1}, {"--backend", M_ALL, 1}, {"--base", M_K, 1}, {"--max-error", M_K, 1}, {"--max-triangles", M_K, 1},
+    {"--max-vertices", M_K, 1}, {"--tile", M_K, 1}, {"--tiles", M_K, 1},
     {"--material", M_ALL, 1}, {"--fresnel", M_ALL, 1}, {"--cutoff", M_ALL, 1}, {"--eye", M_ALL, 1},
     {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
     {"--far", M_ALL, 1}, {"--time", M_R | M_B | M_V, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
@@ -217,8 +230,18 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             if (!parse_int(val, &s->subdiv, 0, DSP_MAX_SUBDIV)) return bad(cmd, flag, "expected a level 0 .. 8", val);
         } else if (!strcmp(flag, "--max-triangles")) {
             int t;
-            if (!parse_int(val, &t, 1, 2000000000)) return bad(cmd, flag, "expected a count >= 1", val);
+            if (!parse_int(val, &t, 2, 2000000000)) return bad(cmd, flag, "expected a count >= 2", val);
             o->bake.max_triangles = (uint32_t)t;
+        } else if (!strcmp(flag, "--max-vertices")) {
+            int t;
+            if (!parse_int(val, &t, 4, 2000000000)) return bad(cmd, flag, "expected a count >= 4", val);
+            o->bake.max_vertices = (uint32_t)t;
+        } else if (!strcmp(flag, "--tile") || !strcmp(flag, "--tiles")) {
+            int ij[2], tiles = flag[6] == 's';
+            if (!parse_int_pair(val, ij, tiles ? 1 : 0, DSP_MAX_BAKE_GRID_SIDE))
+                return bad(cmd, flag, tiles ? "expected NI,NJ, each 1 .. 16384" : "expected I,J, each >= 0", val);
+            if (tiles) { o->bake.tiles_x = ij[0]; o->bake.tiles_y = ij[1]; }
+            else { o->bake.tile_x = ij[0]; o->bake.tile_y = ij[1]; o->tile_given = 1; }
         } else if (!strcmp(flag, "--backend")) {
             if (!strcmp(val, "cpu")) o->backend = DSP_BACKEND_CPU;
             else if (!strcmp(val, "gl")) o->backend = DSP_BACKEND_GL;
@@ -310,7 +333,7 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
                 if (!(f[0] > 0.0f && f[0] <= 1e6f)) return bad(cmd, flag, "must be > 0", val);
                 o->bake.base = f[0];
             } else if (!strcmp(flag, "--max-error")) {
-                if (!(f[0] > 0.0f && f[0] <= 1.0f)) return bad(cmd, flag, "must be in (0, 1]", val);
+                if (!(f[0] > 0.0f && f[0] < 1.0f)) return bad(cmd, flag, "must be in (0, 1)", val);
                 o->bake.max_error = f[0];
             } else if (!strcmp(flag, "--pulse")) {
                 if (!(f[0] > 0.0f && f[0] <= 1000.0f)) return bad(cmd, flag, "must be in (0, 1000] beats per minute", val);
@@ -329,6 +352,14 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
         return EXIT_USAGE;
     }
     if (mode == CLI_RENDER && !o->time_given) s->time = (float)a->start;
+    if (o->tile_given != (o->bake.tiles_x > 0)) {
+        fprintf(stderr, "displace %s: --tile I,J and --tiles NI,NJ go together\n", cmd);
+        return EXIT_USAGE;
+    }
+    if (o->mesh_path && (o->bake.tiles_x || o->bake.max_vertices)) {
+        fprintf(stderr, "displace %s: %s is for grid bakes, not --mesh\n", cmd, o->bake.tiles_x ? "--tile" : "--max-vertices");
+        return EXIT_USAGE;
+    }
     if (o->mesh_path && o->bake.base > 0) {
         fprintf(stderr, "displace %s: --base closes a grid bake; a mesh is already a closed or open surface\n", cmd);
         return EXIT_USAGE;

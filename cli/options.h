@@ -34,7 +34,8 @@ typedef struct cli_options {
     dsp_mesh mesh;
     int has_height_range;
     float height_range[2];   /* --height-range LO,HI */
-    dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles */
+    dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles, --max-vertices, --tile(s) */
+    int tile_given;
     int threads;             /* 0 = all online CPUs */
     dsp_backend backend;     /* --backend cpu|gl */
     int frames;              /* bench: frames per case, 0 = default */

@@ -197,14 +197,21 @@ dsp_result dsp_scene_check(const dsp_scene *scene, char *err, size_t err_size);
 /* ---- baking the displaced grid to a mesh file ------------------------------ */
 
 #define DSP_MAX_BAKE_GRID_SIDE 16384
-/* Simplification keeps the whole grid in memory: its limit. */
-#define DSP_MAX_SIMPLIFY_GRID_SIDE 4096
 
 typedef struct dsp_bake_desc {
     float base;              /* > 0: a solid: walls and a flat bottom this far below the lowest point */
-    float max_error;         /* > 0: simplify to this vertical error, as a fraction of the [0, 1]
-                                height scale (before strength), like hmm */
-    uint32_t max_triangles;  /* > 0: simplify to at most this many triangles (the top surface) */
+    /* Simplification (any of the three): a height-field triangulation of
+     * the grid, by greedy insertion then decimation, vertices on grid points. */
+    float max_error;         /* > 0: at most this vertical error at every grid vertex, as a
+                                fraction of the [0, 1] height scale (before strength), like hmm */
+    uint32_t max_triangles;  /* > 0: at most this many triangles (the top surface) */
+    uint32_t max_vertices;   /* > 0: at most this many vertices (the top surface) */
+    /* tiles_x > 0: bake only tile (tile_x, tile_y) of a tiles_x x tiles_y
+     * split of the grid (0-based, tiles share their border rows and
+     * columns); positions and uv stay those of the whole grid, and with
+     * max_error the borders are simplified on their own, so tiles baked
+     * apart join without cracks. Simplified tiles need max_error only. */
+    int tile_x, tile_y, tiles_x, tiles_y;
     void (*progress)(void *user, double fraction);   /* optional */
     void *user;
 } dsp_bake_desc;

@@ -1,22 +1,28 @@
-/* bake.c - dsp_bake_grid(): the displaced grid of SPEC 3 as mesh files.
+/* bake.c - dsp_bake_grid(): the displaced grid of SPEC 3 (or one tile of
+ * it) as mesh files, and dsp_mesh_simplify() of general meshes.
  *
  *   grid source    vertices and triangles made on demand from a small cache
  *                  of displaced rows, so a 16384^2 grid streams in O(width)
  *                  memory;
+ *   lean source    the height-field triangulation of terrain/ over the
+ *                  grid's heights: vertices on grid points, normals of the
+ *                  simplified surface; its vertical error is measured again
+ *                  in double against every grid vertex and reported;
  *   solid source   wraps a top surface with walls down to a flat bottom and
- *                  a bottom fan: a watertight 2-manifold, outward winding;
- *   simplify       meshoptimizer with locked borders; the vertical error is
- *                  then measured against the dense grid (each grid vertex
- *                  against the simplified triangle over it), and the target
- *                  tightened until the measured error meets the bound. */
+ *                  a bottom fan: a watertight 2-manifold, outward winding.
+ *
+ * General meshes are simplified by meshoptimizer (not a height field). */
 #include <float.h>
 #include <meshoptimizer.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/limits.h"
 #include "output/mesh_write.h"
 #include "pipeline.h"
 #include "scene.h"
+#include "terrain/terrain.h"
 
 /* ---- the grid as a source ---- */
 
@@ -24,7 +30,8 @@ enum { ZROWS = 8 };
 
 typedef struct grid_src {
     const dsp_image *height;
-    int nx, ny;
+    int nx, ny;                /* the whole grid */
+    int i0, j0, w, h;          /* the tile baked: w x h vertices from (i0, j0) */
     float aspect, strength, mid;
     float *z[ZROWS];           /* displaced z of cached rows */
     int zrow[ZROWS];
@@ -53,7 +60,8 @@ static const float *grid_z(grid_src *g, int j)
 static void grid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
 {
     grid_src *g = ctx;
-    uint32_t kk = (uint32_t)k, i = kk % (uint32_t)g->nx, j = kk / (uint32_t)g->nx;   /* < 2^32 vertices */
+    uint32_t kk = (uint32_t)k, i = (uint32_t)g->i0 + kk % (uint32_t)g->w;   /* < 2^32 vertices */
+    uint32_t j = (uint32_t)g->j0 + kk / (uint32_t)g->w;
     float u = (float)i / (float)(g->nx - 1), v = (float)j / (float)(g->ny - 1);
     pos[0] = 2.0f * u - 1.0f;
     pos[1] = g->aspect - 2.0f * g->aspect * v;
@@ -74,10 +82,16 @@ static void grid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float
 static void grid_triangle(void *ctx, uint64_t t, uint32_t idx[3])
 {
     const grid_src *g = ctx;
-    uint64_t cell = t / 2, cols = (uint64_t)g->nx - 1;
-    uint32_t a = (uint32_t)((cell / cols) * (uint64_t)g->nx + cell % cols), b = a + (uint32_t)g->nx;
+    uint64_t cell = t / 2, cols = (uint64_t)g->w - 1;
+    uint32_t a = (uint32_t)((cell / cols) * (uint64_t)g->w + cell % cols), b = a + (uint32_t)g->w;
     if (t % 2 == 0) { idx[0] = a; idx[1] = b; idx[2] = a + 1; }
     else { idx[0] = a + 1; idx[1] = b; idx[2] = b + 1; }
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
 }
 
 /* ---- a top surface closed into a solid ---- */
@@ -87,6 +101,7 @@ typedef struct solid_src {
     const uint32_t *ring;      /* border vertices of top, clockwise seen from +z */
     uint64_t nring;
     float zbot;
+    float centre[2], centre_uv[2];   /* of the bottom fan: the middle of the (tile's) rectangle */
 } solid_src;
 
 static void solid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
@@ -97,8 +112,9 @@ static void solid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], floa
     if (k < s->nring) {
         s->top->vertex(s->top->ctx, s->ring[k], pos, NULL, uv);
     } else {                   /* the centre of the bottom */
-        pos[0] = pos[1] = 0.0f;
-        if (uv) uv[0] = uv[1] = 0.5f;
+        pos[0] = s->centre[0];
+        pos[1] = s->centre[1];
+        if (uv) { uv[0] = s->centre_uv[0]; uv[1] = s->centre_uv[1]; }
     }
     pos[2] = s->zbot;
     if (nrm) { nrm[0] = nrm[1] = 0.0f; nrm[2] = -1.0f; }
@@ -119,7 +135,7 @@ static void solid_triangle(void *ctx, uint64_t t, uint32_t idx[3])
 
 /* The border of an nx x ny grid, clockwise seen from +z (y up): top row to
  * the right, right column down, bottom row to the left, left column up. */
-static uint32_t *grid_ring(int nx, int ny, const uint32_t *remap, uint64_t *count)
+static uint32_t *grid_ring(int nx, int ny, uint64_t *count)
 {
     uint64_t n = 2ull * (uint64_t)nx + 2ull * (uint64_t)ny - 4, k = 0;
     uint32_t *ring = malloc(sizeof *ring * n);
@@ -128,79 +144,135 @@ static uint32_t *grid_ring(int nx, int ny, const uint32_t *remap, uint64_t *coun
     for (int j = 1; j < ny; j++) ring[k++] = (uint32_t)(j * nx + nx - 1);
     for (int i = nx - 2; i >= 0; i--) ring[k++] = (uint32_t)((ny - 1) * nx + i);
     for (int j = ny - 2; j >= 1; j--) ring[k++] = (uint32_t)(j * nx);
-    if (remap)
-        for (uint64_t r = 0; r < n; r++) ring[r] = remap[ring[r]];
     *count = n;
     return ring;
 }
 
-/* ---- simplification ---- */
-
-/* Max |h_simplified - h_dense| over the grid vertices, in height units:
- * every simplified triangle is walked over the grid lattice it covers (its
- * vertices are grid vertices, so (i, j) are its plane coordinates). */
-static double vertical_error(const float *z, int nx, int ny, const uint32_t *idx, size_t nidx, float strength,
-                             uint64_t *uncovered)
+/* The same walk over the border vertices of a lean mesh: every vertex on a
+ * side of the w x h rectangle, ordered by its distance along the walk. */
+static uint32_t *lean_ring(const dsp__terrain *t, int w, int h, uint64_t *count)
 {
-    double worst = 0.0;
-    uint8_t *seen = calloc((size_t)nx * ny, 1);
-    for (size_t t = 0; t < nidx; t += 3) {
-        double x[3], y[3], zz[3];
-        for (int k = 0; k < 3; k++) {
-            x[k] = (double)(idx[t + k] % (uint32_t)nx);
-            y[k] = (double)(idx[t + k] / (uint32_t)nx);
-            zz[k] = z[idx[t + k]];
-        }
-        double area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-        if (area == 0) continue;
-        int i0 = (int)fmin(x[0], fmin(x[1], x[2])), i1 = (int)fmax(x[0], fmax(x[1], x[2]));
-        int j0 = (int)fmin(y[0], fmin(y[1], y[2])), j1 = (int)fmax(y[0], fmax(y[1], y[2]));
-        for (int j = j0; j <= j1; j++)
-            for (int i = i0; i <= i1; i++) {
-                double w1 = ((x[0] - x[2]) * (j - y[2]) - (y[0] - y[2]) * (i - x[2])) / area;
-                double w2 = ((x[1] - x[0]) * (j - y[0]) - (y[1] - y[0]) * (i - x[0])) / area;
-                double w0 = 1 - w1 - w2;
-                if (w0 < -1e-9 || w1 < -1e-9 || w2 < -1e-9) continue;
-                /* w1 goes with vertex 1 through the edge 2 -> 0, w2 with vertex 2 */
-                double zi = w0 * zz[0] + w1 * zz[1] + w2 * zz[2];
-                double e = fabs(zi - z[(size_t)j * nx + i]);
-                if (e > worst) worst = e;
-                if (seen) seen[(size_t)j * nx + i] = 1;
-            }
+    uint64_t *key = malloc(sizeof *key * (t->nverts ? t->nverts : 1)), n = 0;
+    uint32_t *ring = malloc(sizeof *ring * (t->nverts ? t->nverts : 1));
+    if (!key || !ring) { free(key); free(ring); return NULL; }
+    uint64_t W = (uint64_t)w - 1, H = (uint64_t)h - 1;
+    for (uint32_t k = 0; k < t->nverts; k++) {
+        uint64_t x = t->xy[2 * k], y = t->xy[2 * k + 1], d;
+        if (y == 0) d = x;
+        else if (x == W) d = W + y;
+        else if (y == H) d = W + H + (W - x);
+        else if (x == 0) d = 2 * W + H + (H - y);
+        else continue;
+        key[n++] = d << 32 | k;
     }
-    *uncovered = 0;
-    for (size_t k = 0; seen && k < (size_t)nx * ny; k++) *uncovered += !seen[k];
-    free(seen);
-    return strength != 0.0f ? worst / fabs((double)strength) : 0.0;
+    qsort(key, n, sizeof *key, cmp_u64);
+    for (uint64_t r = 0; r < n; r++) ring[r] = (uint32_t)key[r];
+    free(key);
+    *count = n;
+    return ring;
 }
 
-typedef struct compact_src {     /* the simplified top: a subset of grid vertices */
-    grid_src *grid;
-    const uint32_t *old_id;      /* compact -> grid vertex */
-    const uint32_t *idx;
-    uint64_t nverts, ntris;
-} compact_src;
+/* ---- the lean surface ---- */
 
-static void compact_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
+typedef struct lean_src {
+    const grid_src *g;
+    const dsp__terrain *t;
+    const float *h;            /* the tile's heights: point (x, y) at h[y * stride + x] */
+    size_t stride;
+    float *nrm;                /* 3 a vertex */
+} lean_src;
+
+static void lean_position(const lean_src *l, uint32_t k, float pos[3], float uv[2])
 {
-    compact_src *c = ctx;
-    grid_vertex(c->grid, c->old_id[k], pos, nrm, uv);
+    const grid_src *g = l->g;
+    uint32_t x = l->t->xy[2 * k], y = l->t->xy[2 * k + 1];
+    float u = (float)(g->i0 + (int)x) / (float)(g->nx - 1), v = (float)(g->j0 + (int)y) / (float)(g->ny - 1);
+    pos[0] = 2.0f * u - 1.0f;
+    pos[1] = g->aspect - 2.0f * g->aspect * v;
+    pos[2] = g->strength * (l->h[(size_t)y * l->stride + x] - g->mid);
+    if (uv) { uv[0] = u; uv[1] = v; }
 }
 
-static void compact_triangle(void *ctx, uint64_t t, uint32_t idx[3])
+static void lean_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
 {
-    const compact_src *c = ctx;
-    memcpy(idx, c->idx + 3 * t, sizeof(uint32_t) * 3);
+    const lean_src *l = ctx;
+    lean_position(l, (uint32_t)k, pos, uv);
+    if (nrm) memcpy(nrm, l->nrm + 3 * k, sizeof(float) * 3);
+}
+
+static void lean_triangle(void *ctx, uint64_t t, uint32_t idx[3])
+{
+    const lean_src *l = ctx;
+    memcpy(idx, l->t->idx + 3 * t, sizeof(uint32_t) * 3);
+}
+
+/* Normals of the simplified surface: area-weighted sums of its faces. On
+ * the borders of a tile, the normal of SPEC 3 instead (central differences
+ * over the whole grid, from the margin of the heights), which both tiles
+ * of a border compute alike. */
+static void lean_normals(lean_src *l, int tiled)
+{
+    const dsp__terrain *t = l->t;
+    const grid_src *g = l->g;
+    memset(l->nrm, 0, sizeof(float) * 3 * t->nverts);
+    for (uint32_t f = 0; f < t->ntris; f++) {
+        float p[3][3];
+        for (int c = 0; c < 3; c++) lean_position(l, t->idx[3 * f + c], p[c], NULL);
+        float e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+        float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+        float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        for (int c = 0; c < 3; c++)
+            for (int a = 0; a < 3; a++) l->nrm[3 * t->idx[3 * f + c] + a] += n[a];
+    }
+    for (uint32_t k = 0; k < t->nverts; k++) {
+        float *n = l->nrm + 3 * k;
+        int x = (int)t->xy[2 * k], y = (int)t->xy[2 * k + 1];
+        if (tiled && (x == 0 || y == 0 || x == g->w - 1 || y == g->h - 1)) {
+            /* T = P(i+1, j) - P(i-1, j), B = P(i, j-1) - P(i, j+1), clamped to the grid */
+            int i = g->i0 + x, j = g->j0 + y;
+            int il = i > 0, ir = i < g->nx - 1, ju = j > 0, jd = j < g->ny - 1;
+            const float *hp = l->h + (ptrdiff_t)y * (ptrdiff_t)l->stride + x;
+            float tx = 2.0f * (float)(il + ir) / (float)(g->nx - 1);
+            float tz = g->strength * (hp[ir] - hp[-il]);
+            float by = 2.0f * g->aspect * (float)(ju + jd) / (float)(g->ny - 1);
+            float bz = g->strength * (hp[-(ptrdiff_t)ju * (ptrdiff_t)l->stride] - hp[(ptrdiff_t)jd * (ptrdiff_t)l->stride]);
+            n[0] = -tz * by; n[1] = -tx * bz; n[2] = tx * by;
+        }
+        float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (len > 0) { n[0] /= len; n[1] /= len; n[2] /= len; }
+        else { n[0] = n[1] = 0.0f; n[2] = 1.0f; }
+    }
+}
+
+/* The tile's heights h(u, v) before strength, with a margin of one point
+ * on every side (clamped at the grid's border) for the normals. */
+static float *tile_heights(const grid_src *g, size_t *stride)
+{
+    size_t s = (size_t)g->w + 2, rows = (size_t)g->h + 2;
+    float *h = dsp__fits_memory(sizeof(float) * (s * rows + (size_t)g->nx)) ? malloc(sizeof(float) * s * rows) : NULL;
+    float *row = h ? malloc(sizeof(float) * (size_t)g->nx) : NULL;
+    if (!row) { free(h); return NULL; }
+    for (size_t r = 0; r < rows; r++) {
+        int j = g->j0 + (int)r - 1;
+        dsp__grid_height_row(g->height, g->nx, g->ny, j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j, row);
+        for (size_t c = 0; c < s; c++) {
+            int i = g->i0 + (int)c - 1;
+            h[r * s + c] = row[i < 0 ? 0 : i >= g->nx ? g->nx - 1 : i];
+        }
+    }
+    free(row);
+    *stride = s;
+    return h;
 }
 
 /* ---- the front end ---- */
 
-typedef struct progress_map { void (*fn)(void *, double); void *user; double from; } progress_map;
+typedef struct progress_map { void (*fn)(void *, double); void *user; double from, to; } progress_map;
 
 static void mapped_progress(void *user, double f)
 {
     const progress_map *m = user;
-    m->fn(m->user, m->from + (1.0 - m->from) * f);
+    m->fn(m->user, m->from + (m->to - m->from) * f);
 }
 
 static dsp_result check(const dsp_scene *s, const dsp__resolved *v, const dsp_bake_desc *d, char *err, size_t n)
@@ -212,12 +284,21 @@ static dsp_result check(const dsp_scene *s, const dsp__resolved *v, const dsp_ba
     if (!isfinite(v->strength) || fabsf(v->strength) > 1e4f || !isfinite(s->midlevel) || fabsf(s->midlevel) > 1e4f)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "strength, midlevel: must be finite, |x| <= 10000");
     if (!(d->base >= 0.0f && d->base <= 1e6f)) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "base: must be >= 0");
-    if (!(d->max_error >= 0.0f && d->max_error <= 1.0f))
-        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "max-error: must be in [0, 1]");
-    if ((d->max_error > 0 || d->max_triangles) &&
-        (v->grid_x > DSP_MAX_SIMPLIFY_GRID_SIDE || v->grid_y > DSP_MAX_SIMPLIFY_GRID_SIDE))
-        return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "simplification holds the grid in memory: grids up to %dx%d",
-                         DSP_MAX_SIMPLIFY_GRID_SIDE, DSP_MAX_SIMPLIFY_GRID_SIDE);
+    if (!(d->max_error >= 0.0f && d->max_error < 1.0f))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "max-error: must be in (0, 1)");
+    if (d->max_triangles == 1 || (d->max_vertices && d->max_vertices < 4))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "max-triangles, max-vertices: at least 2 triangles, 4 vertices");
+    if (d->tiles_x || d->tiles_y || d->tile_x || d->tile_y) {
+        if (d->tiles_x < 1 || d->tiles_y < 1 || d->tiles_x > v->grid_x - 1 || d->tiles_y > v->grid_y - 1)
+            return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "tiles: %dx%d tiles of a %dx%d grid: each from 1 to the cells",
+                             d->tiles_x, d->tiles_y, v->grid_x, v->grid_y);
+        if (d->tile_x < 0 || d->tile_y < 0 || d->tile_x >= d->tiles_x || d->tile_y >= d->tiles_y)
+            return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "tile: %d,%d is outside 0,0 .. %d,%d", d->tile_x, d->tile_y,
+                             d->tiles_x - 1, d->tiles_y - 1);
+        if (d->max_triangles || d->max_vertices)
+            return dsp__fail(err, n, DSP_ERR_INVALID_ARG,
+                             "tile: simplified tiles take --max-error only (a budget would differ per tile)");
+    }
     return DSP_OK;
 }
 
@@ -233,93 +314,81 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     if (!dsp__mesh_format(path))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
 
-    grid_src g = {v.height, v.grid_x, v.grid_y, (float)v.logo->height / (float)v.logo->width, v.strength,
-                  s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
+    grid_src g = {v.height, v.grid_x, v.grid_y, 0, 0, v.grid_x, v.grid_y,
+                  (float)v.logo->height / (float)v.logo->width, v.strength, s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
+    int tiled = d.tiles_x > 0;
+    if (tiled) {               /* tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI */
+        int64_t cx = g.nx - 1, cy = g.ny - 1;
+        g.i0 = (int)(d.tile_x * cx / d.tiles_x);
+        g.w = (int)((d.tile_x + 1) * cx / d.tiles_x) - g.i0 + 1;
+        g.j0 = (int)(d.tile_y * cy / d.tiles_y);
+        g.h = (int)((d.tile_y + 1) * cy / d.tiles_y) - g.j0 + 1;
+    }
     int ok = (g.nrm = malloc(sizeof(float) * 3 * (size_t)g.nx)) != NULL;
     for (int k = 0; k < ZROWS; k++) { g.zrow[k] = -1; ok &= (g.z[k] = malloc(sizeof(float) * (size_t)g.nx)) != NULL; }
-    uint64_t nv = (uint64_t)g.nx * (uint64_t)g.ny, nt = 2ull * (uint64_t)(g.nx - 1) * (uint64_t)(g.ny - 1);
-    dsp__mesh_src grid = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL}, top = grid;
-    float *zall = NULL, *xyz = NULL;
-    uint32_t *idx = NULL, *simple = NULL, *remap = NULL, *old_id = NULL, *ring = NULL;
-    compact_src cs = {&g, NULL, NULL, 0, 0};
+    uint64_t nv = (uint64_t)g.w * (uint64_t)g.h, nt = 2ull * (uint64_t)(g.w - 1) * (uint64_t)(g.h - 1);
+    dsp__mesh_src top = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL};
+    float *hts = NULL;
+    size_t hstride = 0;
+    uint32_t *ring = NULL;
+    dsp__terrain lean = {0};
+    lean_src ls = {&g, &lean, NULL, 0, NULL};
     float zmin = FLT_MAX;
+    int simplify = d.max_error > 0 || d.max_triangles || d.max_vertices;
     if (!ok) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
 
-    if (d.max_error > 0 || d.max_triangles) {
-        /* The whole grid in memory: positions for meshoptimizer, z for the error. */
-        zall = malloc(sizeof(float) * nv);
-        xyz = malloc(sizeof(float) * 3 * nv);
-        idx = malloc(sizeof(uint32_t) * 3 * nt);
-        simple = malloc(sizeof(uint32_t) * 3 * nt);
-        if (!zall || !xyz || !idx || !simple) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
-        for (uint64_t k = 0; k < nv; k++) {
-            grid_vertex(&g, k, xyz + 3 * k, NULL, NULL);
-            zall[k] = xyz[3 * k + 2];
-            zmin = fminf(zmin, zall[k]);
+    if (simplify) {
+        hts = tile_heights(&g, &hstride);
+        if (!hts) {
+            r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: the %dx%d heights do not fit in memory (or --max-memory)", g.w, g.h);
+            goto done;
         }
-        for (uint64_t t = 0; t < nt; t++) grid_triangle(&g, t, idx + 3 * t);
-        if (d.progress) d.progress(d.user, 0.2);
-        float scale = meshopt_simplifyScale(xyz, nv, 12);
-        double bound = d.max_error > 0 ? (double)d.max_error : INFINITY;
-        size_t target = d.max_triangles ? 3 * (size_t)(d.max_triangles < nt ? d.max_triangles : nt) : 0;
-        /* meshoptimizer's error is a distance relative to the mesh's extent:
-         * start from the vertical bound in world units and tighten until the
-         * measured vertical error is within it. */
-        float target_error = d.max_error > 0 ? (float)(d.max_error * fabs((double)v.strength) / (double)scale) : FLT_MAX;
-        size_t count = 0;
-        for (int attempt = 0; attempt < 24; attempt++) {
-            count = meshopt_simplify(simple, idx, 3 * nt, xyz, nv, 12, target, target_error,
-                                     meshopt_SimplifyLockBorder, NULL);
-            uint64_t uncovered;
-            st.max_error = vertical_error(zall, g.nx, g.ny, simple, count, v.strength, &uncovered);
-            if ((st.max_error <= bound && uncovered == 0) || count == 3 * nt) break;
-            if (attempt == 23) { memcpy(simple, idx, sizeof(uint32_t) * 3 * nt); count = 3 * nt; st.max_error = 0; }
-            target_error *= 0.5f;
-            if (target_error > 1e30f) target_error = 1.0f;
+        progress_map pm = {d.progress, d.user, 0.0, 0.8};
+        dsp__terrain_desc td = {hts + hstride + 1, g.w, g.h, hstride, d.max_error, d.max_triangles, d.max_vertices,
+                                tiled, d.progress ? mapped_progress : NULL, &pm};
+        if ((r = dsp__terrain_build(&td, &lean, err, n)) != DSP_OK) goto done;
+        uint64_t uncovered = 0;
+        st.max_error = dsp__terrain_error(td.h, g.w, g.h, hstride, lean.xy, lean.idx, lean.ntris, &uncovered);
+        if (uncovered) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: %llu grid points left uncovered (out of memory?)",
+                                       (unsigned long long)uncovered); goto done; }
+        ls.h = td.h;
+        ls.stride = hstride;
+        if (!(ls.nrm = malloc(sizeof(float) * 3 * (lean.nverts ? lean.nverts : 1)))) {
+            r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory");
+            goto done;
         }
-        if (d.progress) d.progress(d.user, 0.6);
-        /* Keep only the vertices in use, in grid order. */
-        remap = malloc(sizeof(uint32_t) * nv);
-        old_id = malloc(sizeof(uint32_t) * nv);
-        if (!remap || !old_id) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
-        memset(remap, 0xff, sizeof(uint32_t) * nv);
-        for (size_t k = 0; k < count; k++) remap[simple[k]] = 0;
-        uint32_t used = 0;
-        for (uint64_t k = 0; k < nv; k++)
-            if (remap[k] == 0) { old_id[used] = (uint32_t)k; remap[k] = used++; }
-        for (size_t k = 0; k < count; k++) simple[k] = remap[simple[k]];
-        cs.old_id = old_id;
-        cs.idx = simple;
-        cs.nverts = used;
-        cs.ntris = count / 3;
-        top = (dsp__mesh_src){cs.nverts, cs.ntris, 1, &cs, compact_vertex, compact_triangle, NULL, NULL};
+        lean_normals(&ls, tiled);
+        top = (dsp__mesh_src){lean.nverts, lean.ntris, 1, &ls, lean_vertex, lean_triangle, NULL, NULL};
         st.simplified = 1;
     }
     solid_src solid;
     dsp__mesh_src out = top;
     if (d.base > 0) {
-        if (zmin == FLT_MAX)       /* not yet known: one pass over the rows */
-            for (int j = 0; j < g.ny; j++) {
-                const float *z = grid_z(&g, j);
-                for (int i = 0; i < g.nx; i++) zmin = fminf(zmin, z[i]);
-            }
+        /* one pass over the rows of the whole grid, so tiles agree on it */
+        for (int j = 0; j < g.ny; j++) {
+            const float *z = grid_z(&g, j);
+            for (int i = 0; i < g.nx; i++) zmin = fminf(zmin, z[i]);
+        }
         uint64_t nring;
-        ring = grid_ring(g.nx, g.ny, st.simplified ? remap : NULL, &nring);
+        ring = simplify ? lean_ring(&lean, g.w, g.h, &nring) : grid_ring(g.w, g.h, &nring);
         if (!ring) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
-        solid = (solid_src){&top, ring, nring, zmin - d.base};
+        float cu = ((float)g.i0 + 0.5f * (float)(g.w - 1)) / (float)(g.nx - 1);
+        float cv = ((float)g.j0 + 0.5f * (float)(g.h - 1)) / (float)(g.ny - 1);
+        solid = (solid_src){&top, ring, nring, zmin - d.base, {2.0f * cu - 1.0f, g.aspect - 2.0f * g.aspect * cv}, {cu, cv}};
         out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle,
                               NULL, NULL};
     }
-    /* The write is all of the progress, or its last 40% after simplifying. */
-    progress_map pm = {d.progress, d.user, st.simplified ? 0.6 : 0.0};
-    if (d.progress) { out.progress = mapped_progress; out.user = &pm; }
+    /* The write is all of the progress, or its last 20% after simplifying. */
+    progress_map pw = {d.progress, d.user, st.simplified ? 0.8 : 0.0, 1.0};
+    if (d.progress) { out.progress = mapped_progress; out.user = &pw; }
     r = dsp__write_mesh_src(path, &out, err, n);
     st.vertices = out.nverts;
     st.triangles = out.ntris;
     if (d.progress && r == DSP_OK) d.progress(d.user, 1.0);
 done:
     for (int k = 0; k < ZROWS; k++) free(g.z[k]);
-    free(g.nrm); free(zall); free(xyz); free(idx); free(simple); free(remap); free(old_id); free(ring);
+    free(g.nrm); free(hts); free(ring); free(ls.nrm);
+    dsp__terrain_free(&lean);
     if (stats) *stats = st;
     return r;
 }

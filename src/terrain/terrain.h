@@ -1,0 +1,66 @@
+/* terrain.h - height-field triangulation: a lean triangle mesh over a grid
+ * of heights whose vertical error is bounded at every grid vertex.
+ *
+ * What it does: greedy insertion into a Delaunay triangulation (Garland and
+ * Heckbert 1995: every triangle keeps its worst grid point as a candidate, a
+ * heap picks the worst triangle, its candidate is inserted, and only the
+ * triangles the insertion changed are scanned again), then decimation: every
+ * vertex whose removal keeps the bound is removed, its hole retriangulated
+ * by the triangulation of least maximum error (a data-dependent
+ * triangulation, no longer Delaunay). With a triangle or vertex budget the
+ * two alternate: insert up to the budget, remove at the error reached, insert
+ * again, so the same budget ends at a lower error.
+ *
+ * What it does not do: read images or write files (bake/bake.c does), or
+ * place vertices off the grid: every vertex is a grid point and keeps its
+ * height, so the error is zero at the vertices.
+ *
+ * Error: max |plane - height| over the grid points each triangle covers
+ * (closed triangles), in the units of the heights given. */
+#ifndef DSP_TERRAIN_H
+#define DSP_TERRAIN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/error.h"
+
+/* Sides up to 2^14 + 1 points: the in-circle determinant of integer points
+ * then stays below 2^61 (differences < 2^14, squared sums < 2^29, each
+ * product of three < 2^58, three of them summed) and fits int64. */
+#define DSP__TERRAIN_MAX_SIDE 16385
+
+typedef struct dsp__terrain_desc {
+    const float *h;          /* heights, row-major: point (x, y) at h[y * stride + x] */
+    int nx, ny;              /* points per row and column, at least 2 */
+    size_t stride;
+    double max_error;        /* > 0: stop once every point is within it */
+    uint64_t max_triangles;  /* > 0: at most this many triangles */
+    uint64_t max_vertices;   /* > 0: at most this many vertices */
+    /* Tiles: the four borders are simplified first as polylines of their
+     * own, to max_error, and kept: two tiles that share a border share its
+     * vertices exactly. Needs max_error. */
+    int lock_border;
+    void (*progress)(void *user, double fraction);   /* optional */
+    void *user;
+} dsp__terrain_desc;
+
+typedef struct dsp__terrain {
+    uint32_t nverts, ntris;
+    uint32_t *xy;            /* vertex k at grid point (xy[2k], xy[2k + 1]) */
+    uint32_t *idx;           /* 3 a triangle, clockwise in (x right, y down): counter-clockwise
+                                seen from +z once y points up, as in SPEC 3 */
+    double max_error;        /* the worst error left, the triangulator's own figure (0 when
+                                every point is within max_error) */
+} dsp__terrain;
+
+dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, char *err, size_t n);
+void dsp__terrain_free(dsp__terrain *t);
+
+/* Max |h_mesh - h| over every grid point, in double, by walking each
+ * triangle over the points it covers; *uncovered counts points no triangle
+ * covers (0 for a valid result). */
+double dsp__terrain_error(const float *h, int nx, int ny, size_t stride, const uint32_t *xy, const uint32_t *idx,
+                          uint64_t ntris, uint64_t *uncovered);
+
+#endif
