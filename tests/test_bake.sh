@@ -42,8 +42,12 @@ check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "missing mesh: $(cat "$T
 printf 'not a mesh at all' > "$T/junk.obj"
 "$BIN" bake --mesh "$T/junk.obj" -o "$T/x.ply" 2> "$T/err"
 check '[ $? -eq 1 ] && [ ! -e "$T/x.ply" ]' "junk mesh: $(cat "$T/err")"
-for args in "--grid 1x1" "--grid 20000x2" "--subdiv 9" "--max-error 0" "--max-error 2" "--base -1" \
-            "--max-triangles 0" "--height-range 1,0" "-o $T/x.txt" "--mesh $T/tri.obj --base 1"; do
+for args in "--grid 1x1" "--grid 20000x2" "--subdiv 9" "--max-error 0" "--max-error 2" "--max-error 1" \
+            "--max-error -0.1" "--max-error nan" "--max-triangles 1" "--max-vertices 3" "--base -1" \
+            "--max-triangles 0" "--height-range 1,0" "-o $T/x.txt" "--mesh $T/tri.obj --base 1" \
+            "--tile 0,0" "--tiles 2,2" "--tile 2,0 --tiles 2,2" "--tile 0,-1 --tiles 2,2" "--tile 0,0 --tiles 0,2" \
+            "--tile 0,0 --tiles 300,2 --grid 100x100" "--tile 0,0 --tiles 2,2 --max-triangles 100" \
+            "--tile 0,0 --tiles 2,2 --max-error 0.01 --max-vertices 100" "--mesh $T/tri.obj --tile 0,0 --tiles 2,2"; do
     rm -f "$T/x.ply"
     case $args in
         -o*) "$BIN" bake $args > /dev/null 2> "$T/err" ;;
@@ -53,8 +57,11 @@ for args in "--grid 1x1" "--grid 20000x2" "--subdiv 9" "--max-error 0" "--max-er
     check '[ "$rc" -eq 2 ] && [ "$(wc -l < "$T/err")" -eq 1 ] && [ ! -e "$T/x.ply" ]' "bake $args -> $rc: $(cat "$T/err")"
 done
 rm -f "$T/x.ply"
-"$BIN" bake --grid 5000x5000 --max-error 0.01 -o "$T/x.ply" 2> "$T/err"
-check '[ $? -eq 1 ] && [ ! -e "$T/x.ply" ]' "simplifying a 5000^2 grid: $(cat "$T/err")"
+"$BIN" bake --grid 8192x8192 --max-error 0.01 --max-memory 64 -o "$T/x.ply" 2> "$T/err"
+check '[ $? -eq 1 ] && grep -q "memory" "$T/err" && [ "$(wc -l < "$T/err")" -eq 1 ] && [ ! -e "$T/x.ply" ]' \
+    "simplifying an 8192^2 grid in 64 MB: $(cat "$T/err")"
+out=$("$BIN" bake -q --grid 300x200 --max-error 0.002 --tile 1,0 --tiles 3,2 --base 0.1 -o "$T/tile.stl")
+check '[ $? -eq 0 ] && echo "$out" | grep -q "max error"' "lean tile bake: $out"
 "$BIN" bake --grid 5x5 -o "$T/g5.obj" > /dev/null            # 32 triangles: 2 M after 8 levels
 "$BIN" bake --mesh "$T/g5.obj" --subdiv 8 --max-memory 16 -o "$T/x.ply" 2> "$T/err"
 check '[ $? -eq 1 ] && grep -q "memory" "$T/err" && [ ! -e "$T/x.ply" ]' "subdivision over --max-memory: $(cat "$T/err")"

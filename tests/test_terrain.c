@@ -1,0 +1,286 @@
+/* test_terrain.c - lean bakes of height maps (bake --max-error, --max-triangles,
+ * --tile), checked from the written files alone, read back by assimp: every
+ * vertex on a grid point at the map's own height, every grid point covered
+ * by exactly one face (integer areas add up to the rectangle), the vertical
+ * error at every grid point within the bound, normals equal to the
+ * area-weighted face normals recomputed here, and far fewer triangles than
+ * greedy insertion alone (hmm) needs. Tiles baked apart join into one
+ * surface whose only open edges are the outer border. None of this calls
+ * the code that decided the triangulation. Needs ../shared/data. */
+#include <assimp/cimport.h>
+#include <assimp/scene.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "scenes.h"
+
+#define GEBCO DSP_SHARED_DATA "/height-earth-gebco-16bit.png"
+
+static char tmpdir[] = "/tmp/dsp-terrain-XXXXXX";
+
+static const char *tmp(const char *name)
+{
+    static char buf[4][512];
+    static int k;
+    k = (k + 1) % 4;
+    snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, name);
+    return buf[k];
+}
+
+static dsp_image square_logo;   /* aspect 1: y in [-1, 1] */
+static void plane_pixel(int x, int y, int w, int h, float *p);
+
+typedef struct lean {          /* a read-back mesh in grid coordinates */
+    unsigned nv, nf;
+    int *gi, *gj;              /* grid point of each vertex */
+    double *z;                 /* position z / strength + midlevel: the height */
+    float *pos, *nrm;
+    unsigned *idx;
+} lean;
+
+static int read_lean(const char *path, int nx, int ny, double aspect, double strength, lean *m)
+{
+    memset(m, 0, sizeof *m);
+    const struct aiScene *s = aiImportFile(path, 0);
+    if (!s || s->mNumMeshes != 1) { if (s) aiReleaseImport(s); return 0; }
+    const struct aiMesh *a = s->mMeshes[0];
+    m->nv = a->mNumVertices;
+    m->nf = a->mNumFaces;
+    m->gi = malloc(sizeof(int) * m->nv); m->gj = malloc(sizeof(int) * m->nv);
+    m->z = malloc(sizeof(double) * m->nv);
+    m->pos = malloc(sizeof(float) * 3 * m->nv); m->nrm = malloc(sizeof(float) * 3 * m->nv);
+    m->idx = malloc(sizeof(unsigned) * 3 * m->nf);
+    for (unsigned v = 0; v < m->nv; v++) {
+        const struct aiVector3D *p = &a->mVertices[v];
+        m->gi[v] = (int)lround((p->x + 1.0) / 2.0 * (nx - 1));
+        m->gj[v] = (int)lround((aspect - p->y) / (2.0 * aspect) * (ny - 1));
+        m->z[v] = p->z / strength;
+        memcpy(m->pos + 3 * v, p, sizeof(float) * 3);
+        if (a->mNormals) memcpy(m->nrm + 3 * v, &a->mNormals[v], sizeof(float) * 3);
+    }
+    for (unsigned f = 0; f < m->nf; f++)
+        for (int c = 0; c < 3; c++) m->idx[3 * f + c] = a->mFaces[f].mIndices[c];
+    aiReleaseImport(s);
+    return 1;
+}
+
+static void free_lean(lean *m)
+{
+    free(m->gi); free(m->gj); free(m->z); free(m->pos); free(m->nrm); free(m->idx);
+}
+
+typedef struct verdict { double error; long uncovered, twice, off_grid, clockwise; long long area2; } verdict;
+
+/* Walks every face over the grid points in its box with integer edge tests
+ * (closed faces), interpolating the vertex heights in double. Grid region:
+ * points i0..i0+w-1, j0..j0+h-1 of the map heights hm (width W). */
+static verdict judge(const lean *m, const float *hm, int W, int i0, int j0, int w, int h)
+{
+    verdict r = {0};
+    uint8_t *cover = calloc((size_t)w * h, 1);
+    for (unsigned v = 0; v < m->nv; v++) {
+        int i = m->gi[v], j = m->gj[v];
+        if (i < i0 || j < j0 || i >= i0 + w || j >= j0 + h || fabs(m->z[v] - hm[(size_t)j * W + i]) > 1e-6) r.off_grid++;
+    }
+    for (unsigned f = 0; f < m->nf; f++) {
+        const unsigned *t = m->idx + 3 * f;
+        long long x[3], y[3];
+        double z[3];
+        for (int c = 0; c < 3; c++) { x[c] = m->gi[t[c]]; y[c] = m->gj[t[c]]; z[c] = m->z[t[c]]; }
+        /* counter-clockwise seen from +z is clockwise in (i right, j down) */
+        long long d = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+        if (d >= 0) { r.clockwise++; continue; }
+        r.area2 -= d;
+        long long lx = x[0], hx = x[0], ly = y[0], hy = y[0];
+        for (int c = 1; c < 3; c++) {
+            lx = x[c] < lx ? x[c] : lx; hx = x[c] > hx ? x[c] : hx;
+            ly = y[c] < ly ? y[c] : ly; hy = y[c] > hy ? y[c] : hy;
+        }
+        for (long long j = ly; j <= hy; j++)
+            for (long long i = lx; i <= hx; i++) {
+                long long w0 = (x[2] - x[1]) * (j - y[1]) - (y[2] - y[1]) * (i - x[1]);
+                long long w1 = (x[0] - x[2]) * (j - y[2]) - (y[0] - y[2]) * (i - x[2]);
+                long long w2 = (x[1] - x[0]) * (j - y[0]) - (y[1] - y[0]) * (i - x[0]);
+                if (w0 > 0 || w1 > 0 || w2 > 0) continue;
+                double e = fabs(((double)w0 * z[0] + (double)w1 * z[1] + (double)w2 * z[2]) / (double)d -
+                                hm[(size_t)j * W + i]);
+                if (e > r.error) r.error = e;
+                if (i >= i0 && j >= j0 && i < i0 + w && j < j0 + h) cover[(j - j0) * w + (i - i0)] = 1;
+            }
+    }
+    for (long k = 0; k < (long)w * h; k++) r.uncovered += !cover[k];
+    free(cover);
+    return r;
+}
+
+/* Normals against the area-weighted sums of the faces, recomputed here. */
+static long bad_normals(const lean *m)
+{
+    double *acc = calloc(3 * (size_t)m->nv, sizeof(double));
+    for (unsigned f = 0; f < m->nf; f++) {
+        const float *a = m->pos + 3 * m->idx[3 * f], *b = m->pos + 3 * m->idx[3 * f + 1], *c = m->pos + 3 * m->idx[3 * f + 2];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        for (int k = 0; k < 3; k++)
+            for (int q = 0; q < 3; q++) acc[3 * m->idx[3 * f + k] + q] += n[q];
+    }
+    long bad = 0;
+    for (unsigned v = 0; v < m->nv; v++) {
+        double *n = acc + 3 * v, l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int q = 0; q < 3; q++) bad += fabs(n[q] / l - m->nrm[3 * v + q]) > 1e-4;
+    }
+    free(acc);
+    return bad;
+}
+
+static float *luma(const dsp_image *img)
+{
+    float *h = malloc(sizeof(float) * (size_t)img->width * img->height);
+    for (size_t k = 0; k < (size_t)img->width * img->height; k++) {
+        const float *p = img->rgba + 4 * k;
+        h[k] = (float)(0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]);
+    }
+    return h;
+}
+
+/* hmm (Garland-Heckbert greedy insertion) on this map, from the issue's
+ * measurements: triangles at E 0.01 and 0.003, error at 50,000 triangles. */
+#define HMM_TRIS_0_01 73087
+#define HMM_TRIS_0_003 341738
+#define HMM_ERR_50K 0.0157
+
+
+static void test_bounds(const dsp_image *img, const float *hm)
+{
+    const struct { float e; uint32_t n; long most; } cases[] = {
+        {0.01f, 0, HMM_TRIS_0_01 * 6 / 10}, {0.003f, 0, HMM_TRIS_0_003 * 7 / 10}, {0, 50000, 50000}};
+    const char *names[] = {"e.ply", "e.glb", "n.obj"};
+    dsp_scene s = {.height_map = img, .logo = &square_logo, .has_strength = true, .strength = 0.2f};
+    for (int k = 0; k < 3; k++) {
+        dsp_bake_desc b = {.max_error = cases[k].e, .max_triangles = cases[k].n};
+        dsp_bake_stats st;
+        char err[256];
+        CHECK(dsp_bake_grid(&s, &b, tmp(names[k]), &st, err, sizeof err) == DSP_OK, "%s: %s", names[k], err);
+        lean m;
+        if (!read_lean(tmp(names[k]), img->width, img->height, 1.0, 0.2, &m)) {
+            CHECK(0, "%s: assimp cannot read it", names[k]);
+            continue;
+        }
+        verdict r = judge(&m, hm, img->width, 0, 0, img->width, img->height);
+        double bound = cases[k].e > 0 ? cases[k].e : HMM_ERR_50K;
+        CHECK(r.error <= bound, "%s: error %.7g over the bound %g", names[k], r.error, bound);
+        CHECK(fabs(r.error - st.max_error) < 1e-5, "%s: measured %.7g here, %.7g by the baker", names[k], r.error,
+              st.max_error);
+        CHECK(r.uncovered == 0 && r.clockwise == 0 && r.off_grid == 0, "%s: %ld uncovered, %ld clockwise, %ld off-grid",
+              names[k], r.uncovered, r.clockwise, r.off_grid);
+        CHECK(r.area2 == 2LL * (img->width - 1) * (img->height - 1), "%s: faces overlap (2 area %lld)", names[k], r.area2);
+        CHECK((long)m.nf <= cases[k].most, "%s: %u triangles, want at most %ld", names[k], m.nf, cases[k].most);
+        if (!strstr(names[k], ".obj")) CHECK(bad_normals(&m) == 0, "%s: normals are not the faces' area-weighted sums", names[k]);
+        printf("%s: %u triangles, error %.6g\n", names[k], m.nf, r.error);
+        free_lean(&m);
+    }
+}
+
+/* 2 x 2 tiles baked apart: their union is one surface, open only at the
+ * outer border, and each is within the bound. */
+static void test_tiles(const dsp_image *img, const float *hm)
+{
+    dsp_scene s = {.height_map = img, .logo = &square_logo, .has_strength = true, .strength = 0.2f};
+    lean t[4];
+    unsigned nv = 0, nf = 0;
+    for (int k = 0; k < 4; k++) {
+        dsp_bake_desc b = {.max_error = 0.01f, .tile_x = k % 2, .tile_y = k / 2, .tiles_x = 2, .tiles_y = 2};
+        char name[32], err[256];
+        snprintf(name, sizeof name, "tile%d.ply", k);
+        CHECK(dsp_bake_grid(&s, &b, tmp(name), NULL, err, sizeof err) == DSP_OK, "%s: %s", name, err);
+        CHECK(read_lean(tmp(name), img->width, img->height, 1.0, 0.2, &t[k]), "%s: unreadable", name);
+        int W = img->width - 1, H = img->height - 1;
+        int i0 = (k % 2) * W / 2, j0 = (k / 2) * H / 2;
+        verdict r = judge(&t[k], hm, img->width, i0, j0, ((k % 2) + 1) * W / 2 - i0 + 1, ((k / 2) + 1) * H / 2 - j0 + 1);
+        CHECK(r.error <= 0.01 && r.uncovered == 0 && r.clockwise == 0 && r.off_grid == 0,
+              "%s: error %g, %ld uncovered, %ld clockwise, %ld off-grid", name, r.error, r.uncovered, r.clockwise,
+              r.off_grid);
+        nv += t[k].nv;
+        nf += t[k].nf;
+    }
+    /* weld by grid point, then count each undirected edge's faces */
+    uint64_t *edges = malloc(sizeof *edges * 3 * nf), n = 0;
+    for (int k = 0; k < 4; k++)
+        for (unsigned f = 0; f < t[k].nf; f++)
+            for (int c = 0; c < 3; c++) {
+                unsigned a = t[k].idx[3 * f + c], b = t[k].idx[3 * f + (c + 1) % 3];
+                uint64_t pa = (uint64_t)t[k].gj[a] * (uint64_t)img->width + (uint64_t)t[k].gi[a];
+                uint64_t pb = (uint64_t)t[k].gj[b] * (uint64_t)img->width + (uint64_t)t[k].gi[b];
+                edges[n++] = pa < pb ? pa << 32 | pb : pb << 32 | pa;
+            }
+    int cmp(const void *x, const void *y);
+    qsort(edges, n, sizeof *edges, cmp);
+    long open_inside = 0, over = 0;
+    for (uint64_t i = 0; i < n;) {
+        uint64_t j = i;
+        while (j < n && edges[j] == edges[i]) j++;
+        uint64_t pa = edges[i] >> 32, pb = edges[i] & 0xffffffffu;
+        int ax = (int)(pa % (uint64_t)img->width), ay = (int)(pa / (uint64_t)img->width);
+        int bx = (int)(pb % (uint64_t)img->width), by = (int)(pb / (uint64_t)img->width);
+        int W = img->width - 1, H = img->height - 1;
+        int outer = (ax == bx && (ax == 0 || ax == W)) || (ay == by && (ay == 0 || ay == H));
+        if (j - i == 1 && !outer) open_inside++;
+        if (j - i > 2) over++;
+        i = j;
+    }
+    CHECK(open_inside == 0, "joined tiles: %ld open edges inside (cracks)", open_inside);
+    CHECK(over == 0, "joined tiles: %ld edges with more than two faces", over);
+    printf("tiles: %u vertices, %u triangles in 4 tiles\n", nv, nf);
+    free(edges);
+    for (int k = 0; k < 4; k++) free_lean(&t[k]);
+}
+
+int cmp(const void *x, const void *y)
+{
+    uint64_t a = *(const uint64_t *)x, b = *(const uint64_t *)y;
+    return (a > b) - (a < b);
+}
+
+/* A plane is two triangles at any bound; a budget of 2 is the corners. */
+static void plane_pixel(int x, int y, int w, int h, float *p)
+{
+    (void)w; (void)h;
+    p[0] = p[1] = p[2] = 0.2f + 0.003f * (float)x + 0.001f * (float)y;
+    p[3] = 1;
+}
+
+static void test_plane(void)
+{
+    dsp_image img = make_image(97, 61, plane_pixel);
+    dsp_scene s = {.height_map = &img};
+    dsp_bake_desc b = {.max_error = 1e-4f};
+    dsp_bake_stats st;
+    CHECK(dsp_bake_grid(&s, &b, tmp("plane.ply"), &st, NULL, 0) == DSP_OK && st.triangles == 2 && st.vertices == 4,
+          "plane: %llu triangles", (unsigned long long)st.triangles);
+    dsp_image_free(&img);
+}
+
+int main(void)
+{
+    if (!mkdtemp(tmpdir)) return 1;
+    dsp_image img;
+    char err[256];
+    if (dsp_image_load(GEBCO, &img, err, sizeof err) != DSP_OK) {
+        fprintf(stderr, "test_terrain: %s: %s (../shared/data is required)\n", GEBCO, err);
+        return 1;
+    }
+    float *hm = luma(&img);
+    square_logo = make_image(4, 4, plane_pixel);
+    test_plane();
+    test_bounds(&img, hm);
+    test_tiles(&img, hm);
+    free(hm);
+    dsp_image_free(&img);
+    dsp_image_free(&square_logo);
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
+    if (system(cmd) != 0) return 1;
+    return check_report("test_terrain");
+}
