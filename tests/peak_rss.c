@@ -1,6 +1,7 @@
 /* peak_rss.c - peak_rss CMD ARGS...: runs the command and prints its peak
- * resident memory in KiB (getrusage of the child) and its wall time, as
- * "peak_rss_kib SECONDS" on the last line of stdout; exits with its status. */
+ * resident memory in KiB (getrusage of the child), its wall time and its
+ * CPU time (user + system), as "peak_rss_kib WALL_S CPU_S" on the last line
+ * of stdout; exits with its status. */
 #define _DEFAULT_SOURCE   /* wait4 */
 #include <stdio.h>
 #include <sys/resource.h>
@@ -22,6 +23,8 @@ int main(int argc, char **argv)
     struct rusage ru;
     if (pid < 0 || wait4(pid, &status, 0, &ru) < 0) return 1;
     clock_gettime(CLOCK_MONOTONIC, &t1);
-    printf("%ld %.3f\n", ru.ru_maxrss, (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9);
+    double cpu = (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+    printf("%ld %.3f %.3f\n", ru.ru_maxrss, (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9,
+           cpu);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }

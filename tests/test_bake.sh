@@ -11,8 +11,8 @@ RSS=$2
 for ext in ply stl; do
     out=$("$RSS" "$BIN" bake -q --grid 4096x4096 --strength 0.1 -o "$T/big.$ext" | tail -1)
     rc=$?
-    kib=${out% *}
-    secs=${out#* }
+    kib=$(echo "$out" | cut -d' ' -f1)
+    secs=$(echo "$out" | cut -d' ' -f2)
     check '[ "$rc" -eq 0 ]' "4096x4096 $ext bake failed"
     check '[ "$kib" -lt 262144 ]' "4096x4096 $ext bake peaked at $kib KiB (bound 262144)"
     size=$(stat -c %s "$T/big.$ext")

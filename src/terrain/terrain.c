@@ -64,6 +64,11 @@ static inline int64_t orient(const tin *m, int a, int b, int c)
            (int64_t)(m->py[b] - m->py[a]) * (m->px[c] - m->px[a]);
 }
 
+static inline int64_t orient_pt(const tin *m, int a, int b, int x, int y)
+{
+    return (int64_t)(m->px[b] - m->px[a]) * (y - m->py[a]) - (int64_t)(m->py[b] - m->py[a]) * (x - m->px[a]);
+}
+
 static inline float hat(const tin *m, int x, int y) { return m->h[(size_t)y * m->stride + (size_t)x]; }
 
 /* ---- growing arrays ---- */
@@ -492,7 +497,8 @@ static float error_at(const tin *m, int a, int b, int c, int x, int y)
 static int try_remove(tin *m, int v, float bound, hole *H)
 {
     if (!ring(m, v, H)) return 0;
-    int k = H->k;
+    int k = H->k, probe[KMAX];
+    for (int i = 0; i < k; i++) probe[i] = m->cand[H->tri[i]];
     for (int i = 0; i + 1 < k; i++) H->cost[i][i + 1] = 0.0f;
     for (int len = 2; len < k; len++)
         for (int i = 0; i + len < k; i++) {
@@ -504,11 +510,18 @@ static int try_remove(tin *m, int v, float bound, hole *H)
                 float lim = best < bound ? best : bound;
                 int a = H->q[i], b = H->q[s], c3 = H->q[j];
                 if (!(sub <= lim) || orient(m, a, b, c3) <= 0) continue;
-                /* v's own point, where the error was worst once, rejects most
-                 * triangles over it without a scan */
-                if (orient(m, a, b, v) >= 0 && orient(m, b, c3, v) >= 0 && orient(m, c3, a, v) >= 0 &&
-                    error_at(m, a, b, c3, m->px[v], m->py[v]) > lim)
-                    continue;
+                /* probes: v's own point, where the error was worst once, and
+                 * the worst points of the old triangles reject most
+                 * triangles over them without a scan */
+                int rejected = 0;
+                for (int r = 0; r <= k && !rejected; r++) {
+                    int px = r < k ? probe[r] % m->nx : m->px[v], py = r < k ? probe[r] / m->nx : m->py[v];
+                    if (r < k && probe[r] < 0) continue;
+                    if (orient_pt(m, a, b, px, py) >= 0 && orient_pt(m, b, c3, px, py) >= 0 &&
+                        orient_pt(m, c3, a, px, py) >= 0 && error_at(m, a, b, c3, px, py) > lim)
+                        rejected = 1;
+                }
+                if (rejected) continue;
                 int32_t c;
                 float e = scan(m, H->q[i], H->q[s], H->q[j], lim, &c);
                 float tot = e > sub ? e : sub;
