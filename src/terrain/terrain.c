@@ -49,7 +49,6 @@ typedef struct tin {
     int32_t *pending; uint32_t npend;
     int32_t *stack;  uint32_t nstack, scap;
     uint32_t ntris, nverts;  /* live */
-    uint32_t nlocked;        /* vertices below this may be locked */
     float qbound;            /* triangles with err <= qbound are not queued */
     int decimated;           /* the mesh is no longer Delaunay: no flips */
     int oom;
@@ -194,9 +193,9 @@ static inline float heap_top(const tin *m) { return m->nheap ? m->heap[0].e : 0.
 
 static inline int32_t floordiv(int32_t a, int32_t b) { int32_t q = a / b; return q - (a % b != 0 && a < 0); }
 
-/* The row maximum of |z + gx i - r[i]|, i < n, by eight points at a time
- * where `inside` allows; each lane computes z + gx i as the scalar search in
- * row_argmax() does, so that search finds the maximum again bit for bit. */
+/* The row maximum of |z + gx i - r[i]|, i < n, eight points at a time; each
+ * lane computes z + gx i as the scalar search in row_argmax() does, so that
+ * search finds the maximum again bit for bit. */
 static inline float row_max(const float *r, int n, float z, float gx)
 {
     v8f vmax = v8f_set1(0.0f), vi = {0, 1, 2, 3, 4, 5, 6, 7}, vz = v8f_set1(z), vg = v8f_set1(gx);
@@ -217,11 +216,24 @@ static inline float row_max(const float *r, int n, float z, float gx)
     return best;
 }
 
-static inline int row_argmax(const float *r, int n, float z, float gx, float best, const uint8_t *inside)
+static inline int row_argmax(const float *r, int n, float z, float gx, float best)
 {
     for (int i = 0; i < n; i++)
-        if ((!inside || inside[i]) && fabsf(z + gx * (float)i - r[i]) == best) return i;
+        if (fabsf(z + gx * (float)i - r[i]) == best) return i;
     return 0;
+}
+
+/* The plane through triangle (a, b, c): z = za + gx (x - xa) + gy (y - ya). */
+typedef struct plane { int xa, ya; double za, gx, gy; } plane;
+
+static plane plane_of(const tin *m, int a, int b, int c)
+{
+    plane P = {m->px[a], m->py[a], hat(m, m->px[a], m->py[a]), 0, 0};
+    double det = (double)orient(m, a, b, c);
+    double zb = hat(m, m->px[b], m->py[b]) - P.za, zc = hat(m, m->px[c], m->py[c]) - P.za;
+    P.gx = (zb * (m->py[c] - P.ya) - zc * (m->py[b] - P.ya)) / det;
+    P.gy = (zc * (m->px[b] - P.xa) - zb * (m->px[c] - P.xa)) / det;
+    return P;
 }
 
 /* Max error over the grid points of triangle (a, b, c), orient > 0, and the
@@ -235,10 +247,7 @@ static inline int row_argmax(const float *r, int n, float z, float gx, float bes
 static float scan(const tin *m, int a, int b, int c, float bound, int32_t *cand)
 {
     int xa = m->px[a], ya = m->py[a], xb = m->px[b], yb = m->py[b], xc = m->px[c], yc = m->py[c];
-    double det = (double)orient(m, a, b, c);
-    double za = hat(m, xa, ya), zb = hat(m, xb, yb), zc = hat(m, xc, yc);
-    double gx = ((zb - za) * (yc - ya) - (zc - za) * (yb - ya)) / det;
-    double gy = ((zc - za) * (xb - xa) - (zb - za) * (xc - xa)) / det;
+    plane P = plane_of(m, a, b, c);
     int y0 = ya < yb ? (ya < yc ? ya : yc) : (yb < yc ? yb : yc);
     int y1 = ya > yb ? (ya > yc ? ya : yc) : (yb > yc ? yb : yc);
     int x0 = xa < xb ? (xa < xc ? xa : xc) : (xb < xc ? xb : xc);
@@ -251,33 +260,24 @@ static float scan(const tin *m, int a, int b, int c, float bound, int32_t *cand)
         dB[k] = px[q] - px[k];
         B[k] = dB[k] * (y0 - py[k]) + (py[q] - py[k]) * px[k];
     }
-    float best = 0.0f, gxf = (float)gx;
+    float best = 0.0f, gxf = (float)P.gx;
     int32_t where = -1;
     int narrow = x1 - x0 < 8;
     v8i lane = {0, 1, 2, 3, 4, 5, 6, 7}, e[3];
     for (int k = 0; narrow && k < 3; k++) e[k] = v8i_set1(A[k]) * (lane + x0) + B[k];
     for (int y = y0; y <= y1; y++) {
-        int lo, hi;
-        uint8_t in[8], *inside = NULL;
+        int lo = x0, hi = x1;
         float rowbuf[8];
         const float *r;
+        v8i ok;
         if (narrow) {
-            v8i ok = (e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0) & (lane <= x1 - x0);
+            ok = (e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0) & (lane <= x1 - x0);
             for (int k = 0; k < 3; k++) e[k] += dB[k];
             if (!v8i_any(ok)) continue;
-            lo = x0;
-            hi = x1;
-            /* copy the row's points so no lane reads past the map */
+            /* a copy of the row's points, so no lane reads past the map */
             memcpy(rowbuf, m->h + (size_t)y * m->stride + x0, sizeof(float) * (size_t)(x1 - x0 + 1));
-            for (int l = 0; l < 8; l++) {
-                in[l] = ok[l] != 0;
-                if (!in[l] || l > x1 - x0) rowbuf[l] = 0.0f;
-            }
-            inside = in;
             r = rowbuf;
         } else {
-            lo = x0;
-            hi = x1;
             for (int k = 0; k < 3; k++) {
                 if (A[k] > 0) { int32_t l = -floordiv(B[k], A[k]); if (l > lo) lo = l; }      /* x >= ceil(-B / A) */
                 else if (A[k] < 0) { int32_t h = floordiv(B[k], -A[k]); if (h < hi) hi = h; } /* x <= floor(B / -A) */
@@ -287,14 +287,14 @@ static float scan(const tin *m, int a, int b, int c, float bound, int32_t *cand)
             if (lo > hi) continue;
             r = m->h + (size_t)y * m->stride + lo;
         }
-        float z = (float)(za + gx * (double)(lo - xa) + gy * (double)(y - ya));
+        float z = (float)(P.za + P.gx * (double)(lo - xa) + P.gy * (double)(y - ya));
         int n = hi - lo + 1;
-        if (inside)   /* outside lanes: a point that matches the plane exactly */
+        if (narrow)   /* points outside: on the plane exactly, error 0, never the maximum */
             for (int l = 0; l < n; l++)
-                if (!in[l]) rowbuf[l] = z + gxf * (float)l;
+                if (!ok[l]) rowbuf[l] = z + gxf * (float)l;
         float rb = row_max(r, n, z, gxf);
         if (rb > best) {
-            where = (int32_t)(y * m->nx + lo + row_argmax(r, n, z, gxf, rb, inside));
+            where = (int32_t)(y * m->nx + lo + row_argmax(r, n, z, gxf, rb));
             best = rb;
             if (best > bound) break;
         }
@@ -359,8 +359,7 @@ static void legalize(tin *m)
         if (f < 0) continue;
         int t = e / 3, u = f / 3;
         int a = m->v[e], b = m->v[nxt(e)], c = m->v[prv(e)], d = m->v[prv(f)];
-        /* after decimation the mesh is not Delaunay: flip convex pairs only */
-        if (!incircle(m, a, b, c, d) || orient(m, a, d, c) <= 0 || orient(m, d, b, c) <= 0) continue;
+        if (!incircle(m, a, b, c, d)) continue;   /* Delaunay: then the pair is convex */
         int xbc = m->twin[nxt(e)], xca = m->twin[prv(e)], xad = m->twin[nxt(f)], xdb = m->twin[prv(f)];
         set_tri(m, t, a, d, c);
         set_tri(m, u, d, b, c);
@@ -482,23 +481,29 @@ static void emit(tin *m, const hole *H, int i, int j, int *ns)
     m->err[t] = H->terr[i][j];
 }
 
-/* |plane - h| at point (x, y) for triangle (a, b, c) that holds it. */
-static float error_at(const tin *m, int a, int b, int c, int x, int y)
+/* Whether triangle (a, b, c) is over one of the probe points with an error
+ * above lim there: then its scan would fail, and is not needed. */
+static int fails_probe(const tin *m, int a, int b, int c, const int32_t *probe, int np, float lim)
 {
-    int xa = m->px[a], ya = m->py[a];
-    double det = (double)orient(m, a, b, c);
-    double za = hat(m, xa, ya), zb = hat(m, m->px[b], m->py[b]) - za, zc = hat(m, m->px[c], m->py[c]) - za;
-    double gx = (zb * (m->py[c] - ya) - zc * (m->py[b] - ya)) / det;
-    double gy = (zc * (m->px[b] - xa) - zb * (m->px[c] - xa)) / det;
-    return (float)fabs(za + gx * (x - xa) + gy * (y - ya) - hat(m, x, y));
+    for (int r = 0; r < np; r++) {
+        int x = probe[r] % m->nx, y = probe[r] / m->nx;
+        if (orient_pt(m, a, b, x, y) < 0 || orient_pt(m, b, c, x, y) < 0 || orient_pt(m, c, a, x, y) < 0) continue;
+        plane P = plane_of(m, a, b, c);
+        if (fabs(P.za + P.gx * (x - P.xa) + P.gy * (y - P.ya) - hat(m, x, y)) > lim) return 1;
+    }
+    return 0;
 }
 
 /* Removes interior vertex v if its hole can be triangulated within bound. */
 static int try_remove(tin *m, int v, float bound, hole *H)
 {
     if (!ring(m, v, H)) return 0;
-    int k = H->k, probe[KMAX];
-    for (int i = 0; i < k; i++) probe[i] = m->cand[H->tri[i]];
+    /* probes: v's own point, where the error was worst once, and the worst
+     * points of the old triangles; they reject most triangles unscanned */
+    int k = H->k, np = 1;
+    int32_t probe[KMAX + 1] = {m->py[v] * m->nx + m->px[v]};
+    for (int i = 0; i < k; i++)
+        if (m->cand[H->tri[i]] >= 0) probe[np++] = m->cand[H->tri[i]];
     for (int i = 0; i + 1 < k; i++) H->cost[i][i + 1] = 0.0f;
     for (int len = 2; len < k; len++)
         for (int i = 0; i + len < k; i++) {
@@ -509,21 +514,9 @@ static int try_remove(tin *m, int v, float bound, hole *H)
                 float sub = H->cost[i][s] > H->cost[s][j] ? H->cost[i][s] : H->cost[s][j];
                 float lim = best < bound ? best : bound;
                 int a = H->q[i], b = H->q[s], c3 = H->q[j];
-                if (!(sub <= lim) || orient(m, a, b, c3) <= 0) continue;
-                /* probes: v's own point, where the error was worst once, and
-                 * the worst points of the old triangles reject most
-                 * triangles over them without a scan */
-                int rejected = 0;
-                for (int r = 0; r <= k && !rejected; r++) {
-                    int px = r < k ? probe[r] % m->nx : m->px[v], py = r < k ? probe[r] / m->nx : m->py[v];
-                    if (r < k && probe[r] < 0) continue;
-                    if (orient_pt(m, a, b, px, py) >= 0 && orient_pt(m, b, c3, px, py) >= 0 &&
-                        orient_pt(m, c3, a, px, py) >= 0 && error_at(m, a, b, c3, px, py) > lim)
-                        rejected = 1;
-                }
-                if (rejected) continue;
+                if (!(sub <= lim) || orient(m, a, b, c3) <= 0 || fails_probe(m, a, b, c3, probe, np, lim)) continue;
                 int32_t c;
-                float e = scan(m, H->q[i], H->q[s], H->q[j], lim, &c);
+                float e = scan(m, a, b, c3, lim, &c);
                 float tot = e > sub ? e : sub;
                 if (e <= lim && tot < best) { best = tot; bs = s; bc = c; be = e; }
             }
@@ -582,10 +575,14 @@ static uint32_t *reorder(tin *m)
 {
     uint64_t *key = malloc(sizeof *key * (m->nv ? m->nv : 1));
     int32_t *perm = malloc(sizeof *perm * (m->nslot ? m->nslot : 1));
-    int32_t *nv = malloc(sizeof(int32_t) * 3 * (m->ntris ? m->ntris : 1));
-    int32_t *ntw = malloc(sizeof(int32_t) * 3 * (m->ntris ? m->ntris : 1));
+    int32_t *nv = malloc(sizeof(int32_t) * 3 * m->tcap), *ntw = malloc(sizeof(int32_t) * 3 * m->tcap);
+    int32_t *ncand = malloc(sizeof(int32_t) * m->tcap);
+    float *nerr = malloc(sizeof(float) * m->tcap);
     uint32_t *order = (uint32_t *)key, n = 0, next = 0;
-    if (!key || !perm || !nv || !ntw) { free(key); free(perm); free(nv); free(ntw); return NULL; }
+    if (!key || !perm || !nv || !ntw || !ncand || !nerr) {
+        free(key); free(perm); free(nv); free(ntw); free(ncand); free(nerr);
+        return NULL;
+    }
     for (uint32_t v = 0; v < m->nv; v++)
         if (m->vhe[v] >= 0) key[n++] = morton((uint32_t)m->px[v], (uint32_t)m->py[v]) << 32 | v;
     qsort(key, n, sizeof *key, cmp_u64);
@@ -613,14 +610,11 @@ static uint32_t *reorder(tin *m)
             int f = m->twin[3 * t + k];
             ntw[3 * u + k] = f < 0 ? -1 : 3 * perm[f / 3] + f % 3;
         }
-        m->hpos[u] = 0;
-        ((float *)m->pending)[u] = m->err[t];    /* scratch: pending is empty between insertions */
-        m->freel[u] = m->cand[t];
+        nerr[u] = m->err[t];
+        ncand[u] = m->cand[t];
     }
-    memcpy(m->v, nv, sizeof(int32_t) * 3 * next);
-    memcpy(m->twin, ntw, sizeof(int32_t) * 3 * next);
-    memcpy(m->err, m->pending, sizeof(float) * next);
-    memcpy(m->cand, m->freel, sizeof(int32_t) * next);
+    free(m->v); free(m->twin); free(m->err); free(m->cand);
+    m->v = nv; m->twin = ntw; m->err = nerr; m->cand = ncand;
     m->nslot = next;
     m->nfree = 0;
     m->nheap = 0;
@@ -634,21 +628,21 @@ static uint32_t *reorder(tin *m)
         }
     }
     for (uint32_t i = m->nheap / 2; i-- > 0;) heap_sift(m, i);
-    free(perm); free(nv); free(ntw);
+    free(perm);
     return order;
 }
 
 /* One pass over the vertices marked dirty: those whose ring changed since
  * they were last tried (a removal marks its ring through set_tri()).
  * Returns the count removed. */
-static uint32_t decimate(tin *m, float bound, const uint8_t *locked, const uint32_t *order, uint32_t n)
+static uint32_t decimate(tin *m, float bound, const uint32_t *order, uint32_t n)
 {
     uint8_t *dirty = m->dirty;
     hole H;
     uint32_t removed = 0;
     for (uint32_t i = 0; i < n; i++) {
         uint32_t v = order[i];
-        if (!dirty[v] || m->vhe[v] < 0 || (locked && v < m->nlocked && locked[v])) continue;
+        if (!dirty[v] || m->vhe[v] < 0) continue;
         dirty[v] = 0;
         removed += (uint32_t)try_remove(m, (int)v, bound, &H);
     }
@@ -691,8 +685,7 @@ static int border_triangle(const tin *m, int v, int x, int y)
             for (int s = 0; s < 3; s++) {
                 int f = 3 * (e / 3) + s, a = m->v[f], b = m->v[nxt(f)];
                 if (m->twin[f] >= 0 || (a != v && b != v)) continue;
-                if ((int64_t)(m->px[b] - m->px[a]) * (y - m->py[a]) - (int64_t)(m->py[b] - m->py[a]) * (x - m->px[a]))
-                    continue;
+                if (orient_pt(m, a, b, x, y)) continue;
                 if ((x - m->px[a]) * (x - m->px[b]) <= 0 && (y - m->py[a]) * (y - m->py[b]) <= 0) return e / 3;
             }
             int f = dir == 0 ? m->twin[prv(e)] : m->twin[e];
@@ -704,8 +697,10 @@ static int border_triangle(const tin *m, int v, int x, int y)
 }
 
 /* Inserts the kept points of the four borders (the corners are in), each
- * next to the one before it on its side; marks every vertex so far locked. */
-static int lock_border(tin *m, double bound, uint8_t **locked)
+ * next to the one before it on its side. They stay: decimation removes
+ * interior vertices only, and insertion never needs a border point again,
+ * since every border point is within the bound already. */
+static int lock_border(tin *m, double bound)
 {
     int nmax = m->nx > m->ny ? m->nx : m->ny;
     uint8_t *keep = malloc((size_t)nmax);
@@ -725,11 +720,9 @@ static int lock_border(tin *m, double bound, uint8_t **locked)
             last = p;
         }
     }
+    int ok = keep && stack && !m->oom;
     free(keep); free(stack);
-    m->nlocked = m->nv;
-    *locked = malloc(m->nv);
-    if (*locked) memset(*locked, 1, m->nv);
-    return *locked && !m->oom;
+    return ok;
 }
 
 /* ---- the whole ---- */
@@ -806,7 +799,6 @@ dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, cha
     if (d->lock_border && !(d->max_error > 0))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "terrain: locked borders need an error bound");
     tin m = {.h = d->h, .stride = d->stride, .nx = d->nx, .ny = d->ny};
-    uint8_t *locked = NULL;
     /* A little under the bound asked: the heights are floats, scanned in
      * float, and the output is measured again in double by its readers. */
     float bound = 0.0f;
@@ -824,7 +816,7 @@ dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, cha
     m.ntris = 2;
     mark(&m, t0);
     mark(&m, t1);
-    if (d->lock_border && !lock_border(&m, (double)bound - TOL, &locked)) goto fail;
+    if (d->lock_border && !lock_border(&m, (double)bound - TOL)) goto fail;
     flush(&m);
     double e0 = heap_top(&m);
     /* Insert to the bound or the budget; remove every vertex the error
@@ -836,7 +828,7 @@ dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, cha
     uint32_t nlive = m.nverts, *order = m.oom ? NULL : reorder(&m);
     if (!order) m.oom = 1;
     for (int pass = 0; pass < 4 && !m.oom; pass++) {
-        uint32_t r = decimate(&m, reached > bound ? reached : bound, locked, order, nlive);
+        uint32_t r = decimate(&m, reached > bound ? reached : bound, order, nlive);
         if (r < m.nverts / 200 + 1) break;
     }
     free(order);
@@ -849,12 +841,10 @@ dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, cha
     }
     if (m.oom || !export(&m, out)) goto fail;
 done:
-    free(locked);
     tin_free(&m);
     if (d->progress) d->progress(d->user, 1.0);
     return DSP_OK;
 fail:
-    free(locked);
     tin_free(&m);
     dsp__terrain_free(out);
     return dsp__fail(err, n, DSP_ERR_NOMEM, "terrain: out of memory (or over --max-memory)");
