@@ -193,9 +193,19 @@ static inline float heap_top(const tin *m) { return m->nheap ? m->heap[0].e : 0.
 
 static inline int32_t floordiv(int32_t a, int32_t b) { int32_t q = a / b; return q - (a % b != 0 && a < 0); }
 
-/* The row maximum of |z + gx i - r[i]|, i < n, eight points at a time; each
- * lane computes z + gx i as the scalar search in row_argmax() does, so that
- * search finds the maximum again bit for bit. */
+static inline float hmax(v8f v)
+{
+    v8f s = __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3);
+    v = v8f_select(s > v, s, v);
+    s = __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5);
+    v = v8f_select(s > v, s, v);
+    return v[1] > v[0] ? v[1] : v[0];
+}
+
+/* The row maximum of |z + gx i - r[i]|, i < n, eight points at a time (a
+ * last partial block overlaps the one before it); each lane computes
+ * z + gx i as the scalar search in row_argmax() does, so that search finds
+ * the maximum again bit for bit. */
 static inline float row_max(const float *r, int n, float z, float gx)
 {
     v8f vmax = v8f_set1(0.0f), vi = {0, 1, 2, 3, 4, 5, 6, 7}, vz = v8f_set1(z), vg = v8f_set1(gx);
@@ -207,8 +217,14 @@ static inline float row_max(const float *r, int n, float z, float gx)
         vmax = v8f_select(e > vmax, e, vmax);
         vi += 8.0f;
     }
-    float best = 0.0f;
-    for (int l = 0; l < 8; l++) best = vmax[l] > best ? vmax[l] : best;
+    if (i < n && n >= 8) {
+        v8f hv, vt = (v8f){0, 1, 2, 3, 4, 5, 6, 7} + (float)(n - 8);
+        memcpy(&hv, r + n - 8, sizeof hv);
+        v8f e = v8f_abs(vz + vg * vt - hv);
+        vmax = v8f_select(e > vmax, e, vmax);
+        i = n;
+    }
+    float best = hmax(vmax);
     for (; i < n; i++) {
         float e = fabsf(z + gx * (float)i - r[i]);
         best = e > best ? e : best;
@@ -234,6 +250,47 @@ static plane plane_of(const tin *m, int a, int b, int c)
     P.gx = (zb * (m->py[c] - P.ya) - zc * (m->py[b] - P.ya)) / det;
     P.gy = (zc * (m->px[b] - P.xa) - zb * (m->px[c] - P.xa)) / det;
     return P;
+}
+
+/* scan() of a box up to 8 points wide: each row's points in eight lanes,
+ * the three edge values of every lane stepped together, points outside
+ * masked to error 0. */
+static float scan_narrow(const tin *m, const plane *P, int x0, int x1, int y0, int y1, const int32_t A[3],
+                         const int32_t B[3], const int32_t dB[3], float bound, int32_t *where)
+{
+    const v8i lane = {0, 1, 2, 3, 4, 5, 6, 7}, inbox = lane <= x1 - x0;
+    v8i e0 = v8i_set1(A[0]) * (lane + x0) + B[0], e1 = v8i_set1(A[1]) * (lane + x0) + B[1];
+    v8i e2 = v8i_set1(A[2]) * (lane + x0) + B[2];
+    const v8f vl = {0, 1, 2, 3, 4, 5, 6, 7}, vg = v8f_set1((float)P->gx);
+    /* eight floats from x0 stay inside the map when the row has them, or the
+     * next row does (past the row's end, masked) */
+    int direct = x0 + 8 <= m->nx, wide = m->nx >= 8;
+    float best = 0.0f;
+    for (int y = y0; y <= y1; y++) {
+        v8i ok = ((e0 | e1 | e2) >= 0) & inbox;
+        e0 += dB[0]; e1 += dB[1]; e2 += dB[2];
+        if (!v8i_any(ok)) continue;
+        const float *row = m->h + (size_t)y * m->stride + x0;
+        v8f hv;
+        if (direct || (wide && y + 1 < m->ny)) {
+            memcpy(&hv, row, sizeof hv);
+        } else {
+            float buf[8] = {0};
+            memcpy(buf, row, sizeof(float) * (size_t)(x1 - x0 + 1));
+            memcpy(&hv, buf, sizeof hv);
+        }
+        float z = (float)(P->za + P->gx * (double)(x0 - P->xa) + P->gy * (double)(y - P->ya));
+        v8f e = (v8f)((v8i)v8f_abs(v8f_set1(z) + vg * vl - hv) & ok);
+        float rb = hmax(e);
+        if (rb > best) {
+            int l = 0;
+            while (e[l] != rb) l++;
+            *where = (int32_t)(y * m->nx + x0 + l);
+            best = rb;
+            if (best > bound) break;
+        }
+    }
+    return best;
 }
 
 /* Max error over the grid points of triangle (a, b, c), orient > 0, and the
@@ -262,36 +319,24 @@ static float scan(const tin *m, int a, int b, int c, float bound, int32_t *cand)
     }
     float best = 0.0f, gxf = (float)P.gx;
     int32_t where = -1;
-    int narrow = x1 - x0 < 8;
-    v8i lane = {0, 1, 2, 3, 4, 5, 6, 7}, e[3];
-    for (int k = 0; narrow && k < 3; k++) e[k] = v8i_set1(A[k]) * (lane + x0) + B[k];
+    if (x1 - x0 < 8) {
+        best = scan_narrow(m, &P, x0, x1, y0, y1, A, B, dB, bound, &where);
+        if (best < TOL) { best = 0.0f; where = -1; }
+        *cand = where;
+        return best;
+    }
     for (int y = y0; y <= y1; y++) {
         int lo = x0, hi = x1;
-        float rowbuf[8];
-        const float *r;
-        v8i ok;
-        if (narrow) {
-            ok = (e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0) & (lane <= x1 - x0);
-            for (int k = 0; k < 3; k++) e[k] += dB[k];
-            if (!v8i_any(ok)) continue;
-            /* a copy of the row's points, so no lane reads past the map */
-            memcpy(rowbuf, m->h + (size_t)y * m->stride + x0, sizeof(float) * (size_t)(x1 - x0 + 1));
-            r = rowbuf;
-        } else {
-            for (int k = 0; k < 3; k++) {
-                if (A[k] > 0) { int32_t l = -floordiv(B[k], A[k]); if (l > lo) lo = l; }      /* x >= ceil(-B / A) */
-                else if (A[k] < 0) { int32_t h = floordiv(B[k], -A[k]); if (h < hi) hi = h; } /* x <= floor(B / -A) */
-                else if (B[k] < 0) { lo = 1; hi = 0; }
-                B[k] += dB[k];
-            }
-            if (lo > hi) continue;
-            r = m->h + (size_t)y * m->stride + lo;
+        for (int k = 0; k < 3; k++) {
+            if (A[k] > 0) { int32_t l = -floordiv(B[k], A[k]); if (l > lo) lo = l; }      /* x >= ceil(-B / A) */
+            else if (A[k] < 0) { int32_t h = floordiv(B[k], -A[k]); if (h < hi) hi = h; } /* x <= floor(B / -A) */
+            else if (B[k] < 0) { lo = 1; hi = 0; }
+            B[k] += dB[k];
         }
+        if (lo > hi) continue;
+        const float *r = m->h + (size_t)y * m->stride + lo;
         float z = (float)(P.za + P.gx * (double)(lo - xa) + P.gy * (double)(y - ya));
         int n = hi - lo + 1;
-        if (narrow)   /* points outside: on the plane exactly, error 0, never the maximum */
-            for (int l = 0; l < n; l++)
-                if (!ok[l]) rowbuf[l] = z + gxf * (float)l;
         float rb = row_max(r, n, z, gxf);
         if (rb > best) {
             where = (int32_t)(y * m->nx + lo + row_argmax(r, n, z, gxf, rb));
