@@ -16,7 +16,7 @@ void dsp_scene_size(const dsp_scene *s, int *w, int *h)
     *h = s->height ? s->height : 720;
 }
 
-void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
+void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r)
 {
     r->height = s->height_map ? s->height_map : dsp_builtin_height();
     /* The built-in logo's disc would cut holes into a mesh: a mesh without a
@@ -24,12 +24,17 @@ void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
     static float plain_texel[4] = {0, 0, 0, 1};
     static const dsp_image plain = {.width = 1, .height = 1, .rgba = plain_texel};
     r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
-    r->env = s->env ? s->env : dsp_builtin_env();
-    dsp_scene_size(s, &r->width, &r->height_px);
     r->grid_x = s->grid_x ? s->grid_x : (r->height ? r->height->width : 0);
     r->grid_y = s->grid_y ? s->grid_y : (r->height ? r->height->height : 0);
-    r->material = s->has_material ? s->material : v3(1.00f, 0.98f, 0.53f);
     r->strength = s->has_strength ? s->strength : 0.05f;
+}
+
+void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
+{
+    dsp__scene_resolve_surface(s, r);
+    r->env = s->env ? s->env : dsp_builtin_env();
+    dsp_scene_size(s, &r->width, &r->height_px);
+    r->material = s->has_material ? s->material : v3(1.00f, 0.98f, 0.53f);
     r->fresnel_scale = s->has_fresnel_scale ? s->fresnel_scale : 1.0f;
     r->fresnel_power = s->fresnel_power != 0.0f ? s->fresnel_power : 2.0f;
     r->eye = s->has_eye ? s->eye : dsp__default_eye(s->time);

@@ -13,6 +13,9 @@ typedef struct dsp__resolved {
 } dsp__resolved;
 
 void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r);
+/* Only what the surface needs (height map, logo, grid, strength), as a bake
+ * does: the rest of r is left alone and no environment is made. */
+void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r);
 /* eye(t) of SPEC 4. */
 vec3 dsp__default_eye(float t);
 

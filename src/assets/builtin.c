@@ -154,9 +154,17 @@ static void make_env(void)
     env_img.height = H;
 }
 
-static pthread_once_t once = PTHREAD_ONCE_INIT;
-static void make_all(void) { make_height_and_logo(); make_env(); }
+/* Made on first use, each only when asked for (a bake needs no environment). */
+static pthread_once_t surface_once = PTHREAD_ONCE_INIT, env_once = PTHREAD_ONCE_INIT;
 
-const dsp_image *dsp_builtin_height(void) { pthread_once(&once, make_all); return height_img.rgba ? &height_img : NULL; }
-const dsp_image *dsp_builtin_logo(void) { pthread_once(&once, make_all); return logo_img.rgba ? &logo_img : NULL; }
-const dsp_image *dsp_builtin_env(void) { pthread_once(&once, make_all); return env_img.rgba ? &env_img : NULL; }
+const dsp_image *dsp_builtin_height(void)
+{
+    pthread_once(&surface_once, make_height_and_logo);
+    return height_img.rgba ? &height_img : NULL;
+}
+const dsp_image *dsp_builtin_logo(void)
+{
+    pthread_once(&surface_once, make_height_and_logo);
+    return logo_img.rgba ? &logo_img : NULL;
+}
+const dsp_image *dsp_builtin_env(void) { pthread_once(&env_once, make_env); return env_img.rgba ? &env_img : NULL; }

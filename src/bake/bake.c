@@ -308,7 +308,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     dsp_bake_desc d = desc ? *desc : (dsp_bake_desc){0};
     dsp_bake_stats st = {0};
     dsp__resolved v;
-    dsp__scene_resolve(s, &v);
+    dsp__scene_resolve_surface(s, &v);
     dsp_result r = check(s, &v, &d, err, n);
     if (r != DSP_OK) return r;
     if (!dsp__mesh_format(path))
