@@ -47,7 +47,7 @@ set(DSP_SOURCES
   src/raster/raster.c src/raster/mask.c
   src/shade/texture.c src/shade/shade.c src/shade/shade_row.c
   src/output/atomic.c src/output/png_write.c src/output/mesh_write.c
-  src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/terrain/terrain.c src/bake/bake.c
+  src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/terrain/terrain.c src/terrain/tin.c src/bake/bake.c
   src/scene.c src/kernels.c src/render.c)
 
 # The OpenGL backend needs libepoxy (EGL + GL loading); without it a stub refuses.
@@ -59,11 +59,16 @@ else()
 endif()
 add_library(displace_objects OBJECT ${DSP_SOURCES})
 # The kernels again, for AVX2 + FMA; chosen at run time (src/kernels.c).
-add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/raster/raster.c src/shade/shade_row.c)
+add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/raster/raster.c src/shade/shade_row.c
+            src/terrain/tin.c)
 # -ffp-contract=fast: a * b + c as one FMA, which C11 mode leaves off; the
 # portable build keeps separate roundings (both are checked to the SPEC).
 target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma -ffp-contract=fast)
 target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
+# The triangulator keeps separate roundings in both builds: its candidate
+# search compares errors computed twice bit for bit, and both builds give the
+# same mesh.
+set_source_files_properties(src/terrain/tin.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 foreach(obj displace_objects displace_avx2)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS}

@@ -5,8 +5,9 @@
 #include "pipeline.h"
 
 static const dsp__kernels generic = {"generic", dsp__vertex_stage_generic, dsp__raster_tile_generic,
-                                     dsp__shade_row_generic};
-static const dsp__kernels avx2 = {"avx2", dsp__vertex_stage_avx2, dsp__raster_tile_avx2, dsp__shade_row_avx2};
+                                     dsp__shade_row_generic, dsp__terrain_tin_generic};
+static const dsp__kernels avx2 = {"avx2", dsp__vertex_stage_avx2, dsp__raster_tile_avx2, dsp__shade_row_avx2,
+                                  dsp__terrain_tin_avx2};
 
 const dsp__kernels *dsp__kernels_select(void)
 {

@@ -162,8 +162,8 @@ struct dsp__vis {
 };
 
 /* ---- kernels --------------------------------------------------------------
- * The hot loops (vertex/vertex_stage.c, raster/raster.c, shade/shade_row.c)
- * are compiled twice:
+ * The hot loops (vertex/vertex_stage.c, raster/raster.c, shade/shade_row.c,
+ * and terrain/tin.c for bakes) are compiled twice:
  * portable, and with AVX2 + FMA (DSP__BUILD_AVX2); DSP__KERNEL names each
  * build's copy and kernels.c picks one set at run time. */
 #ifdef DSP__BUILD_AVX2
@@ -172,13 +172,17 @@ struct dsp__vis {
 #define DSP__KERNEL(name) name##_generic
 #endif
 
+struct dsp__terrain_desc;
+struct dsp__terrain;
+
 #define DSP__DECLARE_KERNELS(suffix)                                                              \
     void dsp__vertex_stage_##suffix(dsp__verts *v, const dsp__grid *g, const dsp__frame *f,      \
                                     int begin, int end);                                          \
     void dsp__raster_tile_##suffix(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, \
                                    const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);  \
     void dsp__shade_row_##suffix(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, \
-                                 int n, uint8_t *dst);
+                                 int n, uint8_t *dst);                                           \
+    dsp_result dsp__terrain_tin_##suffix(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 DSP__DECLARE_KERNELS(generic)
 DSP__DECLARE_KERNELS(avx2)
 
@@ -192,6 +196,8 @@ struct dsp__kernels {
     /* n pixels of a tile row: vis entries p0.. (vis NULL: no surface in the
      * tile), pixels (px0.., py), RGBA8 to dst (SPEC 6). */
     void (*shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst);
+    /* A height field triangulated in one piece (terrain/terrain.h). */
+    dsp_result (*terrain_tin)(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 };
 
 /* The set for this CPU; DISPLACE_CPU=generic in the environment forces the

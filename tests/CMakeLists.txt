@@ -44,6 +44,8 @@ set_tests_properties(test_view PROPERTIES SKIP_RETURN_CODE 77)
 # The portable kernels too (AVX2 is chosen on this CPU otherwise).
 add_test(NAME test_reference_generic COMMAND test_reference)
 set_tests_properties(test_reference_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=generic SKIP_RETURN_CODE 77)
+add_test(NAME test_terrain_generic COMMAND test_terrain)
+set_tests_properties(test_terrain_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=generic)
 add_test(NAME test_images_generic COMMAND test_images)
 set_tests_properties(test_images_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=generic SKIP_RETURN_CODE 77)
 # Mesa's driver (unloaded before LeakSanitizer looks: "unknown module") and

@@ -60,6 +60,10 @@ rm -f "$T/x.ply"
 "$BIN" bake --grid 8192x8192 --max-error 0.01 --max-memory 64 -o "$T/x.ply" 2> "$T/err"
 check '[ $? -eq 1 ] && grep -q "memory" "$T/err" && [ "$(wc -l < "$T/err")" -eq 1 ] && [ ! -e "$T/x.ply" ]' \
     "simplifying an 8192^2 grid in 64 MB: $(cat "$T/err")"
+# The triangulator's two builds (portable, AVX2) give the same mesh, byte for byte.
+"$BIN" bake -q --grid 700x500 --max-error 0.003 -o "$T/k1.ply" > /dev/null
+DISPLACE_CPU=generic "$BIN" bake -q --grid 700x500 --max-error 0.003 -o "$T/k2.ply" > /dev/null
+check 'cmp -s "$T/k1.ply" "$T/k2.ply"' "lean bakes differ between the AVX2 and portable builds"
 out=$("$BIN" bake -q --grid 300x200 --max-error 0.002 --tile 1,0 --tiles 3,2 --base 0.1 -o "$T/tile.stl")
 check '[ $? -eq 0 ] && echo "$out" | grep -q "max error"' "lean tile bake: $out"
 "$BIN" bake --grid 5x5 -o "$T/g5.obj" > /dev/null            # 32 triangles: 2 M after 8 levels

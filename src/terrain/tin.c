@@ -1,0 +1,900 @@
+/* tin.c - the triangulator of terrain.h in one piece: greedy insertion into
+ * a Delaunay triangulation, then decimation. A hot loop, compiled twice
+ * (portable and AVX2, DSP__KERNEL; both with separate float roundings, so
+ * they give the same mesh); terrain.c checks the arguments, splits large
+ * grids and picks the build.
+ *
+ * The mesh is a half-edge triangle soup in flat arrays: triangle t has
+ * vertices v[3t..3t+2], counter-clockwise in (x right, y down) as orient()
+ * counts it (orient > 0), and half-edge e = 3t + k runs from v[e] to
+ * v[next(e)]; twin[e] is the half-edge the other way in the neighbour, or -1
+ * on the border. Every triangle over the bound is in a max-heap keyed by its
+ * worst error, with that point as its candidate. Slots of dead triangles are
+ * reused, so memory follows the live mesh.
+ *
+ * Scanning a triangle visits its grid points row by row over an exact span
+ * from integer edge functions (closed: points on an edge count), so every
+ * point is seen by each triangle that covers it. */
+#include <float.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/limits.h"
+#include "core/simd.h"
+#include "pipeline.h"
+#include "terrain/terrain.h"
+
+/* Errors below this are rounding (a plane through three points evaluated
+ * in float at one of them): they never make a candidate. */
+#define TOL 1e-6f
+/* Holes of more vertices than this are left alone (rare: a vertex of high
+ * degree), so the minimax table stays small. */
+#define KMAX 16
+
+typedef struct heap_item { float e; int32_t t; } heap_item;
+
+typedef struct tin {
+    const float *h;
+    size_t stride;
+    int nx, ny;
+    int32_t *px, *py;        /* vertices */
+    int32_t *vhe;            /* a half-edge leaving each vertex; -1: removed */
+    uint8_t *dirty;          /* its ring changed since decimation last tried it */
+    uint32_t nv, vcap;
+    int32_t *v, *twin;       /* 3 a triangle slot */
+    int32_t *cand;           /* worst grid point (y * nx + x), -1: none */
+    float *err;
+    int32_t *hpos;           /* index in heap, -1: none */
+    uint8_t *pend;
+    uint32_t nslot, tcap;
+    int32_t *freel;  uint32_t nfree;
+    heap_item *heap; uint32_t nheap;
+    int32_t *pending; uint32_t npend;
+    int32_t *stack;  uint32_t nstack, scap;
+    uint32_t ntris, nverts;  /* live */
+    float qbound;            /* triangles with err <= qbound are not queued */
+    int decimated;           /* the mesh is no longer Delaunay: no flips */
+    int oom;
+} tin;
+
+static inline int nxt(int e) { return e - e % 3 + (e + 1) % 3; }
+static inline int prv(int e) { return e - e % 3 + (e + 2) % 3; }
+
+static inline int64_t orient(const tin *m, int a, int b, int c)
+{
+    return (int64_t)(m->px[b] - m->px[a]) * (m->py[c] - m->py[a]) -
+           (int64_t)(m->py[b] - m->py[a]) * (m->px[c] - m->px[a]);
+}
+
+static inline int64_t orient_pt(const tin *m, int a, int b, int x, int y)
+{
+    return (int64_t)(m->px[b] - m->px[a]) * (y - m->py[a]) - (int64_t)(m->py[b] - m->py[a]) * (x - m->px[a]);
+}
+
+static inline float hat(const tin *m, int x, int y) { return m->h[(size_t)y * m->stride + (size_t)x]; }
+
+/* ---- growing arrays ---- */
+
+static int resize(void *pp, uint64_t bytes)
+{
+    void **p = pp, *q = realloc(*p, bytes);
+    if (!q) return 0;
+    *p = q;
+    return 1;
+}
+
+/* Room for `need` vertices: capacity doubles, checked against the budget. */
+static int grow_points(tin *m, uint32_t need)
+{
+    if (need <= m->vcap) return 1;
+    uint64_t c = m->vcap ? 2 * (uint64_t)m->vcap : 4096;
+    while (c < need) c *= 2;
+    if (!dsp__fits_memory(c * 13) || !resize(&m->px, c * 4) || !resize(&m->py, c * 4) || !resize(&m->vhe, c * 4) ||
+        !resize(&m->dirty, c))
+        return 0;
+    m->vcap = (uint32_t)c;
+    return 1;
+}
+
+/* Room for `need` triangle slots, in every per-slot array. */
+static int grow_slots(tin *m, uint32_t need)
+{
+    if (need <= m->tcap) return 1;
+    uint64_t c = m->tcap ? 2 * (uint64_t)m->tcap : 4096;
+    while (c < need) c *= 2;
+    if (c > UINT32_MAX / 3 || !dsp__fits_memory(c * 53)) return 0;
+    if (!resize(&m->v, c * 12) || !resize(&m->twin, c * 12) || !resize(&m->cand, c * 4) ||
+        !resize(&m->err, c * 4) || !resize(&m->hpos, c * 4) || !resize(&m->pend, c) || !resize(&m->heap, c * 8) ||
+        !resize(&m->pending, c * 4) || !resize(&m->freel, c * 4))
+        return 0;
+    m->tcap = (uint32_t)c;
+    return 1;
+}
+
+static int add_point(tin *m, int x, int y)
+{
+    if (!grow_points(m, m->nv + 1)) { m->oom = 1; return -1; }
+    m->px[m->nv] = x;
+    m->py[m->nv] = y;
+    m->vhe[m->nv] = -1;
+    m->nverts++;
+    return (int)m->nv++;
+}
+
+/* A triangle slot, reused or new; not yet in the heap. */
+static int new_slot(tin *m)
+{
+    int t;
+    if (m->nfree) {
+        t = m->freel[--m->nfree];
+    } else {
+        if (!grow_slots(m, m->nslot + 1)) { m->oom = 1; return -1; }
+        t = (int)m->nslot++;
+    }
+    m->hpos[t] = -1;
+    m->pend[t] = 0;
+    return t;
+}
+
+/* ---- the heap of triangles by error ---- */
+
+/* Keys sit in the heap itself: sifting reads no other array. */
+static inline void heap_put(tin *m, uint32_t i, heap_item it)
+{
+    m->heap[i] = it;
+    m->hpos[it.t] = (int32_t)i;
+}
+
+static void heap_sift(tin *m, uint32_t i)
+{
+    heap_item it = m->heap[i];
+    while (i > 0) {                    /* up */
+        uint32_t p = (i - 1) / 2;
+        if (m->heap[p].e >= it.e) break;
+        heap_put(m, i, m->heap[p]);
+        i = p;
+    }
+    for (;;) {                         /* down */
+        uint32_t l = 2 * i + 1, b = l;
+        if (l >= m->nheap) break;
+        if (l + 1 < m->nheap && m->heap[l + 1].e > m->heap[l].e) b = l + 1;
+        if (m->heap[b].e <= it.e) break;
+        heap_put(m, i, m->heap[b]);
+        i = b;
+    }
+    heap_put(m, i, it);
+}
+
+static void heap_remove(tin *m, int t);
+
+/* Queues triangle t with its error, or moves it to its new place. A
+ * triangle already within the bound will never be split: it stays out, and
+ * the heap holds only the work left. */
+static void heap_set(tin *m, int t)
+{
+    if (!(m->err[t] > m->qbound)) { heap_remove(m, t); return; }
+    if (m->hpos[t] < 0) m->hpos[t] = (int32_t)m->nheap++;
+    uint32_t i = (uint32_t)m->hpos[t];
+    m->heap[i] = (heap_item){m->err[t], t};
+    heap_sift(m, i);
+}
+
+static void heap_remove(tin *m, int t)
+{
+    int32_t i = m->hpos[t];
+    if (i < 0) return;
+    m->hpos[t] = -1;
+    uint32_t last = --m->nheap;
+    if ((uint32_t)i == last) return;
+    heap_put(m, (uint32_t)i, m->heap[last]);
+    heap_sift(m, (uint32_t)i);
+}
+
+static inline float heap_top(const tin *m) { return m->nheap ? m->heap[0].e : 0.0f; }
+
+/* ---- scanning a triangle ---- */
+
+static inline int32_t floordiv(int32_t a, int32_t b) { int32_t q = a / b; return q - (a % b != 0 && a < 0); }
+
+static inline float hmax(v8f v)
+{
+    v8f s = __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3);
+    v = v8f_select(s > v, s, v);
+    s = __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5);
+    v = v8f_select(s > v, s, v);
+    return v[1] > v[0] ? v[1] : v[0];
+}
+
+/* The row maximum of |z + gx i - r[i]|, i < n, eight points at a time (a
+ * last partial block overlaps the one before it); each lane computes
+ * z + gx i as the scalar search in row_argmax() does, so that search finds
+ * the maximum again bit for bit. */
+static inline float row_max(const float *r, int n, float z, float gx)
+{
+    v8f vmax = v8f_set1(0.0f), vi = {0, 1, 2, 3, 4, 5, 6, 7}, vz = v8f_set1(z), vg = v8f_set1(gx);
+    int i = 0;
+    for (; i + 8 <= n; i += 8) {
+        v8f hv;
+        memcpy(&hv, r + i, sizeof hv);
+        v8f e = v8f_abs(vz + vg * vi - hv);
+        vmax = v8f_select(e > vmax, e, vmax);
+        vi += 8.0f;
+    }
+    if (i < n && n >= 8) {
+        v8f hv, vt = (v8f){0, 1, 2, 3, 4, 5, 6, 7} + (float)(n - 8);
+        memcpy(&hv, r + n - 8, sizeof hv);
+        v8f e = v8f_abs(vz + vg * vt - hv);
+        vmax = v8f_select(e > vmax, e, vmax);
+        i = n;
+    }
+    float best = hmax(vmax);
+    for (; i < n; i++) {
+        float e = fabsf(z + gx * (float)i - r[i]);
+        best = e > best ? e : best;
+    }
+    return best;
+}
+
+static inline int row_argmax(const float *r, int n, float z, float gx, float best)
+{
+    for (int i = 0; i < n; i++)
+        if (fabsf(z + gx * (float)i - r[i]) == best) return i;
+    return 0;
+}
+
+/* The plane through triangle (a, b, c): z = za + gx (x - xa) + gy (y - ya). */
+typedef struct plane { int xa, ya; double za, gx, gy; } plane;
+
+static plane plane_of(const tin *m, int a, int b, int c)
+{
+    plane P = {m->px[a], m->py[a], hat(m, m->px[a], m->py[a]), 0, 0};
+    double det = (double)orient(m, a, b, c);
+    double zb = hat(m, m->px[b], m->py[b]) - P.za, zc = hat(m, m->px[c], m->py[c]) - P.za;
+    P.gx = (zb * (m->py[c] - P.ya) - zc * (m->py[b] - P.ya)) / det;
+    P.gy = (zc * (m->px[b] - P.xa) - zb * (m->px[c] - P.xa)) / det;
+    return P;
+}
+
+/* scan() of a box up to 8 points wide: each row's points in eight lanes,
+ * the three edge values of every lane stepped together, points outside
+ * masked to error 0. */
+static float scan_narrow(const tin *m, const plane *P, int x0, int x1, int y0, int y1, const int32_t A[3],
+                         const int32_t B[3], const int32_t dB[3], float bound, int32_t *where)
+{
+    const v8i lane = {0, 1, 2, 3, 4, 5, 6, 7}, inbox = lane <= x1 - x0;
+    v8i e0 = v8i_set1(A[0]) * (lane + x0) + B[0], e1 = v8i_set1(A[1]) * (lane + x0) + B[1];
+    v8i e2 = v8i_set1(A[2]) * (lane + x0) + B[2];
+    const v8f vl = {0, 1, 2, 3, 4, 5, 6, 7}, vg = v8f_set1((float)P->gx);
+    /* eight floats from x0 stay inside the map when the row has them, or the
+     * next row does (past the row's end, masked) */
+    int direct = x0 + 8 <= m->nx, wide = m->nx >= 8;
+    float best = 0.0f;
+    for (int y = y0; y <= y1; y++) {
+        v8i ok = ((e0 | e1 | e2) >= 0) & inbox;
+        e0 += dB[0]; e1 += dB[1]; e2 += dB[2];
+        if (!v8i_any(ok)) continue;
+        const float *row = m->h + (size_t)y * m->stride + x0;
+        v8f hv;
+        if (direct || (wide && y + 1 < m->ny)) {
+            memcpy(&hv, row, sizeof hv);
+        } else {
+            float buf[8] = {0};
+            memcpy(buf, row, sizeof(float) * (size_t)(x1 - x0 + 1));
+            memcpy(&hv, buf, sizeof hv);
+        }
+        float z = (float)(P->za + P->gx * (double)(x0 - P->xa) + P->gy * (double)(y - P->ya));
+        v8f e = (v8f)((v8i)v8f_abs(v8f_set1(z) + vg * vl - hv) & ok);
+        float rb = hmax(e);
+        if (rb > best) {
+            int l = 0;
+            while (e[l] != rb) l++;
+            *where = (int32_t)(y * m->nx + x0 + l);
+            best = rb;
+            if (best > bound) break;
+        }
+    }
+    return best;
+}
+
+/* Max error over the grid points of triangle (a, b, c), orient > 0, and the
+ * point where it is. Stops early once it passes `bound`: the result is then
+ * above bound but not the maximum.
+ *
+ * A point is inside edge p -> q when (qx - px)(y - py) - (qy - py)(x - px)
+ * = A x + B(y) >= 0. Coordinates are below 2^14, so |B| < 2^29 and every
+ * edge value fits int32. Boxes up to 8 points wide test the edges in eight
+ * lanes; wider ones divide for the exact span of each row. */
+static float scan(const tin *m, int a, int b, int c, float bound, int32_t *cand)
+{
+    /* Twice the area 1: by Pick's theorem no grid point but the vertices,
+     * which are exact (the common case where a map is kept dense) */
+    if (orient(m, a, b, c) == 1) { *cand = -1; return 0.0f; }
+    int xa = m->px[a], ya = m->py[a], xb = m->px[b], yb = m->py[b], xc = m->px[c], yc = m->py[c];
+    plane P = plane_of(m, a, b, c);
+    int y0 = ya < yb ? (ya < yc ? ya : yc) : (yb < yc ? yb : yc);
+    int y1 = ya > yb ? (ya > yc ? ya : yc) : (yb > yc ? yb : yc);
+    int x0 = xa < xb ? (xa < xc ? xa : xc) : (xb < xc ? xb : xc);
+    int x1 = xa > xb ? (xa > xc ? xa : xc) : (xb > xc ? xb : xc);
+    const int px[3] = {xa, xb, xc}, py[3] = {ya, yb, yc};
+    int32_t A[3], B[3], dB[3];
+    for (int k = 0; k < 3; k++) {
+        int q = (k + 1) % 3;
+        A[k] = -(py[q] - py[k]);
+        dB[k] = px[q] - px[k];
+        B[k] = dB[k] * (y0 - py[k]) + (py[q] - py[k]) * px[k];
+    }
+    float best = 0.0f, gxf = (float)P.gx;
+    int32_t where = -1;
+    if (x1 - x0 < 8) {
+        best = scan_narrow(m, &P, x0, x1, y0, y1, A, B, dB, bound, &where);
+        if (best < TOL) { best = 0.0f; where = -1; }
+        *cand = where;
+        return best;
+    }
+    for (int y = y0; y <= y1; y++) {
+        int lo = x0, hi = x1;
+        for (int k = 0; k < 3; k++) {
+            if (A[k] > 0) { int32_t l = -floordiv(B[k], A[k]); if (l > lo) lo = l; }      /* x >= ceil(-B / A) */
+            else if (A[k] < 0) { int32_t h = floordiv(B[k], -A[k]); if (h < hi) hi = h; } /* x <= floor(B / -A) */
+            else if (B[k] < 0) { lo = 1; hi = 0; }
+            B[k] += dB[k];
+        }
+        if (lo > hi) continue;
+        const float *r = m->h + (size_t)y * m->stride + lo;
+        float z = (float)(P.za + P.gx * (double)(lo - xa) + P.gy * (double)(y - ya));
+        int n = hi - lo + 1;
+        float rb = row_max(r, n, z, gxf);
+        if (rb > best) {
+            where = (int32_t)(y * m->nx + lo + row_argmax(r, n, z, gxf, rb));
+            best = rb;
+            if (best > bound) break;
+        }
+    }
+    if (best < TOL) { best = 0.0f; where = -1; }
+    *cand = where;
+    return best;
+}
+
+/* ---- building triangles ---- */
+
+/* Every vertex of a changed triangle is marked for decimation to look at. */
+static void set_tri(tin *m, int t, int a, int b, int c)
+{
+    m->v[3 * t] = a; m->v[3 * t + 1] = b; m->v[3 * t + 2] = c;
+    m->vhe[a] = 3 * t; m->vhe[b] = 3 * t + 1; m->vhe[c] = 3 * t + 2;
+    m->dirty[a] = m->dirty[b] = m->dirty[c] = 1;
+}
+
+static inline void link(tin *m, int e, int f)
+{
+    m->twin[e] = f;
+    if (f >= 0) m->twin[f] = e;
+}
+
+static void mark(tin *m, int t)
+{
+    if (m->pend[t]) return;
+    m->pend[t] = 1;
+    m->pending[m->npend++] = t;
+}
+
+static int push_edge(tin *m, int e)
+{
+    if (m->nstack == m->scap) {
+        uint32_t c = m->scap ? 2 * m->scap : 256;
+        if (!resize(&m->stack, (uint64_t)c * 4)) { m->oom = 1; return 0; }
+        m->scap = c;
+    }
+    m->stack[m->nstack++] = e;
+    return 1;
+}
+
+static int incircle(const tin *m, int a, int b, int c, int d)
+{
+    int64_t adx = m->px[a] - m->px[d], ady = m->py[a] - m->py[d];
+    int64_t bdx = m->px[b] - m->px[d], bdy = m->py[b] - m->py[d];
+    int64_t cdx = m->px[c] - m->px[d], cdy = m->py[c] - m->py[d];
+    int64_t ad = adx * adx + ady * ady, bd = bdx * bdx + bdy * bdy, cd = cdx * cdx + cdy * cdy;
+    return adx * (bdy * cd - bd * cdy) - ady * (bdx * cd - bd * cdx) + ad * (bdx * cdy - bdy * cdx) > 0;
+}
+
+/* Restores the Delaunay property around a new point: each stacked edge has
+ * the new point opposite it; flip while the far vertex is in the circle.
+ * Not after decimation: its triangles were chosen for their error, and
+ * flipping them back towards Delaunay would raise it. */
+static void legalize(tin *m)
+{
+    if (m->decimated) m->nstack = 0;
+    while (m->nstack) {
+        int e = m->stack[--m->nstack], f = m->twin[e];
+        if (f < 0) continue;
+        int t = e / 3, u = f / 3;
+        int a = m->v[e], b = m->v[nxt(e)], c = m->v[prv(e)], d = m->v[prv(f)];
+        if (!incircle(m, a, b, c, d)) continue;   /* Delaunay: then the pair is convex */
+        int xbc = m->twin[nxt(e)], xca = m->twin[prv(e)], xad = m->twin[nxt(f)], xdb = m->twin[prv(f)];
+        set_tri(m, t, a, d, c);
+        set_tri(m, u, d, b, c);
+        link(m, 3 * t, xad); link(m, 3 * t + 1, 3 * u + 2); link(m, 3 * t + 2, xca);
+        link(m, 3 * u, xdb); link(m, 3 * u + 1, xbc);
+        mark(m, t); mark(m, u);
+        if (!push_edge(m, 3 * t) || !push_edge(m, 3 * u)) return;
+    }
+}
+
+/* Inserts vertex p, which lies in triangle t (closed). */
+static void insert(tin *m, int t, int p)
+{
+    int e0 = 3 * t, on = -1;
+    for (int k = 0; k < 3; k++)
+        if (orient(m, m->v[e0 + k], m->v[e0 + (k + 1) % 3], p) == 0) on = e0 + k;
+    if (on < 0) {                      /* inside: three triangles */
+        int a = m->v[e0], b = m->v[e0 + 1], c = m->v[e0 + 2];
+        int xab = m->twin[e0], xbc = m->twin[e0 + 1], xca = m->twin[e0 + 2];
+        int t1 = new_slot(m), t2 = new_slot(m);
+        if (t1 < 0 || t2 < 0) return;
+        set_tri(m, t, a, b, p); set_tri(m, t1, b, c, p); set_tri(m, t2, c, a, p);
+        link(m, 3 * t, xab); link(m, 3 * t + 1, 3 * t1 + 2); link(m, 3 * t + 2, 3 * t2 + 1);
+        link(m, 3 * t1, xbc); link(m, 3 * t1 + 1, 3 * t2 + 2);
+        link(m, 3 * t2, xca);
+        mark(m, t); mark(m, t1); mark(m, t2);
+        m->ntris += 2;
+        if (push_edge(m, 3 * t) && push_edge(m, 3 * t1)) push_edge(m, 3 * t2);
+    } else {                           /* on edge a -> b: split it, and the neighbour's */
+        int e = on, f = m->twin[e];
+        int a = m->v[e], b = m->v[nxt(e)], c = m->v[prv(e)];
+        int xbc = m->twin[nxt(e)], xca = m->twin[prv(e)];
+        int t1 = new_slot(m);
+        if (t1 < 0) return;
+        set_tri(m, t, a, p, c); set_tri(m, t1, p, b, c);
+        link(m, 3 * t + 1, 3 * t1 + 2); link(m, 3 * t + 2, xca); link(m, 3 * t1 + 1, xbc);
+        mark(m, t); mark(m, t1);
+        m->ntris += 1;
+        if (f < 0) {
+            m->twin[3 * t] = -1;
+            m->twin[3 * t1] = -1;
+            if (push_edge(m, 3 * t + 2)) push_edge(m, 3 * t1 + 1);
+        } else {
+            int u = f / 3, d = m->v[prv(f)];
+            int xad = m->twin[nxt(f)], xdb = m->twin[prv(f)];
+            int u1 = new_slot(m);
+            if (u1 < 0) return;
+            set_tri(m, u, b, p, d); set_tri(m, u1, p, a, d);
+            link(m, 3 * u, 3 * t1); link(m, 3 * u + 1, 3 * u1 + 2); link(m, 3 * u + 2, xdb);
+            link(m, 3 * u1, 3 * t); link(m, 3 * u1 + 1, xad);
+            mark(m, u); mark(m, u1);
+            m->ntris += 1;
+            if (push_edge(m, 3 * t + 2) && push_edge(m, 3 * t1 + 1) && push_edge(m, 3 * u + 2)) push_edge(m, 3 * u1 + 1);
+        }
+    }
+    legalize(m);
+}
+
+/* Scans every triangle changed since the last flush and queues it. */
+static void flush(tin *m)
+{
+    for (uint32_t k = 0; k < m->npend; k++) {
+        int t = m->pending[k];
+        m->pend[t] = 0;
+        if (m->v[3 * t] < 0) continue;
+        m->err[t] = scan(m, m->v[3 * t], m->v[3 * t + 1], m->v[3 * t + 2], FLT_MAX, &m->cand[t]);
+        heap_set(m, t);
+    }
+    m->npend = 0;
+}
+
+/* ---- removing a vertex ---- */
+
+/* The hole a removed vertex leaves is its ring polygon q[0..k-1]. It is
+ * retriangulated by dynamic programming over sub-chains q[i..j] (each closed
+ * by the chord q[i] q[j]), minimising the largest error. No diagonal test is
+ * needed: the triangles of any such decomposition sum, as oriented chains,
+ * to the ring, so their winding numbers sum to the ring's (1 inside, 0
+ * outside); when every one is strictly counter-clockwise, each point of the
+ * hole is covered exactly once and nothing outside it is. */
+typedef struct hole {
+    int k;
+    int q[KMAX];             /* the ring, counter-clockwise */
+    int tri[KMAX];           /* the old triangle (v, q[i], q[i+1]) */
+    int out[KMAX];           /* twin of the ring edge q[i] -> q[i+1] */
+    float cost[KMAX][KMAX];  /* least max error over q[i..j] */
+    int8_t split[KMAX][KMAX];
+    float terr[KMAX][KMAX];  /* error and candidate of triangle (i, split, j) */
+    int32_t tcand[KMAX][KMAX];
+} hole;
+
+/* The ring around interior vertex v; 0 on the border or over KMAX. */
+static int ring(const tin *m, int v, hole *H)
+{
+    int e = m->vhe[v], start = e, k = 0;
+    do {
+        if (k == KMAX) return 0;
+        H->q[k] = m->v[nxt(e)];
+        H->tri[k] = e / 3;
+        H->out[k] = m->twin[nxt(e)];
+        k++;
+        e = m->twin[prv(e)];
+        if (e < 0) return 0;
+    } while (e != start);
+    H->k = k;
+    return 1;
+}
+
+/* Writes the triangles of q[i..j] into the old slots, in order. */
+static void emit(tin *m, const hole *H, int i, int j, int *ns)
+{
+    if (j - i < 2) return;
+    int s = H->split[i][j];
+    emit(m, H, i, s, ns);
+    emit(m, H, s, j, ns);
+    int t = H->tri[(*ns)++];
+    set_tri(m, t, H->q[i], H->q[s], H->q[j]);
+    m->cand[t] = H->tcand[i][j];
+    m->err[t] = H->terr[i][j];
+}
+
+/* Whether triangle (a, b, c) is over one of the probe points with an error
+ * above lim there: then its scan would fail, and is not needed. */
+static int fails_probe(const tin *m, int a, int b, int c, const int32_t *probe, int np, float lim)
+{
+    for (int r = 0; r < np; r++) {
+        int x = probe[r] % m->nx, y = probe[r] / m->nx;
+        if (orient_pt(m, a, b, x, y) < 0 || orient_pt(m, b, c, x, y) < 0 || orient_pt(m, c, a, x, y) < 0) continue;
+        plane P = plane_of(m, a, b, c);
+        if (fabs(P.za + P.gx * (x - P.xa) + P.gy * (y - P.ya) - hat(m, x, y)) > lim) return 1;
+    }
+    return 0;
+}
+
+/* Removes interior vertex v if its hole can be triangulated within bound. */
+static int try_remove(tin *m, int v, float bound, hole *H)
+{
+    if (!ring(m, v, H)) return 0;
+    /* probes: v's own point, where the error was worst once, and the worst
+     * points of the old triangles; they reject most triangles unscanned */
+    int k = H->k, np = 1;
+    int32_t probe[KMAX + 1] = {m->py[v] * m->nx + m->px[v]};
+    for (int i = 0; i < k; i++)
+        if (m->cand[H->tri[i]] >= 0) probe[np++] = m->cand[H->tri[i]];
+    for (int i = 0; i + 1 < k; i++) H->cost[i][i + 1] = 0.0f;
+    for (int len = 2; len < k; len++)
+        for (int i = 0; i + len < k; i++) {
+            int j = i + len, bs = -1;
+            float best = FLT_MAX, be = 0;
+            int32_t bc = -1;
+            for (int s = i + 1; s < j; s++) {
+                float sub = H->cost[i][s] > H->cost[s][j] ? H->cost[i][s] : H->cost[s][j];
+                float lim = best < bound ? best : bound;
+                int a = H->q[i], b = H->q[s], c3 = H->q[j];
+                if (!(sub <= lim) || orient(m, a, b, c3) <= 0 || fails_probe(m, a, b, c3, probe, np, lim)) continue;
+                int32_t c;
+                float e = scan(m, a, b, c3, lim, &c);
+                float tot = e > sub ? e : sub;
+                if (e <= lim && tot < best) { best = tot; bs = s; bc = c; be = e; }
+            }
+            H->cost[i][j] = best;
+            H->split[i][j] = (int8_t)bs;
+            H->tcand[i][j] = bc;
+            H->terr[i][j] = be;
+        }
+    if (!(H->cost[0][k - 1] <= bound)) return 0;
+    for (int i = 0; i < k; i++) heap_remove(m, H->tri[i]);
+    int ns = 0;
+    emit(m, H, 0, k - 1, &ns);
+    /* ring edges link to the outside, each diagonal to its other side */
+    for (int n = 0; n < k - 2; n++) {
+        int t = H->tri[n];
+        for (int s = 0; s < 3; s++) {
+            int e = 3 * t + s, a = m->v[e], b = m->v[nxt(e)], ia = 0;
+            while (H->q[ia] != a) ia++;
+            if (H->q[(ia + 1) % k] == b) { link(m, e, H->out[ia]); continue; }
+            for (int n2 = n + 1; n2 < k - 2; n2++)
+                for (int s2 = 0; s2 < 3; s2++) {
+                    int f = 3 * H->tri[n2] + s2;
+                    if (m->v[f] == b && m->v[nxt(f)] == a) link(m, e, f);
+                }
+        }
+        heap_set(m, t);
+    }
+    for (int n = k - 2; n < k; n++) {
+        m->v[3 * H->tri[n]] = -1;
+        m->freel[m->nfree++] = H->tri[n];
+    }
+    m->vhe[v] = -1;
+    m->ntris -= 2;
+    m->nverts--;
+    return 1;
+}
+
+static uint64_t morton(uint32_t x, uint32_t y)
+{
+    uint64_t k = 0;
+    for (int b = 0; b < 15; b++) k |= (uint64_t)((x >> b) & 1) << (2 * b) | (uint64_t)((y >> b) & 1) << (2 * b + 1);
+    return k;
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* Renumbers the live triangles so that those around vertices near each
+ * other on the grid sit near each other in memory, and returns the
+ * vertices in that order (a Z curve): greedy insertion leaves both in
+ * random order, and walking rings in it misses the cache at every step. */
+static uint32_t *reorder(tin *m)
+{
+    uint64_t *key = malloc(sizeof *key * (m->nv ? m->nv : 1));
+    int32_t *perm = malloc(sizeof *perm * (m->nslot ? m->nslot : 1));
+    int32_t *nv = malloc(sizeof(int32_t) * 3 * m->tcap), *ntw = malloc(sizeof(int32_t) * 3 * m->tcap);
+    int32_t *ncand = malloc(sizeof(int32_t) * m->tcap);
+    float *nerr = malloc(sizeof(float) * m->tcap);
+    uint32_t *order = (uint32_t *)key, n = 0, next = 0;
+    if (!key || !perm || !nv || !ntw || !ncand || !nerr) {
+        free(key); free(perm); free(nv); free(ntw); free(ncand); free(nerr);
+        return NULL;
+    }
+    for (uint32_t v = 0; v < m->nv; v++)
+        if (m->vhe[v] >= 0) key[n++] = morton((uint32_t)m->px[v], (uint32_t)m->py[v]) << 32 | v;
+    qsort(key, n, sizeof *key, cmp_u64);
+    for (uint32_t i = 0; i < n; i++) order[i] = (uint32_t)key[i];
+    memset(perm, 0xff, sizeof *perm * m->nslot);
+    for (uint32_t i = 0; i < n; i++) {           /* each vertex's triangles, in ring order */
+        int v = (int)order[i], e = m->vhe[v], start = e, f;
+        do {
+            if (perm[e / 3] < 0) perm[e / 3] = (int32_t)next++;
+            f = m->twin[prv(e)];
+            e = f;
+        } while (f >= 0 && e != start);
+        e = f < 0 ? m->twin[start] : -1;         /* on the border: the other way too */
+        while (e >= 0) {
+            e = nxt(e);
+            if (perm[e / 3] < 0) perm[e / 3] = (int32_t)next++;
+            e = m->twin[e];
+        }
+    }
+    for (uint32_t t = 0; t < m->nslot; t++) {
+        if (m->v[3 * t] < 0 || perm[t] < 0) continue;
+        int u = perm[t];
+        for (int k = 0; k < 3; k++) {
+            nv[3 * u + k] = m->v[3 * t + k];
+            int f = m->twin[3 * t + k];
+            ntw[3 * u + k] = f < 0 ? -1 : 3 * perm[f / 3] + f % 3;
+        }
+        nerr[u] = m->err[t];
+        ncand[u] = m->cand[t];
+    }
+    free(m->v); free(m->twin); free(m->err); free(m->cand);
+    m->v = nv; m->twin = ntw; m->err = nerr; m->cand = ncand;
+    m->nslot = next;
+    m->nfree = 0;
+    m->nheap = 0;
+    for (uint32_t t = 0; t < next; t++) {
+        for (int k = 0; k < 3; k++) m->vhe[m->v[3 * t + k]] = (int32_t)(3 * t + (uint32_t)k);
+        m->pend[t] = 0;
+        m->hpos[t] = -1;
+        if (m->err[t] > m->qbound) {
+            m->hpos[t] = (int32_t)m->nheap;
+            m->heap[m->nheap++] = (heap_item){m->err[t], (int32_t)t};
+        }
+    }
+    for (uint32_t i = m->nheap / 2; i-- > 0;) heap_sift(m, i);
+    free(perm);
+    return order;
+}
+
+/* One pass over the vertices marked dirty: those whose ring changed since
+ * they were last tried (a removal marks its ring through set_tri()).
+ * Returns the count removed. */
+static uint32_t decimate(tin *m, float bound, const uint32_t *order, uint32_t n)
+{
+    uint8_t *dirty = m->dirty;
+    hole H;
+    uint32_t removed = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t v = order[i];
+        if (!dirty[v] || m->vhe[v] < 0) continue;
+        dirty[v] = 0;
+        removed += (uint32_t)try_remove(m, (int)v, bound, &H);
+    }
+    return removed;
+}
+
+/* ---- borders of tiles ---- */
+
+/* Douglas-Peucker on the polyline h[0], h[s], ... (n points) in double:
+ * keep[i] marks the points kept, ends included, so that linear
+ * interpolation between kept points is within bound at every point. The
+ * result depends on these heights only, so both tiles of a border agree. */
+static void simplify_line(const float *h, ptrdiff_t s, int n, double bound, uint8_t *keep, int *stack)
+{
+    memset(keep, 0, (size_t)n);
+    keep[0] = keep[n - 1] = 1;
+    int top = 0;
+    stack[top++] = 0; stack[top++] = n - 1;
+    while (top) {
+        int j = stack[--top], i = stack[--top], at = -1;
+        double zi = h[i * s], zj = h[j * s], worst = 0;
+        for (int k = i + 1; k < j; k++) {
+            double e = fabs(zi + (zj - zi) * (double)(k - i) / (double)(j - i) - h[k * s]);
+            if (e > worst) { worst = e; at = k; }
+        }
+        if (worst > bound && at > 0) {
+            keep[at] = 1;
+            stack[top++] = i; stack[top++] = at;
+            stack[top++] = at; stack[top++] = j;
+        }
+    }
+}
+
+/* The triangle whose border edge, at vertex v, holds point (x, y). */
+static int border_triangle(const tin *m, int v, int x, int y)
+{
+    for (int dir = 0; dir < 2; dir++) {
+        int e = m->vhe[v], start = e;
+        do {
+            for (int s = 0; s < 3; s++) {
+                int f = 3 * (e / 3) + s, a = m->v[f], b = m->v[nxt(f)];
+                if (m->twin[f] >= 0 || (a != v && b != v)) continue;
+                if (orient_pt(m, a, b, x, y)) continue;
+                if ((x - m->px[a]) * (x - m->px[b]) <= 0 && (y - m->py[a]) * (y - m->py[b]) <= 0) return e / 3;
+            }
+            int f = dir == 0 ? m->twin[prv(e)] : m->twin[e];
+            if (f < 0) break;
+            e = dir == 0 ? f : nxt(f);
+        } while (e != start);
+    }
+    return -1;
+}
+
+/* Inserts the kept points of the four borders (the corners are in), each
+ * next to the one before it on its side. They stay: decimation removes
+ * interior vertices only, and insertion never needs a border point again,
+ * since every border point is within the bound already. */
+static int lock_border(tin *m, double bound)
+{
+    int nmax = m->nx > m->ny ? m->nx : m->ny;
+    uint8_t *keep = malloc((size_t)nmax);
+    int *stack = malloc(sizeof(int) * 4 * (size_t)nmax);
+    struct { int x0, y0, dx, dy, n, from; } side[4] = {
+        {0, 0, 1, 0, m->nx, 0}, {0, m->ny - 1, 1, 0, m->nx, 2}, {0, 0, 0, 1, m->ny, 0}, {m->nx - 1, 0, 0, 1, m->ny, 1}};
+    for (int s = 0; s < 4 && keep && stack && !m->oom; s++) {
+        ptrdiff_t step = side[s].dx ? 1 : (ptrdiff_t)m->stride;
+        simplify_line(m->h + (size_t)side[s].y0 * m->stride + (size_t)side[s].x0, step, side[s].n, bound, keep, stack);
+        int last = side[s].from;
+        for (int i = 1; i + 1 < side[s].n && !m->oom; i++) {
+            if (!keep[i]) continue;
+            int x = side[s].x0 + side[s].dx * i, y = side[s].y0 + side[s].dy * i;
+            int t = border_triangle(m, last, x, y), p = t < 0 ? -1 : add_point(m, x, y);
+            if (p < 0) { m->oom = 1; break; }
+            insert(m, t, p);
+            last = p;
+        }
+    }
+    int ok = keep && stack && !m->oom;
+    free(keep); free(stack);
+    return ok;
+}
+
+/* ---- the whole ---- */
+
+static void tin_free(tin *m)
+{
+    free(m->px); free(m->py); free(m->vhe); free(m->dirty); free(m->v); free(m->twin); free(m->cand); free(m->err);
+    free(m->hpos); free(m->pend); free(m->freel); free(m->heap); free(m->pending); free(m->stack);
+}
+
+/* Inserts worst candidates until the error is within bound or a budget is
+ * reached. */
+static void refine(tin *m, const dsp__terrain_desc *d, float bound, double e0)
+{
+    uint64_t step = 0;
+    while (m->nheap && !m->oom) {
+        int t = m->heap[0].t;
+        if (!(m->err[t] > bound) || m->cand[t] < 0) break;
+        if (d->max_triangles && m->ntris + 2 > d->max_triangles) break;
+        if (d->max_vertices && m->nverts + 1 > d->max_vertices) break;
+        int c = m->cand[t];
+        int p = add_point(m, c % m->nx, c / m->nx);
+        if (p < 0) break;
+        insert(m, t, p);
+        flush(m);
+        if (d->progress && (++step & 0x3fff) == 0) {
+            double f = 0;
+            if (d->max_error > 0 && e0 > d->max_error)
+                f = log(e0 / fmax(heap_top(m), d->max_error)) / log(e0 / d->max_error);
+            if (d->max_triangles) f = fmax(f, (double)m->ntris / (double)d->max_triangles);
+            if (d->max_vertices) f = fmax(f, (double)m->nverts / (double)d->max_vertices);
+            d->progress(d->user, 0.9 * fmin(f, 1.0));
+        }
+    }
+}
+
+/* The live mesh as output arrays, vertices in insertion order. */
+static int export(const tin *m, dsp__terrain *out)
+{
+    out->xy = malloc(sizeof(uint32_t) * 2 * (m->nverts ? m->nverts : 1));
+    out->idx = malloc(sizeof(uint32_t) * 3 * (m->ntris ? m->ntris : 1));
+    uint32_t *remap = malloc(sizeof(uint32_t) * m->nv);
+    if (!out->xy || !out->idx || !remap) { free(remap); return 0; }
+    uint32_t nv = 0, nt = 0;
+    for (uint32_t v = 0; v < m->nv; v++) {
+        if (m->vhe[v] < 0) continue;
+        remap[v] = nv;
+        out->xy[2 * nv] = (uint32_t)m->px[v];
+        out->xy[2 * nv + 1] = (uint32_t)m->py[v];
+        nv++;
+    }
+    for (uint32_t t = 0; t < m->nslot; t++) {
+        if (m->v[3 * t] < 0) continue;
+        out->idx[3 * nt] = remap[m->v[3 * t]];          /* reversed: y points up outside */
+        out->idx[3 * nt + 1] = remap[m->v[3 * t + 2]];
+        out->idx[3 * nt + 2] = remap[m->v[3 * t + 1]];
+        nt++;
+    }
+    free(remap);
+    out->nverts = nv;
+    out->ntris = nt;
+    out->max_error = heap_top(m);
+    return 1;
+}
+
+/* The whole run on one piece (arguments checked by dsp__terrain_build):
+ * DSP_OK, or DSP_ERR_NOMEM with nothing in out. */
+dsp_result DSP__KERNEL(dsp__terrain_tin)(const dsp__terrain_desc *d, dsp__terrain *out)
+{
+    memset(out, 0, sizeof *out);
+    int budget = d->max_triangles || d->max_vertices;
+    tin m = {.h = d->h, .stride = d->stride, .nx = d->nx, .ny = d->ny};
+    /* A little under the bound asked: the heights are floats, scanned in
+     * float, and the output is measured again in double by its readers. */
+    float bound = 0.0f;
+    if (d->max_error > 0) bound = (float)fmax(d->max_error - 2.0 * TOL, TOL);
+    m.qbound = budget ? 0.0f : bound;
+    int x1 = d->nx - 1, y1 = d->ny - 1;
+    int p0 = add_point(&m, 0, 0), p1 = add_point(&m, x1, 0), p2 = add_point(&m, 0, y1), p3 = add_point(&m, x1, y1);
+    int t0 = new_slot(&m), t1 = new_slot(&m);
+    if (m.oom) goto fail;
+    set_tri(&m, t0, p0, p1, p2);
+    set_tri(&m, t1, p1, p3, p2);
+    link(&m, 3 * t0, -1); link(&m, 3 * t0 + 2, -1); link(&m, 3 * t0 + 1, 3 * t1 + 2);
+    link(&m, 3 * t1, -1); link(&m, 3 * t1 + 1, -1);
+    m.ntris = 2;
+    mark(&m, t0);
+    mark(&m, t1);
+    if (d->lock_border && !lock_border(&m, (double)bound - TOL)) goto fail;
+    flush(&m);
+    double e0 = heap_top(&m);
+    /* Insert to the bound or the budget; remove every vertex the error
+     * reached allows; with a budget, spend the room freed on new points,
+     * which only lowers the error (kept only if it does). */
+    refine(&m, d, bound, e0);
+    float reached = heap_top(&m);
+    if (budget && !m.oom && !export(&m, out)) m.oom = 1;
+    uint32_t nlive = m.nverts, *order = m.oom ? NULL : reorder(&m);
+    if (!order) m.oom = 1;
+    for (int pass = 0; pass < 4 && !m.oom; pass++) {
+        uint32_t r = decimate(&m, reached > bound ? reached : bound, order, nlive);
+        if (r < m.nverts / 200 + 1) break;
+    }
+    free(order);
+    m.decimated = 1;
+    if (budget && !m.oom) {
+        if (d->progress) d->progress(d->user, 0.9);
+        refine(&m, d, bound, e0);
+        if (!(heap_top(&m) < out->max_error)) goto done;
+        dsp__terrain_free(out);
+    }
+    if (m.oom || !export(&m, out)) goto fail;
+done:
+    tin_free(&m);
+    if (d->progress) d->progress(d->user, 1.0);
+    return DSP_OK;
+fail:
+    tin_free(&m);
+    dsp__terrain_free(out);
+    return DSP_ERR_NOMEM;
+}
+
