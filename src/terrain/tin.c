@@ -244,16 +244,16 @@ static inline int row_argmax(const float *r, int n, float z, float gx, float bes
     return 0;
 }
 
-/* The plane through triangle (a, b, c): z = za + gx (x - xa) + gy (y - ya). */
-typedef struct plane { int xa, ya; double za, gx, gy; } plane;
+/* The plane through triangle (a, b, c), twice whose area is det > 0:
+ * z = za + gx (x - xa) + gy (y - ya). */
+typedef struct plane { int a, b, c, xa, ya; int64_t det; double za, gx, gy; } plane;
 
-static plane plane_of(const tin *m, int a, int b, int c)
+static plane plane_of(const tin *m, int a, int b, int c, int64_t det)
 {
-    plane P = {m->px[a], m->py[a], hat(m, m->px[a], m->py[a]), 0, 0};
-    double det = (double)orient(m, a, b, c);
-    double zb = hat(m, m->px[b], m->py[b]) - P.za, zc = hat(m, m->px[c], m->py[c]) - P.za;
-    P.gx = (zb * (m->py[c] - P.ya) - zc * (m->py[b] - P.ya)) / det;
-    P.gy = (zc * (m->px[b] - P.xa) - zb * (m->px[c] - P.xa)) / det;
+    plane P = {a, b, c, m->px[a], m->py[a], det, hat(m, m->px[a], m->py[a]), 0, 0};
+    double zb = hat(m, m->px[b], m->py[b]) - P.za, zc = hat(m, m->px[c], m->py[c]) - P.za, inv = 1.0 / (double)det;
+    P.gx = (zb * (m->py[c] - P.ya) - zc * (m->py[b] - P.ya)) * inv;
+    P.gy = (zc * (m->px[b] - P.xa) - zb * (m->px[c] - P.xa)) * inv;
     return P;
 }
 
@@ -298,21 +298,23 @@ static float scan_narrow(const tin *m, const plane *P, int x0, int x1, int y0, i
     return best;
 }
 
-/* Max error over the grid points of triangle (a, b, c), orient > 0, and the
+/* Max error over the grid points of the triangle of plane T, and the
  * point where it is. Stops early once it passes `bound`: the result is then
  * above bound but not the maximum.
  *
  * A point is inside edge p -> q when (qx - px)(y - py) - (qy - py)(x - px)
  * = A x + B(y) >= 0. Coordinates are below 2^14, so |B| < 2^29 and every
  * edge value fits int32. Boxes up to 8 points wide test the edges in eight
- * lanes; wider ones divide for the exact span of each row. */
-static float scan(const tin *m, int a, int b, int c, float bound, int32_t *cand)
+ * lanes; wider ones divide for the exact span of each row.
+ *
+ * Callers skip triangles whose twice-area is 1: by Pick's theorem they hold
+ * no grid point but their vertices, which are exact (the common case where
+ * a map stays dense), so their error is 0. */
+static float scan(const tin *m, const plane *T, float bound, int32_t *cand)
 {
-    /* Twice the area 1: by Pick's theorem no grid point but the vertices,
-     * which are exact (the common case where a map is kept dense) */
-    if (orient(m, a, b, c) == 1) { *cand = -1; return 0.0f; }
+    const plane P = *T;
+    int a = P.a, b = P.b, c = P.c;
     int xa = m->px[a], ya = m->py[a], xb = m->px[b], yb = m->py[b], xc = m->px[c], yc = m->py[c];
-    plane P = plane_of(m, a, b, c);
     int y0 = ya < yb ? (ya < yc ? ya : yc) : (yb < yc ? yb : yc);
     int y1 = ya > yb ? (ya > yc ? ya : yc) : (yb > yc ? yb : yc);
     int x0 = xa < xb ? (xa < xc ? xa : xc) : (xb < xc ? xb : xc);
@@ -478,7 +480,14 @@ static void flush(tin *m)
         int t = m->pending[k];
         m->pend[t] = 0;
         if (m->v[3 * t] < 0) continue;
-        m->err[t] = scan(m, m->v[3 * t], m->v[3 * t + 1], m->v[3 * t + 2], FLT_MAX, &m->cand[t]);
+        int a = m->v[3 * t], b = m->v[3 * t + 1], c = m->v[3 * t + 2];
+        int64_t det = orient(m, a, b, c);
+        m->cand[t] = -1;
+        m->err[t] = 0.0f;
+        if (det > 1) {                 /* see scan() */
+            plane P = plane_of(m, a, b, c, det);
+            m->err[t] = scan(m, &P, FLT_MAX, &m->cand[t]);
+        }
         heap_set(m, t);
     }
     m->npend = 0;
@@ -534,15 +543,16 @@ static void emit(tin *m, const hole *H, int i, int j, int *ns)
     m->err[t] = H->terr[i][j];
 }
 
-/* Whether triangle (a, b, c) is over one of the probe points with an error
+/* Whether the triangle of P is over one of the probe points with an error
  * above lim there: then its scan would fail, and is not needed. */
-static int fails_probe(const tin *m, int a, int b, int c, const int32_t *probe, int np, float lim)
+static int fails_probe(const tin *m, const plane *P, const int32_t (*probe)[2], int np, float lim)
 {
     for (int r = 0; r < np; r++) {
-        int x = probe[r] % m->nx, y = probe[r] / m->nx;
-        if (orient_pt(m, a, b, x, y) < 0 || orient_pt(m, b, c, x, y) < 0 || orient_pt(m, c, a, x, y) < 0) continue;
-        plane P = plane_of(m, a, b, c);
-        if (fabs(P.za + P.gx * (x - P.xa) + P.gy * (y - P.ya) - hat(m, x, y)) > lim) return 1;
+        int x = probe[r][0], y = probe[r][1];
+        if (orient_pt(m, P->a, P->b, x, y) < 0 || orient_pt(m, P->b, P->c, x, y) < 0 ||
+            orient_pt(m, P->c, P->a, x, y) < 0)
+            continue;
+        if (fabs(P->za + P->gx * (x - P->xa) + P->gy * (y - P->ya) - hat(m, x, y)) > lim) return 1;
     }
     return 0;
 }
@@ -554,9 +564,11 @@ static int try_remove(tin *m, int v, float bound, hole *H)
     /* probes: v's own point, where the error was worst once, and the worst
      * points of the old triangles; they reject most triangles unscanned */
     int k = H->k, np = 1;
-    int32_t probe[KMAX + 1] = {m->py[v] * m->nx + m->px[v]};
-    for (int i = 0; i < k; i++)
-        if (m->cand[H->tri[i]] >= 0) probe[np++] = m->cand[H->tri[i]];
+    int32_t probe[KMAX + 1][2] = {{m->px[v], m->py[v]}};
+    for (int i = 0; i < k; i++) {
+        int32_t c = m->cand[H->tri[i]];
+        if (c >= 0) { probe[np][0] = c % m->nx; probe[np][1] = c / m->nx; np++; }
+    }
     for (int i = 0; i + 1 < k; i++) H->cost[i][i + 1] = 0.0f;
     for (int len = 2; len < k; len++)
         for (int i = 0; i + len < k; i++) {
@@ -567,9 +579,16 @@ static int try_remove(tin *m, int v, float bound, hole *H)
                 float sub = H->cost[i][s] > H->cost[s][j] ? H->cost[i][s] : H->cost[s][j];
                 float lim = best < bound ? best : bound;
                 int a = H->q[i], b = H->q[s], c3 = H->q[j];
-                if (!(sub <= lim) || orient(m, a, b, c3) <= 0 || fails_probe(m, a, b, c3, probe, np, lim)) continue;
-                int32_t c;
-                float e = scan(m, a, b, c3, lim, &c);
+                if (!(sub <= lim)) continue;
+                int64_t det = orient(m, a, b, c3);
+                if (det <= 0) continue;
+                int32_t c = -1;
+                float e = 0.0f;
+                if (det > 1) {         /* see scan() */
+                    plane P = plane_of(m, a, b, c3, det);
+                    if (fails_probe(m, &P, probe, np, lim)) continue;
+                    e = scan(m, &P, lim, &c);
+                }
                 float tot = e > sub ? e : sub;
                 if (e <= lim && tot < best) { best = tot; bs = s; bc = c; be = e; }
             }
