@@ -35,6 +35,8 @@
 
 typedef struct heap_item { float e; int32_t t; } heap_item;
 
+typedef struct list { int32_t *a; uint32_t n, cap; } list;
+
 typedef struct tin {
     const float *h;
     size_t stride;
@@ -49,10 +51,10 @@ typedef struct tin {
     int32_t *hpos;           /* index in heap, -1: none */
     uint8_t *pend;
     uint32_t nslot, tcap;
-    int32_t *freel;  uint32_t nfree;
     heap_item *heap; uint32_t nheap;
-    int32_t *pending; uint32_t npend;
-    int32_t *stack;  uint32_t nstack, scap;
+    list freel;              /* dead triangle slots */
+    list pending;            /* triangles changed since the last flush */
+    list stack;              /* edges to legalize */
     uint32_t ntris, nverts;  /* live */
     float qbound;            /* triangles with err <= qbound are not queued */
     int decimated;           /* the mesh is no longer Delaunay: no flips */
@@ -104,10 +106,9 @@ static int grow_slots(tin *m, uint32_t need)
     if (need <= m->tcap) return 1;
     uint64_t c = m->tcap ? 2 * (uint64_t)m->tcap : 4096;
     while (c < need) c *= 2;
-    if (c > UINT32_MAX / 3 || !dsp__fits_memory(c * 53)) return 0;
+    if (c > UINT32_MAX / 3 || !dsp__fits_memory(c * 45)) return 0;
     if (!resize(&m->v, c * 12) || !resize(&m->twin, c * 12) || !resize(&m->cand, c * 4) ||
-        !resize(&m->err, c * 4) || !resize(&m->hpos, c * 4) || !resize(&m->pend, c) || !resize(&m->heap, c * 8) ||
-        !resize(&m->pending, c * 4) || !resize(&m->freel, c * 4))
+        !resize(&m->err, c * 4) || !resize(&m->hpos, c * 4) || !resize(&m->pend, c) || !resize(&m->heap, c * 8))
         return 0;
     m->tcap = (uint32_t)c;
     return 1;
@@ -127,8 +128,8 @@ static int add_point(tin *m, int x, int y)
 static int new_slot(tin *m)
 {
     int t;
-    if (m->nfree) {
-        t = m->freel[--m->nfree];
+    if (m->freel.n) {
+        t = m->freel.a[--m->freel.n];
     } else {
         if (!grow_slots(m, m->nslot + 1)) { m->oom = 1; return -1; }
         t = (int)m->nslot++;
@@ -375,23 +376,25 @@ static inline void link(tin *m, int e, int f)
     if (f >= 0) m->twin[f] = e;
 }
 
+static int push(tin *m, list *l, int32_t x)
+{
+    if (l->n == l->cap) {
+        uint32_t c = l->cap ? 2 * l->cap : 256;
+        if (!resize(&l->a, (uint64_t)c * 4)) { m->oom = 1; return 0; }
+        l->cap = c;
+    }
+    l->a[l->n++] = x;
+    return 1;
+}
+
 static void mark(tin *m, int t)
 {
     if (m->pend[t]) return;
     m->pend[t] = 1;
-    m->pending[m->npend++] = t;
+    push(m, &m->pending, t);
 }
 
-static int push_edge(tin *m, int e)
-{
-    if (m->nstack == m->scap) {
-        uint32_t c = m->scap ? 2 * m->scap : 256;
-        if (!resize(&m->stack, (uint64_t)c * 4)) { m->oom = 1; return 0; }
-        m->scap = c;
-    }
-    m->stack[m->nstack++] = e;
-    return 1;
-}
+static int push_edge(tin *m, int e) { return push(m, &m->stack, e); }
 
 static int incircle(const tin *m, int a, int b, int c, int d)
 {
@@ -408,9 +411,9 @@ static int incircle(const tin *m, int a, int b, int c, int d)
  * flipping them back towards Delaunay would raise it. */
 static void legalize(tin *m)
 {
-    if (m->decimated) m->nstack = 0;
-    while (m->nstack) {
-        int e = m->stack[--m->nstack], f = m->twin[e];
+    if (m->decimated) m->stack.n = 0;
+    while (m->stack.n) {
+        int e = m->stack.a[--m->stack.n], f = m->twin[e];
         if (f < 0) continue;
         int t = e / 3, u = f / 3;
         int a = m->v[e], b = m->v[nxt(e)], c = m->v[prv(e)], d = m->v[prv(f)];
@@ -476,8 +479,8 @@ static void insert(tin *m, int t, int p)
 /* Scans every triangle changed since the last flush and queues it. */
 static void flush(tin *m)
 {
-    for (uint32_t k = 0; k < m->npend; k++) {
-        int t = m->pending[k];
+    for (uint32_t k = 0; k < m->pending.n; k++) {
+        int t = m->pending.a[k];
         m->pend[t] = 0;
         if (m->v[3 * t] < 0) continue;
         int a = m->v[3 * t], b = m->v[3 * t + 1], c = m->v[3 * t + 2];
@@ -490,7 +493,7 @@ static void flush(tin *m)
         }
         heap_set(m, t);
     }
-    m->npend = 0;
+    m->pending.n = 0;
 }
 
 /* ---- removing a vertex ---- */
@@ -618,7 +621,7 @@ static int try_remove(tin *m, int v, float bound, hole *H)
     }
     for (int n = k - 2; n < k; n++) {
         m->v[3 * H->tri[n]] = -1;
-        m->freel[m->nfree++] = H->tri[n];
+        push(m, &m->freel, H->tri[n]);
     }
     m->vhe[v] = -1;
     m->ntris -= 2;
@@ -704,7 +707,7 @@ static uint32_t *reorder(tin *m)
     free(m->v); free(m->twin); free(m->err); free(m->cand);
     m->v = nv; m->twin = ntw; m->err = nerr; m->cand = ncand;
     m->nslot = next;
-    m->nfree = 0;
+    m->freel.n = 0;
     m->nheap = 0;
     for (uint32_t t = 0; t < next; t++) {
         for (int k = 0; k < 3; k++) m->vhe[m->v[3 * t + k]] = (int32_t)(3 * t + (uint32_t)k);
@@ -818,7 +821,7 @@ static int lock_border(tin *m, double bound)
 static void tin_free(tin *m)
 {
     free(m->px); free(m->py); free(m->vhe); free(m->dirty); free(m->v); free(m->twin); free(m->cand); free(m->err);
-    free(m->hpos); free(m->pend); free(m->freel); free(m->heap); free(m->pending); free(m->stack);
+    free(m->hpos); free(m->pend); free(m->heap); free(m->freel.a); free(m->pending.a); free(m->stack.a);
 }
 
 /* Inserts worst candidates until the error is within bound or a budget is
