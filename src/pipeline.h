@@ -276,10 +276,10 @@ dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const
 void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1);
 /* Normals of rows [row0, row1), once all positions are in place. */
 void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1);
-/* One row on its own, for streaming bakes: the heights h(u, v) of row j
- * (before strength), and the normals of row j from the displaced z of rows
+/* One row on its own, for streaming bakes: the heights h(u, v) of row j,
+ * columns [i0, i1) (before strength), and the normals of row j from the displaced z of rows
  * j - 1, j, j + 1 (clamped), written to ox, oy, oz with a stride. */
-void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, float *h);
+void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0, int i1, float *h);
 void dsp__grid_normal_row(int nx, int ny, float aspect, int j, const float *z_up, const float *z,
                           const float *z_down, float *ox, float *oy, float *oz, int stride);
 

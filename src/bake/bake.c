@@ -14,7 +14,6 @@
  * General meshes are simplified by meshoptimizer (not a height field). */
 #include <float.h>
 #include <meshoptimizer.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,7 +48,7 @@ static const float *grid_z(grid_src *g, int j)
         if (g->zrow[s] == j) { g->zuse[s] = ++g->clock; g->last = s; return g->z[s]; }
         if (g->zuse[s] < g->zuse[victim]) victim = s;
     }
-    dsp__grid_height_row(g->height, g->nx, g->ny, j, g->z[victim]);
+    dsp__grid_height_row(g->height, g->nx, g->ny, j, 0, g->nx, g->z[victim]);
     for (int i = 0; i < g->nx; i++) g->z[victim][i] = g->strength * (g->z[victim][i] - g->mid);
     g->zrow[victim] = j;
     g->zuse[victim] = ++g->clock;
@@ -86,12 +85,6 @@ static void grid_triangle(void *ctx, uint64_t t, uint32_t idx[3])
     uint32_t a = (uint32_t)((cell / cols) * (uint64_t)g->w + cell % cols), b = a + (uint32_t)g->w;
     if (t % 2 == 0) { idx[0] = a; idx[1] = b; idx[2] = a + 1; }
     else { idx[0] = a + 1; idx[1] = b; idx[2] = b + 1; }
-}
-
-static int cmp_u64(const void *a, const void *b)
-{
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-    return (x > y) - (x < y);
 }
 
 /* ---- a top surface closed into a solid ---- */
@@ -152,10 +145,10 @@ static uint32_t *grid_ring(int nx, int ny, uint64_t *count)
  * side of the w x h rectangle, ordered by its distance along the walk. */
 static uint32_t *lean_ring(const dsp__terrain *t, int w, int h, uint64_t *count)
 {
-    uint64_t *key = malloc(sizeof *key * (t->nverts ? t->nverts : 1)), n = 0;
-    uint32_t *ring = malloc(sizeof *ring * (t->nverts ? t->nverts : 1));
-    if (!key || !ring) { free(key); free(ring); return NULL; }
-    uint64_t W = (uint64_t)w - 1, H = (uint64_t)h - 1;
+    uint64_t W = (uint64_t)w - 1, H = (uint64_t)h - 1, n = 0;
+    uint32_t *at = malloc(sizeof *at * 2 * (W + H));     /* the vertex at each place of the walk */
+    if (!at) return NULL;
+    memset(at, 0xff, sizeof *at * 2 * (W + H));
     for (uint32_t k = 0; k < t->nverts; k++) {
         uint64_t x = t->xy[2 * k], y = t->xy[2 * k + 1], d;
         if (y == 0) d = x;
@@ -163,13 +156,12 @@ static uint32_t *lean_ring(const dsp__terrain *t, int w, int h, uint64_t *count)
         else if (y == H) d = W + H + (W - x);
         else if (x == 0) d = 2 * W + H + (H - y);
         else continue;
-        key[n++] = d << 32 | k;
+        at[d] = k;
     }
-    qsort(key, n, sizeof *key, cmp_u64);
-    for (uint64_t r = 0; r < n; r++) ring[r] = (uint32_t)key[r];
-    free(key);
+    for (uint64_t d = 0; d < 2 * (W + H); d++)
+        if (at[d] != UINT32_MAX) at[n++] = at[d];
     *count = n;
-    return ring;
+    return at;
 }
 
 /* ---- the lean surface ---- */
@@ -249,18 +241,17 @@ static void lean_normals(lean_src *l, int tiled)
 static float *tile_heights(const grid_src *g, size_t *stride)
 {
     size_t s = (size_t)g->w + 2, rows = (size_t)g->h + 2;
-    float *h = dsp__fits_memory(sizeof(float) * (s * rows + (size_t)g->nx)) ? malloc(sizeof(float) * s * rows) : NULL;
-    float *row = h ? malloc(sizeof(float) * (size_t)g->nx) : NULL;
-    if (!row) { free(h); return NULL; }
+    float *h = dsp__fits_memory(sizeof(float) * s * rows) ? malloc(sizeof(float) * s * rows) : NULL;
+    if (!h) return NULL;
+    int left = g->i0 > 0, right = g->i0 + g->w < g->nx;   /* whether the margin columns are in the grid */
     for (size_t r = 0; r < rows; r++) {
         int j = g->j0 + (int)r - 1;
-        dsp__grid_height_row(g->height, g->nx, g->ny, j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j, row);
-        for (size_t c = 0; c < s; c++) {
-            int i = g->i0 + (int)c - 1;
-            h[r * s + c] = row[i < 0 ? 0 : i >= g->nx ? g->nx - 1 : i];
-        }
+        float *row = h + r * s;
+        dsp__grid_height_row(g->height, g->nx, g->ny, j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j, g->i0 - left,
+                             g->i0 + g->w + right, row + 1 - left);
+        if (!left) row[0] = row[1];
+        if (!right) row[s - 1] = row[s - 2];
     }
-    free(row);
     *stride = s;
     return h;
 }

@@ -116,10 +116,10 @@ static float height_at(const dsp_image *img, float u, float v)
     return top + (bot - top) * fy;
 }
 
-void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, float *h)
+void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0, int i1, float *h)
 {
     float v = (float)j / (float)(ny - 1);
-    for (int i = 0; i < nx; i++) h[i] = height_at(height, (float)i / (float)(nx - 1), v);
+    for (int i = i0; i < i1; i++) h[i - i0] = height_at(height, (float)i / (float)(nx - 1), v);
 }
 
 /* The normal at a column from its neighbour columns l, r and the height
@@ -173,7 +173,7 @@ void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, in
         const size_t n0 = (size_t)j * g->nx;
         float *h = g->h + n0, *pz = g->pos[2] + n0;
         if (height) {
-            dsp__grid_height_row(height, g->nx, g->ny, j, h);
+            dsp__grid_height_row(height, g->nx, g->ny, j, 0, g->nx, h);
             for (int i = 0; i < g->nx; i++) {
                 g->pos[0][n0 + i] = 2.0f * g->uv[2 * (n0 + i)] - 1.0f;
                 g->pos[1][n0 + i] = a - 2.0f * a * g->uv[2 * (n0 + i) + 1];

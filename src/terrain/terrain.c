@@ -103,6 +103,7 @@ dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, cha
         return dsp__fail(err, n, DSP_ERR_NOMEM, "terrain: out of memory (or over --max-memory)");
     return DSP_OK;
 }
+
 void dsp__terrain_free(dsp__terrain *t)
 {
     free(t->xy);

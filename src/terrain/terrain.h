@@ -9,7 +9,8 @@
  * by the triangulation of least maximum error (a data-dependent
  * triangulation, no longer Delaunay). With a triangle or vertex budget the
  * two alternate: insert up to the budget, remove at the error reached, insert
- * again, so the same budget ends at a lower error.
+ * again, so the same budget ends at a lower error. Large grids with a bound
+ * are done as two halves at once (terrain.c); the algorithm is tin.c.
  *
  * What it does not do: read images or write files (bake/bake.c does), or
  * place vertices off the grid: every vertex is a grid point and keeps its
