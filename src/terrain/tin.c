@@ -546,18 +546,25 @@ static void emit(tin *m, const hole *H, int i, int j, int *ns)
     m->err[t] = H->terr[i][j];
 }
 
-/* Whether the triangle of P is over one of the probe points with an error
- * above lim there: then its scan would fail, and is not needed. */
-static int fails_probe(const tin *m, const plane *P, const int32_t (*probe)[2], int np, float lim)
+/* Up to eight probe points, one a lane: where the error was worst before,
+ * so most triangles that would fail their scan fail here first. */
+typedef struct probes { v8i x, y, used; v8f h; } probes;
+
+/* Whether the triangle of P is over a probe point with an error above lim
+ * there (in float, with a margin far above its rounding: a probe only
+ * spares a scan, it never decides the bound). */
+static int fails_probe(const tin *m, const plane *P, const probes *pr, float lim)
 {
-    for (int r = 0; r < np; r++) {
-        int x = probe[r][0], y = probe[r][1];
-        if (orient_pt(m, P->a, P->b, x, y) < 0 || orient_pt(m, P->b, P->c, x, y) < 0 ||
-            orient_pt(m, P->c, P->a, x, y) < 0)
-            continue;
-        if (fabs(P->za + P->gx * (x - P->xa) + P->gy * (y - P->ya) - hat(m, x, y)) > lim) return 1;
+    const int idx[4] = {P->a, P->b, P->c, P->a};
+    v8i in = pr->used;
+    for (int k = 0; k < 3; k++) {     /* (qx - px)(y - py) - (qy - py)(x - px) >= 0 */
+        int px = m->px[idx[k]], py = m->py[idx[k]], qx = m->px[idx[k + 1]], qy = m->py[idx[k + 1]];
+        in &= v8i_set1(qx - px) * (pr->y - py) - v8i_set1(qy - py) * (pr->x - px) >= 0;
     }
-    return 0;
+    if (!v8i_any(in)) return 0;
+    v8f dx = __builtin_convertvector(pr->x - P->xa, v8f), dy = __builtin_convertvector(pr->y - P->ya, v8f);
+    v8f z = v8f_set1((float)P->za) + v8f_set1((float)P->gx) * dx + v8f_set1((float)P->gy) * dy;
+    return v8i_any(in & (v8f_abs(z - pr->h) > lim + 1e-5f));
 }
 
 /* Removes interior vertex v if its hole can be triangulated within bound. */
@@ -566,11 +573,15 @@ static int try_remove(tin *m, int v, float bound, hole *H)
     if (!ring(m, v, H)) return 0;
     /* probes: v's own point, where the error was worst once, and the worst
      * points of the old triangles; they reject most triangles unscanned */
-    int k = H->k, np = 1;
-    int32_t probe[KMAX + 1][2] = {{m->px[v], m->py[v]}};
-    for (int i = 0; i < k; i++) {
-        int32_t c = m->cand[H->tri[i]];
-        if (c >= 0) { probe[np][0] = c % m->nx; probe[np][1] = c / m->nx; np++; }
+    int k = H->k, np = 0;
+    probes pr = {{0}, {0}, {0}, {0}};
+    for (int i = -1; i < k && np < 8; i++) {
+        int32_t c = i < 0 ? m->py[v] * m->nx + m->px[v] : m->cand[H->tri[i]];
+        if (c < 0) continue;
+        pr.x[np] = c % m->nx;
+        pr.y[np] = c / m->nx;
+        pr.h[np] = hat(m, pr.x[np], pr.y[np]);
+        pr.used[np++] = -1;
     }
     for (int i = 0; i + 1 < k; i++) H->cost[i][i + 1] = 0.0f;
     for (int len = 2; len < k; len++)
@@ -589,7 +600,7 @@ static int try_remove(tin *m, int v, float bound, hole *H)
                 float e = 0.0f;
                 if (det > 1) {         /* see scan() */
                     plane P = plane_of(m, a, b, c3, det);
-                    if (fails_probe(m, &P, probe, np, lim)) continue;
+                    if (fails_probe(m, &P, &pr, lim)) continue;
                     e = scan(m, &P, lim, &c);
                 }
                 float tot = e > sub ? e : sub;
