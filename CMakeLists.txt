@@ -38,7 +38,7 @@ pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
 set(DSP_SOURCES
-  src/core/error.c src/core/limits.c src/core/mathx.c src/core/pool.c
+  src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
   src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/exr.c
   src/assets/builtin.c
   src/displace/grid.c

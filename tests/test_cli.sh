@@ -125,6 +125,42 @@ if [ "$(id -u)" != 0 ]; then
 fi
 chmod 700 "$T"
 
+# Only regular files are read: a FIFO or a directory is refused at once
+# (timeout 20 would end a read that blocks) with one line naming what it is.
+mkfifo "$T/fifo.png" "$T/fifo.obj"
+mkdir "$T/dir.png"
+for args in "--height $T/fifo.png" "--logo $T/fifo.png" "--env $T/fifo.png" "--background $T/fifo.png" \
+            "--mesh $T/fifo.obj" "--height $T/dir.png"; do
+    timeout 20 "$BIN" render --size 32x32 $args -o "$T/x.png" 2> "$T/stderr"
+    rc=$?
+    check '[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && grep -q "FIFO\|directory" "$T/stderr"' \
+        "render $args -> exit $rc: $(cat "$T/stderr")"
+done
+
+# Meshes are read only under the names of the formats we check: a file
+# assimp would otherwise read by its content (our committed PLY crash, under
+# other names) is refused before it sees it.
+REG=$(dirname "$0")/../fuzz/regressions
+for name in model.txt noext x.ply.bak x.ase x.off; do
+    cp "$REG/ply/ply-crash-1fc9bb4e9ab53cb231554ce2b07abd39a0826a69" "$T/$name"
+    "$BIN" bake --mesh "$T/$name" -o "$T/x.ply" 2> "$T/stderr"
+    rc=$?
+    check '[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && grep -q "not a mesh displace reads" "$T/stderr"' \
+        "mesh named $name -> exit $rc: $(cat "$T/stderr")"
+done
+# glTF numbers are integers: a fractional accessor count is refused (it read
+# past the buffer); so is a buffer that is not a regular file.
+CORPUS=$(dirname "$0")/../fuzz/corpus/gltf/tri.gltf
+sed 's/"count":3,"type":"SCALAR"/"count":3.5,"type":"SCALAR"/' "$CORPUS" > "$T/frac.gltf"
+grep -q '3.5' "$T/frac.gltf" || bad "frac.gltf not made"
+sed 's|"uri":"data:[^"]*"|"uri":"fifo.bin"|' "$CORPUS" > "$T/fifobuf.gltf"
+mkfifo "$T/fifo.bin"
+for g in frac fifobuf; do
+    timeout 20 "$BIN" bake --mesh "$T/$g.gltf" -o "$T/x.ply" 2> "$T/stderr"
+    rc=$?
+    check '[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && [ ! -e "$T/x.ply" ]' "$g.gltf -> exit $rc: $(cat "$T/stderr")"
+done
+
 # A good render: a PNG of the asked size, signature and IHDR.
 "$BIN" render --size 96x40 -o "$T/good.png" && ok || bad "good render failed"
 sig=$(od -An -tx1 -N24 "$T/good.png" | tr -d ' \n')

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/file.h"
 #include "core/limits.h"
 #include "load/decode.h"
 
@@ -94,25 +95,10 @@ dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name
 dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size)
 {
     memset(out, 0, sizeof *out);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return dsp__fail(err, err_size, DSP_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    dsp_result r = DSP_OK;
-    unsigned char *buf = NULL;
-    long size = -1;
-    if (fseek(f, 0, SEEK_END) == 0) size = ftell(f);
-    if (size < 0 || fseek(f, 0, SEEK_SET) != 0) {
-        r = dsp__fail(err, err_size, DSP_ERR_IO, "%s: cannot read (not a regular file?)", path);
-    } else if (size > DSP__MAX_FILE_BYTES) {
-        r = dsp__fail(err, err_size, DSP_ERR_TOO_LARGE, "%s: file of %ld bytes is above the %ld limit",
-                      path, size, DSP__MAX_FILE_BYTES);
-    } else if (!(buf = malloc(size ? (size_t)size : 1))) {
-        r = dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory", path);
-    } else if (fread(buf, 1, (size_t)size, f) != (size_t)size) {
-        r = dsp__fail(err, err_size, DSP_ERR_IO, "%s: read error: %s", path, strerror(errno));
-    }
-    fclose(f);
-    if (r == DSP_OK) r = dsp_image_load_memory(buf, (size_t)size, path, out, err, err_size);
+    unsigned char *buf;
+    size_t size;
+    dsp_result r = dsp__read_input(path, DSP__MAX_FILE_BYTES, &buf, &size, err, err_size);
+    if (r == DSP_OK) r = dsp_image_load_memory(buf, size, path, out, err, err_size);
     free(buf);
     return r;
 }

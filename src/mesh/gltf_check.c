@@ -7,6 +7,7 @@
  * their views (offset + stride (count - 1) + element size), no sparse
  * accessors, and index values below the vertex count of their primitive. */
 #include <cjson/cJSON.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -48,15 +49,16 @@ static unsigned char *decode_data_uri(const char *uri, uint64_t *size)
     return out;
 }
 
-/* A number member; dflt when absent. Values beyond +-2^40 (or NaN) read as
- * -1, so every later cast to an integer is defined and every range test
- * fails on them. */
+/* An integer member (every number glTF's structure has is one); dflt when
+ * absent. Fractions, values beyond +-2^40 and NaN read as -1, so every later
+ * cast to an integer is defined and exact, and every range test fails on
+ * them. */
 static double num(const cJSON *o, const char *key, double dflt)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
     if (!cJSON_IsNumber(v)) return dflt;
     double d = v->valuedouble;
-    return d == d && d > -1099511627776.0 && d < 1099511627776.0 ? d : -1;
+    return d == d && d > -1099511627776.0 && d < 1099511627776.0 && d == floor(d) ? d : -1;
 }
 
 /* A member that must be a small non-negative integer: -1 otherwise. */
@@ -136,6 +138,7 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
                 FAIL("%s: buffer %d: external file \"%s\" not allowed here", name, i, uri->valuestring);
             snprintf(path, sizeof path, "%s/%s", dir, uri->valuestring);
             if (stat(path, &st) != 0) FAIL("%s: buffer %d: cannot find %s", name, i, path);
+            if (!S_ISREG(st.st_mode)) FAIL("%s: buffer %d: %s is not a regular file", name, i, path);
             bufs[i].size = (uint64_t)st.st_size;   /* data not read: the index check skips it */
         }
         if ((uint64_t)len > bufs[i].size) FAIL("%s: buffer %d claims %.0f bytes, has %llu", name, i, len,

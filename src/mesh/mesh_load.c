@@ -9,6 +9,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "core/file.h"
 #include "core/limits.h"
 #include "mesh/mesh.h"
 
@@ -42,10 +43,22 @@ static const unsigned import_flags = aiProcess_PreTransformVertices | aiProcess_
 
 static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mesh *out, char *err, size_t n);
 
-/* Formats we check before assimp (its readers trust the file): by extension. */
+/* The formats we read, by name: assimp has some forty readers and picks one
+ * by content when the name does not say, so everything else is refused
+ * before it sees the file (several of those readers crash or never end on
+ * small malformed files). Then the checks of the formats whose readers trust
+ * their input (glTF, PLY; OBJ's reader is fuzzed as it is). */
+static int known(const char *ext)
+{
+    return ext && (!strcasecmp(ext, "obj") || !strcasecmp(ext, "ply") || !strcasecmp(ext, "gltf") ||
+                   !strcasecmp(ext, "glb"));
+}
+
 static dsp_result precheck(const char *ext, const unsigned char *d, size_t size, const char *dir, const char *name,
                            char *err, size_t n)
 {
+    if (!known(ext))
+        return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: not a mesh displace reads (.obj, .ply, .gltf or .glb)", name);
     if (!strcasecmp(ext, "gltf") || !strcasecmp(ext, "glb")) return dsp__gltf_check(d, size, dir, name, err, n);
     if (!strcasecmp(ext, "ply")) return dsp__ply_check(d, size, name, err, n);
     return DSP_OK;
@@ -54,24 +67,20 @@ static dsp_result precheck(const char *ext, const unsigned char *d, size_t size,
 dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
 {
     memset(out, 0, sizeof *out);
-    FILE *f = fopen(path, "rb");
-    if (!f) return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot open", path);
-    const char *dot = strrchr(path, '.');
-    if (dot && (!strcasecmp(dot, ".gltf") || !strcasecmp(dot, ".glb") || !strcasecmp(dot, ".ply"))) {
-        long size = -1;
-        if (fseek(f, 0, SEEK_END) == 0) size = ftell(f);
-        unsigned char *buf = size > 0 && size < (1L << 30) && fseek(f, 0, SEEK_SET) == 0 ? malloc((size_t)size) : NULL;
-        int ok = buf && fread(buf, 1, (size_t)size, f) == (size_t)size;
-        char dir[4096];
-        snprintf(dir, sizeof dir, "%s", path);
-        char *slash = strrchr(dir, '/');
-        if (slash) *slash = 0; else snprintf(dir, sizeof dir, ".");
-        dsp_result r = ok ? precheck(dot + 1, buf, (size_t)size, dir, path, err, n)
-                          : dsp__fail(err, n, DSP_ERR_IO, "%s: cannot read", path);
-        free(buf);
-        if (r != DSP_OK) { fclose(f); return r; }
-    }
-    fclose(f);
+    const char *slash = strrchr(path, '/'), *dot = strrchr(slash ? slash : path, '.');
+    if (!known(dot ? dot + 1 : NULL)) return precheck(NULL, NULL, 0, NULL, path, err, n);
+    unsigned char *buf;
+    size_t size;
+    dsp_result r = dsp__read_input(path, 1u << 30, &buf, &size, err, n);
+    if (r != DSP_OK) return r;
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *end = strrchr(dir, '/');
+    if (end) *end = 0; else snprintf(dir, sizeof dir, ".");
+    r = size ? precheck(dot + 1, buf, size, dir, path, err, n) : dsp__fail(err, n, DSP_ERR_FORMAT, "%s: empty", path);
+    free(buf);
+    if (r != DSP_OK) return r;
+    /* by path: a .gltf names its buffers relative to it (checked above) */
     const struct aiScene *sc = aiImportFile(path, import_flags);
     if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", path, aiGetErrorString());
     return from_scene(sc, path, out, err, n);
@@ -82,7 +91,7 @@ dsp_result dsp_mesh_load_memory(const void *data, size_t size, const char *hint,
 {
     memset(out, 0, sizeof *out);
     if (size == 0 || size > 0x7fffffffu) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: empty or too large", name);
-    dsp_result pr = hint ? precheck(hint, data, size, NULL, name, err, n) : DSP_OK;
+    dsp_result pr = precheck(hint, data, size, NULL, name, err, n);
     if (pr != DSP_OK) return pr;
     const struct aiScene *sc = aiImportFileFromMemory(data, (unsigned)size, import_flags, hint);
     if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", name, aiGetErrorString());
