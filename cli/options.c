@@ -33,7 +33,7 @@ static const char scene_help[] =
     "  --eye X,Y,Z            fixed eye position (default: the path above)\n"
     "  --target X,Y,Z         look-at point (default 0,0,0)\n"
     "  --up X,Y,Z             up vector (default 0,1,0)\n"
-    "  --fov DEG              vertical field of view, (0,180) (default 60)\n"
+    "  --fov DEG              vertical field of view, [0.001, 180) (default 60)\n"
     "  --near N  --far F      clip planes, 0 < N < F (default 0.1, 16)\n"
     "Output:\n"
     "  --size WxH             pixels, up to 16384 a side (default 1280x720)\n"
@@ -311,7 +311,7 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
                 if (f[0] == 0 && f[1] == 0 && f[2] == 0) return bad(cmd, flag, "must not be zero", val);
                 s->up = vec3_of(f);
             } else if (!strcmp(flag, "--fov")) {
-                if (!(f[0] > 0.0f && f[0] < 180.0f)) return bad(cmd, flag, "must be in (0, 180) degrees", val);
+                if (!(f[0] >= DSP_MIN_FOV && f[0] < 180.0f)) return bad(cmd, flag, "must be in [0.001, 180) degrees", val);
                 s->fov_deg = f[0];
             } else if (!strcmp(flag, "--near")) {
                 if (!(f[0] > 0.0f)) return bad(cmd, flag, "must be > 0", val);

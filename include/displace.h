@@ -149,6 +149,11 @@ typedef enum dsp_background {
     DSP_BACKGROUND_IMAGE         /* background_image stretched over the output */
 } dsp_background;
 
+/* The narrowest field of view, degrees: below it the projection's focal
+ * length (1 / tan(fov / 2)) leaves the range where window coordinates are
+ * representable. */
+#define DSP_MIN_FOV 0.001f
+
 /* Everything one frame depends on. Images are borrowed for the call; NULL
  * means the built-in procedural asset. */
 typedef struct dsp_scene {
@@ -176,7 +181,7 @@ typedef struct dsp_scene {
     bool has_eye;  dsp_vec3 eye;  /* default eye(t) of SPEC 4 */
     dsp_vec3 target;              /* default origin */
     dsp_vec3 up;                  /* zero = (0, 1, 0) */
-    float fov_deg;                /* 0 = 60 */
+    float fov_deg;                /* 0 = 60; else in [DSP_MIN_FOV, 180) */
     float near_plane, far_plane;  /* 0 = 0.1, 16 */
     float time;                   /* seconds */
     dsp_vec3 rotate_deg;          /* pitch, yaw, roll */

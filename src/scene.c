@@ -110,7 +110,7 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
     if (v3_len(fwd) < 1e-6f) BAD("eye: equal to target");
     vec3 side = v3_cross(v3_normalize(fwd), v3_normalize(v.up));
     if (v3_len(side) < 1e-6f) BAD("up: parallel to the view direction");
-    if (!isfinite(v.fov) || v.fov <= 0.0f || v.fov >= 180.0f) BAD("fov: must be in (0, 180) degrees");
+    if (!isfinite(v.fov) || !(v.fov >= DSP_MIN_FOV) || v.fov >= 180.0f) BAD("fov: must be in [0.001, 180) degrees");
     if (!isfinite(v.near_plane) || v.near_plane <= 0.0f) BAD("near: must be > 0");
     if (!isfinite(v.far_plane) || v.far_plane <= v.near_plane) BAD("far: must be > near");
     if (v.far_plane / v.near_plane > 1e7f) BAD("far/near: ratio above 1e7 leaves no depth precision");

@@ -47,7 +47,7 @@ status 2 bench --frames 0
 expect 2 --bogus
 expect 2 --fov
 expect 2 extra-argument
-for v in nan inf -inf 0 180 -5 abc 1e999 "" 60x; do expect 2 --fov "$v"; done
+for v in nan inf -inf 0 180 -5 abc 1e999 "" 60x 1e-38 1e-30 0.0009; do expect 2 --fov "$v"; done
 expect 2 --strength nan
 expect 2 --strength 1e30
 expect 2 --midlevel inf
