@@ -87,7 +87,17 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     char size[32], rate[32];
     snprintf(size, sizeof size, "%dx%d", w, h);
     snprintf(rate, sizeof rate, "%g", fps);
-    snprintf(e->tmp, sizeof e->tmp, "%s.tmp.%ld", out, (long)getpid());
+    /* made here, exclusively and at a name nobody can guess (a link planted
+     * at a predictable one would have ffmpeg's -y overwrite its target);
+     * ffmpeg then writes into this file of ours */
+    snprintf(e->tmp, sizeof e->tmp, "%s.tmp.XXXXXX", out);
+    int tfd = mkstemp(e->tmp);
+    if (tfd < 0) { e->tmp[0] = 0; return -1; }
+    struct stat st;                      /* the mode of the output it replaces, or fopen's */
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(tfd, stat(out, &st) == 0 ? st.st_mode & 07777 : 0666 & ~mask);
+    close(tfd);
     const char *argv[48];
     int n = 0;
     const char *head[] = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
@@ -109,7 +119,7 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     argv[n] = NULL;
 
     int fds[2];
-    if (pipe(fds) != 0) return -1;
+    if (pipe(fds) != 0) { unlink(e->tmp); return -1; }
     posix_spawn_file_actions_t fa;
     posix_spawnattr_t attr;
     posix_spawn_file_actions_init(&fa);
@@ -127,6 +137,7 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     close(fds[0]);
     if (err) {
         close(fds[1]);
+        unlink(e->tmp);
         errno = err;
         return -1;
     }

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "anim.h"
@@ -379,9 +380,28 @@ static int load(const char *path, dsp_image *img, const dsp_image **slot, const 
     return 0;
 }
 
+/* An output that is one of the inputs (the same file, by any name) would
+ * replace it: refused. */
+static int output_is_input(const cli_options *o, const char *cmd)
+{
+    struct stat out, in;
+    if (!o->output || strchr(o->output, '%') || stat(o->output, &out) != 0 || !S_ISREG(out.st_mode)) return 0;
+    const struct { const char *flag, *path; } inputs[] = {
+        {"--height", o->height_path}, {"--logo", o->logo_path}, {"--env", o->env_path},
+        {"--background", o->background_path}, {"--mesh", o->mesh_path}, {"--pulse-audio", o->anim.pulse_audio}};
+    for (size_t k = 0; k < sizeof inputs / sizeof *inputs; k++)
+        if (inputs[k].path && stat(inputs[k].path, &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino) {
+            fprintf(stderr, "displace %s: -o %s is the %s input: refusing to replace it\n", cmd, o->output,
+                    inputs[k].flag);
+            return 1;
+        }
+    return 0;
+}
+
 int cli_prepare(cli_options *o, const char *cmd)
 {
     int rc;
+    if (output_is_input(o, cmd)) return EXIT_USAGE;
     if (o->anim.pulse_audio && (rc = cli_anim_load_audio(&o->anim, cmd))) return rc;
     if ((rc = load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
         (rc = load(o->logo_path, &o->logo, &o->scene.logo, cmd)) ||

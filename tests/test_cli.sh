@@ -161,6 +161,27 @@ for g in frac fifobuf; do
     check '[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && [ ! -e "$T/x.ply" ]' "$g.gltf -> exit $rc: $(cat "$T/stderr")"
 done
 
+# Outputs that must never hurt: a device is written straight, never renamed
+# over (a link to /dev/null stays one; /dev/full says why it failed); an
+# output that is an input is refused; an existing output keeps its mode.
+ln -s /dev/null "$T/null.png"
+ln -s /dev/full "$T/full.png"
+"$BIN" render --size 32x32 -o "$T/null.png" 2> "$T/stderr"
+check '[ $? -eq 0 ] && [ -L "$T/null.png" ] && [ "$(readlink "$T/null.png")" = /dev/null ]' "-o link to /dev/null: $(cat "$T/stderr")"
+"$BIN" render --size 32x32 -o "$T/full.png" 2> "$T/stderr"
+check '[ $? -eq 1 ] && [ -L "$T/full.png" ] && grep -q "No space left" "$T/stderr" && [ "$(wc -l < "$T/stderr")" -eq 1 ]' \
+    "-o link to /dev/full: $(cat "$T/stderr")"
+"$BIN" render --size 40x30 -o "$T/in.png" > /dev/null
+cp "$T/in.png" "$T/in.copy"
+for flag in --height --logo --env --background; do
+    "$BIN" render --size 32x32 $flag "$T/in.png" -o "$T/in.png" 2> "$T/stderr"
+    check '[ $? -eq 2 ] && cmp -s "$T/in.png" "$T/in.copy" && grep -q "is the $flag input" "$T/stderr"' \
+        "$flag X -o X: $(cat "$T/stderr")"
+done
+chmod 640 "$T/in.png"
+"$BIN" render --size 32x32 -o "$T/in.png" 2> "$T/stderr"
+check '[ "$(stat -c %a "$T/in.png")" = 640 ]' "an existing output lost its mode: $(stat -c %a "$T/in.png")"
+
 # A good render: a PNG of the asked size, signature and IHDR.
 "$BIN" render --size 96x40 -o "$T/good.png" && ok || bad "good render failed"
 sig=$(od -An -tx1 -N24 "$T/good.png" | tr -d ' \n')

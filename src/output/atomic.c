@@ -1,5 +1,6 @@
 /* atomic.c - see atomic.h. */
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -7,25 +8,47 @@
 
 #include "output/atomic.h"
 
+/* An existing path that is not a regular file: a character device or a
+ * FIFO (/dev/null, /dev/stdout, a pipe) is written straight, never renamed
+ * over; anything else is refused. */
+static dsp_result open_stream(dsp__atomic *a, const struct stat *st, char *err, size_t n)
+{
+    if (!S_ISCHR(st->st_mode) && !S_ISFIFO(st->st_mode))
+        return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", a->path,
+                         S_ISDIR(st->st_mode) ? "it is a directory" : "not a regular file, device or pipe");
+    /* non-blocking open: a FIFO nobody reads is an error, not a hang */
+    int fd = open(a->path, O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", a->path, strerror(errno));
+    int flags = fcntl(fd, F_GETFL);
+    if (flags >= 0) fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+    a->f = fdopen(fd, "wb");
+    if (!a->f) { close(fd); return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write", a->path); }
+    return DSP_OK;
+}
+
 dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t n)
 {
     memset(a, 0, sizeof *a);
-    size_t len = strlen(path);
     a->path = path;
+    struct stat st;
+    int exists = stat(path, &st) == 0;
+    if (exists && !S_ISREG(st.st_mode)) return open_stream(a, &st, err, n);
+    size_t len = strlen(path);
     a->tmp = malloc(len + 16);
     if (!a->tmp) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
     snprintf(a->tmp, len + 16, "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(a->tmp);
+    int fd = mkstemp(a->tmp);                   /* O_EXCL: never a planted link */
     if (fd < 0) {
         dsp_result r = dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
         free(a->tmp);
         a->tmp = NULL;
         return r;
     }
-    /* mkstemp makes the file 0600; give it the mode a plain fopen would. */
+    /* mkstemp makes the file 0600: an existing output keeps its mode, a new
+     * one gets the mode a plain fopen would give it */
     mode_t mask = umask(0);
     umask(mask);
-    fchmod(fd, 0666 & ~mask);
+    fchmod(fd, exists ? st.st_mode & 07777 : 0666 & ~mask);
     a->f = fdopen(fd, "wb");
     if (!a->f) {
         close(fd);
@@ -46,8 +69,8 @@ dsp_result dsp__atomic_close(dsp__atomic *a, int ok, char *err, size_t n)
     int saved = errno;
     if (fclose(a->f) != 0 && ok) { ok = 0; saved = errno; }
     a->f = NULL;
-    if (ok && rename(a->tmp, a->path) != 0) { ok = 0; saved = errno; }
-    if (!ok) unlink(a->tmp);
+    if (ok && a->tmp && rename(a->tmp, a->path) != 0) { ok = 0; saved = errno; }
+    if (!ok && a->tmp) unlink(a->tmp);
     free(a->tmp);
     a->tmp = NULL;
     if (ok) return DSP_OK;

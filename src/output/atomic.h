@@ -1,6 +1,9 @@
-/* atomic.h - outputs written to a temporary file beside the target and
- * renamed over it only when complete, so a failed or interrupted write never
- * leaves a partial or truncated file. */
+/* atomic.h - outputs written to a temporary file beside the target (made
+ * exclusively, mkstemp) and renamed over it only when complete, so a failed
+ * or interrupted write never leaves a partial or truncated file; an existing
+ * output keeps its mode. An existing character device or FIFO (/dev/null, a
+ * pipe) is written straight and never renamed over; a directory or other
+ * non-regular path is refused. */
 #ifndef DSP_ATOMIC_H
 #define DSP_ATOMIC_H
 
@@ -10,7 +13,7 @@
 
 typedef struct dsp__atomic {
     FILE *f;
-    char *tmp;
+    char *tmp;                 /* NULL when writing straight to a device or pipe */
     const char *path;
 } dsp__atomic;
 
