@@ -2,6 +2,8 @@
  * (written here by libpng's encoder), Radiance RGBE flat and run-length,
  * JPEG; the real images of ../shared/data; corrupt, truncated and oversized
  * files refused with the right code; thread-count determinism of renders. */
+#include <stdio.h>
+#include <jpeglib.h>
 #include <png.h>
 #include <stdlib.h>
 #include <string.h>
@@ -261,6 +263,73 @@ static void test_determinism(void)
     free(other);
 }
 
+/* A small JPEG from libjpeg itself (progressive or not) into *out. */
+static size_t make_jpeg(int progressive, unsigned char **out)
+{
+    struct jpeg_compress_struct c;
+    struct jpeg_error_mgr e;
+    unsigned long size = 0;
+    c.err = jpeg_std_error(&e);
+    jpeg_create_compress(&c);
+    *out = NULL;
+    jpeg_mem_dest(&c, out, &size);
+    c.image_width = 64;
+    c.image_height = 48;
+    c.input_components = 3;
+    c.in_color_space = JCS_RGB;
+    jpeg_set_defaults(&c);
+    if (progressive) jpeg_simple_progression(&c);
+    jpeg_start_compress(&c, TRUE);
+    unsigned char row[64 * 3];
+    while (c.next_scanline < c.image_height) {
+        for (int x = 0; x < 64 * 3; x++) row[x] = (unsigned char)((x * 7 + (int)c.next_scanline * 13) & 255);
+        JSAMPROW rp = row;
+        jpeg_write_scanlines(&c, &rp, 1);
+    }
+    jpeg_finish_compress(&c);
+    jpeg_destroy_compress(&c);
+    return size;
+}
+
+/* Hostile JPEGs: thousands of scans (each a pass over the image: minutes
+ * for a 1 MB file) and data cut short with an EOI marker appended (decoded
+ * as grey before). Both are refused. */
+static void test_jpeg_hostile(void)
+{
+    unsigned char *j;
+    char err[256];
+    dsp_image img;
+    size_t n = make_jpeg(1, &j);
+    CHECK(dsp_image_load_memory(j, n, "p.jpg", &img, err, sizeof err) == DSP_OK, "progressive JPEG: %s", err);
+    dsp_image_free(&img);
+    /* the last scan, from its SOS marker to the EOI, repeated 2000 times */
+    size_t last = 0;
+    for (size_t i = 2; i + 1 < n; i++)
+        if (j[i] == 0xff && j[i + 1] == 0xda) last = i;
+    size_t scan = n - 2 - last, big = last + 2000 * scan + 2;
+    unsigned char *many = malloc(big);
+    memcpy(many, j, last);
+    for (int k = 0; k < 2000; k++) memcpy(many + last + (size_t)k * scan, j + last, scan);
+    many[big - 2] = 0xff;
+    many[big - 1] = 0xd9;
+    dsp_result r = dsp_image_load_memory(many, big, "many.jpg", &img, err, sizeof err);
+    CHECK(r == DSP_ERR_FORMAT && strstr(err, "scans"), "a JPEG of 2000+ scans: %d %s", r, err);
+    if (r == DSP_OK) dsp_image_free(&img);
+    free(many);
+    free(j);
+    n = make_jpeg(0, &j);
+    size_t sos = 0;
+    for (size_t i = 2; i + 1 < n; i++)
+        if (j[i] == 0xff && j[i + 1] == 0xda) sos = i;
+    size_t cut = sos + (n - sos) / 2;    /* half the entropy-coded data, then EOI */
+    j[cut] = 0xff;
+    j[cut + 1] = 0xd9;
+    r = dsp_image_load_memory(j, cut + 2, "cut.jpg", &img, err, sizeof err);
+    CHECK(r == DSP_ERR_FORMAT, "a JPEG cut short with EOI appended was accepted (%d)", r);
+    if (r == DSP_OK) dsp_image_free(&img);
+    free(j);
+}
+
 int main(void)
 {
     test_png_types();
@@ -268,5 +337,6 @@ int main(void)
     test_hdr();
     test_shared_data();
     test_determinism();
+    test_jpeg_hostile();
     return check_report("test_images");
 }

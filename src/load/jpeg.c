@@ -1,7 +1,10 @@
 /* jpeg.c - JPEG decoding through libjpeg(-turbo) with its default settings
  * (SPEC 6). Greyscale stays one channel, everything else is decoded to RGB;
- * CMYK is refused. A truncated file (libjpeg's "premature end" warning) is an
- * error, not a grey-padded image. */
+ * CMYK is refused. A truncated file (libjpeg's "premature end" warnings, also
+ * when a marker such as an appended EOI cuts the data short) is an error, not
+ * a grey-padded image. A progressive file of more than MAX_SCANS scans is
+ * refused: each scan is a pass over the whole image, and a small file of
+ * thousands of them decodes for minutes (real encoders write about ten). */
 #include <setjmp.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -13,8 +16,11 @@
 
 #include "load/decode.h"
 
+enum { MAX_SCANS = 500 };
+
 typedef struct jpeg_ctx {
     struct jpeg_error_mgr mgr;
+    struct jpeg_progress_mgr progress;
     jmp_buf jump;
     const char *name;
     char *err;
@@ -35,7 +41,18 @@ static void on_error(j_common_ptr cinfo)
 /* Warnings are ignored as libjpeg's defaults do, except for truncation. */
 static void on_message(j_common_ptr cinfo, int level)
 {
-    if (level < 0 && cinfo->err->msg_code == JWRN_JPEG_EOF) on_error(cinfo);
+    if (level < 0 && (cinfo->err->msg_code == JWRN_JPEG_EOF || cinfo->err->msg_code == JWRN_HIT_MARKER))
+        on_error(cinfo);
+}
+
+static void on_progress(j_common_ptr cinfo)
+{
+    const j_decompress_ptr d = (j_decompress_ptr)cinfo;
+    jpeg_ctx *c = (jpeg_ctx *)cinfo->err;
+    if (d->input_scan_number <= MAX_SCANS) return;
+    c->code = dsp__fail(c->err, c->err_size, DSP_ERR_FORMAT, "%s: JPEG of more than %d scans refused", c->name,
+                        MAX_SCANS);
+    longjmp(c->jump, 1);
 }
 
 dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *name,
@@ -56,6 +73,8 @@ dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *
         return c.code;
     }
     jpeg_create_decompress(&cinfo);
+    c.progress.progress_monitor = on_progress;
+    cinfo.progress = &c.progress;
     jpeg_mem_src(&cinfo, data, (unsigned long)size);
     jpeg_read_header(&cinfo, TRUE);
     if (cinfo.jpeg_color_space == JCS_CMYK || cinfo.jpeg_color_space == JCS_YCCK) {
