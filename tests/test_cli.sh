@@ -155,7 +155,19 @@ sed 's/"count":3,"type":"SCALAR"/"count":3.5,"type":"SCALAR"/' "$CORPUS" > "$T/f
 grep -q '3.5' "$T/frac.gltf" || bad "frac.gltf not made"
 sed 's|"uri":"data:[^"]*"|"uri":"fifo.bin"|' "$CORPUS" > "$T/fifobuf.gltf"
 mkfifo "$T/fifo.bin"
-for g in frac fifobuf; do
+# Node trees: a node twice the child of one parent (instances multiply: 10
+# levels of 10 make 10^10 copies of a mesh) and a loop back to a root.
+sed 's|"nodes":\[{"mesh":0,"translation":\[0,0,1\]}\]|"nodes":[{"children":[1,1]},{"mesh":0}]|' "$CORPUS" > "$T/dag.gltf"
+sed 's|"nodes":\[{"mesh":0,"translation":\[0,0,1\]}\]|"nodes":[{"children":[1]},{"children":[0],"mesh":0}]|' "$CORPUS" > "$T/loop.gltf"
+grep -q '"children":\[1,1\]' "$T/dag.gltf" && grep -q '"children":\[0\]' "$T/loop.gltf" || bad "node test files not made"
+# 60,000 nodes instancing one mesh: within the tree rule, over a 16 MB budget.
+awk 'BEGIN { n = 60000; printf "[{\"children\":["; for (i = 1; i <= n; i++) printf "%s%d", (i > 1 ? "," : ""), i;
+             printf "]}"; for (i = 1; i <= n; i++) printf ",{\"mesh\":0}"; printf "]" }' > "$T/nodes.json"
+{ sed 's|"nodes":\[{"mesh":0,"translation":\[0,0,1\]}\].*||' "$CORPUS" | tr -d '\n'; printf '"nodes":'
+  cat "$T/nodes.json"; sed 's|.*"nodes":\[{"mesh":0,"translation":\[0,0,1\]}\]||' "$CORPUS"; } > "$T/many.gltf"
+"$BIN" bake --mesh "$T/many.gltf" --max-memory 16 -o "$T/x.ply" 2> "$T/stderr"
+check '[ $? -eq 1 ] && grep -q "memory budget" "$T/stderr" && [ ! -e "$T/x.ply" ]' "60,000 instances in 16 MB: $(cat "$T/stderr")"
+for g in frac fifobuf dag loop; do
     timeout 20 "$BIN" bake --mesh "$T/$g.gltf" -o "$T/x.ply" 2> "$T/stderr"
     rc=$?
     check '[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && [ ! -e "$T/x.ply" ]' "$g.gltf -> exit $rc: $(cat "$T/stderr")"

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/limits.h"
 #include "mesh/mesh.h"
 
 #define FAIL(...) do { dsp__fail(err, n, DSP_ERR_FORMAT, __VA_ARGS__); goto done; } while (0)
@@ -202,6 +203,57 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
                 if ((double)idx >= vcount) FAIL("%s: index %u is past the %.0f vertices", name, idx, vcount);
             }
         }
+    }
+    /* Nodes: assimp copies a mesh once per node that instances it, so the
+     * hierarchy must be the tree glTF requires (a node is the child of one
+     * node at most, children in range: then no node is reached twice and no
+     * chain of parents is a loop), and the copies must fit the budget. */
+    const cJSON *nodes = cJSON_GetObjectItemCaseSensitive(root, "nodes");
+    int nnodes = cJSON_GetArraySize(nodes), nmeshes = cJSON_GetArraySize(meshes);
+    uint8_t *parented = calloc((size_t)nnodes + 1, 1);
+    if (!parented) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name); goto done; }
+    double instanced = 0;
+    for (int i = 0; i < nnodes; i++) {
+        const cJSON *node = cJSON_GetArrayItem(nodes, i), *kids = cJSON_GetObjectItemCaseSensitive(node, "children");
+        for (int k = 0; k < cJSON_GetArraySize(kids); k++) {
+            const cJSON *c = cJSON_GetArrayItem(kids, k);
+            double ci = cJSON_IsNumber(c) && c->valuedouble == floor(c->valuedouble) ? c->valuedouble : -1;
+            if (!(ci >= 0 && ci < nnodes) || ci == i || parented[(int)ci]++) {
+                free(parented);
+                FAIL("%s: node %d: its children are not a tree (glTF nodes have one parent at most)", name, i);
+            }
+        }
+        double mesh = num(node, "mesh", -1);
+        if (mesh < 0) continue;
+        if (!(mesh < nmeshes)) { free(parented); FAIL("%s: node %d names a missing mesh", name, i); }
+        const cJSON *prims = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(meshes, (int)mesh), "primitives");
+        for (int p = 0; p < cJSON_GetArraySize(prims); p++) {
+            const cJSON *pr = cJSON_GetArrayItem(prims, p);
+            double pos = num(cJSON_GetObjectItemCaseSensitive(pr, "attributes"), "POSITION", -1);
+            double ind = num(pr, "indices", -1);
+            instanced += 96.0 * num(cJSON_GetArrayItem(accessors, (int)pos), "count", 0);
+            if (ind >= 0) instanced += 8.0 * num(cJSON_GetArrayItem(accessors, (int)ind), "count", 0);
+        }
+    }
+    /* the roots of every scene have no parent: with one parent at most
+     * elsewhere, no loop of nodes is then reachable from a root */
+    const cJSON *scenes = cJSON_GetObjectItemCaseSensitive(root, "scenes");
+    for (int s = 0; s < cJSON_GetArraySize(scenes); s++) {
+        const cJSON *roots = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(scenes, s), "nodes");
+        for (int k = 0; k < cJSON_GetArraySize(roots); k++) {
+            const cJSON *c = cJSON_GetArrayItem(roots, k);
+            double ci = cJSON_IsNumber(c) && c->valuedouble == floor(c->valuedouble) ? c->valuedouble : -1;
+            if (!(ci >= 0 && ci < nnodes) || parented[(int)ci]) {
+                free(parented);
+                FAIL("%s: scene %d: a root node is missing or has a parent", name, s);
+            }
+        }
+    }
+    free(parented);
+    if (instanced > 1.8e19 || !dsp__fits_memory((uint64_t)instanced)) {
+        r = dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: its nodes instance meshes over the memory budget (%.0f MB)",
+                      name, instanced / 1048576.0);
+        goto done;
     }
     r = DSP_OK;
 done:
