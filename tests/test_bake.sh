@@ -60,6 +60,14 @@ rm -f "$T/x.ply"
 "$BIN" bake --grid 8192x8192 --max-error 0.01 --max-memory 64 -o "$T/x.ply" 2> "$T/err"
 check '[ $? -eq 1 ] && grep -q "memory" "$T/err" && [ "$(wc -l < "$T/err")" -eq 1 ] && [ ! -e "$T/x.ply" ]' \
     "simplifying an 8192^2 grid in 64 MB: $(cat "$T/err")"
+# No output file ever holds an inf or a NaN: a displacement that overflows
+# float is refused, nothing written, for every format.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n' > "$T/small.obj"
+for ext in obj ply stl glb; do
+    "$BIN" bake --mesh "$T/small.obj" --strength 100 --midlevel -3e38 -o "$T/inf.$ext" > /dev/null 2> "$T/err"
+    rc=$?
+    check '[ "$rc" -ne 0 ] && grep -q "not finite" "$T/err" && [ ! -e "$T/inf.$ext" ]' "non-finite $ext bake -> $rc: $(cat "$T/err")"
+done
 # The triangulator's two builds (portable, AVX2) give the same mesh, byte for byte.
 "$BIN" bake -q --grid 700x500 --max-error 0.003 -o "$T/k1.ply" > /dev/null
 DISPLACE_CPU=generic "$BIN" bake -q --grid 700x500 --max-error 0.003 -o "$T/k2.ply" > /dev/null

@@ -186,8 +186,33 @@ static int write_glb(outbuf *o, const dsp__mesh_src *s)
     return 1;
 }
 
-dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *src, char *err, size_t n)
+/* Every number the writers are given passes here: a file never holds an
+ * inf or a NaN (huge coordinates, an overflowing strength or midlevel). */
+typedef struct finite_src { const dsp__mesh_src *inner; uint64_t bad; } finite_src;
+
+static void finite_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
 {
+    finite_src *f = ctx;
+    f->inner->vertex(f->inner->ctx, k, pos, nrm, uv);
+    int ok = isfinite(pos[0]) && isfinite(pos[1]) && isfinite(pos[2]);
+    if (nrm) ok &= isfinite(nrm[0]) && isfinite(nrm[1]) && isfinite(nrm[2]);
+    if (uv) ok &= isfinite(uv[0]) && isfinite(uv[1]);
+    if (!ok && !f->bad) f->bad = k + 1;
+}
+
+static void finite_triangle(void *ctx, uint64_t t, uint32_t idx[3])
+{
+    const finite_src *f = ctx;
+    f->inner->triangle(f->inner->ctx, t, idx);
+}
+
+dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *inner, char *err, size_t n)
+{
+    finite_src fs = {inner, 0};
+    dsp__mesh_src checked = *inner, *src = &checked;
+    checked.ctx = &fs;
+    checked.vertex = finite_vertex;
+    checked.triangle = finite_triangle;
     int fmt = dsp__mesh_format(path);
     if (!fmt) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
     if (src->nverts > 0xffffffffu || src->ntris > 0xffffffffu)
@@ -207,8 +232,12 @@ dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *src, char 
     else if (fmt == FMT_STL) write_stl(o, src);
     else ok = write_glb(o, src);
     free(o);
-    if (!ok) {
+    if (!ok || fs.bad) {
         dsp__atomic_close(&a, 0, NULL, 0);
+        if (fs.bad)
+            return dsp__fail(err, n, DSP_ERR_INVALID_ARG,
+                             "%s: vertex %llu is not finite (inf or NaN: coordinates, strength or midlevel too "
+                             "large); nothing written", path, (unsigned long long)(fs.bad - 1));
         return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: above the 4 GiB of a .glb file", path);
     }
     return dsp__atomic_close(&a, 1, err, n);
