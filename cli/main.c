@@ -1,7 +1,9 @@
 /* main.c - the displace command: dispatches to render and bench, prints
  * help and version. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "commands.h"
 #include "displace.h"
@@ -25,8 +27,34 @@ static void usage(FILE *out)
             DSP_VERSION_STRING);
 }
 
+/* SIGINT, SIGTERM, SIGHUP: the temporary files of the writes in progress are
+ * removed, one line says so, and the exit status is 128 + the signal
+ * (animate installs its own: it finishes the frame and the video). A signal
+ * the parent left ignored (nohup) stays ignored. */
+static void on_signal(int sig)
+{
+    dsp_remove_temporaries();
+    static const char msg[] = "displace: interrupted, nothing written\n";
+    ssize_t w = write(2, msg, sizeof msg - 1);
+    (void)w;
+    _exit(128 + sig);
+}
+
+static void catch_signals(void)
+{
+    const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t k = 0; k < sizeof sigs / sizeof *sigs; k++) {
+        struct sigaction old, sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        if (sigaction(sigs[k], NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(sigs[k], &sa, NULL);
+    }
+}
+
 int main(int argc, char **argv)
 {
+    catch_signals();
     if (argc < 2) {
         usage(stderr);
         return 2;

@@ -62,6 +62,12 @@ const char *dsp_result_str(dsp_result r);
 void dsp_set_memory_limit(uint64_t bytes);
 uint64_t dsp_memory_limit(void);
 
+/* Outputs are written to a temporary file beside the target and renamed
+ * when complete. This removes the temporary files of the writes in
+ * progress; it is async-signal-safe, for a SIGINT / SIGTERM / SIGHUP handler
+ * that then exits (the displace command does so). */
+void dsp_remove_temporaries(void);
+
 /* ---- images ------------------------------------------------------------ */
 
 /* Limits on loaded images (SPEC 1 inputs). A file declaring more is refused

@@ -58,6 +58,16 @@ if command -v ffprobe > /dev/null; then
         case $f in *.png) "$BIN" render --size 8x8 --height "$f" -o "$T/chk.png" 2>/dev/null || good=0 ;; *) good=0 ;; esac
     done
     check '[ "$good" -eq 1 ]' "an interrupted frame is not a valid PNG, or a temporary file stayed"
+    # SIGHUP the same way: frames complete, none half-written, status 129.
+    mkdir "$T/h"
+    "$BIN" animate --size 320x240 --fps 30 --duration 60 -o "$T/h/%04d.png" 2>/dev/null &
+    pid=$!
+    n=0
+    while [ "$(ls "$T/h" 2>/dev/null | grep -c 'png$')" -lt 3 ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
+    kill -HUP $pid
+    wait $pid
+    rc=$?
+    check '[ "$rc" -eq 129 ] && [ -z "$(ls "$T/h" | grep tmp)" ]' "SIGHUP exit status $rc, files: $(ls "$T/h" | tail -2)"
     "$BIN" animate --size 320x240 --fps 30 --duration 60 -o "$T/s.mp4" 2>/dev/null &
     pid=$!
     sleep 1

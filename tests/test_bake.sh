@@ -28,6 +28,21 @@ for ext in ply stl; do
     rm -f "$T/big.$ext"
 done
 
+# SIGTERM and SIGHUP during a long bake: the temporary file is removed, one
+# line says so, the status is 128 + the signal.
+for sig in TERM:143 HUP:129; do
+    rm -f "$T"/sig.ply*
+    "$BIN" bake -q --grid 4096x4096 -o "$T/sig.ply" 2> "$T/err" &
+    pid=$!
+    n=0
+    while ! ls "$T" | grep -q 'sig.ply.tmp' && [ $n -lt 100 ]; do sleep 0.05; n=$((n + 1)); done
+    kill -"${sig%:*}" $pid
+    wait $pid
+    rc=$?
+    check '[ "$rc" -eq "${sig#*:}" ] && [ -z "$(ls "$T" | grep sig.ply)" ] && [ "$(wc -l < "$T/err")" -eq 1 ]' \
+        "SIG${sig%:*} during a bake: exit $rc, left $(ls "$T" | grep sig.ply), said $(cat "$T/err")"
+done
+
 # Meshes through the CLI.
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n' > "$T/tri.obj"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > "$T/nouv.obj"

@@ -1,5 +1,6 @@
 /* atomic.c - see atomic.h. */
 #include <errno.h>
+#include <stdatomic.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,6 +8,36 @@
 #include <unistd.h>
 
 #include "output/atomic.h"
+
+/* The temporary files of the writes in progress, for a signal handler:
+ * lock-free slots, so registering never waits and reading is safe at any
+ * moment (a writer beyond the slots' count is simply not listed). */
+enum { SLOTS = 16 };
+static char *_Atomic temporaries[SLOTS];
+
+static void track(char *tmp)
+{
+    for (int k = 0; k < SLOTS; k++) {
+        char *none = NULL;
+        if (atomic_compare_exchange_strong(&temporaries[k], &none, tmp)) return;
+    }
+}
+
+static void untrack(char *tmp)
+{
+    for (int k = 0; k < SLOTS; k++) {
+        char *mine = tmp;
+        if (atomic_compare_exchange_strong(&temporaries[k], &mine, NULL)) return;
+    }
+}
+
+void dsp_remove_temporaries(void)
+{
+    for (int k = 0; k < SLOTS; k++) {
+        char *t = atomic_exchange(&temporaries[k], NULL);
+        if (t) unlink(t);
+    }
+}
 
 /* An existing path that is not a regular file: a character device or a
  * FIFO (/dev/null, /dev/stdout, a pipe) is written straight, never renamed
@@ -58,6 +89,7 @@ dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t 
         return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write", path);
     }
     setvbuf(a->f, NULL, _IOFBF, 1 << 20);
+    track(a->tmp);
     return DSP_OK;
 }
 
@@ -71,6 +103,7 @@ dsp_result dsp__atomic_close(dsp__atomic *a, int ok, char *err, size_t n)
     a->f = NULL;
     if (ok && a->tmp && rename(a->tmp, a->path) != 0) { ok = 0; saved = errno; }
     if (!ok && a->tmp) unlink(a->tmp);
+    if (a->tmp) untrack(a->tmp);
     free(a->tmp);
     a->tmp = NULL;
     if (ok) return DSP_OK;
