@@ -331,7 +331,7 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
                 if (!(f[0] >= 1.0f && f[0] <= 240.0f)) return bad(cmd, flag, "must be in [1, 240]", val);
                 o->anim.fps = f[0];
             } else if (!strcmp(flag, "--base")) {
-                if (!(f[0] > 0.0f && f[0] <= 1e6f)) return bad(cmd, flag, "must be > 0", val);
+                if (!(f[0] > 0.0f && f[0] <= 1e6f)) return bad(cmd, flag, "must be in (0, 1e6]", val);
                 o->bake.base = f[0];
             } else if (!strcmp(flag, "--max-error")) {
                 if (!(f[0] > 0.0f && f[0] < 1.0f)) return bad(cmd, flag, "must be in (0, 1)", val);

@@ -76,14 +76,14 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
     if (!finite3(s->background_color)) BAD("background: colour must be finite");
     if (!finite3(v.material) || fabsf(v.material.x) > 1e6f || fabsf(v.material.y) > 1e6f ||
         fabsf(v.material.z) > 1e6f)
-        BAD("material: must be finite");
+        BAD("material: each component must be within +-1e6");
     if (!isfinite(v.strength) || fabsf(v.strength) > 1e4f) BAD("strength: must be finite, |S| <= 10000");
     if (!isfinite(s->midlevel) || fabsf(s->midlevel) > 1e4f) BAD("midlevel: must be finite, |M| <= 10000");
     if (!isfinite(s->fresnel_bias) || !isfinite(v.fresnel_scale) || fabsf(s->fresnel_bias) > 1e6f ||
         fabsf(v.fresnel_scale) > 1e6f)
-        BAD("fresnel: bias and scale must be finite");
+        BAD("fresnel: bias and scale must be within +-1e6");
     if (!isfinite(v.fresnel_power) || v.fresnel_power <= 0.0f || v.fresnel_power > 1e6f)
-        BAD("fresnel: power must be > 0 and finite");
+        BAD("fresnel: power must be in (0, 1e6]");
     if (!isfinite(s->alpha_cutoff) || s->alpha_cutoff < 0.0f || s->alpha_cutoff > 1.0f)
         BAD("cutoff: must be in [0, 1]");
     if (s->mesh) {
@@ -101,7 +101,7 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
     if (!isfinite(s->time) || fabsf(s->time) > 1e7f) BAD("time: must be finite, |T| <= 1e7");
     if (!finite3(s->rotate_deg) || fabsf(s->rotate_deg.x) > 1e6f || fabsf(s->rotate_deg.y) > 1e6f ||
         fabsf(s->rotate_deg.z) > 1e6f)
-        BAD("rotate: angles must be finite");
+        BAD("rotate: angles must be within +-1e6 degrees");
     if (!finite3(v.eye) || !finite3(s->target) || !finite3(v.up) || fabsf(v.eye.x) > 1e6f ||
         fabsf(v.eye.y) > 1e6f || fabsf(v.eye.z) > 1e6f || fabsf(s->target.x) > 1e6f ||
         fabsf(s->target.y) > 1e6f || fabsf(s->target.z) > 1e6f)

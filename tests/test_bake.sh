@@ -28,6 +28,20 @@ for ext in ply stl; do
     rm -f "$T/big.$ext"
 done
 
+# Errors that name their cause: PLY with CRLF line ends is read; a value
+# out of range is not called a truncation; --base and --material name their
+# range.
+printf 'ply\r\nformat ascii 1.0\r\nelement vertex 3\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\nproperty float s\r\nproperty float t\r\nelement face 1\r\nproperty list uchar int vertex_indices\r\nend_header\r\n0 0 0 0 0\r\n1 0 0 1 0\r\n0 1 0 0 1\r\n3 0 1 2\r\n' > "$T/crlf.ply"
+out=$("$BIN" bake --mesh "$T/crlf.ply" -o "$T/crlf.obj" 2>&1)
+check '[ $? -eq 0 ] && echo "$out" | grep -q "1 triangles"' "CRLF PLY: $out"
+sed 's/^1 0 0 1 0/3e38 0 0 1 0/' "$T/crlf.ply" > "$T/big.ply"
+"$BIN" bake --mesh "$T/big.ply" -o "$T/x.obj" 2> "$T/err"
+check '[ $? -eq 1 ] && grep -q "within" "$T/err" && ! grep -q truncated "$T/err"' "PLY 3e38: $(cat "$T/err")"
+"$BIN" bake --base 1e7 -o "$T/x.ply" 2> "$T/err"
+check '[ $? -eq 2 ] && grep -q "1e6" "$T/err"' "--base 1e7: $(cat "$T/err")"
+"$BIN" render --material 1e7,0,0 -o "$T/x.png" 2> "$T/err"
+check '[ $? -eq 2 ] && grep -q "1e6" "$T/err"' "--material 1e7: $(cat "$T/err")"
+
 # SIGTERM and SIGHUP during a long bake: the temporary file is removed, one
 # line says so, the status is 128 + the signal.
 for sig in TERM:143 HUP:129; do

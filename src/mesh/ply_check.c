@@ -56,7 +56,9 @@ static int vertex_sets_ok(const elem *e)
 
 static int type_signed(const char *t) { return t[0] != 'u'; }
 
-/* The next whitespace-separated token of [*q, end) as a finite number. */
+/* The next whitespace-separated token of [*q, end) as a number: 1, or 0
+ * when there is none (the body ends early), or -1 when it is not a number
+ * or not within +-1e30. */
 static int ascii_number(const char **q, const char *end, double *v)
 {
     const char *p = *q;
@@ -69,7 +71,7 @@ static int ascii_number(const char **q, const char *end, double *v)
     if (!n) return 0;
     char *stop;
     *v = strtod(tok, &stop);
-    return *stop == 0 && *v == *v && *v > -1e30 && *v < 1e30;
+    return *stop == 0 && *v == *v && *v > -1e30 && *v < 1e30 ? 1 : -1;
 }
 
 /* Reads an index of `size` bytes, signed or not; negative gives ~0. */
@@ -92,11 +94,15 @@ static unsigned long long read_count(const unsigned char *p, int size, int big)
 
 dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *name, char *err, size_t n)
 {
-    const char *end_marker = "end_header\n";
+    /* lines end in LF or CRLF */
     const unsigned char *hdr_end = NULL;
-    for (size_t i = 0; i + 11 <= size && i < 65536; i++)
-        if (!memcmp(data + i, end_marker, 11) && (i == 0 || data[i - 1] == '\n')) { hdr_end = data + i + 11; break; }
-    if (size < 4 || memcmp(data, "ply\n", 4) || !hdr_end)
+    for (size_t i = 0; i + 11 <= size && i < 65536; i++) {
+        if (memcmp(data + i, "end_header", 10) || (i > 0 && data[i - 1] != '\n')) continue;
+        if (data[i + 10] == '\n') hdr_end = data + i + 11;
+        else if (data[i + 10] == '\r' && i + 12 <= size && data[i + 11] == '\n') hdr_end = data + i + 12;
+        break;
+    }
+    if (size < 5 || (memcmp(data, "ply\n", 4) && memcmp(data, "ply\r\n", 5)) || !hdr_end)
         return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: not a PLY file (no header)", name);
     size_t hlen = (size_t)(hdr_end - data);
     for (size_t i = 0; i < hlen; i++)   /* text only: a NUL would end the line scan below */
@@ -178,13 +184,17 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
                     long long len = 1;
                     if (pr->list_count_size) {
                         double v;
-                        if (!ascii_number(&q, qend, &v) || v != floor(v) || v < 0 || v > 64) goto short_body;
+                        int got = ascii_number(&q, qend, &v);
+                        if (got == 0) goto short_body;
+                        if (got < 0 || v != floor(v) || v < 0 || v > 64) goto bad_value;
                         len = (long long)v;
                         if (e[i].is_face && len < 3) goto bad_index;
                     }
                     for (long long k = 0; k < len; k++) {
                         double v;
-                        if (!ascii_number(&q, qend, &v)) goto short_body;
+                        int got = ascii_number(&q, qend, &v);
+                        if (got == 0) goto short_body;
+                        if (got < 0) goto bad_value;
                         if (pr->list_count_size && e[i].is_face && !(v >= 0 && v < (double)nverts && v == floor(v)))
                             goto bad_index;
                     }
@@ -231,6 +241,8 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
     return DSP_OK;
 short_body:
     return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: PLY body shorter than its header says (truncated?)", name);
+bad_value:
+    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY value is not a number within +-1e30", name);
 bad_index:
     return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY face names a missing vertex or has under 3", name);
 }
