@@ -69,6 +69,24 @@ static int inum(const cJSON *o, const char *key, int dflt)
     return d >= 0 && d <= 2147483647.0 ? (int)d : -1;
 }
 
+/* The items of a JSON array as a table: cJSON arrays are linked lists, so
+ * indexing one is linear, and a file of many items made every lookup loop
+ * quadratic. at() is NULL out of range, as cJSON_GetArrayItem is. */
+typedef struct table { const cJSON **item; int n; } table;
+
+static int make_table(const cJSON *arr, table *t)
+{
+    t->n = 0;
+    for (const cJSON *c = cJSON_IsArray(arr) ? arr->child : NULL; c; c = c->next) t->n++;
+    t->item = malloc(sizeof *t->item * (size_t)(t->n + 1));
+    if (!t->item) return 0;
+    int k = 0;
+    for (const cJSON *c = cJSON_IsArray(arr) ? arr->child : NULL; c; c = c->next) t->item[k++] = c;
+    return 1;
+}
+
+static const cJSON *at(const table *t, double i) { return i >= 0 && i < t->n ? t->item[(int)i] : NULL; }
+
 static int components(const char *type)
 {
     static const char *const names[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
@@ -89,6 +107,7 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
     cJSON *root = NULL;
     buffer_bytes *bufs = NULL;
     int nbufs = 0;
+    table buffers = {0}, views = {0}, accessors = {0}, meshes = {0}, nodes = {0};
     const unsigned char *json = data, *bin = NULL;
     uint64_t json_len = size, bin_len = 0;
     if (size >= 4 && !memcmp(data, "glTF", 4)) {
@@ -112,15 +131,19 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
     }
     root = cJSON_ParseWithLength((const char *)json, (size_t)json_len);
     if (!root) FAIL("%s: glTF JSON does not parse", name);
-    const cJSON *buffers = cJSON_GetObjectItemCaseSensitive(root, "buffers");
-    const cJSON *views = cJSON_GetObjectItemCaseSensitive(root, "bufferViews");
-    const cJSON *accessors = cJSON_GetObjectItemCaseSensitive(root, "accessors");
-    const cJSON *meshes = cJSON_GetObjectItemCaseSensitive(root, "meshes");
-    nbufs = cJSON_GetArraySize(buffers);
+    if (!make_table(cJSON_GetObjectItemCaseSensitive(root, "buffers"), &buffers) ||
+        !make_table(cJSON_GetObjectItemCaseSensitive(root, "bufferViews"), &views) ||
+        !make_table(cJSON_GetObjectItemCaseSensitive(root, "accessors"), &accessors) ||
+        !make_table(cJSON_GetObjectItemCaseSensitive(root, "meshes"), &meshes) ||
+        !make_table(cJSON_GetObjectItemCaseSensitive(root, "nodes"), &nodes)) {
+        r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name);
+        goto done;
+    }
+    nbufs = buffers.n;
     bufs = calloc((size_t)nbufs + 1, sizeof *bufs);
     if (!bufs) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name); goto done; }
     for (int i = 0; i < nbufs; i++) {
-        const cJSON *b = cJSON_GetArrayItem(buffers, i);
+        const cJSON *b = at(&buffers, i);
         double len = num(b, "byteLength", -1);
         const cJSON *uri = cJSON_GetObjectItemCaseSensitive(b, "uri");
         if (!(len >= 0 && len <= 4e9)) FAIL("%s: buffer %d has no valid byteLength", name, i);
@@ -146,18 +169,18 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
                                                (unsigned long long)bufs[i].size);
         bufs[i].size = (uint64_t)len;
     }
-    int nviews = cJSON_GetArraySize(views);
+    int nviews = views.n;
     for (int i = 0; i < nviews; i++) {
-        const cJSON *v = cJSON_GetArrayItem(views, i);
+        const cJSON *v = at(&views, i);
         double b = num(v, "buffer", -1), off = num(v, "byteOffset", 0), len = num(v, "byteLength", -1);
         double stride = num(v, "byteStride", 0);
         if (!(b >= 0 && b < nbufs) || !(off >= 0) || !(len >= 0) || off + len > (double)bufs[(int)b].size ||
             (stride != 0 && !(stride >= 4 && stride <= 252)))
             FAIL("%s: buffer view %d is outside its buffer", name, i);
     }
-    int nacc = cJSON_GetArraySize(accessors);
+    int nacc = accessors.n;
     for (int i = 0; i < nacc; i++) {
-        const cJSON *a = cJSON_GetArrayItem(accessors, i), *type = cJSON_GetObjectItemCaseSensitive(a, "type");
+        const cJSON *a = at(&accessors, i), *type = cJSON_GetObjectItemCaseSensitive(a, "type");
         if (cJSON_GetObjectItemCaseSensitive(a, "sparse")) FAIL("%s: sparse accessors are not supported", name);
         double view = num(a, "bufferView", -1), off = num(a, "byteOffset", 0), count = num(a, "count", -1);
         int ct = inum(a, "componentType", 0), comps = cJSON_IsString(type) ? components(type->valuestring) : 0;
@@ -165,17 +188,16 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
             FAIL("%s: accessor %d is malformed", name, i);
         if (view < 0) continue;   /* all zeros: no bytes read */
         if (!(view < nviews)) FAIL("%s: accessor %d names no buffer view", name, i);
-        const cJSON *v = cJSON_GetArrayItem(views, (int)view);
+        const cJSON *v = at(&views, view);
         double elem = comps * component_size(ct), stride = num(v, "byteStride", 0);
         if (stride == 0) stride = elem;
         if (count > 0 && off + stride * (count - 1) + elem > num(v, "byteLength", 0))
             FAIL("%s: accessor %d reads past its buffer view", name, i);
     }
     /* Index values below the vertex count of their primitive. */
-    for (int m = 0; m < cJSON_GetArraySize(meshes); m++) {
-        const cJSON *prims = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(meshes, m), "primitives");
-        for (int p = 0; p < cJSON_GetArraySize(prims); p++) {
-            const cJSON *pr = cJSON_GetArrayItem(prims, p);
+    for (int m = 0; m < meshes.n; m++) {
+        const cJSON *prims = cJSON_GetObjectItemCaseSensitive(at(&meshes, m), "primitives"), *pr;
+        cJSON_ArrayForEach(pr, prims) {
             const cJSON *attrs = cJSON_GetObjectItemCaseSensitive(pr, "attributes");
             double pos = num(attrs, "POSITION", -1), ind = num(pr, "indices", -1);
             if (!(pos >= 0 && pos < nacc)) FAIL("%s: a primitive has no POSITION accessor", name);
@@ -184,12 +206,12 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
                     FAIL("%s: a primitive names a missing accessor", name);
             if (ind < 0) continue;
             if (!(ind < nacc)) FAIL("%s: a primitive names a missing index accessor", name);
-            double vcount = num(cJSON_GetArrayItem(accessors, (int)pos), "count", 0);
-            const cJSON *a = cJSON_GetArrayItem(accessors, (int)ind);
+            double vcount = num(at(&accessors, pos), "count", 0);
+            const cJSON *a = at(&accessors, ind);
             int ct = inum(a, "componentType", 0), cs = component_size(ct);
             double view = num(a, "bufferView", -1), count = num(a, "count", 0), off = num(a, "byteOffset", 0);
             if (view < 0 || (ct != 5121 && ct != 5123 && ct != 5125)) FAIL("%s: bad index accessor", name);
-            const cJSON *v = cJSON_GetArrayItem(views, (int)view);
+            const cJSON *v = at(&views, view);
             const buffer_bytes *bb = &bufs[inum(v, "buffer", 0)];
             if (!bb->data) continue;   /* an external file: assimp reads it; its size was checked */
             double stride = num(v, "byteStride", 0);
@@ -208,15 +230,13 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
      * hierarchy must be the tree glTF requires (a node is the child of one
      * node at most, children in range: then no node is reached twice and no
      * chain of parents is a loop), and the copies must fit the budget. */
-    const cJSON *nodes = cJSON_GetObjectItemCaseSensitive(root, "nodes");
-    int nnodes = cJSON_GetArraySize(nodes), nmeshes = cJSON_GetArraySize(meshes);
+    int nnodes = nodes.n, nmeshes = meshes.n;
     uint8_t *parented = calloc((size_t)nnodes + 1, 1);
     if (!parented) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name); goto done; }
     double instanced = 0;
     for (int i = 0; i < nnodes; i++) {
-        const cJSON *node = cJSON_GetArrayItem(nodes, i), *kids = cJSON_GetObjectItemCaseSensitive(node, "children");
-        for (int k = 0; k < cJSON_GetArraySize(kids); k++) {
-            const cJSON *c = cJSON_GetArrayItem(kids, k);
+        const cJSON *node = at(&nodes, i), *kids = cJSON_GetObjectItemCaseSensitive(node, "children"), *c;
+        cJSON_ArrayForEach(c, kids) {
             double ci = cJSON_IsNumber(c) && c->valuedouble == floor(c->valuedouble) ? c->valuedouble : -1;
             if (!(ci >= 0 && ci < nnodes) || ci == i || parented[(int)ci]++) {
                 free(parented);
@@ -226,26 +246,26 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
         double mesh = num(node, "mesh", -1);
         if (mesh < 0) continue;
         if (!(mesh < nmeshes)) { free(parented); FAIL("%s: node %d names a missing mesh", name, i); }
-        const cJSON *prims = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(meshes, (int)mesh), "primitives");
-        for (int p = 0; p < cJSON_GetArraySize(prims); p++) {
-            const cJSON *pr = cJSON_GetArrayItem(prims, p);
+        const cJSON *prims = cJSON_GetObjectItemCaseSensitive(at(&meshes, mesh), "primitives"), *pr;
+        cJSON_ArrayForEach(pr, prims) {
             double pos = num(cJSON_GetObjectItemCaseSensitive(pr, "attributes"), "POSITION", -1);
             double ind = num(pr, "indices", -1);
-            instanced += 96.0 * num(cJSON_GetArrayItem(accessors, (int)pos), "count", 0);
-            if (ind >= 0) instanced += 8.0 * num(cJSON_GetArrayItem(accessors, (int)ind), "count", 0);
+            instanced += 96.0 * num(at(&accessors, pos), "count", 0);
+            if (ind >= 0) instanced += 8.0 * num(at(&accessors, ind), "count", 0);
         }
     }
     /* the roots of every scene have no parent: with one parent at most
      * elsewhere, no loop of nodes is then reachable from a root */
-    const cJSON *scenes = cJSON_GetObjectItemCaseSensitive(root, "scenes");
-    for (int s = 0; s < cJSON_GetArraySize(scenes); s++) {
-        const cJSON *roots = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(scenes, s), "nodes");
-        for (int k = 0; k < cJSON_GetArraySize(roots); k++) {
-            const cJSON *c = cJSON_GetArrayItem(roots, k);
+    const cJSON *scenes = cJSON_GetObjectItemCaseSensitive(root, "scenes"), *scene;
+    int s = 0;
+    cJSON_ArrayForEach(scene, scenes) {
+        const cJSON *roots = cJSON_GetObjectItemCaseSensitive(scene, "nodes"), *c;
+        s++;
+        cJSON_ArrayForEach(c, roots) {
             double ci = cJSON_IsNumber(c) && c->valuedouble == floor(c->valuedouble) ? c->valuedouble : -1;
             if (!(ci >= 0 && ci < nnodes) || parented[(int)ci]) {
                 free(parented);
-                FAIL("%s: scene %d: a root node is missing or has a parent", name, s);
+                FAIL("%s: scene %d: a root node is missing or has a parent", name, s - 1);
             }
         }
     }
@@ -259,6 +279,7 @@ dsp_result dsp__gltf_check(const unsigned char *data, size_t size, const char *d
 done:
     for (int i = 0; bufs && i < nbufs; i++) free(bufs[i].owned);
     free(bufs);
+    free(buffers.item); free(views.item); free(accessors.item); free(meshes.item); free(nodes.item);
     cJSON_Delete(root);
     return r;
 }
