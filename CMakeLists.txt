@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
 project(displace VERSION 0.1.0 LANGUAGES C)
+include(GNUInstallDirs)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -78,17 +79,23 @@ endforeach()
 set(DSP_OBJECTS $<TARGET_OBJECTS:displace_objects> $<TARGET_OBJECTS:displace_avx2>)
 add_library(displace_static STATIC ${DSP_OBJECTS})
 add_library(displace_shared SHARED ${DSP_OBJECTS})
+# The static library passes its dependencies on (who links it needs them);
+# the shared one keeps them private and exports only the public dsp_ names.
+set(DSP_DEPS PNG::PNG JPEG::JPEG PkgConfig::ASSIMP PkgConfig::TIFF PkgConfig::OPENEXR PkgConfig::CJSON
+    meshoptimizer::meshoptimizer Threads::Threads m)
+if(EPOXY_FOUND)
+  list(APPEND DSP_DEPS PkgConfig::EPOXY)
+endif()
 foreach(lib displace_static displace_shared)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME displace)
-  target_include_directories(${lib} PUBLIC include)
-  target_link_libraries(${lib} PUBLIC PNG::PNG JPEG::JPEG PkgConfig::ASSIMP PkgConfig::TIFF PkgConfig::OPENEXR PkgConfig::CJSON
-                        meshoptimizer::meshoptimizer
-                        Threads::Threads m)
-  if(EPOXY_FOUND)
-    target_link_libraries(${lib} PUBLIC PkgConfig::EPOXY)
-  endif()
+  target_include_directories(${lib} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endforeach()
-set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_link_libraries(displace_static PUBLIC ${DSP_DEPS})
+target_link_libraries(displace_shared PRIVATE ${DSP_DEPS})
+set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME displace
+                      LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
+target_link_options(displace_shared PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
 
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(SDL2 IMPORTED_TARGET sdl2)
@@ -101,6 +108,34 @@ else()
   target_sources(displace PRIVATE cli/view_none.c)
   message(STATUS "SDL2 not found: displace view is left out")
 endif()
+
+# Install: the program, both libraries, the header, a pkg-config file (its
+# private part lets `pkg-config --static` link libdisplace.a) and a CMake
+# package (find_package(displace CONFIG) gives displace::displace).
+set(DSP_PC_REQUIRES "libpng libjpeg assimp libtiff-4 OpenEXR libcjson zlib")
+if(EPOXY_FOUND)
+  string(APPEND DSP_PC_REQUIRES " epoxy")
+endif()
+file(RELATIVE_PATH DSP_PC_UP "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+configure_file(cmake/displace.pc.in displace.pc @ONLY)
+configure_file(cmake/displaceConfig.cmake.in displaceConfig.cmake @ONLY)
+include(CMakePackageConfigHelpers)
+write_basic_package_version_file(displaceConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(TARGETS displace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS displace_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS displace_shared EXPORT displaceTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/displace.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/displace.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(EXPORT displaceTargets NAMESPACE displace:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/displace)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/displaceConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/displaceConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/displace)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/displace)
+
+# The examples are built with everything else, so they keep compiling.
+foreach(ex render_frame bake_terrain)
+  add_executable(example_${ex} examples/${ex}.c)
+  target_link_libraries(example_${ex} PRIVATE displace_shared)
+endforeach()
 
 enable_testing()
 if(NOT DSP_FUZZ)

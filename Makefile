@@ -2,7 +2,8 @@
 # `make test` runs the whole suite (Release, ASan + UBSan, a short fuzz run).
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps build build-asan build-fuzz demo test test-release test-asan fuzz fuzz-smoke bench clean
+.PHONY: all deps build build-asan build-fuzz demo test test-release test-asan fuzz fuzz-smoke bench install clean
+PREFIX ?= /usr/local
 FUZZ_SECONDS ?= 300
 FUZZ_SMOKE_RUNS ?= 3000
 
@@ -52,6 +53,10 @@ test: test-release test-asan fuzz-smoke
 
 bench: build
 	./build/displace bench
+
+# The program, both libraries, the header, pkg-config and CMake files.
+install: build
+	cmake --install build --prefix "$(PREFIX)"
 
 clean:
 	rm -rf build build-asan build-fuzz demo.png demo.mp4

@@ -37,6 +37,8 @@ extern "C" {
 #endif
 
 #define DSP_VERSION_STRING "0.1.0"
+/* The version of the library linked (DSP_VERSION_STRING is the header's). */
+const char *dsp_version(void);
 
 /* Result codes; dsp_result_str() gives a one-line English text for each. */
 typedef enum dsp_result {

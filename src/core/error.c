@@ -1,8 +1,10 @@
-/* error.c - dsp_result_str() and the message helper. */
+/* error.c - dsp_result_str(), dsp_version() and the message helper. */
 #include <stdarg.h>
 #include <stdio.h>
 
 #include "core/error.h"
+
+const char *dsp_version(void) { return DSP_VERSION_STRING; }
 
 const char *dsp_result_str(dsp_result r)
 {
