@@ -46,6 +46,7 @@ int cmd_bake(int argc, char **argv)
                "  --base H               close the grid into a solid for printing: walls and a flat\n"
                "                         bottom H below the lowest point (watertight)\n"
                "  -q, --quiet            no progress bar\n");
+        cli_print_common(CLI_BAKE);
         return 0;
     }
     if (rc) return rc;

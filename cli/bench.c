@@ -82,8 +82,9 @@ int cmd_bench(int argc, char **argv)
     int rc = cli_parse(argc, argv, 2, CLI_BENCH, "bench", &o);
     if (rc == -1) {
         printf("Usage: displace bench [options]\n\n"
-               "Times the CPU renderer on the scene the options describe (default: the built-in\n"
-               "one, 256x256 grid) at 640x480, 1280x720 and 1920x1080, with 1 thread and all,\n"
+               "Times the renderer (--backend cpu or gl) on the scene the options describe\n"
+               "(default: the built-in one, 256x256 grid) at 640x480, 1280x720 and 1920x1080,\n"
+               "with 1 thread and all,\n"
                "for static and animated geometry, after a warm-up; prints median ms/frame,\n"
                "frames/s and the median time of each stage.\n\n"
                "  --size WxH, --threads N   measure only that size / thread count\n"

@@ -22,7 +22,7 @@ static void usage(FILE *out)
             "                                         the displaced surface as a mesh\n"
             "  displace bench [options]               time the renderer (ms/frame, frames/s)\n"
             "  displace --help | --version\n\n"
-            "Run 'displace COMMAND --help' for the options of a command.\n"
+            "Run 'displace help COMMAND' (or 'displace COMMAND --help') for its options.\n"
             "Without input files the built-in scene is used: 'displace render -o demo.png'.\n",
             DSP_VERSION_STRING);
 }
@@ -60,6 +60,14 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *cmd = argv[1];
+    if (!strcmp(cmd, "help") && argc >= 3) {      /* displace help CMD: CMD --help */
+        char *args[] = {argv[0], argv[2], "--help", NULL};
+        static const char *const cmds[] = {"render", "animate", "view", "bake", "bench"};
+        for (size_t k = 0; k < sizeof cmds / sizeof *cmds; k++)
+            if (!strcmp(argv[2], cmds[k])) return main(3, args);
+        fprintf(stderr, "displace help: unknown command \"%s\" (see displace --help)\n", argv[2]);
+        return 2;
+    }
     if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
         usage(stdout);
         return 0;

@@ -15,7 +15,8 @@
 
 static const char scene_help[] =
     "Inputs (default: the built-in scene):\n"
-    "  --height FILE          height map: PNG (any type, 8/16 bit), JPEG or .hdr; luma is height\n"
+    "  --height FILE          height map: PNG (any type, 8/16 bit), JPEG, .hdr, float TIFF or\n"
+    "                         OpenEXR; luma is height\n"
     "  --logo FILE            RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape\n"
     "  --env FILE             environment: equirect 2:1, cube strip 1:6 or cross 4:3\n"
     "  --background R,G,B|env|FILE\n"
@@ -58,8 +59,17 @@ static const char anim_help[] =
     "  --rotate P,Y,R:P,Y,R   rotation from START to END over the duration\n"
     "  --env-yaw A:B          environment yaw from A to B over the duration\n";
 
+void cli_print_common(cli_mode mode)
+{
+    if (mode != CLI_BENCH)
+        fputs("  -o, --output FILE      where the result goes (render: a .png name, or - for stdout)\n", stdout);
+    fputs("  -h, --help             this help (also: displace help COMMAND)\n"
+          "  --flag=value is the same as --flag value.\n", stdout);
+}
+
 void cli_print_options(cli_mode mode)
 {
+    cli_print_common(mode);
     fputs(scene_help, stdout);
     if (mode == CLI_RENDER || mode == CLI_ANIMATE) fputs(anim_help, stdout);
 }
@@ -191,8 +201,17 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
     o->last = -1;
     dsp_scene *s = &o->scene;
     for (int i = first; i < argc; i++) {
-        const char *flag = argv[i];
+        const char *flag = argv[i], *inline_val = NULL;
+        char name[64];
         if (!strcmp(flag, "-h") || !strcmp(flag, "--help")) return -1;
+        /* --flag=value as well as --flag value */
+        const char *eq = flag[0] == '-' && flag[1] == '-' ? strchr(flag, '=') : NULL;
+        if (eq && (size_t)(eq - flag) < sizeof name) {
+            memcpy(name, flag, (size_t)(eq - flag));
+            name[eq - flag] = 0;
+            flag = name;
+            inline_val = eq + 1;
+        }
         if (flag[0] != '-') {
             fprintf(stderr, "displace %s: unexpected argument \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
             return EXIT_USAGE;
@@ -207,6 +226,10 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
                 fprintf(stderr, "displace %s: unknown option \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
             return EXIT_USAGE;
         }
+        if (!fi->takes_value && inline_val) {
+            fprintf(stderr, "displace %s: %s takes no value (got \"%s\")\n", cmd, flag, argv[i]);
+            return EXIT_USAGE;
+        }
         if (!fi->takes_value) {
             if (!strcmp(flag, "--json")) o->json = 1;
             else if (!strcmp(flag, "--fade")) o->anim.fade = 1;
@@ -215,11 +238,11 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             else o->quiet = 1;
             continue;
         }
-        if (i + 1 >= argc) {
+        if (!inline_val && i + 1 >= argc) {
             fprintf(stderr, "displace %s: %s: missing value\n", cmd, flag);
             return EXIT_USAGE;
         }
-        const char *val = argv[++i];
+        const char *val = inline_val ? inline_val : argv[++i];
         float f[3], g[3];
         int range;
         if (!strcmp(flag, "--height")) o->height_path = val;

@@ -2,6 +2,8 @@
  * animation flags it renders the frame of `animate` at --time. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <strings.h>
 
 #include "anim.h"
 #include "commands.h"
@@ -20,6 +22,11 @@ int cmd_render(int argc, char **argv)
     if (rc) return rc;
     if (!o.output) {
         fprintf(stderr, "displace render: -o OUT.png is required\n");
+        return EXIT_USAGE;
+    }
+    const char *dot = strrchr(o.output, '.');
+    if (strcmp(o.output, "-") && (!dot || strcasecmp(dot, ".png"))) {
+        fprintf(stderr, "displace render: -o %s: render writes PNG: a .png name, or - for stdout\n", o.output);
         return EXIT_USAGE;
     }
     if ((rc = cli_prepare(&o, "render"))) {

@@ -113,7 +113,8 @@ else
 fi
 
 # Unwritable outputs: exit 1, nothing left behind.
-for out in /nonexistent/dir/x.png /proc/x.png "$T"; do
+mkdir "$T/dir.out.png"
+for out in /nonexistent/dir/x.png /proc/x.png "$T/dir.out.png"; do
     "$BIN" render --size 32x32 -o "$out" 2> "$T/stderr"
     rc=$?
     [ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && ok || bad "-o $out -> exit $rc: $(cat "$T/stderr")"
@@ -193,6 +194,21 @@ done
 chmod 640 "$T/in.png"
 "$BIN" render --size 32x32 -o "$T/in.png" 2> "$T/stderr"
 check '[ "$(stat -c %a "$T/in.png")" = 640 ]' "an existing output lost its mode: $(stat -c %a "$T/in.png")"
+
+# Conventions: --flag=value is --flag value; -o - is stdout; an output name
+# that is not .png is refused (it would hold PNG bytes); help CMD.
+"$BIN" render --size=40x30 --time=0.5 --output="$T/eq.png" && "$BIN" render --size 40x30 --time 0.5 -o "$T/sp.png" &&
+    cmp -s "$T/eq.png" "$T/sp.png" && ok || bad "--flag=value differs from --flag value"
+"$BIN" render --size 40x30 --time 0.5 -o - > "$T/stdout.png" && cmp -s "$T/stdout.png" "$T/sp.png" && ok || bad "-o - is not the PNG on stdout"
+[ ! -e "$T/-" ] && ok || bad "-o - made a file named -"
+expect 2 --fade=1
+"$BIN" render --size 32x32 -o "$T/x.jpg" 2> "$T/stderr"
+check '[ $? -eq 2 ] && [ ! -e "$T/x.jpg" ] && grep -q ".png" "$T/stderr"' "-o x.jpg: $(cat "$T/stderr")"
+for c in render animate view bake bench; do
+    "$BIN" help $c > "$T/h1" && "$BIN" $c --help > "$T/h2" && cmp -s "$T/h1" "$T/h2" && grep -q -- "--help" "$T/h1" && ok ||
+        bad "displace help $c"
+done
+"$BIN" help nosuch 2> /dev/null; [ $? -eq 2 ] && ok || bad "help of an unknown command"
 
 # A good render: a PNG of the asked size, signature and IHDR.
 "$BIN" render --size 96x40 -o "$T/good.png" && ok || bad "good render failed"

@@ -61,6 +61,12 @@ dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t 
 {
     memset(a, 0, sizeof *a);
     a->path = path;
+    if (!strcmp(path, "-")) {                  /* standard output, whatever it is */
+        int fd = dup(1);
+        a->f = fd < 0 ? NULL : fdopen(fd, "wb");
+        if (!a->f) { if (fd >= 0) close(fd); return dsp__fail(err, n, DSP_ERR_IO, "-: cannot write to stdout"); }
+        return DSP_OK;
+    }
     struct stat st;
     int exists = stat(path, &st) == 0;
     if (exists && !S_ISREG(st.st_mode)) return open_stream(a, &st, err, n);

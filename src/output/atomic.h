@@ -3,7 +3,7 @@
  * or interrupted write never leaves a partial or truncated file; an existing
  * output keeps its mode. An existing character device or FIFO (/dev/null, a
  * pipe) is written straight and never renamed over; a directory or other
- * non-regular path is refused. */
+ * non-regular path is refused. "-" is standard output. */
 #ifndef DSP_ATOMIC_H
 #define DSP_ATOMIC_H
 
