@@ -20,11 +20,16 @@ build-asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDSP_SANITIZE=ON >/dev/null
 	@cmake --build build-asan -j $(JOBS)
 
-demo: build
-	./build/displace render -o demo.png
+# The demo builds the program only, quietly (the build's log is kept).
+demo: deps
+	@echo "demo: building displace (log: build/demo-build.log)"
+	@mkdir -p build
+	@(cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build --target displace -j $(JOBS)) \
+	    > build/demo-build.log 2>&1 || { tail -20 build/demo-build.log; exit 1; }
+	@./build/displace render -o demo.png
 	@echo "demo: wrote $(CURDIR)/demo.png"
 	@if command -v ffmpeg >/dev/null; then \
-	    ./build/displace animate --size 960x540 --duration 6 --fps 30 --pulse 120 --fade -o demo.mp4 && \
+	    ./build/displace animate --quiet --size 960x540 --duration 6 --fps 30 --pulse 120 --fade -o demo.mp4 && \
 	    echo "demo: wrote $(CURDIR)/demo.mp4"; \
 	else echo "demo: ffmpeg not found, no demo.mp4"; fi
 
