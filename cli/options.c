@@ -445,6 +445,11 @@ int cli_prepare(cli_options *o, const char *cmd)
         o->scene.mesh = &o->mesh;
     }
     if (o->scene.height_map) dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
+    if (o->scene.height_map && !o->mesh_path && !o->scene.grid_x && (o->height.width < 2 || o->height.height < 2)) {
+        fprintf(stderr, "displace %s: %s: a %dx%d height map makes a grid under 2x2 (give --grid NXxNY)\n", cmd,
+                o->height_path, o->height.width, o->height.height);
+        return EXIT_USAGE;
+    }
     if (o->mode == CLI_BAKE) return 0;   /* bake checks its own, larger, limits */
     if (dsp_scene_check(&o->scene, err, sizeof err) != DSP_OK) {
         fprintf(stderr, "displace %s: %s\n", cmd, err);

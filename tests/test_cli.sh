@@ -210,6 +210,11 @@ for c in render animate view bake bench; do
 done
 "$BIN" help nosuch 2> /dev/null; [ $? -eq 2 ] && ok || bad "help of an unknown command"
 
+# A 1x1 height map: the error names the file.
+"$BIN" render --size 1x1 -o "$T/1x1.png" && expect 2 --height "$T/1x1.png"
+grep -q "1x1.png" "$T/stderr" && ok || bad "1x1 map: $(cat "$T/stderr")"
+"$BIN" render --size 32x32 --height "$T/1x1.png" --grid 4x4 -o "$T/g4.png" && ok || bad "1x1 map with --grid 4x4"
+
 # A good render: a PNG of the asked size, signature and IHDR.
 "$BIN" render --size 96x40 -o "$T/good.png" && ok || bad "good render failed"
 sig=$(od -An -tx1 -N24 "$T/good.png" | tr -d ' \n')
