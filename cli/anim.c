@@ -1,5 +1,9 @@
 /* anim.c - see anim.h. */
 #include <errno.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <errno.h>
 #include <math.h>
 #include <sndfile.h>
 #include <stdio.h>
@@ -92,15 +96,47 @@ int cli_bass_envelope(const float *mono, long samples, double rate, double fps, 
     return (int)frames;
 }
 
+/* Opens the audio: a regular file only (opened non-blocking and checked on
+ * the descriptor: a FIFO is refused at once, not waited on). */
+static SNDFILE *open_audio(const char *path, const char *cmd, SF_INFO *info)
+{
+    memset(info, 0, sizeof *info);
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    struct stat st;
+    if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        const char *what = fd < 0                    ? strerror(errno)
+                           : S_ISFIFO(st.st_mode) ? "cannot read a FIFO: only regular files are read"
+                           : S_ISDIR(st.st_mode)  ? "cannot read a directory: only regular files are read"
+                                                  : "not a regular file";
+        fprintf(stderr, "displace %s: %s: %s\n", cmd, path, what);
+        if (fd >= 0) close(fd);
+        return NULL;
+    }
+    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    SNDFILE *f = sf_open_fd(fd, SFM_READ, info, 1);
+    if (!f) fprintf(stderr, "displace %s: %s: cannot read as audio: %s\n", cmd, path, sf_strerror(NULL));
+    return f;
+}
+
+int cli_anim_audio_seconds(const char *path, const char *cmd, double *seconds)
+{
+    SF_INFO info;
+    SNDFILE *f = open_audio(path, cmd, &info);
+    if (!f) return EXIT_FAIL;
+    sf_close(f);
+    if (info.samplerate < 1 || info.frames < 1) {
+        fprintf(stderr, "displace %s: %s: empty audio\n", cmd, path);
+        return EXIT_FAIL;
+    }
+    *seconds = (double)info.frames / (double)info.samplerate;
+    return 0;
+}
+
 int cli_anim_load_audio(cli_anim *a, const char *cmd)
 {
     SF_INFO info;
-    memset(&info, 0, sizeof info);
-    SNDFILE *f = sf_open(a->pulse_audio, SFM_READ, &info);
-    if (!f) {
-        fprintf(stderr, "displace %s: %s: cannot read as audio: %s\n", cmd, a->pulse_audio, sf_strerror(NULL));
-        return EXIT_FAIL;
-    }
+    SNDFILE *f = open_audio(a->pulse_audio, cmd, &info);
+    if (!f) return EXIT_FAIL;
     if (info.channels < 1 || info.samplerate < 1 || info.frames < 1 ||
         info.frames > (sf_count_t)48000 * 3600 * 4 || info.channels > 64) {
         fprintf(stderr, "displace %s: %s: empty or implausible audio (%lld frames, %d channels)\n", cmd,

@@ -25,5 +25,7 @@ void cli_anim_fade(const cli_anim *a, float t, uint8_t *rgba, size_t pixels);
 int cli_bass_envelope(const float *mono, long samples, double rate, double fps, float **out);
 /* Loads --pulse-audio through libsndfile; prints one line on failure. */
 int cli_anim_load_audio(cli_anim *a, const char *cmd);
+/* The length of an audio file in seconds (0, or EXIT_FAIL with a message). */
+int cli_anim_audio_seconds(const char *path, const char *cmd, double *seconds);
 
 #endif

@@ -82,9 +82,12 @@ typedef struct encoder {
     char tmp[4096];
 } encoder;
 
-static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h, double fps)
+/* audio: muxed into mp4 / webm from offset seconds on, cut to the video */
+static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h, double fps, const char *audio,
+                        double offset)
 {
-    char size[32], rate[32];
+    char size[32], rate[32], seek[32];
+    snprintf(seek, sizeof seek, "%.6f", offset);
     snprintf(size, sizeof size, "%dx%d", w, h);
     snprintf(rate, sizeof rate, "%g", fps);
     /* made here, exclusively and at a name nobody can guess (a link planted
@@ -103,6 +106,11 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     const char *head[] = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
                           "rgba", "-s", size, "-framerate", rate, "-i", "pipe:0"};
     for (size_t i = 0; i < sizeof head / sizeof *head; i++) argv[n++] = head[i];
+    if (audio && kind != OUT_GIF) {
+        const char *a[] = {"-ss", seek, "-i", audio, "-map", "0:v", "-map", "1:a", "-shortest",
+                           "-c:a", kind == OUT_MP4 ? "aac" : "libopus", "-b:a", "160k"};
+        for (size_t i = 0; i < sizeof a / sizeof *a; i++) argv[n++] = a[i];
+    }
     if (kind == OUT_MP4) {
         const char *a[] = {"-c:v", "libx264", "-preset", "veryfast", "-crf", "18", "-pix_fmt",
                            "yuv420p", "-movflags", "+faststart", "-f", "mp4"};
@@ -191,11 +199,13 @@ int cmd_animate(int argc, char **argv)
     cli_options o;
     int rc = cli_parse(argc, argv, 2, CLI_ANIMATE, "animate", &o);
     if (rc == -1) {
-        printf("Usage: displace animate [options] --duration S [--fps N] -o OUT\n\n"
+        printf("Usage: displace animate [options] --duration S|--pulse-audio WAV [--fps N] -o OUT\n\n"
                "Renders the effect in motion: frame k is exactly `displace render --time t`\n"
                "with t = start + k / fps and the same options.\n\n"
                "  -o frames/%%04d.png      a PNG sequence, numbered by absolute frame index\n"
-               "  -o OUT.mp4|.webm|.gif   a video (H.264, VP9, GIF) encoded by the ffmpeg program\n"
+               "  -o OUT.mp4|.webm|.gif   a video (H.264, VP9, GIF) encoded by the ffmpeg program;\n"
+               "                          with --pulse-audio, mp4 and webm carry that audio, in sync\n"
+               "                          (and --duration defaults to its length)\n"
                "  --frames A-B            only frames A to B (inclusive; B may be left out),\n"
                "                          identical to the same frames of a whole run\n"
                "  -v, --verbose           a line per frame when stderr is not a terminal\n"
@@ -215,8 +225,18 @@ int cmd_animate(int argc, char **argv)
                         "or a .mp4, .webm or .gif file\n", o.output);
         return EXIT_USAGE;
     }
+    if (o.anim.duration == 0 && o.anim.pulse_audio) {   /* the audio's length, from --start on */
+        double secs;
+        if ((rc = cli_anim_audio_seconds(o.anim.pulse_audio, "animate", &secs))) return rc;
+        o.anim.duration = secs - o.anim.start;
+        if (!(o.anim.duration * o.anim.fps >= 1)) {
+            fprintf(stderr, "displace animate: %s: %.3f s of audio leaves no frame after --start %g\n",
+                    o.anim.pulse_audio, secs, o.anim.start);
+            return EXIT_USAGE;
+        }
+    }
     if (o.anim.duration == 0) {
-        fprintf(stderr, "displace animate: --duration is required\n");
+        fprintf(stderr, "displace animate: --duration is required (or --pulse-audio, whose length it takes)\n");
         return EXIT_USAGE;
     }
     long total = cli_anim_frames(&o.anim);
@@ -248,7 +268,8 @@ int cmd_animate(int argc, char **argv)
     if (kind == OUT_PNG && make_parents(o.output) != 0) {
         fprintf(stderr, "displace animate: %s: cannot create its folder: %s\n", o.output, strerror(errno));
         rc = EXIT_FAIL;
-    } else if (kind != OUT_PNG && start_ffmpeg(&enc, kind, o.output, w, h, o.anim.fps) != 0) {
+    } else if (kind != OUT_PNG && start_ffmpeg(&enc, kind, o.output, w, h, o.anim.fps, o.anim.pulse_audio,
+                                               o.anim.start + (double)first / o.anim.fps) != 0) {
         fprintf(stderr, "displace animate: cannot run ffmpeg (%s): install it (apt-get install ffmpeg), "
                         "or write PNG frames with -o frames/%%04d.png\n", strerror(errno));
         rc = EXIT_FAIL;

@@ -366,7 +366,7 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
         }
     }
     cli_anim *a = &o->anim;
-    if ((a->rotate_range || a->yaw_range || a->fade) && a->duration == 0) {
+    if ((a->rotate_range || a->yaw_range || a->fade) && a->duration == 0 && !(mode == CLI_ANIMATE && a->pulse_audio)) {
         fprintf(stderr, "displace %s: %s needs --duration\n", cmd,
                 a->fade ? "--fade" : a->rotate_range ? "--rotate START:END" : "--env-yaw A:B");
         return EXIT_USAGE;

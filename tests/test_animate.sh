@@ -44,6 +44,18 @@ if command -v ffprobe > /dev/null; then
     done
     check '[ -z "$(ls "$T" | grep tmp)" ]' "temporary video files left behind"
 
+    # --pulse-audio: mp4 and webm carry the audio, as long as the video; with
+    # no --duration the animation lasts as long as the audio (4 s here).
+    for ext in mp4 webm; do
+        "$BIN" animate --quiet --size 96x64 --fps 12 --pulse-audio "$T/beat.wav" -o "$T/a.$ext" 2> "$T/err"
+        check '[ $? -eq 0 ]' "animate with audio to $ext: $(cat "$T/err")"
+        streams=$(ffprobe -v error -show_entries stream=codec_type -of csv=p=0 "$T/a.$ext" | sort | tr '\n' ' ')
+        check '[ "$streams" = "audio video " ]' "$ext with audio has streams: $streams"
+        vframes=$(ffprobe -v error -select_streams v:0 -count_frames -show_entries stream=nb_read_frames -of csv=p=0 "$T/a.$ext")
+        check '[ "$vframes" = 48 ]' "$ext with audio: $vframes video frames, want 48 (4 s of audio at 12 fps)"
+        adur=$(ffprobe -v error -select_streams a:0 -show_entries packet=pts_time -of csv=p=0 "$T/a.$ext" | tr -d , | grep . | tail -1)
+        check 'awk -v d="$adur" "BEGIN { exit !(d > 3.8 && d < 4.1) }"' "$ext audio ends at $adur s, want about 4"
+    done
     # SIGINT: frames written so far are complete PNGs, the video is valid or absent.
     "$BIN" animate --size 320x240 --fps 30 --duration 60 -o "$T/s/%04d.png" 2>/dev/null &
     pid=$!

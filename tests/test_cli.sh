@@ -131,7 +131,7 @@ chmod 700 "$T"
 mkfifo "$T/fifo.png" "$T/fifo.obj"
 mkdir "$T/dir.png"
 for args in "--height $T/fifo.png" "--logo $T/fifo.png" "--env $T/fifo.png" "--background $T/fifo.png" \
-            "--mesh $T/fifo.obj" "--height $T/dir.png"; do
+            "--mesh $T/fifo.obj" "--height $T/dir.png" "--pulse-audio $T/fifo.png"; do
     timeout 20 "$BIN" render --size 32x32 $args -o "$T/x.png" 2> "$T/stderr"
     rc=$?
     check '[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && grep -q "FIFO\|directory" "$T/stderr"' \
