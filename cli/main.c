@@ -73,7 +73,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
-        printf("displace %s\n", DSP_VERSION_STRING);
+        printf("displace %s (libdisplace %s)\n%s\n", DSP_VERSION_STRING, dsp_version(), dsp_build_info());
         return 0;
     }
     if (!strcmp(cmd, "render")) return cmd_render(argc, argv);

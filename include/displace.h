@@ -39,6 +39,9 @@ extern "C" {
 #define DSP_VERSION_STRING "0.1.0"
 /* The version of the library linked (DSP_VERSION_STRING is the header's). */
 const char *dsp_version(void);
+/* One line on what this build can run: the CPU kernels (the one this CPU
+ * takes first) and the backends compiled in. */
+const char *dsp_build_info(void);
 
 /* Result codes; dsp_result_str() gives a one-line English text for each. */
 typedef enum dsp_result {

@@ -1,4 +1,5 @@
 /* kernels.c - picks the build of the hot loops for this CPU (pipeline.h). */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -8,6 +9,21 @@ static const dsp__kernels generic = {"generic", dsp__vertex_stage_generic, dsp__
                                      dsp__shade_row_generic, dsp__terrain_tin_generic};
 static const dsp__kernels avx2 = {"avx2", dsp__vertex_stage_avx2, dsp__raster_tile_avx2, dsp__shade_row_avx2,
                                   dsp__terrain_tin_avx2};
+
+const char *dsp_build_info(void)
+{
+    static char line[128];
+    const char *chosen = dsp__kernels_select()->name;
+    snprintf(line, sizeof line, "kernels: %s (this CPU), %s; backends: cpu%s", chosen,
+             strcmp(chosen, "avx2") ? "avx2" : "generic",
+#ifdef DSP_HAVE_GL
+             ", gl (OpenGL 3.3, EGL)"
+#else
+             ""
+#endif
+    );
+    return line;
+}
 
 const dsp__kernels *dsp__kernels_select(void)
 {

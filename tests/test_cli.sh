@@ -35,6 +35,8 @@ status 0 --help
 grep -q "displace render" "$T/stdout" && ok || bad "--help lacks render"
 status 0 --version
 grep -q "^displace [0-9]" "$T/stdout" && ok || bad "--version: $(cat "$T/stdout")"
+grep -q "kernels: .*generic.*backends: cpu" "$T/stdout" && ok || bad "--version lacks kernels and backends: $(cat "$T/stdout")"
+DISPLACE_CPU=generic "$BIN" --version | grep -q "kernels: generic (this CPU)" && ok || bad "--version under DISPLACE_CPU=generic"
 status 0 render --help
 grep -q -- "--fresnel" "$T/stdout" && ok || bad "render --help lacks --fresnel"
 status 0 bench --help
