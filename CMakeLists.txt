@@ -133,6 +133,16 @@ install(EXPORT displaceTargets NAMESPACE displace:: DESTINATION ${CMAKE_INSTALL_
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/displaceConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/displaceConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/displace)
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/displace)
+# Man pages from the program's own --help; bash completion from its flag table.
+set(DSP_MAN displace displace-render displace-animate displace-view displace-bake displace-bench)
+list(TRANSFORM DSP_MAN PREPEND ${CMAKE_CURRENT_BINARY_DIR}/man/ OUTPUT_VARIABLE DSP_MAN_FILES)
+list(TRANSFORM DSP_MAN_FILES APPEND .1)
+add_custom_command(OUTPUT ${DSP_MAN_FILES}
+                   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts/man.sh $<TARGET_FILE:displace> ${CMAKE_CURRENT_BINARY_DIR}/man
+                   DEPENDS displace ${CMAKE_CURRENT_SOURCE_DIR}/scripts/man.sh VERBATIM)
+add_custom_target(man ALL DEPENDS ${DSP_MAN_FILES})
+install(FILES ${DSP_MAN_FILES} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES scripts/displace.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME displace)
 
 # The examples are built with everything else, so they keep compiling.
 foreach(ex render_frame bake_terrain)

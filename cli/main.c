@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "options.h"
 #include "displace.h"
 
 static void usage(FILE *out)
@@ -60,6 +61,13 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *cmd = argv[1];
+    if (!strcmp(cmd, "__flags") && argc == 3) {   /* for the bash completion */
+        static const struct { const char *name; cli_mode mode; } modes[] = {
+            {"render", CLI_RENDER}, {"animate", CLI_ANIMATE}, {"view", CLI_VIEW}, {"bake", CLI_BAKE}, {"bench", CLI_BENCH}};
+        for (size_t k = 0; k < sizeof modes / sizeof *modes; k++)
+            if (!strcmp(argv[2], modes[k].name)) { cli_print_flags(modes[k].mode); return 0; }
+        return 2;
+    }
     if (!strcmp(cmd, "help") && argc >= 3) {      /* displace help CMD: CMD --help */
         char *args[] = {argv[0], argv[2], "--help", NULL};
         static const char *const cmds[] = {"render", "animate", "view", "bake", "bench"};

@@ -190,8 +190,16 @@ static const flag_info flags[] = {
     {"--frames", M_A | M_B, 1},
     {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A | M_V, 1},
     {"--pulse", M_R | M_A | M_V, 1}, {"--pulse-audio", M_R | M_A | M_V, 1}, {"--fade", M_R | M_A, 0},
-    {"-v", M_A | M_K, 0}, {"--verbose", M_A | M_K, 0}, {"-q", M_A | M_K, 0}, {"--quiet", M_A | M_K, 0},
+    {"-v", M_A, 0}, {"--verbose", M_A, 0}, {"-q", M_A | M_K, 0}, {"--quiet", M_A | M_K, 0},
 };
+
+void cli_print_flags(cli_mode mode)
+{
+    for (size_t k = 0; k < sizeof flags / sizeof *flags; k++)
+        if (flags[k].modes & (1u << mode)) puts(flags[k].name);
+    puts("-h");
+    puts("--help");
+}
 
 int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o)
 {

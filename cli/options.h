@@ -49,6 +49,9 @@ typedef struct cli_options {
 /* Help text of the options a mode takes. */
 /* -o/--output, -h/--help and --flag=value, for every command's help. */
 void cli_print_common(cli_mode mode);
+/* Every flag a command takes, a line each, from the table cli_parse reads:
+ * what `displace __flags CMD` prints for the shell completion. */
+void cli_print_flags(cli_mode mode);
 void cli_print_options(cli_mode mode);
 
 /* Parses argv[first..argc). Prints one error line and returns EXIT_USAGE on a

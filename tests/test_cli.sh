@@ -217,6 +217,25 @@ done
 grep -q "1x1.png" "$T/stderr" && ok || bad "1x1 map: $(cat "$T/stderr")"
 "$BIN" render --size 32x32 --height "$T/1x1.png" --grid 4x4 -o "$T/g4.png" && ok || bad "1x1 map with --grid 4x4"
 
+# One table: every flag the parser takes for a command (what the shell
+# completion offers, `displace __flags CMD`) is in that command's help and
+# in its man page, made from the help; the completion completes from it.
+SRC=$(dirname "$0")/..
+MAN=$(dirname "$BIN")/man
+for c in render animate view bake bench; do
+    "$BIN" $c --help > "$T/help"
+    missing=""
+    for f in $("$BIN" __flags $c); do
+        grep -q -- "$f" "$T/help" || missing="$missing $f(help)"
+        grep -q -- "$(echo "$f" | sed 's/-/\\-/g')\|$f" "$MAN/displace-$c.1" || missing="$missing $f(man)"
+    done
+    check '[ -z "$missing" ]' "$c: flags missing:$missing"
+done
+got=$(bash -c ". '$SRC/scripts/displace.bash'; COMP_WORDS=('$BIN' render --stre); COMP_CWORD=2; _displace; echo \${COMPREPLY[*]}")
+check '[ "$got" = "--strength" ]' "completion of render --stre: '$got'"
+got=$(bash -c ". '$SRC/scripts/displace.bash'; COMP_WORDS=('$BIN' ba); COMP_CWORD=1; _displace; echo \${COMPREPLY[*]}")
+check '[ "$got" = "bake" ]' "completion of ba: '$got'"
+
 # A good render: a PNG of the asked size, signature and IHDR.
 "$BIN" render --size 96x40 -o "$T/good.png" && ok || bad "good render failed"
 sig=$(od -An -tx1 -N24 "$T/good.png" | tr -d ' \n')

@@ -15,7 +15,8 @@ P="$T/prefix"
 cmake --install "$BUILD" --prefix "$P" > "$T/install.log" 2>&1
 check '[ $? -eq 0 ]' "cmake --install failed: $(tail -3 "$T/install.log")"
 LIB=$(ls -d "$P"/lib* | head -1)
-for f in bin/displace include/displace.h; do check '[ -f "$P/$f" ]' "not installed: $f"; done
+for f in bin/displace include/displace.h share/man/man1/displace.1 share/man/man1/displace-bake.1 \
+         share/bash-completion/completions/displace share/doc/displace/LICENSE; do check '[ -f "$P/$f" ]' "not installed: $f"; done
 for f in libdisplace.so.0 libdisplace.a pkgconfig/displace.pc cmake/displace/displaceConfig.cmake; do
     check '[ -e "$LIB/$f" ]' "not installed: $LIB/$f"
 done
