@@ -145,9 +145,9 @@ install(FILES ${DSP_MAN_FILES} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES scripts/displace.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME displace)
 
 # The examples are built with everything else, so they keep compiling.
-foreach(ex render_frame bake_terrain)
+foreach(ex render_frame bake_terrain own_buffers animate_loop)
   add_executable(example_${ex} examples/${ex}.c)
-  target_link_libraries(example_${ex} PRIVATE displace_shared)
+  target_link_libraries(example_${ex} PRIVATE displace_shared m)
 endforeach()
 
 enable_testing()

@@ -35,14 +35,21 @@ nm -D --defined-only "$LIB/libdisplace.so.0" | grep -q ' dsp_version$' || bad "n
 export PKG_CONFIG_PATH="$LIB/pkgconfig"
 pkg-config --exists displace || bad "pkg-config does not find displace"
 # 1. shared, through pkg-config
-for ex in render_frame bake_terrain; do
-    cc $CFLAGS "$SRC/examples/$ex.c" $(pkg-config --cflags --libs displace) -o "$T/$ex" 2> "$T/cc.log"
+for ex in render_frame bake_terrain own_buffers animate_loop; do
+    cc $CFLAGS "$SRC/examples/$ex.c" $(pkg-config --cflags --libs displace) -lm -o "$T/$ex" 2> "$T/cc.log"
     check '[ $? -eq 0 ]' "pkg-config build of $ex: $(head -3 "$T/cc.log")"
 done
 LD_LIBRARY_PATH="$LIB" "$T/render_frame" "$T/shared.png" && cmp -s "$T/shared.png" "$T/ref.png" ||
     bad "render_frame (shared) differs from displace render"
 LD_LIBRARY_PATH="$LIB" "$T/bake_terrain" "$DATA/height-earth-gebco-16bit.png" "$T/shared.ply" 0.01 > /dev/null &&
     cmp -s "$T/shared.ply" "$T/ref.ply" || bad "bake_terrain (shared) differs from displace bake"
+LD_LIBRARY_PATH="$LIB" "$T/own_buffers" "$T/own.png" "$T/own_height.png" &&
+    "$P/bin/displace" render --height "$T/own_height.png" --size 320x240 -o "$T/own_ref.png" &&
+    cmp -s "$T/own.png" "$T/own_ref.png" || bad "own_buffers differs from displace render of its height map"
+mkdir "$T/loop"
+LD_LIBRARY_PATH="$LIB" "$T/animate_loop" "$T/loop" 3 &&
+    "$P/bin/displace" animate --quiet --size 320x240 --fps 30 --duration 0.1 -o "$T/loop_ref/%04d.png" &&
+    cmp -s "$T/loop/0002.png" "$T/loop_ref/0002.png" || bad "animate_loop frame 2 differs from displace animate"
 # 2. static, through pkg-config --static: libdisplace.a and its private dependencies
 libs=$(pkg-config --static --libs displace | sed 's/-ldisplace/-l:libdisplace.a/')
 cc $CFLAGS "$SRC/examples/render_frame.c" $(pkg-config --cflags displace) $libs -o "$T/render_static" 2> "$T/cc.log"
