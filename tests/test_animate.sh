@@ -56,30 +56,25 @@ if command -v ffprobe > /dev/null; then
         adur=$(ffprobe -v error -select_streams a:0 -show_entries packet=pts_time -of csv=p=0 "$T/a.$ext" | tr -d , | grep . | tail -1)
         check 'awk -v d="$adur" "BEGIN { exit !(d > 3.8 && d < 4.1) }"' "$ext audio ends at $adur s, want about 4"
     done
-    # SIGINT: frames written so far are complete PNGs, the video is valid or absent.
-    "$BIN" animate --size 320x240 --fps 30 --duration 60 -o "$T/s/%04d.png" 2>/dev/null &
-    pid=$!
-    n=0
-    while [ "$(ls "$T/s" 2>/dev/null | grep -c 'png$')" -lt 5 ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
-    kill -INT $pid
-    wait $pid
-    rc=$?
-    check '[ "$rc" -eq 130 ]' "SIGINT exit status $rc, want 130"
-    good=1
-    for f in "$T"/s/*; do
-        case $f in *.png) "$BIN" render --size 8x8 --height "$f" -o "$T/chk.png" 2>/dev/null || good=0 ;; *) good=0 ;; esac
+    # SIGINT and SIGHUP: frames written so far are complete PNGs, no
+    # temporary file stays, the status is 128 + the signal.
+    for sig in INT:130 HUP:129; do
+        d="$T/${sig%:*}"
+        mkdir -p "$d"
+        "$BIN" animate --size 320x240 --fps 30 --duration 60 -o "$d/%04d.png" 2>/dev/null &
+        pid=$!
+        n=0
+        while [ "$(ls "$d" 2>/dev/null | grep -c 'png$')" -lt 5 ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
+        kill -"${sig%:*}" $pid
+        wait $pid
+        rc=$?
+        check '[ "$rc" -eq "${sig#*:}" ]' "SIG${sig%:*} exit status $rc, want ${sig#*:}"
+        good=1
+        for f in "$d"/*; do
+            case $f in *.png) "$BIN" render --size 8x8 --height "$f" -o "$T/chk.png" 2>/dev/null || good=0 ;; *) good=0 ;; esac
+        done
+        check '[ "$good" -eq 1 ]' "SIG${sig%:*}: an interrupted frame is not a valid PNG, or a temporary file stayed"
     done
-    check '[ "$good" -eq 1 ]' "an interrupted frame is not a valid PNG, or a temporary file stayed"
-    # SIGHUP the same way: frames complete, none half-written, status 129.
-    mkdir "$T/h"
-    "$BIN" animate --size 320x240 --fps 30 --duration 60 -o "$T/h/%04d.png" 2>/dev/null &
-    pid=$!
-    n=0
-    while [ "$(ls "$T/h" 2>/dev/null | grep -c 'png$')" -lt 3 ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
-    kill -HUP $pid
-    wait $pid
-    rc=$?
-    check '[ "$rc" -eq 129 ] && [ -z "$(ls "$T/h" | grep tmp)" ]' "SIGHUP exit status $rc, files: $(ls "$T/h" | tail -2)"
     "$BIN" animate --size 320x240 --fps 30 --duration 60 -o "$T/s.mp4" 2>/dev/null &
     pid=$!
     sleep 1
