@@ -193,7 +193,8 @@ static void compare_readback(const char *path, const dsp_mesh *m, int has_attrs,
             bad += fabsf(q->x - p[0]) > 1e-6f || fabsf(q->y - p[1]) > 1e-6f || fabsf(q->z - p[2]) > 1e-6f;
             if (!has_attrs) continue;
             const struct aiVector3D *nn = &a->mNormals[a->mFaces[f].mIndices[k]];
-            badn += fabsf(nn->x - m->nrm[3 * v]) > 1e-5f || fabsf(nn->z - m->nrm[3 * v + 2]) > 1e-5f;
+            badn += fabsf(nn->x - m->nrm[3 * v]) > 1e-5f || fabsf(nn->y - m->nrm[3 * v + 1]) > 1e-5f ||
+                    fabsf(nn->z - m->nrm[3 * v + 2]) > 1e-5f;
             if (a->mTextureCoords[0]) {
                 const struct aiVector3D *t = &a->mTextureCoords[0][a->mFaces[f].mIndices[k]];
                 float want_v = strstr(path, ".glb") ? m->uv[2 * v + 1] : 1.0f - m->uv[2 * v + 1];  /* assimp: GL */

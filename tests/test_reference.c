@@ -12,7 +12,11 @@
 
 static dsp_renderer *renderer;
 
-static void compare(const char *name, dsp_scene s)
+/* floor: this scene's own PSNR bound, a few dB under what this build
+ * measures on both kernels (48-96 dB, printed): the SPEC's 40 dB is the
+ * contract, and a bug that costs a scene half its quality (a half-texel
+ * shift took one from 93 to 46 dB) must not hide under it. */
+static void compare(const char *name, double floor, dsp_scene s)
 {
     if (!s.height_map) s.height_map = dsp_builtin_height();
     if (!s.logo) s.logo = dsp_builtin_logo();
@@ -26,6 +30,7 @@ static void compare(const char *name, dsp_scene s)
     ref_compare(fast, ref, s.width, s.height, &psnr, &within);
     printf("%-28s PSNR %6.2f dB, %.4f%% within 2/255\n", name, psnr, within * 100);
     CHECK(psnr >= 40.0, "%s: PSNR %.2f dB below 40", name, psnr);
+    CHECK(psnr >= floor, "%s: PSNR %.2f dB below this scene's %.0f", name, psnr, floor);
     CHECK(within >= 0.995, "%s: only %.4f%% of pixels within 2/255", name, within * 100);
     const char *dump = getenv("DSP_TEST_DUMP");   /* a folder: write both images */
     if (dump) {
@@ -50,36 +55,36 @@ int main(void)
     dsp_image earth = {0}, bricks = {0}, ferris = {0}, dresden = {0}, beach = {0}, sky = {0};
     dsp_image cross = make_cube(48, 1), strip = make_cube(40, 0);
 
-    compare("builtin, t=0", (dsp_scene){0});
-    compare("builtin, t=2.1, big strength", (dsp_scene){.time = 2.1f, .has_strength = true, .strength = 0.25f});
-    compare("rotated, fresnel", (dsp_scene){.rotate_deg = {-20, 30, 15}, .time = 1.3f, .has_strength = true,
+    compare("builtin, t=0", 75, (dsp_scene){0});
+    compare("builtin, t=2.1, big strength", 75, (dsp_scene){.time = 2.1f, .has_strength = true, .strength = 0.25f});
+    compare("rotated, fresnel", 45, (dsp_scene){.rotate_deg = {-20, 30, 15}, .time = 1.3f, .has_strength = true,
                                             .strength = 0.15f, .fresnel_bias = 0.1f, .has_fresnel_scale = true,
                                             .fresnel_scale = 0.9f, .fresnel_power = 3});
-    compare("grid 97x61, env yaw", (dsp_scene){.grid_x = 97, .grid_y = 61, .env_yaw = 75, .time = 0.4f});
-    compare("back face", (dsp_scene){.rotate_deg = {0, 160, 0}, .background = DSP_BACKGROUND_COLOR,
+    compare("grid 97x61, env yaw", 85, (dsp_scene){.grid_x = 97, .grid_y = 61, .env_yaw = 75, .time = 0.4f});
+    compare("back face", 85, (dsp_scene){.rotate_deg = {0, 160, 0}, .background = DSP_BACKGROUND_COLOR,
                                      .background_color = {0.3f, 0.5f, 0.2f}});
-    compare("cube cross, bg env", (dsp_scene){.env = &cross, .background = DSP_BACKGROUND_ENV, .time = 0.8f,
+    compare("cube cross, bg env", 75, (dsp_scene){.env = &cross, .background = DSP_BACKGROUND_ENV, .time = 0.8f,
                                               .env_yaw = 30});
-    compare("cube strip, rotated", (dsp_scene){.env = &strip, .background = DSP_BACKGROUND_ENV,
+    compare("cube strip, rotated", 80, (dsp_scene){.env = &strip, .background = DSP_BACKGROUND_ENV,
                                                .rotate_deg = {40, 20, 0}, .has_strength = true, .strength = 0.1f});
-    compare("near clipping, wide fov", (dsp_scene){.has_eye = true, .eye = {0.25f, -0.3f, 0.22f},
+    compare("near clipping, wide fov", 80, (dsp_scene){.has_eye = true, .eye = {0.25f, -0.3f, 0.22f},
                                                    .target = {0.0f, 0.2f, 0.0f}, .fov_deg = 100, .near_plane = 0.2f,
                                                    .has_strength = true, .strength = 0.2f});
-    compare("far clipping", (dsp_scene){.has_eye = true, .eye = {0, -2.5f, 1.2f}, .far_plane = 2.6f,
+    compare("far clipping", 50, (dsp_scene){.has_eye = true, .eye = {0, -2.5f, 1.2f}, .far_plane = 2.6f,
                                         .near_plane = 1.0f});
     if (load_shared("height-earth-gebco-16bit.png", &earth) && load_shared("env-dresden-square-1k.hdr", &dresden))
-        compare("16-bit earth, HDR env", (dsp_scene){.height_map = &earth, .env = &dresden, .grid_x = 180,
+        compare("16-bit earth, HDR env", 66, (dsp_scene){.height_map = &earth, .env = &dresden, .grid_x = 180,
                                                      .grid_y = 120, .has_strength = true, .strength = 0.6f,
                                                      .midlevel = 0.45f, .env_yaw = 40, .time = 0.6f,
                                                      .background = DSP_BACKGROUND_ENV});
     if (load_shared("disp-bricks102-ambientcg.jpg", &bricks) && load_shared("decal-ferris.png", &ferris) &&
         load_shared("env-spiaggia-di-mondello-1k-tonemapped.png", &beach))
-        compare("bricks, ferris logo, cutoff", (dsp_scene){.height_map = &bricks, .logo = &ferris, .env = &beach,
+        compare("bricks, ferris logo, cutoff", 77, (dsp_scene){.height_map = &bricks, .logo = &ferris, .env = &beach,
                                                            .grid_x = 200, .grid_y = 100, .alpha_cutoff = 0.5f,
                                                            .has_strength = true, .strength = 0.08f,
                                                            .rotate_deg = {-20, 0, 0}});
     if (load_shared("env-daysky046a-ambientcg-1k.jpg", &sky))
-        compare("background image, 300x200", (dsp_scene){.background = DSP_BACKGROUND_IMAGE,
+        compare("background image, 300x200", 72, (dsp_scene){.background = DSP_BACKGROUND_IMAGE,
                                                          .background_image = &sky, .width = 300, .height = 200,
                                                          .time = 3.0f, .has_material = true,
                                                          .material = {0.7f, 0.8f, 1.0f}});
