@@ -40,13 +40,13 @@ int load_shared(const char *name, dsp_image *img)
 {
     char path[1024], err[512];
     snprintf(path, sizeof path, "%s/%s", DSP_SHARED_DATA, name);
-    if (access(path, R_OK) != 0) {
-        printf("SKIP: %s not found\n", path);
-        return 0;
+    if (access(path, R_OK) != 0) {   /* required: a missing file fails the test, never skips it */
+        fprintf(stderr, "FAILED: %s not found (the tests need ../shared/data)\n", path);
+        exit(1);
     }
     if (dsp_image_load(path, img, err, sizeof err) != DSP_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", path, err);
-        return 0;
+        fprintf(stderr, "FAILED: cannot load %s: %s\n", path, err);
+        exit(1);
     }
     return 1;
 }

@@ -90,7 +90,7 @@ if command -v ffprobe > /dev/null; then
     fi
     check '[ -z "$(ls "$T" | grep tmp)" ]' "interrupted video left a temporary file"
 else
-    echo "SKIP: ffprobe not found (video cases)"
+    bad "ffprobe not found: the video cases need ffmpeg (apt-get install ffmpeg)"
 fi
 
 # Bad options.

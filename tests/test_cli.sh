@@ -111,7 +111,7 @@ if [ -d "$DATA" ]; then
     "$BIN" render --size 64x48 --logo "$DATA/disp-bricks102-ambientcg.jpg" -o "$T/ok.png" 2> "$T/stderr" && ok ||
         bad "JPEG logo: $(cat "$T/stderr")"
 else
-    echo "SKIP: $DATA not found (truncated-file cases)"
+    bad "$DATA not found: the truncated-file cases need ../shared/data"
 fi
 
 # Unwritable outputs: exit 1, nothing left behind.

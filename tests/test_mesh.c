@@ -389,7 +389,7 @@ static void test_float_maps(void)
     snprintf(cmd, sizeof cmd, "ffmpeg -v error -y -f rawvideo -pix_fmt grayf32le -s %dx%d -i %s -c:v exr "
              "-compression 0 %s", W, H, tmp("h.raw"), tmp("h.exr"));
     int have_exr = system(cmd) == 0;
-    if (!have_exr) printf("SKIP: ffmpeg cannot write EXR here\n");
+    CHECK(have_exr, "ffmpeg cannot write the EXR test file (ffmpeg with its EXR encoder is required)");
 
     dsp_image ref, tif, exr;
     CHECK(dsp_image_load(tmp("h.png"), &ref, NULL, 0) == DSP_OK, "png");
