@@ -11,7 +11,8 @@ dsp_image make_image(int w, int h, void (*fn)(int x, int y, int w, int h, float 
 /* A cube map with a different colour and a grid on each face, face side s;
  * cross (4:3) or strip (1:6). */
 dsp_image make_cube(int s, int cross);
-/* Loads ../shared/data/NAME; returns 0 (and prints SKIP) when absent. */
+/* Loads ../shared/data/NAME (returns 1); a missing or unreadable file ends
+ * the test with a failure: the data is required, never skipped. */
 int load_shared(const char *name, dsp_image *img);
 
 #endif
