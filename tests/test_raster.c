@@ -3,6 +3,7 @@
  * the tile loop: full
  * screen covered exactly once, fans with vertices on pixel centres, the flat
  * 256x256 grid seen at an angle, and near/far clipping of a ground plane. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -265,8 +266,57 @@ static void test_near_far_clip(void)
     free(count);
 }
 
+/* Which triangle owns a pixel centre on a shared edge: the top-left rule
+ * gives a horizontal edge to the triangle below it (its top edge) and a
+ * vertical one to the triangle right of it (its left edge); watertightness
+ * alone would not tell the rule from its mirror. Window coordinates. */
+static int covered_on(const double (*tri)[2], int row, int col)
+{
+    float p[3][3];
+    for (int k = 0; k < 3; k++) {
+        p[k][0] = (float)(tri[k][0] / W * 2 - 1);
+        p[k][1] = (float)(1 - tri[k][1] / H * 2);
+        p[k][2] = 0;
+    }
+    const uint32_t idx[3] = {0, 1, 2};
+    dsp__grid g;
+    mesh(&g, 3, (const float (*)[3])p, 1, idx);
+    dsp__frame f = make_frame(W, H, identity());
+    uint8_t *count = malloc(W * H);
+    coverage(&g, &f, 1, count);
+    int n = 0;
+    for (int i = 0; i < (row >= 0 ? W : H); i++) n += row >= 0 ? count[row * W + i] : count[i * W + col];
+    free(count);
+    dsp__grid_free(&g);
+    return n;
+}
+
+static void test_fill_rule_owner(void)
+{
+    const double below[3][2] = {{30.5, 40.5}, {70.5, 40.5}, {50.5, 60.5}};
+    const double above[3][2] = {{30.5, 40.5}, {50.5, 20.5}, {70.5, 40.5}};
+    const double right[3][2] = {{50.5, 70.5}, {50.5, 110.5}, {80.5, 90.5}};
+    const double left[3][2] = {{50.5, 70.5}, {20.5, 90.5}, {50.5, 110.5}};
+    int nb = covered_on(below, 40, -1), na = covered_on(above, 40, -1);
+    int nr = covered_on(right, -1, 50), nl = covered_on(left, -1, 50);
+    /* 41 centres lie on each edge; the end vertices also touch the other
+     * edges, whose own rule decides them, so "nearly all" and "none" */
+    CHECK(nb >= 39 && na == 0, "horizontal edge at row 40: %d centres to the triangle below, %d above "
+                               "(top edges own them)", nb, na);
+    CHECK(nr >= 39 && nl == 0, "vertical edge at column 50: %d centres to the triangle right, %d left "
+                               "(left edges own them)", nr, nl);
+}
+
 int main(void)
 {
+#ifdef DSP__BUILD_AVX2   /* this build runs the AVX2 raster loop the library ships */
+    __builtin_cpu_init();
+    if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
+        printf("SKIP: this CPU has no AVX2 (the portable loop is tested by test_raster)\n");
+        return 77;
+    }
+#endif
+    test_fill_rule_owner();
     test_full_screen();
     test_fan();
     test_grid_at_angle();
