@@ -24,7 +24,10 @@ done
 "$BIN" animate $OPTS --pulse-audio "$T/beat.wav" --frames 4-6 -o "$T/w/%03d.png" 2> "$T/err" || bad "audio: $(cat "$T/err")"
 "$BIN" render $OPTS --pulse-audio "$T/beat.wav" --time 0.5 -o "$T/w5.png"
 check 'cmp -s "$T/w5.png" "$T/w/005.png"' "audio frame 5 differs from render --time 0.5"
-check '! cmp -s "$T/w/004.png" "$T/w/006.png"' "audio pulse changes nothing"
+# ...and the pulse does something: the same time without the audio differs
+# (frames 4 and 6 would differ anyway, by the camera's path)
+"$BIN" render $OPTS --time 0.5 -o "$T/n5.png"
+check '! cmp -s "$T/n5.png" "$T/w5.png"' "audio pulse changes nothing at t = 0.5"
 
 # Ranges: 0-9 and 10-19 make the same files as 0-19.
 "$BIN" animate $OPTS --pulse 90 --frames 0-9 -o "$T/b/%03d.png" 2>/dev/null
