@@ -6,8 +6,8 @@
  *                  memory;
  *   lean source    the height-field triangulation of terrain/ over the
  *                  grid's heights: vertices on grid points, normals of the
- *                  simplified surface; its vertical error is measured again
- *                  in double against every grid vertex and reported;
+ *                  simplified surface; its vertical error (the worst of its
+ *                  triangles' scans over every grid point) is reported;
  *   solid source   wraps a top surface with walls down to a flat bottom and
  *                  a bottom fan: a watertight 2-manifold, outward winding.
  *
@@ -338,10 +338,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         dsp__terrain_desc td = {hts + hstride + 1, g.w, g.h, hstride, d.max_error, d.max_triangles, d.max_vertices,
                                 tiled, d.progress ? mapped_progress : NULL, &pm};
         if ((r = dsp__terrain_build(&td, &lean, err, n)) != DSP_OK) goto done;
-        uint64_t uncovered = 0;
-        st.max_error = dsp__terrain_error(td.h, g.w, g.h, hstride, lean.xy, lean.idx, lean.ntris, &uncovered);
-        if (uncovered) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: %llu grid points left uncovered (out of memory?)",
-                                       (unsigned long long)uncovered); goto done; }
+        st.max_error = lean.max_error;
         ls.h = td.h;
         ls.stride = hstride;
         if (!(ls.nrm = malloc(sizeof(float) * 3 * (lean.nverts ? lean.nverts : 1)))) {

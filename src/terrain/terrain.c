@@ -1,7 +1,7 @@
 /* terrain.c - dsp__terrain_build(): the front of the height-field
  * triangulator (terrain.h): checks the arguments, triangulates grids of
  * SPLIT_POINTS or more as two halves at once, and runs the build of tin.c
- * this CPU takes; dsp__terrain_error() measures a result again. */
+ * this CPU takes. */
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -109,46 +109,4 @@ void dsp__terrain_free(dsp__terrain *t)
     free(t->xy);
     free(t->idx);
     memset(t, 0, sizeof *t);
-}
-
-double dsp__terrain_error(const float *h, int nx, int ny, size_t stride, const uint32_t *xy, const uint32_t *idx,
-                          uint64_t ntris, uint64_t *uncovered)
-{
-    double worst = 0.0;
-    uint8_t *seen = calloc((size_t)nx * (size_t)ny, 1);
-    for (uint64_t t = 0; t < ntris; t++) {
-        int64_t x[3], y[3];
-        double z[3];
-        for (int k = 0; k < 3; k++) {
-            uint32_t v = idx[3 * t + k];
-            x[k] = xy[2 * v];
-            y[k] = xy[2 * v + 1];
-            z[k] = h[(size_t)xy[2 * v + 1] * stride + xy[2 * v]];
-        }
-        /* w_k: the edge function opposite vertex k, all of one sign inside */
-        int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-        if (area == 0) continue;
-        int64_t sg = area > 0 ? 1 : -1, i0 = x[0], i1 = x[0], j0 = y[0], j1 = y[0];
-        for (int k = 1; k < 3; k++) {
-            i0 = x[k] < i0 ? x[k] : i0; i1 = x[k] > i1 ? x[k] : i1;
-            j0 = y[k] < j0 ? y[k] : j0; j1 = y[k] > j1 ? y[k] : j1;
-        }
-        double inv = 1.0 / (double)area;
-        for (int64_t j = j0; j <= j1; j++)
-            for (int64_t i = i0; i <= i1; i++) {
-                int64_t w0 = (x[2] - x[1]) * (j - y[1]) - (y[2] - y[1]) * (i - x[1]);
-                int64_t w1 = (x[0] - x[2]) * (j - y[2]) - (y[0] - y[2]) * (i - x[2]);
-                int64_t w2 = area - w0 - w1;
-                if (sg * w0 < 0 || sg * w1 < 0 || sg * w2 < 0) continue;
-                double e = fabs(((double)w0 * z[0] + (double)w1 * z[1] + (double)w2 * z[2]) * inv -
-                                h[(size_t)j * stride + (size_t)i]);
-                if (e > worst) worst = e;
-                if (seen) seen[(size_t)j * (size_t)nx + (size_t)i] = 1;
-            }
-    }
-    *uncovered = 0;
-    for (size_t k = 0; seen && k < (size_t)nx * (size_t)ny; k++) *uncovered += !seen[k];
-    if (!seen) *uncovered = UINT64_MAX;
-    free(seen);
-    return worst;
 }

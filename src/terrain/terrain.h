@@ -51,17 +51,11 @@ typedef struct dsp__terrain {
     uint32_t *xy;            /* vertex k at grid point (xy[2k], xy[2k + 1]) */
     uint32_t *idx;           /* 3 a triangle, clockwise in (x right, y down): counter-clockwise
                                 seen from +z once y points up, as in SPEC 3 */
-    double max_error;        /* the worst error left, the triangulator's own figure (0 when
-                                every point is within max_error) */
+    double max_error;        /* the worst error of the result: every triangle's own, from a
+                                scan of all its points (exact but for float rounding) */
 } dsp__terrain;
 
 dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, char *err, size_t n);
 void dsp__terrain_free(dsp__terrain *t);
-
-/* Max |h_mesh - h| over every grid point, in double, by walking each
- * triangle over the points it covers; *uncovered counts points no triangle
- * covers (0 for a valid result). */
-double dsp__terrain_error(const float *h, int nx, int ny, size_t stride, const uint32_t *xy, const uint32_t *idx,
-                          uint64_t ntris, uint64_t *uncovered);
 
 #endif

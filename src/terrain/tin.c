@@ -869,6 +869,7 @@ static int export(const tin *m, dsp__terrain *out)
     uint32_t *remap = malloc(sizeof(uint32_t) * m->nv);
     if (!out->xy || !out->idx || !remap) { free(remap); return 0; }
     uint32_t nv = 0, nt = 0;
+    float worst = 0.0f;
     for (uint32_t v = 0; v < m->nv; v++) {
         if (m->vhe[v] < 0) continue;
         remap[v] = nv;
@@ -882,11 +883,12 @@ static int export(const tin *m, dsp__terrain *out)
         out->idx[3 * nt + 1] = remap[m->v[3 * t + 2]];
         out->idx[3 * nt + 2] = remap[m->v[3 * t + 1]];
         nt++;
+        worst = m->err[t] > worst ? m->err[t] : worst;
     }
     free(remap);
     out->nverts = nv;
     out->ntris = nt;
-    out->max_error = heap_top(m);
+    out->max_error = worst;
     return 1;
 }
 
