@@ -225,6 +225,32 @@ static void test_formats(void)
     CHECK(dsp_mesh_load(tmp("m.glb"), &back, NULL, 0) == DSP_OK && back.ntris == d.ntris && back.uv,
           "dsp_mesh_load of our .glb");
     dsp_mesh_free(&back);
+    /* OBJ shares positions across uv seams: the seamed cube's 24 vertices
+     * are 8 "v" lines, so an importer that welds by index keeps it closed. */
+    CHECK(dsp_mesh_write(tmp("seamed.obj"), &c, NULL, 0) == DSP_OK, "write seamed.obj");
+    FILE *f = fopen(tmp("seamed.obj"), "r");
+    char line[256];
+    int nv = 0, nvt = 0, nf = 0;
+    while (f && fgets(line, sizeof line, f)) {
+        nv += !strncmp(line, "v ", 2);
+        nvt += !strncmp(line, "vt ", 3);
+        nf += !strncmp(line, "f ", 2);
+    }
+    if (f) fclose(f);
+    CHECK(nv == 8 && nf == 12 && nvt >= 4 && nvt <= 24, "seamed cube as OBJ: %d positions, %d uv, %d faces", nv, nvt, nf);
+    const struct aiScene *sc = aiImportFile(tmp("seamed.obj"), aiProcess_JoinIdenticalVertices);
+    if (sc && sc->mNumMeshes == 1) {
+        const struct aiMesh *a = sc->mMeshes[0];
+        float *pos = malloc(sizeof(float) * 3 * a->mNumVertices);
+        uint32_t *idx = malloc(sizeof(uint32_t) * 3 * a->mNumFaces);
+        for (unsigned v = 0; v < a->mNumVertices; v++) memcpy(pos + 3 * v, &a->mVertices[v], sizeof(float) * 3);
+        for (unsigned t = 0; t < a->mNumFaces; t++) memcpy(idx + 3 * t, a->mFaces[t].mIndices, sizeof(uint32_t) * 3);
+        CHECK(manifold_errors(pos, idx, a->mNumFaces, a->mNumVertices) == 0, "the seamed cube read back is not closed");
+        free(pos); free(idx);
+    } else {
+        CHECK(0, "seamed.obj unreadable");
+    }
+    if (sc) aiReleaseImport(sc);
     dsp_mesh_free(&c);
     dsp_mesh_free(&d);
     dsp_image_free(&img);

@@ -318,7 +318,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     int ok = (g.nrm = malloc(sizeof(float) * 3 * (size_t)g.nx)) != NULL;
     for (int k = 0; k < ZROWS; k++) { g.zrow[k] = -1; ok &= (g.z[k] = malloc(sizeof(float) * (size_t)g.nx)) != NULL; }
     uint64_t nv = (uint64_t)g.w * (uint64_t)g.h, nt = 2ull * (uint64_t)(g.w - 1) * (uint64_t)(g.h - 1);
-    dsp__mesh_src top = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL};
+    dsp__mesh_src top = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL, 0};
     float *hts = NULL;
     size_t hstride = 0;
     uint32_t *ring = NULL;
@@ -346,7 +346,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
             goto done;
         }
         lean_normals(&ls, tiled);
-        top = (dsp__mesh_src){lean.nverts, lean.ntris, 1, &ls, lean_vertex, lean_triangle, NULL, NULL};
+        top = (dsp__mesh_src){lean.nverts, lean.ntris, 1, &ls, lean_vertex, lean_triangle, NULL, NULL, 0};
         st.simplified = 1;
     }
     solid_src solid;
@@ -364,7 +364,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         float cv = ((float)g.j0 + 0.5f * (float)(g.h - 1)) / (float)(g.ny - 1);
         solid = (solid_src){&top, ring, nring, zmin - d.base, {2.0f * cu - 1.0f, g.aspect - 2.0f * g.aspect * cv}, {cu, cv}};
         out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle,
-                              NULL, NULL};
+                              NULL, NULL, 0};
     }
     /* The write is all of the progress, or its last 20% after simplifying. */
     progress_map pw = {d.progress, d.user, st.simplified ? 0.8 : 0.0, 1.0};

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "core/limits.h"
 #include "output/atomic.h"
 #include "output/mesh_write.h"
 
@@ -54,6 +55,78 @@ static inline void putf(outbuf *o, float v)
     uint32_t u;
     memcpy(&u, &v, 4);
     put32(o, u);
+}
+
+/* Numbers the distinct values of n items of dim (<= 3) floats, compared
+ * bit for bit: id[k] for item k; the distinct values, in id order, go to
+ * out (dim floats each). Returns their count, 0 when out of memory. */
+typedef struct keyed { uint32_t key[3]; uint32_t k; } keyed;
+
+static int cmp_keyed(const void *a, const void *b)
+{
+    const keyed *x = a, *y = b;
+    int c = memcmp(x->key, y->key, sizeof x->key);
+    return c ? c : (x->k > y->k) - (x->k < y->k);
+}
+
+static uint32_t distinct(const float *v, int dim, uint32_t n, uint32_t *id, float *out)
+{
+    keyed *s = malloc(sizeof *s * (n ? n : 1));
+    if (!s) return 0;
+    for (uint32_t k = 0; k < n; k++) {
+        memset(s[k].key, 0, sizeof s[k].key);
+        memcpy(s[k].key, v + (size_t)dim * k, sizeof(float) * (size_t)dim);
+        s[k].k = k;
+    }
+    qsort(s, n, sizeof *s, cmp_keyed);
+    uint32_t count = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        if (i == 0 || memcmp(s[i].key, s[i - 1].key, sizeof s[i].key)) {
+            memcpy(out + (size_t)dim * count, s[i].key, sizeof(float) * (size_t)dim);
+            count++;
+        }
+        id[s[i].k] = count - 1;
+    }
+    free(s);
+    return count;
+}
+
+/* OBJ of a mesh in memory: positions, normals and uv each written once. */
+static int write_obj_shared(FILE *f, const dsp__mesh_src *s)
+{
+    uint32_t n = (uint32_t)s->nverts;
+    float *pos = malloc(sizeof(float) * 3 * (n ? n : 1)), *nrm = malloc(sizeof(float) * 3 * (n ? n : 1));
+    float *uv = malloc(sizeof(float) * 2 * (n ? n : 1)), *val = malloc(sizeof(float) * 3 * (n ? n : 1));
+    uint32_t *ip = malloc(sizeof(uint32_t) * 3 * (n ? n : 1)), *in = ip ? ip + n : NULL, *iu = ip ? ip + 2 * (size_t)n : NULL;
+    int ok = pos && nrm && uv && val && ip;
+    for (uint32_t k = 0; ok && k < n; k++) {
+        s->vertex(s->ctx, k, pos + 3 * (size_t)k, nrm + 3 * (size_t)k, s->has_uv ? uv + 2 * (size_t)k : NULL);
+        if (!s->has_uv) uv[2 * (size_t)k] = uv[2 * (size_t)k + 1] = 0.0f;
+    }
+    fprintf(f, "# displace: %llu vertices, %llu triangles\n", (unsigned long long)s->nverts,
+            (unsigned long long)s->ntris);
+    uint32_t c;
+    if (ok && (c = distinct(pos, 3, n, ip, val)) > 0)
+        for (uint32_t i = 0; i < c; i++) fprintf(f, "v %.9g %.9g %.9g\n", val[3 * i], val[3 * i + 1], val[3 * i + 2]);
+    else ok = 0;
+    if (ok && (c = distinct(nrm, 3, n, in, val)) > 0)
+        for (uint32_t i = 0; i < c; i++) fprintf(f, "vn %.9g %.9g %.9g\n", val[3 * i], val[3 * i + 1], val[3 * i + 2]);
+    else ok = 0;
+    if (ok && s->has_uv && (c = distinct(uv, 2, n, iu, val)) > 0)
+        for (uint32_t i = 0; i < c; i++) fprintf(f, "vt %.9g %.9g\n", val[2 * i], 1.0f - val[2 * i + 1]);
+    else if (s->has_uv) ok = 0;
+    for (uint64_t t = 0; ok && t < s->ntris; t++) {
+        uint32_t i[3];
+        s->triangle(s->ctx, t, i);
+        if (s->has_uv)
+            fprintf(f, "f %u/%u/%u %u/%u/%u %u/%u/%u\n", ip[i[0]] + 1, iu[i[0]] + 1, in[i[0]] + 1, ip[i[1]] + 1,
+                    iu[i[1]] + 1, in[i[1]] + 1, ip[i[2]] + 1, iu[i[2]] + 1, in[i[2]] + 1);
+        else
+            fprintf(f, "f %u//%u %u//%u %u//%u\n", ip[i[0]] + 1, in[i[0]] + 1, ip[i[1]] + 1, in[i[1]] + 1,
+                    ip[i[2]] + 1, in[i[2]] + 1);
+    }
+    free(pos); free(nrm); free(uv); free(val); free(ip);
+    return ok;
 }
 
 static void write_obj(FILE *f, const dsp__mesh_src *s)
@@ -227,13 +300,17 @@ dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *inner, cha
     }
     if (o) { o->f = a.f; o->n = 0; }
     int ok = 1;
-    if (fmt == FMT_OBJ) write_obj(a.f, src);
+    /* sharing holds the mesh's attributes twice over (72 bytes a vertex):
+     * beyond the budget, one line per vertex as for grids */
+    if (fmt == FMT_OBJ && src->share_obj && dsp__fits_memory(src->nverts * 72)) ok = write_obj_shared(a.f, src);
+    else if (fmt == FMT_OBJ) write_obj(a.f, src);
     else if (fmt == FMT_PLY) write_ply(o, src);
     else if (fmt == FMT_STL) write_stl(o, src);
     else ok = write_glb(o, src);
     free(o);
     if (!ok || fs.bad) {
         dsp__atomic_close(&a, 0, NULL, 0);
+        if (fmt == FMT_OBJ && !fs.bad) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
         if (fs.bad)
             return dsp__fail(err, n, DSP_ERR_INVALID_ARG,
                              "%s: vertex %llu is not finite (inf or NaN: coordinates, strength or midlevel too "
@@ -261,6 +338,6 @@ static void mesh_triangle(void *ctx, uint64_t t, uint32_t idx[3])
 
 dsp_result dsp_mesh_write(const char *path, const dsp_mesh *m, char *err, size_t n)
 {
-    dsp__mesh_src src = {m->nverts, m->ntris, m->uv != NULL, (void *)m, mesh_vertex, mesh_triangle, NULL, NULL};
+    dsp__mesh_src src = {m->nverts, m->ntris, m->uv != NULL, (void *)m, mesh_vertex, mesh_triangle, NULL, NULL, 1};
     return dsp__write_mesh_src(path, &src, err, n);
 }

@@ -19,6 +19,10 @@ typedef struct dsp__mesh_src {
     /* optional: told the share written so far, every 64 Ki items */
     void (*progress)(void *user, double fraction);
     void *user;
+    /* OBJ: one v, vn and vt line per distinct value, faces indexing each
+     * on its own (a mesh in memory, whose uv seams and hard edges repeat
+     * positions); streamed grids never repeat one and leave this 0. */
+    int share_obj;
 } dsp__mesh_src;
 
 /* Calls src->progress for item k of a pass that is `pass` of `passes`. */
