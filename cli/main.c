@@ -1,6 +1,7 @@
 /* main.c - the displace command: dispatches to render and bench, prints
  * help and version. */
 #include <signal.h>
+#include <malloc.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -56,6 +57,11 @@ static void catch_signals(void)
 int main(int argc, char **argv)
 {
     catch_signals();
+    /* Blocks of a megabyte and more get a mapping of their own, always:
+     * glibc would otherwise raise this threshold after the first big free
+     * and serve later big buffers from the heap, where every realloc of a
+     * growing array copies it (a third of a bake's page faults). */
+    mallopt(M_MMAP_THRESHOLD, 1 << 20);
     if (argc < 2) {
         usage(stderr);
         return 2;

@@ -268,7 +268,6 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
 
     double t0 = now_ms();
     dsp__grid *g = &r->grid;
-    float aspect = (float)v.logo->height / (float)v.logo->width;
     if (s->mesh) {
         if (g->mesh != s->mesh || g->subdiv != s->subdiv || g->height != v.height || g->strength != v.strength ||
             g->midlevel != s->midlevel) {
@@ -276,14 +275,14 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
             if (e != DSP_OK) return e;
             if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
         }
-    } else if (g->mesh || g->nx != v.grid_x || g->ny != v.grid_y || g->height != v.height || g->aspect != aspect ||
+    } else if (g->mesh || g->nx != v.grid_x || g->ny != v.grid_y || g->height != v.height || g->aspect != v.aspect ||
                g->strength != v.strength || g->midlevel != s->midlevel) {
         if (!dsp__grid_reserve(g, v.grid_x, v.grid_y) || !dsp__verts_reserve(&r->verts, g->nverts))
             return DSP_ERR_NOMEM;
         /* The height samples stay while the map and grid do: an animated
          * strength or midlevel recomputes positions and normals only. */
-        c.height = g->height != v.height || g->aspect != aspect ? v.height : NULL;
-        g->aspect = aspect;
+        c.height = g->height != v.height || g->aspect != v.aspect ? v.height : NULL;
+        g->aspect = v.aspect;
         g->strength = v.strength;
         g->midlevel = s->midlevel;
         c.rows_per_task = (g->ny + threads * 4 - 1) / (threads * 4);

@@ -19,11 +19,8 @@ void dsp_scene_size(const dsp_scene *s, int *w, int *h)
 void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r)
 {
     r->height = s->height_map ? s->height_map : dsp_builtin_height();
-    /* The built-in logo's disc would cut holes into a mesh: a mesh without a
-     * logo gets a plain one (no decal, opaque). */
-    static float plain_texel[4] = {0, 0, 0, 1};
-    static const dsp_image plain = {.width = 1, .height = 1, .rgba = plain_texel};
-    r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
+    /* The built-in logo and a mesh's plain one are square. */
+    r->aspect = s->logo ? (float)s->logo->height / (float)s->logo->width : 1.0f;
     r->grid_x = s->grid_x ? s->grid_x : (r->height ? r->height->width : 0);
     r->grid_y = s->grid_y ? s->grid_y : (r->height ? r->height->height : 0);
     r->strength = s->has_strength ? s->strength : 0.05f;
@@ -32,6 +29,11 @@ void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r)
 void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
 {
     dsp__scene_resolve_surface(s, r);
+    /* The built-in logo's disc would cut holes into a mesh: a mesh without a
+     * logo gets a plain one (no decal, opaque). */
+    static float plain_texel[4] = {0, 0, 0, 1};
+    static const dsp_image plain = {.width = 1, .height = 1, .rgba = plain_texel};
+    r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
     r->env = s->env ? s->env : dsp_builtin_env();
     dsp_scene_size(s, &r->width, &r->height_px);
     r->material = s->has_material ? s->material : v3(1.00f, 0.98f, 0.53f);

@@ -9,12 +9,14 @@ typedef struct dsp__resolved {
     int width, height_px, grid_x, grid_y;
     vec3 material, eye, up, background_color;
     float strength, fresnel_scale, fresnel_power, fov, near_plane, far_plane;
+    float aspect;                /* the quad's height / width: the logo's (SPEC 3) */
     dsp_background background;   /* never DSP_BACKGROUND_DEFAULT */
 } dsp__resolved;
 
 void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r);
-/* Only what the surface needs (height map, logo, grid, strength), as a bake
- * does: the rest of r is left alone and no environment is made. */
+/* Only what the surface needs (height map, grid, strength, aspect), as a
+ * bake does: the rest of r is left alone, and neither the built-in logo nor
+ * the environment is made. */
 void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r);
 /* eye(t) of SPEC 4. */
 vec3 dsp__default_eye(float t);

@@ -241,7 +241,7 @@ static void lean_normals(lean_src *l, int tiled)
 static float *tile_heights(const grid_src *g, size_t *stride)
 {
     size_t s = (size_t)g->w + 2, rows = (size_t)g->h + 2;
-    float *h = dsp__fits_memory(sizeof(float) * s * rows) ? malloc(sizeof(float) * s * rows) : NULL;
+    float *h = dsp__fits_memory(sizeof(float) * s * rows) ? dsp__malloc_big(sizeof(float) * s * rows) : NULL;
     if (!h) return NULL;
     int left = g->i0 > 0, right = g->i0 + g->w < g->nx;   /* whether the margin columns are in the grid */
     for (size_t r = 0; r < rows; r++) {
@@ -268,7 +268,7 @@ static void mapped_progress(void *user, double f)
 
 static dsp_result check(const dsp_scene *s, const dsp__resolved *v, const dsp_bake_desc *d, char *err, size_t n)
 {
-    if (!v->height || !v->logo) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
+    if (!v->height) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
     if (v->grid_x < 2 || v->grid_y < 2 || v->grid_x > DSP_MAX_BAKE_GRID_SIDE || v->grid_y > DSP_MAX_BAKE_GRID_SIDE)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "grid: %dx%d is outside 2x2 .. %dx%d", v->grid_x, v->grid_y,
                          DSP_MAX_BAKE_GRID_SIDE, DSP_MAX_BAKE_GRID_SIDE);
@@ -306,7 +306,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
 
     grid_src g = {v.height, v.grid_x, v.grid_y, 0, 0, v.grid_x, v.grid_y,
-                  (float)v.logo->height / (float)v.logo->width, v.strength, s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
+                  v.aspect, v.strength, s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
     int tiled = d.tiles_x > 0;
     if (tiled) {               /* tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI */
         int64_t cx = g.nx - 1, cy = g.ny - 1;
@@ -341,7 +341,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         st.max_error = lean.max_error;
         ls.h = td.h;
         ls.stride = hstride;
-        if (!(ls.nrm = malloc(sizeof(float) * 3 * (lean.nverts ? lean.nverts : 1)))) {
+        if (!(ls.nrm = dsp__malloc_big(sizeof(float) * 3 * (lean.nverts ? lean.nverts : 1)))) {
             r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory");
             goto done;
         }
@@ -383,7 +383,7 @@ done:
 
 dsp_result dsp_mesh_simplify(dsp_mesh *m, uint32_t max_triangles, float max_error, double *error, char *err, size_t n)
 {
-    uint32_t *dst = malloc(sizeof(uint32_t) * 3 * (m->ntris ? m->ntris : 1));
+    uint32_t *dst = dsp__malloc_big(sizeof(uint32_t) * 3 * (m->ntris ? m->ntris : 1));
     if (!dst) return dsp__fail(err, n, DSP_ERR_NOMEM, "simplify: out of memory");
     float scale = meshopt_simplifyScale(m->pos, m->nverts, 12), reached = 0;
     size_t target = max_triangles && max_triangles < m->ntris ? 3 * (size_t)max_triangles : 3 * (size_t)m->ntris;
@@ -395,7 +395,7 @@ dsp_result dsp_mesh_simplify(dsp_mesh *m, uint32_t max_triangles, float max_erro
     m->ntris = (uint32_t)(count / 3);
     free(dst);
     /* Drop the vertices no triangle uses any more (order kept). */
-    uint32_t *remap = malloc(sizeof(uint32_t) * (m->nverts ? m->nverts : 1)), used = 0;
+    uint32_t *remap = dsp__malloc_big(sizeof(uint32_t) * (m->nverts ? m->nverts : 1)), used = 0;
     if (!remap) return dsp__fail(err, n, DSP_ERR_NOMEM, "simplify: out of memory");
     memset(remap, 0xff, sizeof(uint32_t) * m->nverts);
     for (size_t k = 0; k < count; k++) remap[m->idx[k]] = 0;

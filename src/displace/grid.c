@@ -100,15 +100,25 @@ dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const
 
 static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
 
+/* The two texels and the weight of the second along one axis of n texels at
+ * coordinate t in [0, 1]: texel t (n - 1), corner-aligned. */
+static inline void texel_pair(float t, int n, int *i0, int *i1, float *f)
+{
+    float x = t * (float)(n - 1);
+    int a = (int)x;
+    if (a > n - 2) a = n > 1 ? n - 2 : 0;
+    *i0 = a;
+    *i1 = a + (n > 1);
+    *f = x - (float)a;
+}
+
 /* h(u, v): bilinear on the luma at texel (u (W-1), v (H-1)). */
 static float height_at(const dsp_image *img, float u, float v)
 {
-    float x = u * (float)(img->width - 1), y = v * (float)(img->height - 1);
-    int x0 = (int)x, y0 = (int)y;
-    if (x0 > img->width - 2) x0 = img->width > 1 ? img->width - 2 : 0;
-    if (y0 > img->height - 2) y0 = img->height > 1 ? img->height - 2 : 0;
-    int x1 = x0 + (img->width > 1), y1 = y0 + (img->height > 1);
-    float fx = x - (float)x0, fy = y - (float)y0;
+    int x0, x1, y0, y1;
+    float fx, fy;
+    texel_pair(u, img->width, &x0, &x1, &fx);
+    texel_pair(v, img->height, &y0, &y1, &fy);
     const float *r0 = img->rgba + (size_t)y0 * img->width * 4;
     const float *r1 = img->rgba + (size_t)y1 * img->width * 4;
     float top = luma(r0 + x0 * 4) + (luma(r0 + x1 * 4) - luma(r0 + x0 * 4)) * fx;
@@ -119,7 +129,40 @@ static float height_at(const dsp_image *img, float u, float v)
 void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0, int i1, float *h)
 {
     float v = (float)j / (float)(ny - 1);
-    for (int i = i0; i < i1; i++) h[i - i0] = height_at(height, (float)i / (float)(nx - 1), v);
+    enum { CHUNK = 256, SPAN = 2 * CHUNK + 8 };
+    if (height->width - 1 > 2 * (nx - 1)) {    /* a map over twice as fine: each point on its own */
+        for (int i = i0; i < i1; i++) h[i - i0] = height_at(height, (float)i / (float)(nx - 1), v);
+        return;
+    }
+    /* Otherwise neighbouring points share texels: the luma of both rows is
+     * taken once per texel, CHUNK points at a time (they span at most two
+     * texels a point, and x0 grows with i), then interpolated as in
+     * height_at(), to the same bits. */
+    int y0, y1;
+    float fy;
+    texel_pair(v, height->height, &y0, &y1, &fy);
+    const float *r0 = height->rgba + (size_t)y0 * height->width * 4;
+    const float *r1 = height->rgba + (size_t)y1 * height->width * 4;
+    for (int c0 = i0; c0 < i1; c0 += CHUNK) {
+        const int c1 = i1 - c0 < CHUNK ? i1 : c0 + CHUNK;
+        int xa, xb, other;
+        float f;
+        texel_pair((float)c0 / (float)(nx - 1), height->width, &xa, &other, &f);
+        texel_pair((float)(c1 - 1) / (float)(nx - 1), height->width, &other, &xb, &f);
+        float top[SPAN], bot[SPAN];
+        for (int x = xa; x <= xb; x++) {
+            top[x - xa] = luma(r0 + x * 4);
+            bot[x - xa] = luma(r1 + x * 4);
+        }
+        for (int i = c0; i < c1; i++) {
+            int x0, x1;
+            float fx;
+            texel_pair((float)i / (float)(nx - 1), height->width, &x0, &x1, &fx);
+            float t = top[x0 - xa] + (top[x1 - xa] - top[x0 - xa]) * fx;
+            float b = bot[x0 - xa] + (bot[x1 - xa] - bot[x0 - xa]) * fx;
+            h[i - i0] = t + (b - t) * fy;
+        }
+    }
 }
 
 /* The normal at a column from its neighbour columns l, r and the height

@@ -283,7 +283,7 @@ static void uniforms(GLuint p, const dsp__frame *f, const dsp_scene *s, const ds
 #define LOC(name) glGetUniformLocation(p, name)
     glUniform1i(LOC("grid_mode"), grid_mode);
     glUniform2i(LOC("grid"), v->grid_x, v->grid_y);
-    glUniform1f(LOC("aspect"), (float)v->logo->height / (float)v->logo->width);
+    glUniform1f(LOC("aspect"), v->aspect);
     glUniform1f(LOC("strength"), v->strength);
     glUniform1f(LOC("midlevel"), s->midlevel);
     glUniformMatrix3fv(LOC("model"), 1, GL_FALSE, &f->model.m[0][0]);

@@ -36,7 +36,7 @@ dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
     memset(img, 0, sizeof *img);
     dsp_result r = dsp__check_size(w, h, name, err, err_size);
     if (r != DSP_OK) return r;
-    img->rgba = malloc((size_t)w * (size_t)h * 4 * sizeof(float));
+    img->rgba = dsp__malloc_big((size_t)w * (size_t)h * 4 * sizeof(float));
     if (!img->rgba)
         return dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory for a %ldx%ld image",
                          name, w, h);

@@ -37,6 +37,42 @@ static void on_error(png_structp png, png_const_charp msg)
 
 static void on_warning(png_structp png, png_const_charp msg) { (void)png; (void)msg; }
 
+/* One decoded row to float RGBA: 1-2 channels are grey (+alpha), 3-4 are
+ * RGB (+alpha), samples v / (2^depth - 1). */
+static inline __attribute__((always_inline)) void convert(const unsigned char *src, float *dst, png_uint_32 w,
+                                                          int channels, int wide)
+{
+    const float scale = 1.0f / (wide ? 65535.0f : 255.0f);
+    const int step = wide ? 2 : 1;
+    for (png_uint_32 x = 0; x < w; x++, dst += 4, src += channels * step) {
+        float v[4] = {0, 0, 0, 1};
+        for (int k = 0; k < channels; k++)
+            v[k] = (float)(wide ? (unsigned)src[2 * k] << 8 | src[2 * k + 1] : src[k]) * scale;
+        if (channels <= 2) {
+            dst[0] = dst[1] = dst[2] = v[0];
+            dst[3] = channels == 2 ? v[1] : 1.0f;
+        } else {
+            dst[0] = v[0]; dst[1] = v[1]; dst[2] = v[2];
+            dst[3] = channels == 4 ? v[3] : 1.0f;
+        }
+    }
+}
+
+/* The layouts as constants, so that each loop is compiled for its own. */
+static void convert_row(const unsigned char *src, float *dst, png_uint_32 w, int channels, int depth)
+{
+    switch (channels * 2 + (depth == 16)) {
+    case 2: convert(src, dst, w, 1, 0); break;
+    case 3: convert(src, dst, w, 1, 1); break;
+    case 4: convert(src, dst, w, 2, 0); break;
+    case 5: convert(src, dst, w, 2, 1); break;
+    case 6: convert(src, dst, w, 3, 0); break;
+    case 7: convert(src, dst, w, 3, 1); break;
+    case 8: convert(src, dst, w, 4, 0); break;
+    default: convert(src, dst, w, 4, 1); break;
+    }
+}
+
 dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name,
                            dsp_image *out, char *err, size_t err_size)
 {
@@ -75,44 +111,34 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
     if (type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
     if (type == PNG_COLOR_TYPE_GRAY) png_set_expand_gray_1_2_4_to_8(png);
     if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
-    png_set_interlace_handling(png);
+    int passes = png_set_interlace_handling(png);
     png_read_update_info(png, info);
 
     c.code = dsp__image_alloc(out, (long)w, (long)h, name, err, err_size);
     if (c.code != DSP_OK) png_longjmp(png, 1);
     int channels = png_get_channels(png, info), depth = png_get_bit_depth(png, info);
     size_t row_bytes = png_get_rowbytes(png, info);
-    c.pixels = malloc(row_bytes * h);
-    png_bytep *rows = c.rows = c.pixels ? malloc(h * sizeof *rows) : NULL;
+    /* An interlaced image needs every row in memory until the last pass; a
+     * plain one is read a row at a time into one buffer, converted as it
+     * comes (no second copy of the image to fault in). */
+    png_uint_32 held = passes > 1 ? h : 1;
+    c.pixels = malloc(row_bytes * held);
+    png_bytep *rows = c.rows = c.pixels ? malloc(held * sizeof *rows) : NULL;
     if (!rows) {
         c.code = dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory", name);
         png_longjmp(png, 1);
     }
-    for (png_uint_32 y = 0; y < h; y++) rows[y] = c.pixels + y * row_bytes;
-    png_read_image(png, rows);
-    png_read_end(png, NULL);
-
-    /* 1-2 channels are grey (+alpha), 3-4 are RGB (+alpha). */
-    float scale = 1.0f / (depth == 16 ? 65535.0f : 255.0f);
-    for (png_uint_32 y = 0; y < h; y++) {
-        const unsigned char *src = rows[y];
-        float *dst = out->rgba + (size_t)y * w * 4;
-        for (png_uint_32 x = 0; x < w; x++, dst += 4) {
-            float v[4] = {0, 0, 0, 1};
-            for (int k = 0; k < channels; k++) {
-                unsigned s = depth == 16 ? (unsigned)src[0] << 8 | src[1] : src[0];
-                src += depth == 16 ? 2 : 1;
-                v[k] = (float)s * scale;
-            }
-            if (channels <= 2) {
-                dst[0] = dst[1] = dst[2] = v[0];
-                dst[3] = channels == 2 ? v[1] : 1.0f;
-            } else {
-                dst[0] = v[0]; dst[1] = v[1]; dst[2] = v[2];
-                dst[3] = channels == 4 ? v[3] : 1.0f;
-            }
+    for (png_uint_32 y = 0; y < held; y++) rows[y] = c.pixels + y * row_bytes;
+    if (passes > 1) {
+        png_read_image(png, rows);
+        for (png_uint_32 y = 0; y < h; y++) convert_row(rows[y], out->rgba + (size_t)y * w * 4, w, channels, depth);
+    } else {
+        for (png_uint_32 y = 0; y < h; y++) {
+            png_read_row(png, rows[0], NULL);
+            convert_row(rows[0], out->rgba + (size_t)y * w * 4, w, channels, depth);
         }
     }
+    png_read_end(png, NULL);
     free(rows);
     png_destroy_read_struct(&png, &info, NULL);
     free(c.pixels);

@@ -71,7 +71,7 @@ static int cmp_keyed(const void *a, const void *b)
 
 static uint32_t distinct(const float *v, int dim, uint32_t n, uint32_t *id, float *out)
 {
-    keyed *s = malloc(sizeof *s * (n ? n : 1));
+    keyed *s = dsp__malloc_big(sizeof *s * (n ? n : 1));
     if (!s) return 0;
     for (uint32_t k = 0; k < n; k++) {
         memset(s[k].key, 0, sizeof s[k].key);
@@ -95,9 +95,9 @@ static uint32_t distinct(const float *v, int dim, uint32_t n, uint32_t *id, floa
 static int write_obj_shared(FILE *f, const dsp__mesh_src *s)
 {
     uint32_t n = (uint32_t)s->nverts;
-    float *pos = malloc(sizeof(float) * 3 * (n ? n : 1)), *nrm = malloc(sizeof(float) * 3 * (n ? n : 1));
-    float *uv = malloc(sizeof(float) * 2 * (n ? n : 1)), *val = malloc(sizeof(float) * 3 * (n ? n : 1));
-    uint32_t *ip = malloc(sizeof(uint32_t) * 3 * (n ? n : 1)), *in = ip ? ip + n : NULL, *iu = ip ? ip + 2 * (size_t)n : NULL;
+    float *pos = dsp__malloc_big(sizeof(float) * 3 * (n ? n : 1)), *nrm = dsp__malloc_big(sizeof(float) * 3 * (n ? n : 1));
+    float *uv = dsp__malloc_big(sizeof(float) * 2 * (n ? n : 1)), *val = dsp__malloc_big(sizeof(float) * 3 * (n ? n : 1));
+    uint32_t *ip = dsp__malloc_big(sizeof(uint32_t) * 3 * (n ? n : 1)), *in = ip ? ip + n : NULL, *iu = ip ? ip + 2 * (size_t)n : NULL;
     int ok = pos && nrm && uv && val && ip;
     for (uint32_t k = 0; ok && k < n; k++) {
         s->vertex(s->ctx, k, pos + 3 * (size_t)k, nrm + 3 * (size_t)k, s->has_uv ? uv + 2 * (size_t)k : NULL);

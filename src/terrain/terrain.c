@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "pipeline.h"
+#include "core/limits.h"
 #include "terrain/terrain.h"
 
 /* ---- two halves at once ---- */
@@ -36,9 +37,9 @@ static void *half_run(void *p)
 static int join(const dsp__terrain *a, const dsp__terrain *b, int along_x, uint32_t cut, uint32_t nline,
                 dsp__terrain *out)
 {
-    uint32_t *line = malloc(sizeof(uint32_t) * nline), *remap = malloc(sizeof(uint32_t) * (b->nverts ? b->nverts : 1));
-    out->xy = malloc(sizeof(uint32_t) * 2 * ((uint64_t)a->nverts + b->nverts));
-    out->idx = malloc(sizeof(uint32_t) * 3 * ((uint64_t)a->ntris + b->ntris));
+    uint32_t *line = dsp__malloc_big(sizeof(uint32_t) * nline), *remap = dsp__malloc_big(sizeof(uint32_t) * (b->nverts ? b->nverts : 1));
+    out->xy = dsp__malloc_big(sizeof(uint32_t) * 2 * ((uint64_t)a->nverts + b->nverts));
+    out->idx = dsp__malloc_big(sizeof(uint32_t) * 3 * ((uint64_t)a->ntris + b->ntris));
     if (!line || !remap || !out->xy || !out->idx) { free(line); free(remap); return 0; }
     memcpy(out->xy, a->xy, sizeof(uint32_t) * 2 * a->nverts);
     memcpy(out->idx, a->idx, sizeof(uint32_t) * 3 * a->ntris);

@@ -81,17 +81,27 @@ static inline float hat(const tin *m, int x, int y) { return m->h[(size_t)y * m-
 
 static int resize(void *pp, uint64_t bytes)
 {
-    void **p = pp, *q = realloc(*p, bytes);
+    void **p = pp, *q = dsp__realloc_big(*p, bytes);
     if (!q) return 0;
     *p = q;
     return 1;
+}
+
+/* The first capacity of the per-vertex arrays (twice that for triangles):
+ * the grid's points up to `most`. Pages never written cost nothing, and
+ * arrays that start at a megabyte are grown by remapping them (glibc keeps
+ * smaller ones on its heap, where each doubling copies them). */
+static uint64_t first_capacity(const tin *m, uint64_t most)
+{
+    uint64_t n = (uint64_t)m->nx * (uint64_t)m->ny + 4;
+    return n < most ? n : most;
 }
 
 /* Room for `need` vertices: capacity doubles, checked against the budget. */
 static int grow_points(tin *m, uint32_t need)
 {
     if (need <= m->vcap) return 1;
-    uint64_t c = m->vcap ? 2 * (uint64_t)m->vcap : 4096;
+    uint64_t c = m->vcap ? 2 * (uint64_t)m->vcap : first_capacity(m, 1u << 19);
     while (c < need) c *= 2;
     if (!dsp__fits_memory(c * 13) || !resize(&m->px, c * 4) || !resize(&m->py, c * 4) || !resize(&m->vhe, c * 4) ||
         !resize(&m->dirty, c))
@@ -104,7 +114,7 @@ static int grow_points(tin *m, uint32_t need)
 static int grow_slots(tin *m, uint32_t need)
 {
     if (need <= m->tcap) return 1;
-    uint64_t c = m->tcap ? 2 * (uint64_t)m->tcap : 4096;
+    uint64_t c = m->tcap ? 2 * (uint64_t)m->tcap : 2 * first_capacity(m, 1u << 19);
     while (c < need) c *= 2;
     if (c > UINT32_MAX / 3 || !dsp__fits_memory(c * 45)) return 0;
     if (!resize(&m->v, c * 12) || !resize(&m->twin, c * 12) || !resize(&m->cand, c * 4) ||
@@ -653,8 +663,8 @@ static uint64_t morton(uint32_t x, uint32_t y)
  * insertion at tight bounds. */
 static uint32_t *z_order(const tin *m, uint32_t *count)
 {
-    uint64_t *key = malloc(sizeof *key * (m->nv ? m->nv : 1)), *tmp = malloc(sizeof *tmp * (m->nv ? m->nv : 1));
-    uint32_t *hist = malloc(sizeof *hist << 16), n = 0;
+    uint64_t *key = dsp__malloc_big(sizeof *key * (m->nv ? m->nv : 1)), *tmp = dsp__malloc_big(sizeof *tmp * (m->nv ? m->nv : 1));
+    uint32_t *hist = dsp__malloc_big(sizeof *hist << 16), n = 0;
     if (!key || !tmp || !hist) { free(key); free(tmp); free(hist); return NULL; }
     for (uint32_t v = 0; v < m->nv; v++)
         if (m->vhe[v] >= 0) key[n++] = morton((uint32_t)m->px[v], (uint32_t)m->py[v]) << 32 | v;
@@ -680,10 +690,10 @@ static uint32_t *z_order(const tin *m, uint32_t *count)
 static uint32_t *reorder(tin *m)
 {
     uint32_t n = 0, *order = z_order(m, &n);
-    int32_t *perm = malloc(sizeof *perm * (m->nslot ? m->nslot : 1));
-    int32_t *nv = malloc(sizeof(int32_t) * 3 * m->tcap), *ntw = malloc(sizeof(int32_t) * 3 * m->tcap);
-    int32_t *ncand = malloc(sizeof(int32_t) * m->tcap);
-    float *nerr = malloc(sizeof(float) * m->tcap);
+    int32_t *perm = dsp__malloc_big(sizeof *perm * (m->nslot ? m->nslot : 1));
+    int32_t *nv = dsp__malloc_big(sizeof(int32_t) * 3 * m->tcap), *ntw = dsp__malloc_big(sizeof(int32_t) * 3 * m->tcap);
+    int32_t *ncand = dsp__malloc_big(sizeof(int32_t) * m->tcap);
+    float *nerr = dsp__malloc_big(sizeof(float) * m->tcap);
     uint32_t next = 0;
     if (!order || !perm || !nv || !ntw || !ncand || !nerr) {
         free(order); free(perm); free(nv); free(ntw); free(ncand); free(nerr);
@@ -864,9 +874,9 @@ static void refine(tin *m, const dsp__terrain_desc *d, float bound, double e0)
 /* The live mesh as output arrays, vertices in insertion order. */
 static int export(const tin *m, dsp__terrain *out)
 {
-    out->xy = malloc(sizeof(uint32_t) * 2 * (m->nverts ? m->nverts : 1));
-    out->idx = malloc(sizeof(uint32_t) * 3 * (m->ntris ? m->ntris : 1));
-    uint32_t *remap = malloc(sizeof(uint32_t) * m->nv);
+    out->xy = dsp__malloc_big(sizeof(uint32_t) * 2 * (m->nverts ? m->nverts : 1));
+    out->idx = dsp__malloc_big(sizeof(uint32_t) * 3 * (m->ntris ? m->ntris : 1));
+    uint32_t *remap = dsp__malloc_big(sizeof(uint32_t) * m->nv);
     if (!out->xy || !out->idx || !remap) { free(remap); return 0; }
     uint32_t nv = 0, nt = 0;
     float worst = 0.0f;
