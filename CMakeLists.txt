@@ -35,11 +35,32 @@ pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(EPOXY IMPORTED_TARGET epoxy)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SDL2 IMPORTED_TARGET sdl2)
+
+# assimp, libtiff, libsndfile and SDL2 are opened on first use
+# (src/core/dynlib.h): compiled against their headers, loaded by the soname
+# of the library found here, never linked.
+function(dsp_soname define module)
+  find_library(lib_${module} NAMES ${${module}_LIBRARIES} HINTS ${${module}_LIBRARY_DIRS} NO_CACHE)
+  execute_process(COMMAND objdump -p ${lib_${module}} OUTPUT_VARIABLE dump ERROR_QUIET)
+  string(REGEX MATCH "SONAME +([^ \n]+)" found "${dump}")
+  if(NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "no soname found for ${module} (${lib_${module}})")
+  endif()
+  set(DSP_SONAMES ${DSP_SONAMES} ${define}="${CMAKE_MATCH_1}" PARENT_SCOPE)
+endfunction()
+dsp_soname(DSP_SONAME_ASSIMP ASSIMP)
+dsp_soname(DSP_SONAME_TIFF TIFF)
+dsp_soname(DSP_SONAME_SNDFILE SNDFILE)
+if(SDL2_FOUND)
+  dsp_soname(DSP_SONAME_SDL2 SDL2)
+endif()
 
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
 set(DSP_SOURCES
-  src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
+  src/core/dynlib.c src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
   src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/exr.c
   src/assets/builtin.c
   src/displace/grid.c
@@ -75,6 +96,7 @@ target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
 set_source_files_properties(src/terrain/tin.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 foreach(obj displace_objects displace_avx2)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_definitions(${obj} PRIVATE ${DSP_SONAMES})
   target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS}
                              ${ASSIMP_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS} ${OPENEXR_INCLUDE_DIRS} ${EPOXY_INCLUDE_DIRS})
 endforeach()
@@ -84,8 +106,8 @@ add_library(displace_static STATIC ${DSP_OBJECTS})
 add_library(displace_shared SHARED ${DSP_OBJECTS})
 # The static library passes its dependencies on (who links it needs them);
 # the shared one keeps them private and exports only the public dsp_ names.
-set(DSP_DEPS PNG::PNG JPEG::JPEG PkgConfig::ASSIMP PkgConfig::TIFF PkgConfig::OPENEXR PkgConfig::CJSON
-    meshoptimizer::meshoptimizer Threads::Threads m)
+set(DSP_DEPS PNG::PNG JPEG::JPEG PkgConfig::OPENEXR PkgConfig::CJSON meshoptimizer::meshoptimizer Threads::Threads
+    m ${CMAKE_DL_LIBS})
 if(EPOXY_FOUND)
   list(APPEND DSP_DEPS PkgConfig::EPOXY)
 endif()
@@ -100,13 +122,14 @@ set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVE
                       LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
 target_link_options(displace_shared PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
 
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-pkg_check_modules(SDL2 IMPORTED_TARGET sdl2)
 add_executable(displace cli/main.c cli/options.c cli/anim.c cli/render.c cli/animate.c cli/bake.c cli/bench.c)
-target_link_libraries(displace PRIVATE displace_static PkgConfig::SNDFILE)
+target_link_libraries(displace PRIVATE displace_static)
+# The program's one internal header: src/core/dynlib.h, for libsndfile and SDL2.
+target_include_directories(displace PRIVATE src ${SNDFILE_INCLUDE_DIRS})
+target_compile_definitions(displace PRIVATE ${DSP_SONAMES})
 if(SDL2_FOUND)
   target_sources(displace PRIVATE cli/view.c)
-  target_link_libraries(displace PRIVATE PkgConfig::SDL2)
+  target_include_directories(displace PRIVATE ${SDL2_INCLUDE_DIRS})
 else()
   target_sources(displace PRIVATE cli/view_none.c)
   message(STATUS "SDL2 not found: displace view is left out")
@@ -115,7 +138,7 @@ endif()
 # Install: the program, both libraries, the header, a pkg-config file (its
 # private part lets `pkg-config --static` link libdisplace.a) and a CMake
 # package (find_package(displace CONFIG) gives displace::displace).
-set(DSP_PC_REQUIRES "libpng libjpeg assimp libtiff-4 OpenEXR libcjson zlib")
+set(DSP_PC_REQUIRES "libpng libjpeg OpenEXR libcjson zlib")
 if(EPOXY_FOUND)
   string(APPEND DSP_PC_REQUIRES " epoxy")
 endif()

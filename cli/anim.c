@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <errno.h>
 #include <math.h>
 #include <sndfile.h>
 #include <stdio.h>
@@ -11,6 +10,10 @@
 #include <string.h>
 
 #include "anim.h"
+#include "core/dynlib.h"
+
+#define SNDFILE_FUNCS(X) X(sf_open_fd) X(sf_strerror) X(sf_close) X(sf_readf_float)
+DSP__DYNLIB(sndfile, DSP_SONAME_SNDFILE, SNDFILE_FUNCS)
 
 float cli_anim_time(const cli_anim *a, long k) { return (float)(a->start + (double)k / a->fps); }
 
@@ -113,8 +116,14 @@ static SNDFILE *open_audio(const char *path, const char *cmd, SF_INFO *info)
         return NULL;
     }
     fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
-    SNDFILE *f = sf_open_fd(fd, SFM_READ, info, 1);
-    if (!f) fprintf(stderr, "displace %s: %s: cannot read as audio: %s\n", cmd, path, sf_strerror(NULL));
+    char err[256];
+    if (!dsp__dynlib_open(&sndfile_lib, path, "reading audio", err, sizeof err)) {
+        fprintf(stderr, "displace %s: %s\n", cmd, err);
+        close(fd);
+        return NULL;
+    }
+    SNDFILE *f = sndfile.sf_open_fd(fd, SFM_READ, info, 1);
+    if (!f) fprintf(stderr, "displace %s: %s: cannot read as audio: %s\n", cmd, path, sndfile.sf_strerror(NULL));
     return f;
 }
 
@@ -123,7 +132,7 @@ int cli_anim_audio_seconds(const char *path, const char *cmd, double *seconds)
     SF_INFO info;
     SNDFILE *f = open_audio(path, cmd, &info);
     if (!f) return EXIT_FAIL;
-    sf_close(f);
+    sndfile.sf_close(f);
     if (info.samplerate < 1 || info.frames < 1) {
         fprintf(stderr, "displace %s: %s: empty audio\n", cmd, path);
         return EXIT_FAIL;
@@ -141,7 +150,7 @@ int cli_anim_load_audio(cli_anim *a, const char *cmd)
         info.frames > (sf_count_t)48000 * 3600 * 4 || info.channels > 64) {
         fprintf(stderr, "displace %s: %s: empty or implausible audio (%lld frames, %d channels)\n", cmd,
                 a->pulse_audio, (long long)info.frames, info.channels);
-        sf_close(f);
+        sndfile.sf_close(f);
         return EXIT_FAIL;
     }
     float *buf = malloc(sizeof(float) * (size_t)info.channels * 4096);
@@ -149,7 +158,7 @@ int cli_anim_load_audio(cli_anim *a, const char *cmd)
     long n = 0;
     if (buf && mono) {
         sf_count_t got;
-        while (n < info.frames && (got = sf_readf_float(f, buf, 4096)) > 0) {
+        while (n < info.frames && (got = sndfile.sf_readf_float(f, buf, 4096)) > 0) {
             for (sf_count_t i = 0; i < got && n < info.frames; i++, n++) {
                 float m = 0;
                 for (int c = 0; c < info.channels; c++) m += buf[i * info.channels + c];
@@ -157,7 +166,7 @@ int cli_anim_load_audio(cli_anim *a, const char *cmd)
             }
         }
     }
-    sf_close(f);
+    sndfile.sf_close(f);
     free(buf);
     int frames = mono && n > 0 ? cli_bass_envelope(mono, n, info.samplerate, a->fps, &a->envelope) : 0;
     free(mono);

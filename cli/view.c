@@ -11,6 +11,15 @@
 
 #include "anim.h"
 #include "commands.h"
+#include "core/dynlib.h"
+
+#define SDL_FUNCS(X) \
+    X(SDL_CreateRenderer) X(SDL_CreateTexture) X(SDL_CreateWindow) X(SDL_DestroyRenderer) \
+    X(SDL_DestroyTexture) X(SDL_DestroyWindow) X(SDL_GetCurrentVideoDriver) X(SDL_GetError) \
+    X(SDL_GetPerformanceCounter) X(SDL_GetPerformanceFrequency) X(SDL_Init) X(SDL_PollEvent) X(SDL_Quit) \
+    X(SDL_RenderClear) X(SDL_RenderCopy) X(SDL_RenderPresent) X(SDL_RenderReadPixels) X(SDL_SetHint) \
+    X(SDL_SetWindowTitle) X(SDL_UpdateTexture) X(SDL_WasInit)
+DSP__DYNLIB(sdl, DSP_SONAME_SDL2, SDL_FUNCS)
 
 static const char keys_help[] =
     "Keys: Space pause | R reset | Esc, Q quit | Up, Down strength | [ ] fresnel power |\n"
@@ -56,7 +65,7 @@ static int screenshot(SDL_Renderer *sr, int w, int h, const char *path)
 {
     uint8_t *px = malloc((size_t)w * h * 4);
     char err[512];
-    int ok = px && SDL_RenderReadPixels(sr, NULL, SDL_PIXELFORMAT_RGBA32, px, w * 4) == 0 &&
+    int ok = px && sdl.SDL_RenderReadPixels(sr, NULL, SDL_PIXELFORMAT_RGBA32, px, w * 4) == 0 &&
              dsp_write_png(path, px, w, h, err, sizeof err) == DSP_OK;
     if (ok) printf("screenshot %s\n", path);
     else fprintf(stderr, "displace view: screenshot %s failed\n", path);
@@ -108,23 +117,30 @@ int cmd_view(int argc, char **argv)
         cli_options_free(&o);
         return EXIT_FAIL;
     }
-    SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");   /* no GLX behind the window surface */
-    if (SDL_Init(SDL_INIT_VIDEO) != 0 || (strcmp(SDL_GetCurrentVideoDriver(), "x11") &&
-                                          strcmp(SDL_GetCurrentVideoDriver(), "wayland"))) {
-        fprintf(stderr, "displace view: cannot open the display (%s)\n",
-                SDL_WasInit(SDL_INIT_VIDEO) ? SDL_GetCurrentVideoDriver() : SDL_GetError());
-        SDL_Quit();
+    char err[256];
+    if (!dsp__dynlib_open(&sdl_lib, "displace view", "a window", err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
         dsp_renderer_destroy(r);
         cli_options_free(&o);
         return EXIT_FAIL;
     }
-    SDL_Window *win = SDL_CreateWindow("displace", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, w, h, 0);
+    sdl.SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");   /* no GLX behind the window surface */
+    if (sdl.SDL_Init(SDL_INIT_VIDEO) != 0 || (strcmp(sdl.SDL_GetCurrentVideoDriver(), "x11") &&
+                                          strcmp(sdl.SDL_GetCurrentVideoDriver(), "wayland"))) {
+        fprintf(stderr, "displace view: cannot open the display (%s)\n",
+                sdl.SDL_WasInit(SDL_INIT_VIDEO) ? sdl.SDL_GetCurrentVideoDriver() : sdl.SDL_GetError());
+        sdl.SDL_Quit();
+        dsp_renderer_destroy(r);
+        cli_options_free(&o);
+        return EXIT_FAIL;
+    }
+    SDL_Window *win = sdl.SDL_CreateWindow("displace", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, w, h, 0);
     /* The software renderer: only a blit, and no GL context of SDL's to get in
      * the way of the GL backend's own (EGL). */
-    SDL_Renderer *sr = win ? SDL_CreateRenderer(win, -1, SDL_RENDERER_SOFTWARE) : NULL;
-    SDL_Texture *tex = sr ? SDL_CreateTexture(sr, SDL_PIXELFORMAT_RGBA32, SDL_TEXTUREACCESS_STREAMING, w, h) : NULL;
+    SDL_Renderer *sr = win ? sdl.SDL_CreateRenderer(win, -1, SDL_RENDERER_SOFTWARE) : NULL;
+    SDL_Texture *tex = sr ? sdl.SDL_CreateTexture(sr, SDL_PIXELFORMAT_RGBA32, SDL_TEXTUREACCESS_STREAMING, w, h) : NULL;
     uint8_t *rgba = malloc((size_t)w * h * 4);
-    if (!tex) fprintf(stderr, "displace view: cannot open a %dx%d window (%s)\n", w, h, SDL_GetError());
+    if (!tex) fprintf(stderr, "displace view: cannot open a %dx%d window (%s)\n", w, h, sdl.SDL_GetError());
     if (!tex || !rgba) {
         rc = EXIT_FAIL;
         goto done;
@@ -133,11 +149,11 @@ int cmd_view(int argc, char **argv)
     fflush(stdout);
     view_state v;
     reset(&v, &o);
-    uint64_t freq = SDL_GetPerformanceFrequency(), last = SDL_GetPerformanceCounter(), title_at = last;
+    uint64_t freq = sdl.SDL_GetPerformanceFrequency(), last = sdl.SDL_GetPerformanceCounter(), title_at = last;
     long frames = 0, shots = 0, since_title = 0;
     for (int running = 1; running;) {
         SDL_Event ev;
-        while (SDL_PollEvent(&ev)) {
+        while (sdl.SDL_PollEvent(&ev)) {
             if (ev.type == SDL_QUIT) running = 0;
             else if (ev.type == SDL_KEYDOWN) {
                 SDL_Keycode k = ev.key.keysym.sym;
@@ -180,7 +196,7 @@ int cmd_view(int argc, char **argv)
                 v.orbit_dist = fmaxf(0.2f, v.orbit_dist * powf(0.9f, (float)ev.wheel.y));
             }
         }
-        uint64_t now = SDL_GetPerformanceCounter();
+        uint64_t now = sdl.SDL_GetPerformanceCounter();
         if (!v.paused) v.t += (double)(now - last) / (double)freq;
         last = now;
         dsp_scene s;
@@ -191,21 +207,21 @@ int cmd_view(int argc, char **argv)
             rc = EXIT_FAIL;
             break;
         }
-        SDL_UpdateTexture(tex, NULL, rgba, w * 4);
-        SDL_RenderClear(sr);
-        SDL_RenderCopy(sr, tex, NULL, NULL);
+        sdl.SDL_UpdateTexture(tex, NULL, rgba, w * 4);
+        sdl.SDL_RenderClear(sr);
+        sdl.SDL_RenderCopy(sr, tex, NULL, NULL);
         if (o.screenshot_after && frames + 1 == o.screenshot_after) {
             rc = screenshot(sr, w, h, o.output) ? 0 : EXIT_FAIL;
             running = 0;
         }
-        SDL_RenderPresent(sr);
+        sdl.SDL_RenderPresent(sr);
         frames++;
         since_title++;
         if ((double)(now - title_at) / (double)freq >= 0.5) {
             char title[96];
             snprintf(title, sizeof title, "displace - %.1f frames/s%s", since_title * (double)freq / (double)(now - title_at),
                      v.paused ? " (paused)" : "");
-            SDL_SetWindowTitle(win, title);
+            sdl.SDL_SetWindowTitle(win, title);
             title_at = now;
             since_title = 0;
         }
@@ -213,10 +229,10 @@ int cmd_view(int argc, char **argv)
 done:
     free(rgba);
     dsp_renderer_destroy(r);
-    if (tex) SDL_DestroyTexture(tex);
-    if (sr) SDL_DestroyRenderer(sr);
-    if (win) SDL_DestroyWindow(win);
-    SDL_Quit();
+    if (tex) sdl.SDL_DestroyTexture(tex);
+    if (sr) sdl.SDL_DestroyRenderer(sr);
+    if (win) sdl.SDL_DestroyWindow(win);
+    sdl.SDL_Quit();
     cli_options_free(&o);
     return rc;
 }

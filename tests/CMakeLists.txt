@@ -23,9 +23,13 @@ target_compile_definitions(test_raster_avx2 PRIVATE DSP__BUILD_AVX2)
 dsp_test(test_units scenes.c)
 dsp_test(test_analytic scenes.c)
 dsp_test(test_images scenes.c)
+# Both read what the library wrote through assimp, linked here (the library
+# opens it on first use).
 dsp_test(test_mesh scenes.c)
 target_include_directories(test_mesh PRIVATE ${TIFF_INCLUDE_DIRS})
+target_link_libraries(test_mesh PRIVATE PkgConfig::ASSIMP PkgConfig::TIFF)
 dsp_test(test_terrain scenes.c)
+target_link_libraries(test_terrain PRIVATE PkgConfig::ASSIMP)
 target_link_libraries(test_images PRIVATE ZLIB::ZLIB)
 dsp_test(test_reference reference.c scenes.c)
 dsp_test(test_gl reference.c scenes.c)
@@ -33,8 +37,10 @@ add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARG
 
 # The animation parameters live in the CLI (cli/anim.c).
 add_executable(test_anim test_anim.c ${CMAKE_SOURCE_DIR}/cli/anim.c)
-target_include_directories(test_anim PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_anim PRIVATE displace_static PkgConfig::SNDFILE)
+target_include_directories(test_anim PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${SNDFILE_INCLUDE_DIRS})
+target_compile_definitions(test_anim PRIVATE ${DSP_SONAMES})
+target_link_libraries(test_anim PRIVATE displace_static)
 add_test(NAME test_anim COMMAND test_anim)
 add_executable(make_wav make_wav.c)
 target_link_libraries(make_wav PRIVATE m)

@@ -37,6 +37,12 @@ status 0 --version
 grep -q "^displace [0-9]" "$T/stdout" && ok || bad "--version: $(cat "$T/stdout")"
 grep -q "kernels: .*generic.*backends: cpu" "$T/stdout" && ok || bad "--version lacks kernels and backends: $(cat "$T/stdout")"
 DISPLACE_CPU=generic "$BIN" --version | grep -q "kernels: generic (this CPU)" && ok || bad "--version under DISPLACE_CPU=generic"
+# Start-up: the libraries of meshes, TIFF, audio and the window are opened
+# on first use, never linked (with theirs they were 17 of 20 ms a run).
+command -v readelf > /dev/null || { bad "readelf (binutils) not found"; }
+needed=$(readelf -d "$BIN" | grep NEEDED | grep -iE 'assimp|tiff|sndfile|SDL2')
+[ -z "$needed" ] && ok || bad "linked at start: $needed"
+
 status 0 render --help
 grep -q -- "--fresnel" "$T/stdout" && ok || bad "render --help lacks --fresnel"
 status 0 bench --help

@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include "check.h"
+#include "core/dynlib.h"
+#include "core/limits.h"
 #include "core/pool.h"
 #include "pipeline.h"
 #include "scenes.h"
@@ -298,8 +300,49 @@ static void test_pool(void)
     }
 }
 
+/* Opening on first use: all functions or none, the failure named. */
+static void test_dynlib(void)
+{
+    static const char *const good[] = {"cos", "sin"}, *const bad[] = {"cos", "dsp_no_such_function"};
+    void *t[2] = {NULL, NULL};
+    dsp__dynlib libm = {"libm.so.6", good, t, 2, 0};
+    char err[256] = "";
+    CHECK(dsp__dynlib_open(&libm, "x", "maths", err, sizeof err) && t[0] && t[1], "libm.so.6: %s", err);
+    double (*c)(double);
+    memcpy(&c, &t[0], sizeof c);
+    CHECK(c && c(0.0) == 1.0, "cos from the table");
+    dsp__dynlib part = {"libm.so.6", bad, t, 2, 0}, none = {"libdsp-missing.so.9", good, t, 2, 0};
+    CHECK(!dsp__dynlib_open(&part, "x", "maths", err, sizeof err), "a missing function is a failure");
+    CHECK(!dsp__dynlib_open(&none, "in.tif", "reading TIFF", err, sizeof err) &&
+              !strcmp(err, "in.tif: reading TIFF needs libdsp-missing.so.9, which cannot be loaded (is its package "
+                           "installed?)"),
+          "message: %s", err);
+    CHECK(!dsp__dynlib_open(&none, "again", "x", err, sizeof err) && strstr(err, "again: x needs"),
+          "a failure is remembered and named again: %s", err);
+}
+
+/* Big buffers: usable over their whole size, grown with their contents. */
+static void test_big_buffers(void)
+{
+    size_t n = (5u << 20) + 123;
+    unsigned char *p = dsp__malloc_big(n);
+    CHECK(p != NULL, "malloc_big");
+    if (!p) return;
+    for (size_t i = 0; i < n; i++) p[i] = (unsigned char)(i * 7);
+    unsigned char *q = dsp__realloc_big(p, 3 * n);
+    CHECK(q != NULL, "realloc_big");
+    if (!q) { free(p); return; }
+    size_t bad = 0;
+    for (size_t i = 0; i < n; i++) bad += q[i] != (unsigned char)(i * 7);
+    memset(q + n, 1, 2 * n);
+    CHECK(bad == 0, "%zu bytes changed by realloc_big", bad);
+    free(q);
+}
+
 int main(void)
 {
+    test_dynlib();
+    test_big_buffers();
     test_matrices();
     test_heights_and_normals();
     test_vertex_stage();

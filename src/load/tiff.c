@@ -8,7 +8,13 @@
 #include <string.h>
 #include <tiffio.h>
 
+#include "core/dynlib.h"
 #include "load/decode.h"
+
+#define TIFF_FUNCS(X)                                                                                      \
+    X(TIFFSetErrorHandler) X(TIFFSetWarningHandler) X(TIFFClientOpen) X(TIFFGetField) X(TIFFGetFieldDefaulted) \
+    X(TIFFClose) X(TIFFIsTiled) X(TIFFTileSize) X(TIFFScanlineSize) X(TIFFReadTile) X(TIFFReadScanline)
+DSP__DYNLIB(tiff, DSP_SONAME_TIFF, TIFF_FUNCS)
 
 typedef struct mem { const unsigned char *d; size_t size, pos; } mem;
 
@@ -49,39 +55,40 @@ dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *
                             char *err, size_t n)
 {
     memset(out, 0, sizeof *out);   /* the error paths free it */
-    TIFFSetErrorHandler(quiet);
-    TIFFSetWarningHandler(quiet);
+    if (!dsp__dynlib_open(&tiff_lib, name, "reading TIFF", err, n)) return DSP_ERR_UNSUPPORTED;
+    tiff.TIFFSetErrorHandler(quiet);
+    tiff.TIFFSetWarningHandler(quiet);
     mem m = {data, size, 0};
-    TIFF *t = TIFFClientOpen(name, "rm", &m, mem_read, mem_write, mem_seek, mem_close, mem_size, mem_map, mem_unmap);
+    TIFF *t = tiff.TIFFClientOpen(name, "rm", &m, mem_read, mem_write, mem_seek, mem_close, mem_size, mem_map, mem_unmap);
     if (!t) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: corrupt TIFF", name);
     uint32_t w = 0, h = 0;
     uint16_t bits = 8, spp = 1, fmt = SAMPLEFORMAT_UINT, planar = PLANARCONFIG_CONTIG;
-    TIFFGetField(t, TIFFTAG_IMAGEWIDTH, &w);
-    TIFFGetField(t, TIFFTAG_IMAGELENGTH, &h);
-    TIFFGetFieldDefaulted(t, TIFFTAG_BITSPERSAMPLE, &bits);
-    TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLESPERPIXEL, &spp);
-    TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLEFORMAT, &fmt);
-    TIFFGetFieldDefaulted(t, TIFFTAG_PLANARCONFIG, &planar);
+    tiff.TIFFGetField(t, TIFFTAG_IMAGEWIDTH, &w);
+    tiff.TIFFGetField(t, TIFFTAG_IMAGELENGTH, &h);
+    tiff.TIFFGetFieldDefaulted(t, TIFFTAG_BITSPERSAMPLE, &bits);
+    tiff.TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLESPERPIXEL, &spp);
+    tiff.TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLEFORMAT, &fmt);
+    tiff.TIFFGetFieldDefaulted(t, TIFFTAG_PLANARCONFIG, &planar);
     int ok_fmt = (fmt == SAMPLEFORMAT_UINT && (bits == 8 || bits == 16)) ||
                  (fmt == SAMPLEFORMAT_IEEEFP && (bits == 32 || bits == 64));
     if (!ok_fmt || spp < 1 || spp > 4 || (planar != PLANARCONFIG_CONTIG && spp > 1)) {
-        TIFFClose(t);
+        tiff.TIFFClose(t);
         return dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: TIFF with %u-bit %s samples x %u is not supported", name,
                          bits, fmt == SAMPLEFORMAT_IEEEFP ? "float" : "integer", spp);
     }
     dsp_result r = dsp__image_alloc(out, (long)w, (long)h, name, err, n);
-    if (r != DSP_OK) { TIFFClose(t); return r; }
+    if (r != DSP_OK) { tiff.TIFFClose(t); return r; }
     out->float_samples = fmt == SAMPLEFORMAT_IEEEFP;
-    int tiled = TIFFIsTiled(t);
+    int tiled = tiff.TIFFIsTiled(t);
     uint32_t tw = w, th = 1;
-    if (tiled) { TIFFGetField(t, TIFFTAG_TILEWIDTH, &tw); TIFFGetField(t, TIFFTAG_TILELENGTH, &th); }
-    tmsize_t bufsize = tiled ? TIFFTileSize(t) : TIFFScanlineSize(t);
+    if (tiled) { tiff.TIFFGetField(t, TIFFTAG_TILEWIDTH, &tw); tiff.TIFFGetField(t, TIFFTAG_TILELENGTH, &th); }
+    tmsize_t bufsize = tiled ? tiff.TIFFTileSize(t) : tiff.TIFFScanlineSize(t);
     size_t bps = bits / 8;
     unsigned char *buf = bufsize > 0 ? malloc((size_t)bufsize) : NULL;
     int ok = buf != NULL && tw > 0 && th > 0;
     for (uint32_t y0 = 0; ok && y0 < h; y0 += th)
         for (uint32_t x0 = 0; ok && x0 < w; x0 += tw) {
-            ok = tiled ? TIFFReadTile(t, buf, x0, y0, 0, 0) >= 0 : TIFFReadScanline(t, buf, y0, 0) >= 0;
+            ok = tiled ? tiff.TIFFReadTile(t, buf, x0, y0, 0, 0) >= 0 : tiff.TIFFReadScanline(t, buf, y0, 0) >= 0;
             if ((size_t)tw * th * spp * bps > (size_t)bufsize) ok = 0;
             for (uint32_t y = 0; ok && y < th && y0 + y < h; y++)
                 for (uint32_t x = 0; x < tw && x0 + x < w; x++) {
@@ -94,7 +101,7 @@ dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *
                 }
         }
     free(buf);
-    TIFFClose(t);
+    tiff.TIFFClose(t);
     if (!ok) {
         dsp_image_free(out);
         return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: corrupt or truncated TIFF data", name);

@@ -9,9 +9,13 @@
 #include <string.h>
 #include <strings.h>
 
+#include "core/dynlib.h"
 #include "core/file.h"
 #include "core/limits.h"
 #include "mesh/mesh.h"
+
+#define ASSIMP_FUNCS(X) X(aiImportFile) X(aiImportFileFromMemory) X(aiGetErrorString) X(aiReleaseImport)
+DSP__DYNLIB(assimp, DSP_SONAME_ASSIMP, ASSIMP_FUNCS)
 
 void dsp_mesh_free(dsp_mesh *m)
 {
@@ -81,8 +85,9 @@ dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
     free(buf);
     if (r != DSP_OK) return r;
     /* by path: a .gltf names its buffers relative to it (checked above) */
-    const struct aiScene *sc = aiImportFile(path, import_flags);
-    if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", path, aiGetErrorString());
+    if (!dsp__dynlib_open(&assimp_lib, path, "reading meshes", err, n)) return DSP_ERR_UNSUPPORTED;
+    const struct aiScene *sc = assimp.aiImportFile(path, import_flags);
+    if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", path, assimp.aiGetErrorString());
     return from_scene(sc, path, out, err, n);
 }
 
@@ -93,8 +98,9 @@ dsp_result dsp_mesh_load_memory(const void *data, size_t size, const char *hint,
     if (size == 0 || size > 0x7fffffffu) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: empty or too large", name);
     dsp_result pr = precheck(hint, data, size, NULL, name, err, n);
     if (pr != DSP_OK) return pr;
-    const struct aiScene *sc = aiImportFileFromMemory(data, (unsigned)size, import_flags, hint);
-    if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", name, aiGetErrorString());
+    if (!dsp__dynlib_open(&assimp_lib, name, "reading meshes", err, n)) return DSP_ERR_UNSUPPORTED;
+    const struct aiScene *sc = assimp.aiImportFileFromMemory(data, (unsigned)size, import_flags, hint);
+    if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", name, assimp.aiGetErrorString());
     return from_scene(sc, name, out, err, n);
 }
 
@@ -112,16 +118,16 @@ static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mes
         all_normals &= m->mNormals != NULL;
     }
     if (nt == 0) {
-        aiReleaseImport(sc);
+        assimp.aiReleaseImport(sc);
         return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: no triangles", path);
     }
     if (nt > DSP_MAX_MESH_TRIANGLES || nv > DSP_MAX_MESH_TRIANGLES * 3ull) {
-        aiReleaseImport(sc);
+        assimp.aiReleaseImport(sc);
         return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: %llu triangles, above the limit of %u", path,
                          (unsigned long long)nt, DSP_MAX_MESH_TRIANGLES);
     }
     if (!dsp__mesh_alloc(out, nv, nt, all_uv)) {
-        aiReleaseImport(sc);
+        assimp.aiReleaseImport(sc);
         return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
     }
     uint32_t base = 0, t = 0;
@@ -140,7 +146,7 @@ static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mes
             const struct aiFace *fc = &m->mFaces[k];
             for (unsigned c = 0; c < fc->mNumIndices; c++)
                 if (fc->mIndices[c] >= m->mNumVertices) {
-                    aiReleaseImport(sc);
+                    assimp.aiReleaseImport(sc);
                     dsp_mesh_free(out);
                     return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a face names a missing vertex", path);
                 }
@@ -153,7 +159,7 @@ static dsp_result from_scene(const struct aiScene *sc, const char *path, dsp_mes
         }
         base += m->mNumVertices;
     }
-    aiReleaseImport(sc);
+    assimp.aiReleaseImport(sc);
     for (size_t i = 0; i < 3 * (size_t)out->nverts; i++)
         if (!isfinite(out->pos[i]) || (out->uv && i < 2 * (size_t)out->nverts && !isfinite(out->uv[i]))) {
             dsp_mesh_free(out);
