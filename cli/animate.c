@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -139,7 +140,13 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     sigemptyset(&none);
     posix_spawnattr_setsigmask(&attr, &none);
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
+    /* ffmpeg is not held to --max-memory (our own total, a soft limit of
+     * RLIMIT_DATA): it starts under the hard limit. */
+    struct rlimit lim, open_lim;
+    int limited = getrlimit(RLIMIT_DATA, &lim) == 0 && lim.rlim_cur != lim.rlim_max;
+    if (limited) { open_lim = (struct rlimit){lim.rlim_max, lim.rlim_max}; setrlimit(RLIMIT_DATA, &open_lim); }
     int err = posix_spawnp(&e->pid, "ffmpeg", &fa, &attr, (char *const *)argv, environ);
+    if (limited) setrlimit(RLIMIT_DATA, &lim);
     posix_spawn_file_actions_destroy(&fa);
     posix_spawnattr_destroy(&attr);
     close(fds[0]);

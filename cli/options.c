@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -284,6 +285,7 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             int mb;
             if (!parse_int(val, &mb, 16, 1 << 30)) return bad(cmd, flag, "expected megabytes, 16 or more", val);
             dsp_set_memory_limit((uint64_t)mb << 20);
+            o->max_memory_mb = mb;
         } else if (!strcmp(flag, "--height-range")) {
             if (!parse_floats(val, o->height_range, 2) || !(o->height_range[1] > o->height_range[0]))
                 return bad(cmd, flag, "expected LO,HI with LO < HI", val);
@@ -429,9 +431,37 @@ static int output_is_input(const cli_options *o, const char *cmd)
     return 0;
 }
 
+/* --max-memory as the process's total: the kernel refuses private memory
+ * (heap, anonymous mappings) past it, so that every allocation - ours, a
+ * decoder's scratch, assimp's - fails cleanly where the sum of them would
+ * pass the budget, while the library still refuses a single one over it
+ * with its own message. Only the soft limit: ffmpeg is started under the
+ * hard one (cli_spawn_unlimited). The slack is what a run holds besides
+ * its work: the program's data and malloc's arenas (MEMORY_SLACK_MB, the
+ * least that a 64x48 render needs with margin) and 8 MB of address space
+ * for each thread's stack. Peak RSS stays under the budget plus that. */
+enum { MEMORY_SLACK_MB = 48, STACK_MB = 8 };
+
+static void limit_total_memory(const cli_options *o)
+{
+#ifdef __SANITIZE_ADDRESS__
+    (void)o;   /* the sanitizer's shadow memory is private data too: no total */
+    return;
+#endif
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    long threads = (o->threads ? o->threads : cpus > 0 ? cpus : 1) + 2;   /* workers, main, the bake's half */
+    struct rlimit lim;
+    if (getrlimit(RLIMIT_DATA, &lim) != 0) return;
+    rlim_t want = ((rlim_t)o->max_memory_mb + MEMORY_SLACK_MB + (rlim_t)(STACK_MB * threads)) << 20;
+    if (lim.rlim_max != RLIM_INFINITY && want > lim.rlim_max) want = lim.rlim_max;
+    lim.rlim_cur = want;
+    (void)setrlimit(RLIMIT_DATA, &lim);
+}
+
 int cli_prepare(cli_options *o, const char *cmd)
 {
     int rc;
+    if (o->max_memory_mb) limit_total_memory(o);
     if (output_is_input(o, cmd)) return EXIT_USAGE;
     if (o->anim.pulse_audio && (rc = cli_anim_load_audio(&o->anim, cmd))) return rc;
     if ((rc = load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||

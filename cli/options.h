@@ -37,6 +37,7 @@ typedef struct cli_options {
     dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles, --max-vertices, --tile(s) */
     int tile_given;
     int threads;             /* 0 = all online CPUs */
+    int max_memory_mb;       /* --max-memory, 0: not given */
     dsp_backend backend;     /* --backend cpu|gl */
     int frames;              /* bench: frames per case, 0 = default */
     int json;                /* bench */

@@ -33,7 +33,10 @@ target_link_libraries(test_terrain PRIVATE PkgConfig::ASSIMP)
 target_link_libraries(test_images PRIVATE ZLIB::ZLIB)
 dsp_test(test_reference reference.c scenes.c)
 dsp_test(test_gl reference.c scenes.c)
-add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:displace> ${DSP_SHARED_DATA})
+add_executable(make_png make_png.c)
+target_link_libraries(make_png PRIVATE ZLIB::ZLIB)
+add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:displace> ${DSP_SHARED_DATA}
+         $<TARGET_FILE:make_png> $<TARGET_FILE:peak_rss> "$<BOOL:${DSP_SANITIZE}>")
 
 # The animation parameters live in the CLI (cli/anim.c).
 add_executable(test_anim test_anim.c ${CMAKE_SOURCE_DIR}/cli/anim.c)

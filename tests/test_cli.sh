@@ -5,6 +5,9 @@
 set -u
 BIN=$1
 DATA=$2
+MAKE_PNG=$3
+PEAK_RSS=$4
+SANITIZED=$5   # 1 under ASan: no process total there (its shadow memory counts)
 . "$(dirname "$0")/lib.sh"
 
 # expect CODE ARGS...: runs `displace render ARGS -o $T/out.png` next to an
@@ -105,6 +108,29 @@ printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000\013\270\000\000\013\270\010\
 expect 1 --height "$T/3000.png" --max-memory 100
 grep -q "memory limit" "$T/stderr" && ok || bad "--max-memory refusal does not say so: $(cat "$T/stderr")"
 expect 2 --max-memory 1
+# The budget is the process's total: four inputs of 1 GB decoded each (a
+# 70 KB file) pass one by one under 1100 MB, not together (4.2 GB before).
+# Peak RSS stays under the budget plus the slack of cli/options.c.
+"$MAKE_PNG" 16384 4096 "$T/wide.png" || bad "make_png"
+if [ "$SANITIZED" = 1 ]; then
+    echo "test_cli: the --max-memory total is checked in the Release build (not under ASan)"
+else
+    echo keep > "$T/out.png"
+    res=$("$PEAK_RSS" "$BIN" render --size 64x48 --threads 2 --height "$T/wide.png" --logo "$T/wide.png" --env "$T/wide.png" \
+          --background "$T/wide.png" --max-memory 1100 -o "$T/out.png" 2> "$T/stderr" | tail -1)
+    set -- $res
+    [ "$(cat "$T/out.png")" = keep ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && grep -q "memory" "$T/stderr" &&
+        ok || bad "four 1 GB inputs under --max-memory 1100: $(cat "$T/stderr")"
+    [ "${1:-0}" -gt 0 ] && [ "$1" -le $(((1100 + 48 + 8 * 4) * 1024)) ] && ok ||
+        bad "four 1 GB inputs under --max-memory 1100: peak RSS ${1:-?} KiB"
+    # ... while a normal run fits a small budget, and ffmpeg is not held to it.
+    status 0 render --size 64x48 --max-memory 16 -o "$T/small.png"
+    if command -v ffmpeg > /dev/null; then
+        status 0 animate --size 64x48 --duration 0.2 --max-memory 16 -q -o "$T/small.mp4"
+    else
+        bad "ffmpeg not found"
+    fi
+fi
 expect 1 --background "$T/missing.png"
 if [ -d "$DATA" ]; then
     head -c 20000 "$DATA/decal-ferris.png" > "$T/cut.png"

@@ -50,7 +50,13 @@ kill \$pid 2> /dev/null
 wait \$pid
 echo "exit \$?" >> "$T/keys.out"
 KEYS
-(cd "$T" && timeout 120 sh "$T/keys.sh")
+# Once again if the viewer found no display: one CI run under load saw SDL
+# fail to reach the Xvfb that had served the two views above a moment before.
+for try in 1 2; do
+    (cd "$T" && timeout 120 sh "$T/keys.sh")
+    grep -q "cannot open the display" "$T/keys.err" || break
+    echo "test_view: the key run found no display ($(cat "$T/keys.err" | tr '\n' ' ')), try $try"
+done
 out=$(cat "$T/keys.out")
 check 'echo "$out" | grep -q "^strength x1.250"' "Up did not raise the strength: $out"
 check 'echo "$out" | grep -q "^strength x1.56" && echo "$out" | grep -q "^strength x1.250$"' "Up/Down: $out"

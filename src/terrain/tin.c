@@ -87,21 +87,23 @@ static int resize(void *pp, uint64_t bytes)
     return 1;
 }
 
-/* The first capacity of the per-vertex arrays (twice that for triangles):
- * the grid's points up to `most`. Pages never written cost nothing, and
- * arrays that start at a megabyte are grown by remapping them (glibc keeps
- * smaller ones on its heap, where each doubling copies them). */
-static uint64_t first_capacity(const tin *m, uint64_t most)
+/* Capacities double from 4096, and jump from 32 Ki to 1 Mi entries: an
+ * array that has grown that far is likely to grow on, and from a 4 MB
+ * (int32) one up it sits in huge pages (dsp__malloc_big), where small pages
+ * would cost a fault each 4 KiB. Smaller ones stay in small pages: a huge
+ * page barely used costs more to clear than the faults it saves. Pages
+ * never written cost nothing. */
+static uint64_t next_capacity(uint64_t cap)
 {
-    uint64_t n = (uint64_t)m->nx * (uint64_t)m->ny + 4;
-    return n < most ? n : most;
+    if (!cap) return 4096;
+    return cap >= (1u << 15) && cap < (1u << 20) ? 1u << 20 : 2 * cap;
 }
 
 /* Room for `need` vertices: capacity doubles, checked against the budget. */
 static int grow_points(tin *m, uint32_t need)
 {
     if (need <= m->vcap) return 1;
-    uint64_t c = m->vcap ? 2 * (uint64_t)m->vcap : first_capacity(m, 1u << 19);
+    uint64_t c = next_capacity(m->vcap);
     while (c < need) c *= 2;
     if (!dsp__fits_memory(c * 13) || !resize(&m->px, c * 4) || !resize(&m->py, c * 4) || !resize(&m->vhe, c * 4) ||
         !resize(&m->dirty, c))
@@ -114,7 +116,7 @@ static int grow_points(tin *m, uint32_t need)
 static int grow_slots(tin *m, uint32_t need)
 {
     if (need <= m->tcap) return 1;
-    uint64_t c = m->tcap ? 2 * (uint64_t)m->tcap : 2 * first_capacity(m, 1u << 19);
+    uint64_t c = next_capacity(m->tcap);
     while (c < need) c *= 2;
     if (c > UINT32_MAX / 3 || !dsp__fits_memory(c * 45)) return 0;
     if (!resize(&m->v, c * 12) || !resize(&m->twin, c * 12) || !resize(&m->cand, c * 4) ||
