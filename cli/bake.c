@@ -45,7 +45,8 @@ int cmd_bake(int argc, char **argv)
                "  With --mesh, --max-error and --max-triangles simplify through meshoptimizer.\n"
                "  --base H               close the grid into a solid for printing: walls and a flat\n"
                "                         bottom H below the lowest point (watertight)\n"
-               "  --max-memory MB        refuse inputs and work that would need more (default 4096)\n"
+               "  --max-memory MB        the most memory the run may take, all of it (default: no total;\n"
+               "                         no one input or buffer over 4096)\n"
                "  -q, --quiet            no progress bar\n");
         cli_print_common(CLI_BAKE);
         return 0;

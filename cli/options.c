@@ -40,9 +40,12 @@ static const char scene_help[] =
     "  --near N  --far F      clip planes, 0 < N < F (default 0.1, 16)\n"
     "Output:\n"
     "  --size WxH             pixels, up to 16384 a side (default 1280x720)\n"
+    "  --samples N            anti-aliasing: 1, 4, 9 or 16 samples a pixel on a k x k grid,\n"
+    "                         averaged before rounding (SPEC 10; default 1)\n"
     "  --threads N            worker threads (default: all online CPUs)\n"
     "  --backend cpu|gl       the CPU renderer (default) or OpenGL 3.3 through EGL, headless\n"
-    "  --max-memory MB        refuse inputs whose decoding would need more (default 4096)\n"
+    "  --max-memory MB        the most memory the run may take, all of it (default: no total;\n"
+    "                         no one input or buffer over 4096)\n"
     "Meshes (SPEC 9):\n"
     "  --mesh FILE            draw an OBJ, PLY or glTF mesh with uv instead of the quad\n"
     "  --subdiv L             subdivide it L times (x4 triangles each) before displacing (default 0)\n"
@@ -179,7 +182,7 @@ typedef struct flag_info { const char *name; unsigned modes; int takes_value; } 
 #define M_ALL (M_R | M_A | M_B | M_V)
 static const flag_info flags[] = {
     {"--height", M_ALL | M_K, 1}, {"--logo", M_ALL | M_K, 1}, {"--env", M_ALL, 1}, {"--background", M_ALL, 1},
-    {"--size", M_ALL, 1}, {"--grid", M_ALL | M_K, 1}, {"--strength", M_ALL | M_K, 1},
+    {"--size", M_ALL, 1}, {"--samples", M_ALL, 1}, {"--grid", M_ALL | M_K, 1}, {"--strength", M_ALL | M_K, 1},
     {"--midlevel", M_ALL | M_K, 1}, {"--mesh", M_ALL | M_K, 1}, {"--subdiv", M_ALL | M_K, 1},
     {"--height-range", M_ALL | M_K, 1}, {"--max-memory", M_ALL | M_K, 1}, {"--backend", M_ALL, 1}, {"--base", M_K, 1}, {"--max-error", M_K, 1}, {"--max-triangles", M_K, 1},
     {"--max-vertices", M_K, 1}, {"--tile", M_K, 1}, {"--tiles", M_K, 1},
@@ -279,6 +282,11 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             if (!strcmp(val, "cpu")) o->backend = DSP_BACKEND_CPU;
             else if (!strcmp(val, "gl")) o->backend = DSP_BACKEND_GL;
             else return bad(cmd, flag, "expected cpu or gl", val);
+        } else if (!strcmp(flag, "--samples")) {
+            int n;
+            if (!parse_int(val, &n, 1, 16) || (n != 1 && n != 4 && n != 9 && n != 16))
+                return bad(cmd, flag, "expected 1, 4, 9 or 16", val);
+            s->samples = n;
         } else if (!strcmp(flag, "--screenshot-after")) {
             if (!parse_int(val, &o->screenshot_after, 1, 1000000)) return bad(cmd, flag, "expected frames >= 1", val);
         } else if (!strcmp(flag, "--max-memory")) {

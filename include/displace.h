@@ -198,6 +198,8 @@ typedef struct dsp_scene {
     dsp_vec3 rotate_deg;          /* pitch, yaw, roll */
 
     int width, height;            /* 0 = 1280 x 720 */
+    int samples;                  /* 0 or 1: one a pixel; 4, 9, 16: SPEC 10 supersampling on a
+                                     2x2, 3x3 or 4x4 grid (the larger image within the size limit) */
 } dsp_scene;
 
 /* Limits checked by dsp_scene_check(). */

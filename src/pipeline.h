@@ -147,7 +147,27 @@ struct dsp__frame {
     const dsp_image *background_image;
     uint8_t background_rgba8[4];   /* the colour background as output bytes */
     const dsp__kernels *kernels;
+    /* SPEC 10: k x k samples a pixel; width and height above are those of
+     * the k times larger image. Where k divides the tile side, each tile
+     * resolves its own pixels; otherwise (and on GL) the samples go to this
+     * float RGBA image of that size, resolved after the last tile. */
+    int k;
+    float *samples;
 };
+
+/* SPEC 6 rounding of one channel: clamp to [0, 1] (NaN to 0), then
+ * (int)(255 x + 0.5). */
+static inline uint8_t dsp__unorm8(float x)
+{
+    x = x > 0.0f ? x : 0.0f;
+    x = x < 1.0f ? x : 1.0f;
+    return (uint8_t)(int)(x * 255.0f + 0.5f);
+}
+
+/* SPEC 10: w x h output pixels, each the mean of its k x k samples (float
+ * RGBA rows of k w samples, src_stride floats apart), rounded as above,
+ * alpha 255, to rows dst_stride bytes apart. */
+void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint8_t *dst, size_t dst_stride);
 
 /* Per-thread visibility buffer of one tile: depth and the interpolated
  * attributes of the nearest surviving fragment; z = 1 (the clear value,
@@ -181,7 +201,7 @@ struct dsp__terrain;
     void dsp__raster_tile_##suffix(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, \
                                    const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);  \
     void dsp__shade_row_##suffix(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, \
-                                 int n, uint8_t *dst);                                           \
+                                 int n, uint8_t *dst, float *fdst);                              \
     dsp_result dsp__terrain_tin_##suffix(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 DSP__DECLARE_KERNELS(generic)
 DSP__DECLARE_KERNELS(avx2)
@@ -194,8 +214,10 @@ struct dsp__kernels {
     void (*raster_tile)(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, const dsp__binjob *jobs,
                         int njobs, int tile, dsp__vis *vis);
     /* n pixels of a tile row: vis entries p0.. (vis NULL: no surface in the
-     * tile), pixels (px0.., py), RGBA8 to dst (SPEC 6). */
-    void (*shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst);
+     * tile), pixels (px0.., py), RGBA8 to dst (SPEC 6), or with fdst the
+     * float RGBA before clamping (SPEC 10's samples). */
+    void (*shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst,
+                      float *fdst);
     /* A height field triangulated in one piece (terrain/terrain.h). */
     dsp_result (*terrain_tin)(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 };

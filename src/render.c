@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/limits.h"
 #include "core/pool.h"
 #include "gl/gl_backend.h"
 #include "pipeline.h"
@@ -31,6 +32,8 @@ struct dsp_renderer {
     const dsp_image *class_logo;
     const dsp__kernels *kernels;
     dsp__gl *gl;                   /* the GL backend, when asked for */
+    float *samples;                /* SPEC 10: the k x k larger image, float RGBA */
+    size_t samples_cap;            /* floats */
 };
 
 dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
@@ -82,6 +85,7 @@ void dsp_renderer_destroy(dsp_renderer *r)
     free(r->split);
     free(r->tile_first);
     free(r->tile_order);
+    free(r->samples);
     free(r);
 }
 
@@ -105,6 +109,7 @@ typedef struct frame_ctx {
     const dsp_image *height;       /* the height map to sample, or NULL: samples kept */
     uint8_t *rgba;
     int rows_per_task, verts_per_task;
+    int out_w;                     /* SPEC 10 resolve: the output width */
 } frame_ctx;
 
 static void task_displace(void *p, int task, int worker)
@@ -150,6 +155,17 @@ static void task_bin(void *p, int task, int worker)
     frame_ctx *c = p;
     (void)worker;
     dsp__bin_triangles(&c->r->jobs[task], &c->r->verts, c->r->grid.idx, c->f);
+}
+
+static void task_resolve(void *p, int task, int worker)
+{
+    frame_ctx *c = p;
+    (void)worker;
+    const int k = c->f->k, out_h = c->f->height / k, y0 = task * c->rows_per_task;
+    const int y1 = y0 + c->rows_per_task < out_h ? y0 + c->rows_per_task : out_h;
+    const size_t stride = (size_t)c->f->width * 4;
+    dsp__resolve(c->f->samples + (size_t)y0 * k * stride, stride, k, c->out_w, y1 - y0,
+                 c->rgba + (size_t)y0 * c->out_w * 4, (size_t)c->out_w * 4);
 }
 
 static void task_tile(void *p, int task, int worker)
@@ -237,10 +253,7 @@ static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved
     f->background_color = v->background_color;
     f->background_image = s->background_image;
     const float bc[3] = {f->background_color.x, f->background_color.y, f->background_color.z};
-    for (int c = 0; c < 3; c++) {   /* SPEC 6 rounding, as the row kernel does it */
-        float x = bc[c] > 0.0f ? (bc[c] < 1.0f ? bc[c] : 1.0f) : 0.0f;
-        f->background_rgba8[c] = (uint8_t)(int)(x * 255.0f + 0.5f);
-    }
+    for (int c = 0; c < 3; c++) f->background_rgba8[c] = dsp__unorm8(bc[c]);
     f->background_rgba8[3] = 255;
     f->kernels = r->kernels;
 }
@@ -252,11 +265,31 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     if (res != DSP_OK) return res;
     dsp__resolved v;
     dsp__scene_resolve(s, &v);
+    /* SPEC 10: the k x k larger image of the same camera, each pixel the
+     * mean of its samples: resolved in the tiles where k divides their side,
+     * else (and on GL) from a float image of all samples. */
+    const int out_w = v.width, out_h = v.height_px, k = v.k;
+    v.width *= k;
+    v.height_px *= k;
     dsp__frame f;
     setup_frame(r, s, &v, &f);
+    f.k = k;
+    if (k > 1 && (DSP__TILE % k != 0 || r->gl)) {
+        size_t need = (size_t)v.width * (size_t)v.height_px * 4;
+        if (need > r->samples_cap) {
+            free(r->samples);
+            r->samples_cap = 0;
+            r->samples = dsp__fits_memory(need * sizeof(float)) ? dsp__malloc_big(need * sizeof(float)) : NULL;
+            if (!r->samples) return DSP_ERR_NOMEM;
+            r->samples_cap = need;
+        }
+        f.samples = r->samples;
+    }
     if (r->gl) {
         double g0 = now_ms();
         dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba);
+        if (e == DSP_OK && k > 1)
+            dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, (size_t)out_w * 4);
         memset(&r->times, 0, sizeof r->times);
         r->times.raster_ms = now_ms() - g0;   /* one number: the GPU's whole frame */
         return e;
@@ -264,7 +297,7 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
     if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
     int threads = dsp__pool_threads(r->pool);
-    frame_ctx c = {r, &f, NULL, rgba, 0, 0};
+    frame_ctx c = {r, &f, NULL, rgba, 0, 0, out_w};
 
     double t0 = now_ms();
     dsp__grid *g = &r->grid;
@@ -329,6 +362,10 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     if (!order_tiles(r, ntiles)) return DSP_ERR_NOMEM;
     double t3 = now_ms();
     dsp__pool_run_owned(r->pool, task_tile, &c, ntiles, r->tile_first);
+    if (f.samples) {
+        c.rows_per_task = (out_h + threads * 4 - 1) / (threads * 4);
+        dsp__pool_run(r->pool, task_resolve, &c, (out_h + c.rows_per_task - 1) / c.rows_per_task);
+    }
     double t4 = now_ms();
     r->times.displace_ms = t1 - t0;
     r->times.vertex_ms = t2 - t1;

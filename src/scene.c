@@ -36,6 +36,7 @@ void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
     r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
     r->env = s->env ? s->env : dsp_builtin_env();
     dsp_scene_size(s, &r->width, &r->height_px);
+    r->k = s->samples == 16 ? 4 : s->samples == 9 ? 3 : s->samples == 4 ? 2 : 1;
     r->material = s->has_material ? s->material : v3(1.00f, 0.98f, 0.53f);
     r->fresnel_scale = s->has_fresnel_scale ? s->fresnel_scale : 1.0f;
     r->fresnel_power = s->fresnel_power != 0.0f ? s->fresnel_power : 2.0f;
@@ -100,6 +101,11 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
     if (v.width < 1 || v.height_px < 1 || v.width > DSP_MAX_OUTPUT_SIDE || v.height_px > DSP_MAX_OUTPUT_SIDE)
         BAD("size: %dx%d is outside 1x1 .. %dx%d", v.width, v.height_px, DSP_MAX_OUTPUT_SIDE,
             DSP_MAX_OUTPUT_SIDE);
+    if (s->samples != 0 && s->samples != 1 && s->samples != 4 && s->samples != 9 && s->samples != 16)
+        BAD("samples: %d is not 1, 4, 9 or 16", s->samples);
+    if ((int64_t)v.width * v.k > DSP_MAX_OUTPUT_SIDE || (int64_t)v.height_px * v.k > DSP_MAX_OUTPUT_SIDE)
+        BAD("samples: %d of a %dx%d image make it %dx%d, over %d a side", s->samples, v.width, v.height_px,
+            v.width * v.k, v.height_px * v.k, DSP_MAX_OUTPUT_SIDE);
     if (!isfinite(s->time) || fabsf(s->time) > 1e7f) BAD("time: must be finite, |T| <= 1e7");
     if (!finite3(s->rotate_deg) || fabsf(s->rotate_deg.x) > 1e6f || fabsf(s->rotate_deg.y) > 1e6f ||
         fabsf(s->rotate_deg.z) > 1e6f)

@@ -10,6 +10,7 @@ typedef struct dsp__resolved {
     vec3 material, eye, up, background_color;
     float strength, fresnel_scale, fresnel_power, fov, near_plane, far_plane;
     float aspect;                /* the quad's height / width: the logo's (SPEC 3) */
+    int k;                       /* SPEC 10: k x k samples a pixel */
     dsp_background background;   /* never DSP_BACKGROUND_DEFAULT */
 } dsp__resolved;
 

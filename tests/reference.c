@@ -191,7 +191,11 @@ static unsigned char byte(double c) { return (unsigned char)floor(clamp01(c) * 2
 int ref_render(const dsp_scene *s, uint8_t *rgba)
 {
     const dsp_image *hm = s->height_map, *logo = s->logo, *envi = s->env;
-    int W = s->width, H = s->height;
+    /* SPEC 10: the k x k larger image, each pixel the mean of its samples
+     * before clamping (acc), then rounded. */
+    int ss = s->samples == 16 ? 4 : s->samples == 9 ? 3 : s->samples == 4 ? 2 : 1;
+    int W = s->width * ss, H = s->height * ss;
+    double *acc = calloc((size_t)s->width * s->height * 3, sizeof *acc);
     int NX = s->grid_x ? s->grid_x : hm->width, NY = s->grid_y ? s->grid_y : hm->height;
     double strength = s->has_strength ? s->strength : 0.05, mid = s->midlevel;
     dvec mat = s->has_material ? dv(s->material.x, s->material.y, s->material.z) : dv(1.0, 0.98, 0.53);
@@ -211,7 +215,7 @@ int ref_render(const dsp_scene *s, uint8_t *rgba)
     cvert *V = malloc(nv * sizeof *V);
     target t = {W, H, malloc(sizeof(double) * W * H), malloc(sizeof(double) * NA * W * H), calloc((size_t)W * H, 1),
                 logo, s->alpha_cutoff};
-    if (!P || !V || !t.depth || !t.attr || !t.hit) return -1;
+    if (!P || !V || !t.depth || !t.attr || !t.hit || !acc) return -1;
     for (int j = 0; j < NY; j++)
         for (int i = 0; i < NX; i++) {
             double u = (double)i / (NX - 1), v = (double)j / (NY - 1);
@@ -287,12 +291,16 @@ int ref_render(const dsp_scene *s, uint8_t *rgba)
                 dvec sh = dv(C1.x + l[0] * (C2.x - C1.x), C1.y + l[1] * (C2.y - C1.y), C1.z + l[2] * (C2.z - C1.z));
                 col = add(mul(sh, l[3]), mul(bg, 1 - l[3]));
             }
-            rgba[p * 4 + 0] = byte(col.x);
-            rgba[p * 4 + 1] = byte(col.y);
-            rgba[p * 4 + 2] = byte(col.z);
-            rgba[p * 4 + 3] = 255;
+            double *o = acc + ((size_t)(py / ss) * s->width + (size_t)(px / ss)) * 3;
+            o[0] += col.x / (ss * ss);
+            o[1] += col.y / (ss * ss);
+            o[2] += col.z / (ss * ss);
         }
-    free(P); free(V); free(t.depth); free(t.attr); free(t.hit);
+    for (size_t p = 0; p < (size_t)s->width * s->height; p++) {
+        for (int c = 0; c < 3; c++) rgba[p * 4 + c] = byte(acc[p * 3 + c]);
+        rgba[p * 4 + 3] = 255;
+    }
+    free(P); free(V); free(t.depth); free(t.attr); free(t.hit); free(acc);
     return 0;
 }
 

@@ -1,4 +1,4 @@
-/* reference.h - a slow, plainly written scalar renderer of SPEC sections 1-8,
+/* reference.h - a slow, plainly written scalar renderer of SPEC sections 1-8 and 10,
  * in double precision, kept in tests/ to check the fast renderer. It shares
  * no rendering code with src/: its own sampling, environment lookups,
  * matrices, clipping (near and far only) and rasterization (every pixel of

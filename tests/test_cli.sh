@@ -108,6 +108,13 @@ printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000\013\270\000\000\013\270\010\
 expect 1 --height "$T/3000.png" --max-memory 100
 grep -q "memory limit" "$T/stderr" && ok || bad "--max-memory refusal does not say so: $(cat "$T/stderr")"
 expect 2 --max-memory 1
+expect 2 --samples 2
+expect 2 --samples 0
+expect 2 --samples 25
+expect 2 --samples x
+expect 2 --samples 16 --size 8192x64
+grep -q "samples: 16 of a 8192x64 image make it 32768x256, over 16384 a side" "$T/stderr" && ok ||
+    bad "--samples over the size limit: $(cat "$T/stderr")"
 # The budget is the process's total: four inputs of 1 GB decoded each (a
 # 70 KB file) pass one by one under 1100 MB, not together (4.2 GB before).
 # Peak RSS stays under the budget plus the slack of cli/options.c.

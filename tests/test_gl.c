@@ -82,6 +82,13 @@ int main(void)
     tri = (dsp_mesh){.nverts = 4, .ntris = 2, .pos = pos, .nrm = nrm, .uv = uv, .idx = idx};
     compare("mesh, subdiv 4", (dsp_scene){.mesh = &tri, .subdiv = 4, .has_strength = true, .strength = 0.2f,
                                           .time = 0.7f, .background = DSP_BACKGROUND_ENV});
+    compare("9 samples, cube bg, odd size", (dsp_scene){.samples = 9, .env = &cross, .width = 203, .height = 117,
+                                                        .background = DSP_BACKGROUND_ENV, .time = 0.8f});
+    if (earth.rgba && dresden.rgba)
+        compare("16 samples, HDR env", (dsp_scene){.samples = 16, .height_map = &earth, .env = &dresden,
+                                                   .width = 160, .height = 100, .grid_x = 180, .grid_y = 120,
+                                                   .has_strength = true, .strength = 0.6f, .midlevel = 0.45f,
+                                                   .background = DSP_BACKGROUND_ENV});
     dsp_image *all[] = {&cross, &strip, &earth, &bricks, &ferris, &sky, &dresden};
     for (size_t i = 0; i < sizeof all / sizeof *all; i++) dsp_image_free(all[i]);
     dsp_renderer_destroy(gl);

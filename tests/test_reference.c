@@ -88,6 +88,20 @@ int main(void)
                                                          .background_image = &sky, .width = 300, .height = 200,
                                                          .time = 3.0f, .has_material = true,
                                                          .material = {0.7f, 0.8f, 1.0f}});
+    /* SPEC 10: the mean of k x k samples before clamping (the HDR scene's
+     * highlights are over 1: clamping first gives another image). */
+    compare("4 samples", 64, (dsp_scene){.samples = 4, .time = 2.1f, .has_strength = true, .strength = 0.25f});
+    compare("9 samples, cube bg, odd size", 80, (dsp_scene){.samples = 9, .env = &cross, .width = 203, .height = 117,
+                                                            .background = DSP_BACKGROUND_ENV, .time = 0.8f});
+    if (earth.rgba && dresden.rgba)
+        compare("16 samples, HDR env", 70, (dsp_scene){.samples = 16, .height_map = &earth, .env = &dresden,
+                                                       .width = 160, .height = 100, .grid_x = 180, .grid_y = 120,
+                                                       .has_strength = true, .strength = 0.6f, .midlevel = 0.45f,
+                                                       .time = 0.6f, .background = DSP_BACKGROUND_ENV});
+    if (sky.rgba)
+        compare("4 samples, background image", 77, (dsp_scene){.samples = 4, .background = DSP_BACKGROUND_IMAGE,
+                                                               .background_image = &sky, .width = 150, .height = 100,
+                                                               .time = 3.0f});
     dsp_image *all[] = {&earth, &bricks, &ferris, &dresden, &beach, &sky, &cross, &strip};
     for (size_t i = 0; i < sizeof all / sizeof *all; i++) dsp_image_free(all[i]);
     dsp_renderer_destroy(renderer);

@@ -25,7 +25,7 @@ struct dsp__gl {
     EGLDisplay dpy;
     EGLContext ctx;
     GLuint prog, prog_bg, vao, vbo[3], ibo, fbo, rb_color, rb_depth;
-    int fb_w, fb_h;
+    int fb_w, fb_h, fb_float;
     GLsizei nidx;
     /* what the vertex buffers hold */
     int grid_x, grid_y;
@@ -258,16 +258,17 @@ static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *
     return DSP_OK;
 }
 
-static void framebuffer(dsp__gl *g, int w, int h)
+/* RGBA8, or RGBA32F for SPEC 10's samples (kept unclamped for the mean). */
+static void framebuffer(dsp__gl *g, int w, int h, int floats)
 {
-    if (g->fbo && g->fb_w == w && g->fb_h == h) return;
+    if (g->fbo && g->fb_w == w && g->fb_h == h && g->fb_float == floats) return;
     if (!g->fbo) {
         glGenFramebuffers(1, &g->fbo);
         glGenRenderbuffers(1, &g->rb_color);
         glGenRenderbuffers(1, &g->rb_depth);
     }
     glBindRenderbuffer(GL_RENDERBUFFER, g->rb_color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glRenderbufferStorage(GL_RENDERBUFFER, floats ? GL_RGBA32F : GL_RGBA8, w, h);
     glBindRenderbuffer(GL_RENDERBUFFER, g->rb_depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
     glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
@@ -275,6 +276,7 @@ static void framebuffer(dsp__gl *g, int w, int h)
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g->rb_depth);
     g->fb_w = w;
     g->fb_h = h;
+    g->fb_float = floats;
 }
 
 static void uniforms(GLuint p, const dsp__frame *f, const dsp_scene *s, const dsp__resolved *v, int grid_mode)
@@ -342,7 +344,7 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v
     glActiveTexture(GL_TEXTURE2); glBindTexture(GL_TEXTURE_2D, cube ? g->logo.id : g->env.id);
     glActiveTexture(GL_TEXTURE3); glBindTexture(GL_TEXTURE_CUBE_MAP, cube ? g->env.id : 0);
     glActiveTexture(GL_TEXTURE4); glBindTexture(GL_TEXTURE_2D, s->background_image ? g->background.id : g->logo.id);
-    framebuffer(g, f->width, f->height);
+    framebuffer(g, f->width, f->height, f->samples != NULL);
     glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
     glViewport(0, 0, f->width, f->height);
     glBindVertexArray(g->vao);
@@ -359,6 +361,7 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v
     glUniform1i(glGetUniformLocation(g->prog, "background_pass"), 0);
     glDrawElements(GL_TRIANGLES, g->nidx, GL_UNSIGNED_INT, NULL);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+    if (f->samples) glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_FLOAT, f->samples);
+    else glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
     return glGetError() == GL_NO_ERROR ? DSP_OK : DSP_ERR_UNSUPPORTED;
 }

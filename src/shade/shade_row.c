@@ -182,15 +182,20 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
     }
 #endif
     for (; k < n; k++)
-        for (int i = 0; i < 4; i++) {
-            float x = i == 3 ? 1.0f : c[k][i];
-            x = x > 0.0f ? x : 0.0f;                /* NaN goes to 0 */
-            x = x < 1.0f ? x : 1.0f;
-            dst[4 * k + i] = (uint8_t)(int)(x * 255.0f + 0.5f);
-        }
+        for (int i = 0; i < 4; i++) dst[4 * k + i] = dsp__unorm8(i == 3 ? 1.0f : c[k][i]);
 }
 
-void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *out)
+/* n colours as float RGBA (alpha 1), for SPEC 10's mean. */
+static void to_float(const dsp__v4 *c, int step, int n, float *dst)
+{
+    for (int k = 0; k < n; k++) {
+        const dsp__v4 x = c[k * step];
+        dst[4 * k] = x[0]; dst[4 * k + 1] = x[1]; dst[4 * k + 2] = x[2]; dst[4 * k + 3] = 1.0f;
+    }
+}
+
+void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *out,
+                                 float *fdst)
 {
     dsp__v4 bg[N], e[N], l[N];
     uint8_t dst[4 * N];
@@ -246,7 +251,18 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             dsp__v4 shade = mat * (F + (1.0f - F) * e[k]) * (1.0f - 0.5f * l[k]), c = b[(k - k0) * step];
             e[k] = c + A * (shade - c);
         }
-        to_rgba8(e + k0, m, dst + 4 * k0);
+        if (!fdst) to_rgba8(e + k0, m, dst + 4 * k0);
+    }
+    if (fdst) {   /* floats: the span, and the background outside it */
+        float *o = fdst;
+        const dsp__v4 cbg = {f->background_color.x, f->background_color.y, f->background_color.z, 1};
+        const int b0 = k1 >= 0 ? k0 : n;
+        to_float(colour ? &cbg : bg, !colour, b0, o);
+        if (k1 >= 0) {
+            to_float(e + k0, 1, k1 - k0 + 1, o + 4 * k0);
+            to_float(colour ? &cbg : bg + k1 + 1, !colour, n - k1 - 1, o + 4 * (k1 + 1));
+        }
+        return;
     }
     if (!colour) {   /* the background outside the span */
         to_rgba8(bg, k1 >= 0 ? k0 : n, dst);
