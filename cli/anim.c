@@ -53,17 +53,34 @@ void cli_anim_scene(const cli_anim *a, const dsp_scene *base, float t, dsp_scene
     }
 }
 
+/* The fade at time t: x -> (x in + (1 - in)) out, from white over the
+ * first second, to black over the last; 0 when there is none. */
+static int fade_at(const cli_anim *a, float t, float *in, float *out)
+{
+    if (!a->fade) return 0;
+    float rel = (float)(t - a->start);
+    *in = clamp01(rel);
+    *out = clamp01((float)a->duration - rel);
+    return *in < 1.0f || *out < 1.0f;
+}
+
 void cli_anim_fade(const cli_anim *a, float t, uint8_t *rgba, size_t pixels)
 {
-    if (!a->fade) return;
-    float rel = (float)(t - a->start);
-    float in = clamp01(rel), out = clamp01((float)a->duration - rel);   /* one second each */
-    if (in >= 1.0f && out >= 1.0f) return;
+    float in, out;
+    if (!fade_at(a, t, &in, &out)) return;
     for (size_t i = 0; i < pixels; i++)
         for (int c = 0; c < 3; c++) {
-            float v = (float)rgba[i * 4 + c] * in + 255.0f * (1.0f - in);   /* from white */
-            rgba[i * 4 + c] = (uint8_t)(int)(v * out + 0.5f);                  /* to black */
+            float v = (float)rgba[i * 4 + c] * in + 255.0f * (1.0f - in);
+            rgba[i * 4 + c] = (uint8_t)(int)(v * out + 0.5f);
         }
+}
+
+void cli_anim_fade_float(const cli_anim *a, float t, float *rgba, size_t pixels)
+{
+    float in, out;
+    if (!fade_at(a, t, &in, &out)) return;
+    for (size_t i = 0; i < pixels; i++)
+        for (int c = 0; c < 3; c++) rgba[i * 4 + c] = (rgba[i * 4 + c] * in + (1.0f - in)) * out;
 }
 
 int cli_bass_envelope(const float *mono, long samples, double rate, double fps, float **out)

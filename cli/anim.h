@@ -18,6 +18,8 @@ long cli_anim_frames(const cli_anim *a);
 void cli_anim_scene(const cli_anim *a, const dsp_scene *base, float t, dsp_scene *out);
 /* Fades an RGBA8 image for time t (no-op without --fade). */
 void cli_anim_fade(const cli_anim *a, float t, uint8_t *rgba, size_t pixels);
+/* The same on float RGBA (1 is white). */
+void cli_anim_fade_float(const cli_anim *a, float t, float *rgba, size_t pixels);
 
 /* The bass envelope of a sound file: low-passed at 150 Hz, RMS over each
  * frame's 1/fps window, normalised to its maximum, then h = 0.8 h + 0.2 x

@@ -190,7 +190,7 @@ static const flag_info flags[] = {
     {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
     {"--far", M_ALL, 1}, {"--time", M_R | M_B | M_V, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
     {"--threads", M_ALL, 1}, {"-o", M_R | M_A | M_K | M_V, 1}, {"--output", M_R | M_A | M_K | M_V, 1},
-    {"--pause", M_V, 0}, {"--screenshot-after", M_V, 1},
+    {"--pause", M_V, 0}, {"--screenshot-after", M_V, 1}, {"--depth", M_R, 1}, {"--quality", M_R, 1},
     {"--frames", M_A | M_B, 1},
     {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A | M_V, 1},
     {"--pulse", M_R | M_A | M_V, 1}, {"--pulse-audio", M_R | M_A | M_V, 1}, {"--fade", M_R | M_A, 0},
@@ -287,6 +287,11 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             if (!parse_int(val, &n, 1, 16) || (n != 1 && n != 4 && n != 9 && n != 16))
                 return bad(cmd, flag, "expected 1, 4, 9 or 16", val);
             s->samples = n;
+        } else if (!strcmp(flag, "--depth")) {
+            if (!parse_int(val, &o->write.depth, 8, 16) || (o->write.depth != 8 && o->write.depth != 16))
+                return bad(cmd, flag, "expected 8 or 16 bits", val);
+        } else if (!strcmp(flag, "--quality")) {
+            if (!parse_int(val, &o->write.quality, 1, 100)) return bad(cmd, flag, "expected 1 .. 100", val);
         } else if (!strcmp(flag, "--screenshot-after")) {
             if (!parse_int(val, &o->screenshot_after, 1, 1000000)) return bad(cmd, flag, "expected frames >= 1", val);
         } else if (!strcmp(flag, "--max-memory")) {

@@ -44,6 +44,7 @@ typedef struct cli_options {
     int first, last;         /* animate --frames A-B, last = -1: to the end */
     int verbose, quiet;      /* animate, bake */
     int pause, screenshot_after;   /* view: start paused; save -o after N frames and exit */
+    dsp_write_desc write;    /* render: --depth, --quality */
     int size_given, threads_given, time_given;
 } cli_options;
 

@@ -105,6 +105,20 @@ void dsp_image_normalize(dsp_image *img, const float range[2]);
 dsp_result dsp_write_png(const char *path, const uint8_t *rgba, int width, int height,
                          char *err, size_t err_size);
 
+typedef struct dsp_write_desc {
+    int depth;     /* PNG: 0 or 8 bits a channel, or 16 */
+    int quality;   /* JPEG: 0 = 90, else 1 .. 100 */
+} dsp_write_desc;
+
+/* Writes float RGBA (as dsp_render_float gives it; A is ignored) to path,
+ * atomically, in the format of its extension: .png (8 bits, SPEC 6
+ * rounding, or 16: clamped, (int)(65535 x + 0.5)), .jpg or .jpeg (the 8-bit
+ * values, 4:4:4 from quality 90), .exr (R G B as 32-bit float, unclamped,
+ * ZIP); "-" writes PNG to standard output. Another extension is
+ * DSP_ERR_INVALID_ARG. desc may be NULL. */
+dsp_result dsp_write_image(const char *path, const float *rgba, int width, int height, const dsp_write_desc *desc,
+                           char *err, size_t err_size);
+
 /* ---- the scene ----------------------------------------------------------- */
 
 typedef struct dsp_vec3 { float x, y, z; } dsp_vec3;
@@ -274,6 +288,11 @@ dsp_backend dsp_renderer_backend(const dsp_renderer *r);
  * the height map, grid, strength or midlevel change. The image is identical
  * for every thread count. */
 dsp_result dsp_render(dsp_renderer *r, const dsp_scene *scene, uint8_t *rgba);
+
+/* The same frame as linear float RGBA (width * height * 4 floats, A = 1):
+ * each pixel's value before SPEC 6's clamping and rounding (with samples,
+ * their mean), so it may exceed 1; dsp_render's bytes are these rounded. */
+dsp_result dsp_render_float(dsp_renderer *r, const dsp_scene *scene, float *rgba);
 
 /* Per-stage wall time of the last dsp_render call, in milliseconds. */
 typedef struct dsp_stage_times {

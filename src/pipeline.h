@@ -165,9 +165,11 @@ static inline uint8_t dsp__unorm8(float x)
 }
 
 /* SPEC 10: w x h output pixels, each the mean of its k x k samples (float
- * RGBA rows of k w samples, src_stride floats apart), rounded as above,
- * alpha 255, to rows dst_stride bytes apart. */
-void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint8_t *dst, size_t dst_stride);
+ * RGBA rows of k w samples, src_stride floats apart), to rows dst_stride
+ * values apart: rounded as above to dst8 (alpha 255), or as floats to dstf
+ * (alpha 1). */
+void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint8_t *dst8, float *dstf,
+                  size_t dst_stride);
 
 /* Per-thread visibility buffer of one tile: depth and the interpolated
  * attributes of the nearest surviving fragment; z = 1 (the clear value,

@@ -108,6 +108,7 @@ typedef struct frame_ctx {
     const dsp__frame *f;
     const dsp_image *height;       /* the height map to sample, or NULL: samples kept */
     uint8_t *rgba;
+    float *out_f;                  /* or floats */
     int rows_per_task, verts_per_task;
     int out_w;                     /* SPEC 10 resolve: the output width */
 } frame_ctx;
@@ -164,8 +165,9 @@ static void task_resolve(void *p, int task, int worker)
     const int k = c->f->k, out_h = c->f->height / k, y0 = task * c->rows_per_task;
     const int y1 = y0 + c->rows_per_task < out_h ? y0 + c->rows_per_task : out_h;
     const size_t stride = (size_t)c->f->width * 4;
-    dsp__resolve(c->f->samples + (size_t)y0 * k * stride, stride, k, c->out_w, y1 - y0,
-                 c->rgba + (size_t)y0 * c->out_w * 4, (size_t)c->out_w * 4);
+    const size_t o = (size_t)y0 * (size_t)c->out_w * 4;
+    dsp__resolve(c->f->samples + (size_t)y0 * k * stride, stride, k, c->out_w, y1 - y0, c->rgba ? c->rgba + o : NULL,
+                 c->out_f ? c->out_f + o : NULL, (size_t)c->out_w * 4);
 }
 
 static void task_tile(void *p, int task, int worker)
@@ -258,23 +260,26 @@ static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved
     f->kernels = r->kernels;
 }
 
-dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
+/* One frame to bytes (rgba) or to floats before clamping (out_f). */
+static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f)
 {
-    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
     dsp_result res = dsp_scene_check(s, NULL, 0);
     if (res != DSP_OK) return res;
     dsp__resolved v;
     dsp__scene_resolve(s, &v);
     /* SPEC 10: the k x k larger image of the same camera, each pixel the
      * mean of its samples: resolved in the tiles where k divides their side,
-     * else (and on GL) from a float image of all samples. */
+     * else (on GL, and for floats) from a float image of all samples; one
+     * sample to floats is that image itself. */
     const int out_w = v.width, out_h = v.height_px, k = v.k;
     v.width *= k;
     v.height_px *= k;
     dsp__frame f;
     setup_frame(r, s, &v, &f);
     f.k = k;
-    if (k > 1 && (DSP__TILE % k != 0 || r->gl)) {
+    if (k == 1 && out_f) {
+        f.samples = out_f;
+    } else if (k > 1 && (DSP__TILE % k != 0 || r->gl || out_f)) {
         size_t need = (size_t)v.width * (size_t)v.height_px * 4;
         if (need > r->samples_cap) {
             free(r->samples);
@@ -285,11 +290,12 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
         }
         f.samples = r->samples;
     }
+    const int resolve = k > 1 && f.samples;
     if (r->gl) {
         double g0 = now_ms();
         dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba);
-        if (e == DSP_OK && k > 1)
-            dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, (size_t)out_w * 4);
+        if (e == DSP_OK && resolve)
+            dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, out_f, (size_t)out_w * 4);
         memset(&r->times, 0, sizeof r->times);
         r->times.raster_ms = now_ms() - g0;   /* one number: the GPU's whole frame */
         return e;
@@ -297,7 +303,7 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
     if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
     int threads = dsp__pool_threads(r->pool);
-    frame_ctx c = {r, &f, NULL, rgba, 0, 0, out_w};
+    frame_ctx c = {r, &f, NULL, rgba, out_f, 0, 0, out_w};
 
     double t0 = now_ms();
     dsp__grid *g = &r->grid;
@@ -362,7 +368,7 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     if (!order_tiles(r, ntiles)) return DSP_ERR_NOMEM;
     double t3 = now_ms();
     dsp__pool_run_owned(r->pool, task_tile, &c, ntiles, r->tile_first);
-    if (f.samples) {
+    if (resolve) {
         c.rows_per_task = (out_h + threads * 4 - 1) / (threads * 4);
         dsp__pool_run(r->pool, task_resolve, &c, (out_h + c.rows_per_task - 1) / c.rows_per_task);
     }
@@ -372,4 +378,16 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
     r->times.bin_ms = t3 - t2;
     r->times.raster_ms = t4 - t3;
     return DSP_OK;
+}
+
+dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
+{
+    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
+    return render(r, s, rgba, NULL);
+}
+
+dsp_result dsp_render_float(dsp_renderer *r, const dsp_scene *s, float *rgba)
+{
+    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
+    return render(r, s, NULL, rgba);
 }

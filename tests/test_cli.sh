@@ -108,6 +108,19 @@ printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000\013\270\000\000\013\270\010\
 expect 1 --height "$T/3000.png" --max-memory 100
 grep -q "memory limit" "$T/stderr" && ok || bad "--max-memory refusal does not say so: $(cat "$T/stderr")"
 expect 2 --max-memory 1
+# Output formats by extension (their contents: test_outputs).
+status 0 render --size 64x48 -o "$T/f.exr"
+[ "$(od -An -tx1 -N4 "$T/f.exr" | tr -d ' ')" = 762f3101 ] && ok || bad "f.exr is not OpenEXR"
+status 0 render --size 64x48 --quality 80 -o "$T/f.jpg"
+[ "$(od -An -tx1 -N2 "$T/f.jpg" | tr -d ' ')" = ffd8 ] && ok || bad "f.jpg is not JPEG"
+status 0 render --size 64x48 --depth 16 -o "$T/f16.png"
+[ "$(od -An -tu1 -j24 -N1 "$T/f16.png" | tr -d ' ')" = 16 ] && ok || bad "--depth 16 did not write 16 bits"
+for args in "-o $T/f.bmp" "-o $T/f.PNG.txt" "--depth 16 -o $T/g.jpg" "--quality 50 -o $T/g.png" "--depth 12 -o $T/g.png" \
+            "--quality 0 -o $T/g.jpg"; do
+    status 2 render --size 64x48 $args
+    [ ! -e "$T/f.bmp" ] && [ ! -e "$T/g.jpg" ] && [ ! -e "$T/g.png" ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && ok ||
+        bad "render $args: $(cat "$T/stderr")"
+done
 expect 2 --samples 2
 expect 2 --samples 0
 expect 2 --samples 25
@@ -243,8 +256,8 @@ check '[ "$(stat -c %a "$T/in.png")" = 640 ]' "an existing output lost its mode:
 "$BIN" render --size 40x30 --time 0.5 -o - > "$T/stdout.png" && cmp -s "$T/stdout.png" "$T/sp.png" && ok || bad "-o - is not the PNG on stdout"
 [ ! -e "$T/-" ] && ok || bad "-o - made a file named -"
 expect 2 --fade=1
-"$BIN" render --size 32x32 -o "$T/x.jpg" 2> "$T/stderr"
-check '[ $? -eq 2 ] && [ ! -e "$T/x.jpg" ] && grep -q ".png" "$T/stderr"' "-o x.jpg: $(cat "$T/stderr")"
+"$BIN" render --size 32x32 -o "$T/x.tga" 2> "$T/stderr"
+check '[ $? -eq 2 ] && [ ! -e "$T/x.tga" ] && grep -q ".png, .jpg, .jpeg or .exr" "$T/stderr"' "-o x.tga: $(cat "$T/stderr")"
 for c in render animate view bake bench; do
     "$BIN" help $c > "$T/h1" && "$BIN" $c --help > "$T/h2" && cmp -s "$T/h1" "$T/h2" && grep -q -- "--help" "$T/h1" && ok ||
         bad "displace help $c"

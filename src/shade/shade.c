@@ -14,7 +14,7 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
     int ty1 = ty0 + DSP__TILE < f->height ? ty0 + DSP__TILE : f->height;
     const dsp__vis *v = vis->covered ? vis : NULL;   /* NULL: the tile has no surface */
     const int k = f->k;
-    if (k == 1) {
+    if (!f->samples && k == 1) {
         for (int py = ty0; py < ty1; py++)
             f->kernels->shade_row(f, v, (py - ty0) * DSP__TILE, tx0, py, n, rgba + ((size_t)py * f->width + tx0) * 4,
                                   NULL);
@@ -30,7 +30,7 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
             for (int j = 0; j < k; j++)
                 f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE, tx0, py + j, n, NULL,
                                       rows + j * 4 * DSP__TILE);
-            dsp__resolve(rows, 4 * DSP__TILE, k, n / k, 1, rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4, 0);
+            dsp__resolve(rows, 4 * DSP__TILE, k, n / k, 1, rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4, NULL, 0);
         }
     } else {
         for (int py = ty0; py < ty1; py++)
@@ -39,11 +39,11 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
     }
 }
 
-void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint8_t *dst, size_t dst_stride)
+void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint8_t *dst8, float *dstf,
+                  size_t dst_stride)
 {
     const float inv = 1.0f / (float)(k * k);
     for (int y = 0; y < h; y++) {
-        uint8_t *o = dst + (size_t)y * dst_stride;
         const float *row = src + (size_t)y * (size_t)k * src_stride;
         for (int x = 0; x < w; x++) {
             float sum[3] = {0, 0, 0};
@@ -52,8 +52,13 @@ void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint
                 for (int i = 0; i < k; i++)
                     for (int c = 0; c < 3; c++) sum[c] += p[4 * i + c];
             }
-            for (int c = 0; c < 3; c++) o[4 * x + c] = dsp__unorm8(sum[c] * inv);
-            o[4 * x + 3] = 255;
+            const size_t o = (size_t)y * dst_stride + (size_t)x * 4;
+            for (int c = 0; c < 3; c++) {
+                if (dst8) dst8[o + c] = dsp__unorm8(sum[c] * inv);
+                else dstf[o + c] = sum[c] * inv;
+            }
+            if (dst8) dst8[o + 3] = 255;
+            else dstf[o + 3] = 1.0f;
         }
     }
 }
