@@ -34,6 +34,8 @@ target_link_libraries(test_images PRIVATE ZLIB::ZLIB)
 dsp_test(test_reference reference.c scenes.c)
 dsp_test(test_outputs)
 dsp_test(test_gl reference.c scenes.c)
+add_test(NAME test_diskfull COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_diskfull.sh $<TARGET_FILE:displace>)
+set_tests_properties(test_diskfull PROPERTIES SKIP_RETURN_CODE 77)
 add_executable(make_png make_png.c)
 target_link_libraries(make_png PRIVATE ZLIB::ZLIB)
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:displace> ${DSP_SHARED_DATA}

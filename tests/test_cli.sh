@@ -143,6 +143,27 @@ else
         ok || bad "four 1 GB inputs under --max-memory 1100: $(cat "$T/stderr")"
     [ "${1:-0}" -gt 0 ] && [ "$1" -le $(((1100 + 48 + 8 * 4) * 1024)) ] && ok ||
         bad "four 1 GB inputs under --max-memory 1100: peak RSS ${1:-?} KiB"
+    # Each class of big allocation under a small total: exit CODE, one line
+    # when it fails, peak RSS within the budget and its slack.
+    budget() {
+        code=$1; mb=$2; shift 2
+        res=$("$PEAK_RSS" "$BIN" "$@" --threads 2 --max-memory "$mb" 2> "$T/stderr" | tail -1)
+        rc=$?
+        set -- $res
+        if [ "${1:-0}" -le 0 ] || [ "$1" -gt $(((mb + 48 + 8 * 4) * 1024)) ]; then bad "under $mb MB: peak RSS ${1:-?} KiB"
+        elif [ "$code" -ne 0 ] && { ! grep -q "memory" "$T/stderr" || [ "$(wc -l < "$T/stderr")" -ne 1 ]; }; then
+            bad "under $mb MB: $(cat "$T/stderr")"
+        else ok; fi
+    }
+    printf '\111\111\052\000\010\000\000\000\012\000\000\001\003\000\001\000\000\000\020\000\000\000\001\001\003\000\001\000\000\000\020\000\000\000\002\001\003\000\001\000\000\000\010\000\000\000\003\001\003\000\001\000\000\000\001\000\000\000\006\001\003\000\001\000\000\000\001\000\000\000\025\001\003\000\001\000\000\000\001\000\000\000\102\001\004\000\001\000\000\000\000\000\001\000\103\001\004\000\001\000\000\000\000\000\001\000\104\001\004\000\001\000\000\000\310\000\000\000\105\001\004\000\001\000\000\000\001\000\000\000\000\000\000\000' > "$T/tile.tif"
+    head -c 80 /dev/zero >> "$T/tile.tif"    # a 16x16 TIFF of one 65536x65536 tile: a 4 GiB buffer
+    budget 1 64 render --size 64x48 --height "$T/tile.tif" -o "$T/b.png"
+    budget 1 16 render --size 64x48 --grid 4096x4096 -o "$T/b.png"
+    budget 1 100 render --size 16384x16384 -o "$T/b.png"
+    budget 1 100 render --size 2000x2000 --samples 9 -o "$T/b.png"
+    printf 'v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 1\nvt 1 1\nvt 1 0\nvt 0 0\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n' > "$T/g.obj"
+    budget 0 64 render --size 64x48 --mesh "$T/g.obj" --subdiv 8 -o "$T/b.png"
+    budget 0 100 bake --grid 4096x4096 --max-triangles 1000 -q -o "$T/b.ply"
     # ... while a normal run fits a small budget, and ffmpeg is not held to it.
     status 0 render --size 64x48 --max-memory 16 -o "$T/small.png"
     if command -v ffmpeg > /dev/null; then

@@ -9,6 +9,7 @@
 #include <tiffio.h>
 
 #include "core/dynlib.h"
+#include "core/limits.h"
 #include "load/decode.h"
 
 #define TIFF_FUNCS(X)                                                                                      \
@@ -84,6 +85,12 @@ dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *
     if (tiled) { tiff.TIFFGetField(t, TIFFTAG_TILEWIDTH, &tw); tiff.TIFFGetField(t, TIFFTAG_TILELENGTH, &th); }
     tmsize_t bufsize = tiled ? tiff.TIFFTileSize(t) : tiff.TIFFScanlineSize(t);
     size_t bps = bits / 8;
+    if (bufsize > 0 && !dsp__fits_memory((uint64_t)bufsize)) {   /* a tile far larger than the image, say */
+        tiff.TIFFClose(t);
+        dsp_image_free(out);
+        return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: a TIFF %s of %lld bytes is over the memory limit", name,
+                         tiled ? "tile" : "strip", (long long)bufsize);
+    }
     unsigned char *buf = bufsize > 0 ? malloc((size_t)bufsize) : NULL;
     int ok = buf != NULL && tw > 0 && th > 0;
     for (uint32_t y0 = 0; ok && y0 < h; y0 += th)

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include "output/atomic.h"
@@ -99,12 +100,31 @@ dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t 
     return DSP_OK;
 }
 
+dsp_result dsp__atomic_room(dsp__atomic *a, uint64_t bytes, char *err, size_t n)
+{
+    struct statvfs fs;
+    if (!a->tmp || !a->f || fstatvfs(fileno(a->f), &fs) != 0) return DSP_OK;   /* not known: the writes will tell */
+    uint64_t avail = (uint64_t)fs.f_bavail * (uint64_t)fs.f_frsize;
+    if (avail >= bytes) return DSP_OK;
+    return dsp__fail(err, n, DSP_ERR_IO, "%s: No space left on device: %.1f MB to write, %.1f MB free", a->path,
+                     (double)bytes / 1e6, (double)avail / 1e6);
+}
+
 dsp_result dsp__atomic_close(dsp__atomic *a, int ok, char *err, size_t n)
 {
     if (!a->f) return DSP_ERR_IO;
-    errno = 0;
-    ok = ok && !ferror(a->f) && fflush(a->f) == 0;
+    /* stdio keeps no cause with its error flag: the errno of the failed
+     * write, if nothing overwrote it, or a file system left with no room. */
     int saved = errno;
+    struct statvfs fs;
+    if (ferror(a->f)) {
+        ok = 0;
+        if (fstatvfs(fileno(a->f), &fs) == 0 && fs.f_bavail == 0) saved = ENOSPC;
+    } else if (ok) {
+        errno = 0;
+        ok = ok && fflush(a->f) == 0;
+        saved = errno;
+    }
     if (fclose(a->f) != 0 && ok) { ok = 0; saved = errno; }
     a->f = NULL;
     if (ok && a->tmp && rename(a->tmp, a->path) != 0) { ok = 0; saved = errno; }

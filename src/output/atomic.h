@@ -7,6 +7,7 @@
 #ifndef DSP_ATOMIC_H
 #define DSP_ATOMIC_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "core/error.h"
@@ -19,6 +20,9 @@ typedef struct dsp__atomic {
 
 /* Opens the temporary file; on failure writes the message. */
 dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t n);
+/* Fails early, with "No space left on device", when the file system of a
+ * temporary file has less than `bytes` free (a device or pipe: never). */
+dsp_result dsp__atomic_room(dsp__atomic *a, uint64_t bytes, char *err, size_t n);
 /* ok: flush, close and rename; else close and remove. Returns DSP_OK only
  * when the file is in place. */
 dsp_result dsp__atomic_close(dsp__atomic *a, int ok, char *err, size_t n);

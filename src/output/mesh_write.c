@@ -293,6 +293,17 @@ dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *inner, cha
     dsp__atomic a;
     dsp_result r = dsp__atomic_open(&a, path, err, n);
     if (r != DSP_OK) return r;
+    /* The binary formats' size is known before a byte is written (OBJ's
+     * text is not): a disk too small fails now, not after gigabytes. */
+    uint64_t vsize = src->has_uv ? 32 : 24;
+    uint64_t need = fmt == FMT_STL ? 84 + 50 * src->ntris
+                    : fmt == FMT_PLY ? vsize * src->nverts + 13 * src->ntris
+                    : fmt == FMT_GLB ? vsize * src->nverts + 12 * src->ntris
+                                     : 0;
+    if ((r = dsp__atomic_room(&a, need, err, n)) != DSP_OK) {
+        dsp__atomic_close(&a, 0, NULL, 0);
+        return r;
+    }
     outbuf *o = fmt == FMT_OBJ ? NULL : malloc(sizeof *o);
     if (fmt != FMT_OBJ && !o) {
         dsp__atomic_close(&a, 0, NULL, 0);
