@@ -81,7 +81,30 @@ typedef struct encoder {
     pid_t pid;
     FILE *pipe;
     char tmp[4096];
+    int log;                 /* ffmpeg's stderr: an unlinked file, summed up in one line on failure */
 } encoder;
+
+/* The cause in ffmpeg's last line of its log, as " (CAUSE)": the text after
+ * its last ": " ("No space left on device"), or the line itself; "" when
+ * it said nothing. */
+static void ffmpeg_reason(const encoder *e, char *out, size_t n)
+{
+    char buf[4096];
+    out[0] = 0;
+    if (e->log < 0) return;
+    off_t end = lseek(e->log, 0, SEEK_END), at = end > (off_t)sizeof buf - 1 ? end - (off_t)sizeof buf + 1 : 0;
+    ssize_t got = end > 0 ? pread(e->log, buf, (size_t)(end - at), at) : 0;
+    if (got <= 0) return;
+    buf[got] = 0;
+    char *line = NULL;
+    for (char *p = strtok(buf, "\n"); p; p = strtok(NULL, "\n"))   /* the last line that is not a repeat */
+        if (!strstr(p, "Last message repeated") && strspn(p, " \t") < strlen(p)) line = p;
+    if (!line) return;
+    char *cause = strrchr(line, ':');
+    cause = cause && cause[1] ? cause + 1 : line;
+    while (*cause == ' ') cause++;
+    snprintf(out, n, " (%.200s)", cause);
+}
 
 /* audio: muxed into mp4 / webm from offset seconds on, cut to the video */
 static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h, double fps, const char *audio,
@@ -128,12 +151,16 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     argv[n] = NULL;
 
     int fds[2];
+    char logname[] = "/tmp/displace-ffmpeg-XXXXXX";
+    e->log = mkstemp(logname);
+    if (e->log >= 0) unlink(logname);
     if (pipe(fds) != 0) { unlink(e->tmp); return -1; }
     posix_spawn_file_actions_t fa;
     posix_spawnattr_t attr;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
     posix_spawn_file_actions_addclose(&fa, fds[1]);
+    if (e->log >= 0) posix_spawn_file_actions_adddup2(&fa, e->log, 2);
     posix_spawnattr_init(&attr);
     posix_spawnattr_setpgroup(&attr, 0);          /* own process group: no terminal SIGINT */
     sigset_t none;
@@ -271,7 +298,7 @@ int cmd_animate(int argc, char **argv)
         cli_options_free(&o);
         return EXIT_FAIL;
     }
-    encoder enc = {0};
+    encoder enc = {.log = -1};
     if (kind == OUT_PNG && make_parents(o.output) != 0) {
         fprintf(stderr, "displace animate: %s: cannot create its folder: %s\n", o.output, strerror(errno));
         rc = EXIT_FAIL;
@@ -329,11 +356,14 @@ int cmd_animate(int argc, char **argv)
         if (!ok) {
             unlink(enc.tmp);
             if (!rc) {
-                fprintf(stderr, "displace animate: %s: ffmpeg failed, nothing written\n", o.output);
+                char why[256];
+                ffmpeg_reason(&enc, why, sizeof why);
+                fprintf(stderr, "displace animate: %s: ffmpeg failed%s, nothing written\n", o.output, why);
                 rc = EXIT_FAIL;
             }
         }
     }
+    if (enc.log >= 0) close(enc.log);
     if (stop_signal && !rc) {
         fprintf(stderr, "displace animate: interrupted after %ld of %ld frames%s\n", done, count,
                 kind == OUT_PNG ? "" : done ? " (video finalised)" : " (no video written)");
