@@ -122,7 +122,7 @@ set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVE
                       LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
 target_link_options(displace_shared PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
 
-add_executable(displace cli/main.c cli/options.c cli/anim.c cli/render.c cli/animate.c cli/bake.c cli/bench.c)
+add_executable(displace cli/main.c cli/options.c cli/scene_file.c cli/anim.c cli/render.c cli/animate.c cli/bake.c cli/bench.c)
 target_link_libraries(displace PRIVATE displace_static)
 # The program's one internal header: src/core/dynlib.h, for libsndfile and SDL2.
 target_include_directories(displace PRIVATE src ${SNDFILE_INCLUDE_DIRS})

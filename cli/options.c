@@ -66,8 +66,10 @@ static const char anim_help[] =
 void cli_print_common(cli_mode mode)
 {
     if (mode != CLI_BENCH)
-        fputs("  -o, --output FILE      where the result goes (render: a .png name, or - for stdout)\n", stdout);
-    fputs("  -h, --help             this help (also: displace help COMMAND)\n"
+        fputs("  -o, --output FILE      where the result goes (render: .png, .jpg or .exr, or - for stdout)\n", stdout);
+    fputs("  --scene FILE.json      options from a file: {\"strength\": 0.1, \"eye\": [1, 0.5, 1.2], ...},\n"
+          "                         the flags' names without --; flags after it override it\n"
+          "  -h, --help             this help (also: displace help COMMAND)\n"
           "  --flag=value is the same as --flag value.\n", stdout);
 }
 
@@ -78,9 +80,14 @@ void cli_print_options(cli_mode mode)
     if (mode == CLI_RENDER || mode == CLI_ANIMATE) fputs(anim_help, stdout);
 }
 
+/* The scene file whose keys are being parsed, for the messages (NULL: the
+ * command line). */
+static const char *parse_origin;
+
 static int bad(const char *cmd, const char *flag, const char *what, const char *value)
 {
-    fprintf(stderr, "displace %s: %s: %s (got \"%s\")\n", cmd, flag, what, value);
+    if (parse_origin) fprintf(stderr, "displace %s: %s: %s: %s (got \"%s\")\n", cmd, parse_origin, flag + 2, what, value);
+    else fprintf(stderr, "displace %s: %s: %s (got \"%s\")\n", cmd, flag, what, value);
     return EXIT_USAGE;
 }
 
@@ -173,7 +180,7 @@ static int parse_frame_range(const char *s, int *first, int *last)
     return 1;
 }
 
-typedef struct flag_info { const char *name; unsigned modes; int takes_value; } flag_info;
+typedef cli_flag flag_info;
 #define M_R (1u << CLI_RENDER)
 #define M_A (1u << CLI_ANIMATE)
 #define M_B (1u << CLI_BENCH)
@@ -190,12 +197,19 @@ static const flag_info flags[] = {
     {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
     {"--far", M_ALL, 1}, {"--time", M_R | M_B | M_V, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
     {"--threads", M_ALL, 1}, {"-o", M_R | M_A | M_K | M_V, 1}, {"--output", M_R | M_A | M_K | M_V, 1},
-    {"--pause", M_V, 0}, {"--screenshot-after", M_V, 1}, {"--depth", M_R, 1}, {"--quality", M_R, 1},
+    {"--scene", M_ALL | M_K, 1}, {"--pause", M_V, 0}, {"--screenshot-after", M_V, 1}, {"--depth", M_R, 1}, {"--quality", M_R, 1},
     {"--frames", M_A | M_B, 1},
     {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A | M_V, 1},
     {"--pulse", M_R | M_A | M_V, 1}, {"--pulse-audio", M_R | M_A | M_V, 1}, {"--fade", M_R | M_A, 0},
     {"-v", M_A, 0}, {"--verbose", M_A, 0}, {"-q", M_A | M_K, 0}, {"--quiet", M_A | M_K, 0},
 };
+
+const cli_flag *cli_find_flag(const char *name)
+{
+    for (size_t k = 0; k < sizeof flags / sizeof *flags; k++)
+        if (!strcmp(flags[k].name, name)) return &flags[k];
+    return NULL;
+}
 
 void cli_print_flags(cli_mode mode)
 {
@@ -205,12 +219,64 @@ void cli_print_flags(cli_mode mode)
     puts("--help");
 }
 
+static int parse_args(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o);
+
+/* --scene FILE: its keys as flags, parsed where it stands (so that later
+ * flags override it). The tokens live as long as the options. */
+static int parse_scene_file(const char *path, cli_mode mode, const char *cmd, cli_options *o)
+{
+    char **tok = NULL;
+    int n = 0;
+    if (o->scene_depth++ > 0) {
+        fprintf(stderr, "displace %s: %s: a scene file cannot name another\n", cmd, path);
+        return EXIT_USAGE;
+    }
+    int rc = cli_scene_tokens(path, mode, cmd, &tok, &n);
+    if (rc) return rc;
+    char **grown = realloc(o->owned, sizeof *grown * (size_t)(o->nowned + n + 1));
+    if (!grown) {
+        for (int k = 0; k < n; k++) free(tok[k]);
+        free(tok);
+        fprintf(stderr, "displace %s: out of memory\n", cmd);
+        return EXIT_FAIL;
+    }
+    o->owned = grown;
+    memcpy(o->owned + o->nowned, tok, sizeof *tok * (size_t)n);
+    o->nowned += n;
+    const char *outer = parse_origin;
+    parse_origin = path;
+    rc = parse_args(n, tok, 0, mode, cmd, o);
+    parse_origin = outer;
+    free(tok);
+    o->scene_depth--;
+    return rc;
+}
+
+static void free_owned(cli_options *o)
+{
+    for (int k = 0; k < o->nowned; k++) free(o->owned[k]);
+    free(o->owned);
+    o->owned = NULL;
+    o->nowned = 0;
+}
+
+static int check_options(cli_mode mode, const char *cmd, cli_options *o);
+
 int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o)
 {
     memset(o, 0, sizeof *o);
     o->mode = mode;
     o->anim.fps = 30;
     o->last = -1;
+    parse_origin = NULL;
+    int rc = parse_args(argc, argv, first, mode, cmd, o);
+    if (rc == 0) rc = check_options(mode, cmd, o);
+    if (rc) free_owned(o);
+    return rc;
+}
+
+static int parse_args(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o)
+{
     dsp_scene *s = &o->scene;
     for (int i = first; i < argc; i++) {
         const char *flag = argv[i], *inline_val = NULL;
@@ -257,7 +323,10 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
         const char *val = inline_val ? inline_val : argv[++i];
         float f[3], g[3];
         int range;
-        if (!strcmp(flag, "--height")) o->height_path = val;
+        if (!strcmp(flag, "--scene")) {
+            int rc = parse_scene_file(val, mode, cmd, o);
+            if (rc) return rc;
+        } else if (!strcmp(flag, "--height")) o->height_path = val;
         else if (!strcmp(flag, "--logo")) o->logo_path = val;
         else if (!strcmp(flag, "--env")) o->env_path = val;
         else if (!strcmp(flag, "--pulse-audio")) o->anim.pulse_audio = val;
@@ -388,6 +457,13 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
             }
         }
     }
+    return 0;
+}
+
+/* What holds between flags, once all are read. */
+static int check_options(cli_mode mode, const char *cmd, cli_options *o)
+{
+    dsp_scene *s = &o->scene;
     cli_anim *a = &o->anim;
     if ((a->rotate_range || a->yaw_range || a->fade) && a->duration == 0 && !(mode == CLI_ANIMATE && a->pulse_audio)) {
         fprintf(stderr, "displace %s: %s needs --duration\n", cmd,
@@ -511,6 +587,7 @@ int cli_prepare(cli_options *o, const char *cmd)
 
 void cli_options_free(cli_options *o)
 {
+    free_owned(o);
     free(o->anim.envelope);
     dsp_mesh_free(&o->mesh);
     dsp_image_free(&o->height);

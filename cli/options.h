@@ -4,6 +4,8 @@
 #ifndef DSP_CLI_OPTIONS_H
 #define DSP_CLI_OPTIONS_H
 
+#include <stdio.h>
+
 #include "displace.h"
 
 enum { EXIT_USAGE = 2, EXIT_FAIL = 1 };
@@ -45,8 +47,27 @@ typedef struct cli_options {
     int verbose, quiet;      /* animate, bake */
     int pause, screenshot_after;   /* view: start paused; save -o after N frames and exit */
     dsp_write_desc write;    /* render: --depth, --quality */
+    char **owned;            /* the tokens of --scene files, which the paths above point into */
+    int nowned, scene_depth;
     int size_given, threads_given, time_given;
 } cli_options;
+
+/* A row of the flag table: the name, the commands (1 << cli_mode) taking it,
+ * whether it takes a value. */
+typedef struct cli_flag { const char *name; unsigned modes; int takes_value; } cli_flag;
+/* The row of a flag ("--strength"), or NULL. */
+const cli_flag *cli_find_flag(const char *name);
+
+/* --scene FILE.json (scene_file.c): its keys, the flags' names without
+ * "--", as argv tokens ("--strength", "0.1", ...) for `mode`; paths in it
+ * relative to the file's folder. Returns 0, or an exit status after one
+ * error line naming the file and key. */
+int cli_scene_tokens(const char *path, cli_mode mode, const char *cmd, char ***tokens, int *count);
+/* Writes base (o's scene as the viewer changed it, before the animation),
+ * o's inputs and animation and time t to path as a scene file, atomically,
+ * and prints to `cmdline` (when not NULL) the render command of the same
+ * frame. 0 on success, else one error line. */
+int cli_scene_save(const char *path, const cli_options *o, const dsp_scene *base, double t, FILE *cmdline);
 
 /* Help text of the options a mode takes. */
 /* -o/--output, -h/--help and --flag=value, for every command's help. */

@@ -23,7 +23,8 @@ DSP__DYNLIB(sdl, DSP_SONAME_SDL2, SDL_FUNCS)
 
 static const char keys_help[] =
     "Keys: Space pause | R reset | Esc, Q quit | Up, Down strength | [ ] fresnel power |\n"
-    "      B background | E environment yaw +15 | S screenshot PNG | drag: orbit | wheel: zoom\n";
+    "      B background | E environment yaw +15 | S screenshot PNG | Ctrl+S save the scene |\n"
+    "      drag: orbit | wheel: zoom\n";
 
 typedef struct view_state {
     double t;
@@ -43,22 +44,32 @@ static void reset(view_state *v, const cli_options *o)
     v->yaw_add = 0;
 }
 
+/* The scene as the viewer changed it, before the animation: what Ctrl+S
+ * saves, so that `render --scene` animates it the same way. */
+static void base_at(const view_state *v, const cli_options *o, dsp_scene *b)
+{
+    *b = o->scene;
+    b->has_strength = true;
+    b->strength = (o->scene.has_strength ? o->scene.strength : 0.05f) * v->strength_k;
+    b->fresnel_power = v->power;
+    b->env_yaw += v->yaw_add;
+    b->background = v->bg == 1 ? DSP_BACKGROUND_ENV : v->bg == 2 ? DSP_BACKGROUND_IMAGE : DSP_BACKGROUND_COLOR;
+    if (v->bg == 0 && o->scene.background != DSP_BACKGROUND_COLOR) b->background = DSP_BACKGROUND_DEFAULT;
+    if (v->orbit) {
+        b->has_eye = true;
+        b->eye.x = b->target.x + v->orbit_dist * cosf(v->orbit_pitch) * sinf(v->orbit_yaw);
+        b->eye.y = b->target.y + v->orbit_dist * sinf(v->orbit_pitch);
+        b->eye.z = b->target.z + v->orbit_dist * cosf(v->orbit_pitch) * cosf(v->orbit_yaw);
+    }
+}
+
 static void scene_at(const view_state *v, const cli_options *o, dsp_scene *s)
 {
-    cli_anim_scene(&o->anim, &o->scene, (float)v->t, s);
-    float base = s->has_strength ? s->strength : 0.05f;
-    s->has_strength = true;
-    s->strength = base * v->strength_k;
-    s->fresnel_power = v->power;
-    s->env_yaw += v->yaw_add;
-    s->background = v->bg == 1 ? DSP_BACKGROUND_ENV : v->bg == 2 ? DSP_BACKGROUND_IMAGE : DSP_BACKGROUND_COLOR;
-    if (v->bg == 0 && o->scene.background != DSP_BACKGROUND_COLOR) s->background = DSP_BACKGROUND_DEFAULT;
-    if (v->orbit) {
-        s->has_eye = true;
-        s->eye.x = s->target.x + v->orbit_dist * cosf(v->orbit_pitch) * sinf(v->orbit_yaw);
-        s->eye.y = s->target.y + v->orbit_dist * sinf(v->orbit_pitch);
-        s->eye.z = s->target.z + v->orbit_dist * cosf(v->orbit_pitch) * cosf(v->orbit_yaw);
-    }
+    dsp_scene b;
+    base_at(v, o, &b);
+    cli_anim o2 = o->anim;   /* an environment yaw range turns from where E left it */
+    o2.yaw_end += v->yaw_add;
+    cli_anim_scene(&o2, &b, (float)v->t, s);
 }
 
 static int screenshot(SDL_Renderer *sr, int w, int h, const char *path)
@@ -150,7 +161,7 @@ int cmd_view(int argc, char **argv)
     view_state v;
     reset(&v, &o);
     uint64_t freq = sdl.SDL_GetPerformanceFrequency(), last = sdl.SDL_GetPerformanceCounter(), title_at = last;
-    long frames = 0, shots = 0, since_title = 0;
+    long frames = 0, shots = 0, scenes = 0, since_title = 0;
     for (int running = 1; running;) {
         SDL_Event ev;
         while (sdl.SDL_PollEvent(&ev)) {
@@ -172,6 +183,16 @@ int cmd_view(int argc, char **argv)
                 } else if (k == SDLK_e) {
                     v.yaw_add = fmodf(v.yaw_add + 15.0f, 360.0f);
                     printf("env yaw +%.0f\n", v.yaw_add);
+                } else if (k == SDLK_s && (ev.key.keysym.mod & KMOD_CTRL)) {
+                    char path[64];
+                    snprintf(path, sizeof path, "displace-view-%ld.json", scenes++);
+                    dsp_scene b;
+                    base_at(&v, &o, &b);
+                    cli_anim a = o.anim;
+                    a.yaw_end += v.yaw_add;
+                    cli_options saved = o;
+                    saved.anim = a;
+                    if (cli_scene_save(path, &saved, &b, (float)v.t, stdout) == 0) printf("scene %s\n", path);
                 } else if (k == SDLK_s) {
                     char path[64];
                     snprintf(path, sizeof path, "displace-view-%ld.png", shots++);

@@ -31,6 +31,7 @@ foreach(f ${DSP_FUZZ_MESHES})
 endforeach()
 dsp_harness(path fuzz_path.c)
 dsp_harness(cli fuzz_cli.c)
-target_sources(fuzz_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/options.c ${CMAKE_SOURCE_DIR}/cli/anim.c)
+target_sources(fuzz_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/options.c ${CMAKE_SOURCE_DIR}/cli/scene_file.c
+               ${CMAKE_SOURCE_DIR}/cli/anim.c)
 target_include_directories(fuzz_cli PRIVATE ${SNDFILE_INCLUDE_DIRS})
 target_compile_definitions(fuzz_cli PRIVATE ${DSP_SONAMES})

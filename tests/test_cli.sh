@@ -108,6 +108,33 @@ printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000\013\270\000\000\013\270\010\
 expect 1 --height "$T/3000.png" --max-memory 100
 grep -q "memory limit" "$T/stderr" && ok || bad "--max-memory refusal does not say so: $(cat "$T/stderr")"
 expect 2 --max-memory 1
+# Scene files: the keys are the flags; later flags override them; paths are
+# relative to the file; another command's keys are skipped; errors name the
+# file and the key.
+mkdir -p "$T/sc"
+"$BIN" render --size 64x48 -o "$T/sc/h.png" 2> /dev/null
+cat > "$T/sc/a.json" <<'JSON'
+{"strength": 0.2, "time": 1.3, "size": "80x60", "eye": [1, 0.5, 1.2], "background": "env", "height": "h.png",
+ "pause": true, "base": 2, "max-error": 0.01}
+JSON
+status 0 render --scene "$T/sc/a.json" -o "$T/sc1.png"
+status 0 render --strength 0.2 --time 1.3 --size 80x60 --eye 1,0.5,1.2 --background env --height "$T/sc/h.png" -o "$T/sc2.png"
+cmp -s "$T/sc1.png" "$T/sc2.png" && ok || bad "render --scene differs from the same flags"
+status 0 render --scene "$T/sc/a.json" --strength 0.05 -o "$T/sc3.png"
+status 0 render --strength 0.05 --time 1.3 --size 80x60 --eye 1,0.5,1.2 --background env --height "$T/sc/h.png" -o "$T/sc4.png"
+cmp -s "$T/sc3.png" "$T/sc4.png" && ! cmp -s "$T/sc1.png" "$T/sc3.png" && ok || bad "a flag after --scene does not override it"
+status 0 bake --scene "$T/sc/a.json" -q -o "$T/sc.ply"
+for case in '{"strenght": 1}|unknown key "strenght"' '{"strength": "x"}|strength: expected a finite number' \
+            '{"fade": 1}|fade: expected true or false' '{"eye": [1, "a", 2]}|eye: expected an array of numbers' \
+            '{"strength": 0.1,}|not valid JSON' '[1, 2]|not a JSON object' '{"scene": "b.json"}|unknown key "scene"' \
+            '{"grid": "2x1"}|grid: expected NXxNY'; do
+    printf '%s\n' "${case%%|*}" > "$T/sc/bad.json"
+    expect 2 --scene "$T/sc/bad.json"
+    grep -q "bad.json: .*${case#*|}" "$T/stderr" && ok || bad "scene ${case%%|*}: $(cat "$T/stderr")"
+done
+mkfifo "$T/sc/fifo.json"
+expect 1 --scene "$T/sc/fifo.json"
+
 # Output formats by extension (their contents: test_outputs).
 status 0 render --size 64x48 -o "$T/f.exr"
 [ "$(od -An -tx1 -N4 "$T/f.exr" | tr -d ' ')" = 762f3101 ] && ok || bad "f.exr is not OpenEXR"

@@ -50,6 +50,33 @@ kill \$pid 2> /dev/null
 wait \$pid
 echo "exit \$?" >> "$T/keys.out"
 KEYS
+# Ctrl+S saves the state as a scene file and prints the render command:
+# both give the window's frame bit for bit (paused; strength, environment
+# yaw and background changed by keys first, S saving the window).
+cat > "$T/save.sh" <<SAVE
+"$BIN" view --size 160x120 --pause --time 0.7 --pulse 100 -o "$T/shot.png" > "$T/save.out" 2> "$T/save.err" &
+pid=\$!
+n=0
+while ! xdotool search --name displace > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
+win=\$(xdotool search --name displace | head -1)
+for k in Up e b ctrl+s s q; do
+    xdotool key --window "\$win" \$k
+    sleep 0.3
+done
+n=0
+while kill -0 \$pid 2> /dev/null && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
+kill \$pid 2> /dev/null
+wait \$pid
+SAVE
+(cd "$T" && timeout 120 sh "$T/save.sh")
+check '[ -f "$T/displace-view-0.json" ] && grep -q "^scene displace-view-0.json" "$T/save.out"' \
+      "Ctrl+S saved no scene: $(cat "$T/save.out" "$T/save.err")"
+(cd "$T" && "$BIN" render --scene displace-view-0.json -o "$T/from-scene.png")
+check 'cmp -s "$T/shot.png" "$T/from-scene.png"' "render --scene differs from the window: $("$CMP" "$T/shot.png" "$T/from-scene.png")"
+line=$(grep "^displace render" "$T/save.out" | sed "s|^displace|\"$BIN\"|")
+(cd "$T" && eval "$line")
+check 'cmp -s "$T/shot.png" "$T/frame.png"' "the printed command line differs from the window: $line"
+
 # Once again if the viewer found no display: one CI run under load saw SDL
 # fail to reach the Xvfb that had served the two views above a moment before.
 for try in 1 2; do
