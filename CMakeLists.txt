@@ -53,9 +53,15 @@ endfunction()
 dsp_soname(DSP_SONAME_ASSIMP ASSIMP)
 dsp_soname(DSP_SONAME_TIFF TIFF)
 dsp_soname(DSP_SONAME_SNDFILE SNDFILE)
+pkg_check_modules(SDL2_TTF IMPORTED_TARGET SDL2_ttf)
 if(SDL2_FOUND)
   dsp_soname(DSP_SONAME_SDL2 SDL2)
 endif()
+if(SDL2_TTF_FOUND)
+  dsp_soname(DSP_SONAME_SDL2_TTF SDL2_TTF)
+endif()
+# The viewer's on-screen display draws with this font (fonts-dejavu-core).
+set(DSP_FONT /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf CACHE FILEPATH "the font of displace view's overlay")
 
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
@@ -127,12 +133,13 @@ target_link_libraries(displace PRIVATE displace_static)
 # The program's one internal header: src/core/dynlib.h, for libsndfile and SDL2.
 target_include_directories(displace PRIVATE src ${SNDFILE_INCLUDE_DIRS})
 target_compile_definitions(displace PRIVATE ${DSP_SONAMES})
-if(SDL2_FOUND)
-  target_sources(displace PRIVATE cli/view.c)
-  target_include_directories(displace PRIVATE ${SDL2_INCLUDE_DIRS})
+if(SDL2_FOUND AND SDL2_TTF_FOUND)
+  target_sources(displace PRIVATE cli/view.c cli/view_panel.c cli/overlay.c)
+  target_include_directories(displace PRIVATE ${SDL2_INCLUDE_DIRS} ${SDL2_TTF_INCLUDE_DIRS})
+  target_compile_definitions(displace PRIVATE DSP_FONT="${DSP_FONT}")
 else()
   target_sources(displace PRIVATE cli/view_none.c)
-  message(STATUS "SDL2 not found: displace view is left out")
+  message(STATUS "SDL2 or SDL2_ttf not found: displace view is left out")
 endif()
 
 # Install: the program, both libraries, the header, a pkg-config file (its

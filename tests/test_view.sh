@@ -59,7 +59,7 @@ pid=\$!
 n=0
 while ! xdotool search --name displace > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
 win=\$(xdotool search --name displace | head -1)
-for k in Up e b ctrl+s s q; do
+for k in h Up e b ctrl+s s q; do
     xdotool key --window "\$win" \$k
     sleep 0.3
 done
@@ -76,6 +76,48 @@ check 'cmp -s "$T/shot.png" "$T/from-scene.png"' "render --scene differs from th
 line=$(grep "^displace render" "$T/save.out" | sed "s|^displace|\"$BIN\"|")
 (cd "$T" && eval "$line")
 check 'cmp -s "$T/shot.png" "$T/frame.png"' "the printed command line differs from the window: $line"
+
+# The on-screen display: on at start (the window differs from render), off
+# with H (equal to render, bit for bit); Tab and Right change the selected
+# parameter and the panel shows it; a click selects a row, the wheel
+# changes it; G and F2 turn pages. Each shot is S of the window, paused.
+cat > "$T/osd.sh" <<OSD
+"$BIN" view --size 480x400 --pause --time 0.9 > "$T/osd.out" 2> "$T/osd.err" &
+pid=\$!
+n=0
+while ! xdotool search --name displace > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
+win=\$(xdotool search --name displace | head -1)
+shot() { xdotool key --window "\$win" s; sleep 0.4; mv displace-view-\$1.png osd-\$2.png; }
+sleep 0.5
+shot 0 on
+xdotool key --window "\$win" h; sleep 0.3; shot 1 off
+xdotool key --window "\$win" h; sleep 0.3
+for k in Tab Tab Right Right; do xdotool key --window "\$win" \$k; sleep 0.2; done
+shot 2 changed
+xdotool key --window "\$win" h; sleep 0.3; shot 3 changed-off
+xdotool key --window "\$win" h; sleep 0.3
+# line 15 of the panel (row 14, time): 16-pixel lines of DejaVu Sans Mono at 13 points from y = 8
+xdotool mousemove --window "\$win" 40 \$((8 + 16 * 15 + 6)); sleep 0.2
+xdotool click --window "\$win" 1; sleep 0.2; xdotool click --window "\$win" 4; sleep 0.3
+for k in g F2 F2; do xdotool key --window "\$win" \$k; sleep 0.3; done
+xdotool key --window "\$win" q
+n=0
+while kill -0 \$pid 2> /dev/null && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
+kill \$pid 2> /dev/null
+wait \$pid
+OSD
+(cd "$T" && timeout 120 sh "$T/osd.sh")
+out=$(cat "$T/osd.out")
+"$BIN" render --size 480x400 --time 0.9 -o "$T/osd-render.png"
+"$BIN" render --size 480x400 --time 0.9 --fresnel 0.04,1,2 -o "$T/osd-render2.png"
+check '[ -f "$T/osd-on.png" ] && ! cmp -s "$T/osd-on.png" "$T/osd-render.png"' "the display is not on at start: $out $(cat "$T/osd.err")"
+check 'cmp -s "$T/osd-off.png" "$T/osd-render.png"' "with H the window is not the render: $("$CMP" "$T/osd-off.png" "$T/osd-render.png")"
+check 'echo "$out" | grep -q "^select fresnel bias" && echo "$out" | grep -q "^fresnel bias 0.04"' "Tab, Right: $out"
+check 'cmp -s "$T/osd-changed-off.png" "$T/osd-render2.png"' "the changed fresnel bias is not the render's: $("$CMP" "$T/osd-changed-off.png" "$T/osd-render2.png")"
+check '"$CMP" "$T/osd-on.png" "$T/osd-changed.png" | grep -qv "PSNR inf"' "the panel does not show the change"
+check 'echo "$out" | grep -q "^select time" && echo "$out" | grep -q "^time 0.95"' "click and wheel on the panel: $out"
+check 'echo "$out" | grep -q "^page shaders" && echo "$out" | grep -q "^page keys" && echo "$out" | grep -q "^page parameters"' \
+      "G, F2: $out"
 
 # Once again if the viewer found no display: one CI run under load saw SDL
 # fail to reach the Xvfb that had served the two views above a moment before.
