@@ -235,16 +235,10 @@ int cmd_animate(int argc, char **argv)
     if (rc == -1) {
         printf("Usage: displace animate [options] --duration S|--pulse-audio WAV [--fps N] -o OUT\n\n"
                "Renders the effect in motion: frame k is exactly `displace render --time t`\n"
-               "with t = start + k / fps and the same options.\n\n"
-               "  -o frames/%%04d.png      a PNG sequence, numbered by absolute frame index\n"
-               "  -o OUT.mp4|.webm|.gif   a video (H.264, VP9, GIF) encoded by the ffmpeg program;\n"
-               "                          with --pulse-audio, mp4 and webm carry that audio, in sync\n"
-               "                          (and --duration defaults to its length)\n"
-               "  --frames A-B            only frames A to B (inclusive; B may be left out),\n"
-               "                          identical to the same frames of a whole run\n"
-               "  -v, --verbose           a line per frame when stderr is not a terminal\n"
-               "  -q, --quiet             no progress bar\n\n"
-               "Ctrl-C stops after the current frame: PNG frames stay, a video is finalised shorter.\n\n");
+               "with t = start + k / fps and the same options. Videos are H.264 (mp4), VP9 (webm)\n"
+               "or GIF, encoded by the ffmpeg program; with --pulse-audio, --duration defaults to\n"
+               "the audio's length. Ctrl-C stops after the current frame: PNG frames stay, a video\n"
+               "is finalised shorter.\n\n");
         cli_print_options(CLI_ANIMATE);
         return 0;
     }

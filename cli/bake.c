@@ -28,27 +28,8 @@ int cmd_bake(int argc, char **argv)
         printf("Usage: displace bake [options] -o OUT.obj|OUT.ply|OUT.stl|OUT.glb\n\n"
                "Writes the displaced surface as a mesh: the quad grid of SPEC 3 (streamed row by row,\n"
                "grids up to 16384x16384), or with --mesh a mesh subdivided and displaced (SPEC 9).\n"
-               "Indexed with normals and uv, except STL (triangles only). Written atomically.\n\n"
-               "  --height FILE --logo FILE --grid NXxNY --strength S --midlevel M\n"
-               "                         as for render (the logo sets the quad's aspect)\n"
-               "  --height-range LO,HI   map height values to 0..1 (float TIFF/EXR: default min..max)\n"
-               "  --mesh FILE --subdiv L displace a mesh with uv instead\n"
-               "Lean meshes (the grid as a height field: greedy insertion, then decimation):\n"
-               "  --max-error E          at most E vertical error at every grid vertex, 0 < E < 1, a\n"
-               "                         fraction of the 0..1 height scale before strength (hmm's unit)\n"
-               "  --max-triangles N      at most N triangles (N >= 2), the least error found for them\n"
-               "  --max-vertices N       at most N vertices (N >= 4)\n"
-               "  --tile I,J --tiles NI,NJ\n"
-               "                         bake tile I,J (from 0,0) of an NI x NJ split only; tiles share\n"
-               "                         their border vertices and join without cracks (with --max-error\n"
-               "                         the borders are simplified on their own; no budgets)\n"
-               "  With --mesh, --max-error and --max-triangles simplify through meshoptimizer.\n"
-               "  --base H               close the grid into a solid for printing: walls and a flat\n"
-               "                         bottom H below the lowest point (watertight)\n"
-               "  --max-memory MB        the most memory the run may take, all of it (default: no total;\n"
-               "                         no one input or buffer over 4096)\n"
-               "  -q, --quiet            no progress bar\n");
-        cli_print_common(CLI_BAKE);
+               "Indexed with normals and uv, except STL (triangles only). Written atomically.\n\n");
+        cli_print_options(CLI_BAKE);
         return 0;
     }
     if (rc) return rc;

@@ -86,10 +86,8 @@ int cmd_bench(int argc, char **argv)
                "(default: the built-in one, 256x256 grid) at 640x480, 1280x720 and 1920x1080,\n"
                "with 1 thread and all,\n"
                "for static and animated geometry, after a warm-up; prints median ms/frame,\n"
-               "frames/s and the median time of each stage.\n\n"
-               "  --size WxH, --threads N   measure only that size / thread count\n"
-               "  --frames K                frames per case (default 30)\n"
-               "  --json                    print a JSON array instead of the table\n\n");
+               "frames/s and the median time of each stage (--size and --threads: only that\n"
+               "size and thread count).\n\n");
         cli_print_options(CLI_BENCH);
         return 0;
     }

@@ -14,72 +14,6 @@
 #include "anim.h"
 #include "options.h"
 
-static const char scene_help[] =
-    "Inputs (default: the built-in scene):\n"
-    "  --height FILE          height map: PNG (any type, 8/16 bit), JPEG, .hdr, float TIFF or\n"
-    "                         OpenEXR; luma is height\n"
-    "  --logo FILE            RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape\n"
-    "  --env FILE             environment: equirect 2:1, cube strip 1:6 or cross 4:3\n"
-    "  --background R,G,B|env|FILE\n"
-    "                         linear colour, the environment, or an image (default 0.06,0.06,0.08)\n"
-    "Surface:\n"
-    "  --grid NXxNY           vertex grid, 2x2 .. 4096x4096 (default: height map size)\n"
-    "  --strength S           displacement in world units (default 0.05)\n"
-    "  --midlevel M           height of zero displacement (default 0)\n"
-    "  --material R,G,B       linear material colour (default 1,0.98,0.53)\n"
-    "  --fresnel B,S,P        fresnel bias, scale, power > 0 (default 0,1,2)\n"
-    "  --cutoff A             discard fragments with logo alpha <= A, in [0,1] (default 0)\n"
-    "  --rotate P,Y,R         model pitch, yaw, roll in degrees (default 0,0,0)\n"
-    "  --env-yaw DEG          turn the environment about +y (default 0)\n"
-    "Camera:\n"
-    "  --time T               seconds; the default eye follows (1.25 sin T, 1.25 cos T/2, 1.5)\n"
-    "  --eye X,Y,Z            fixed eye position (default: the path above)\n"
-    "  --target X,Y,Z         look-at point (default 0,0,0)\n"
-    "  --up X,Y,Z             up vector (default 0,1,0)\n"
-    "  --fov DEG              vertical field of view, [0.001, 180) (default 60)\n"
-    "  --near N  --far F      clip planes, 0 < N < F (default 0.1, 16)\n"
-    "Output:\n"
-    "  --size WxH             pixels, up to 16384 a side (default 1280x720)\n"
-    "  --samples N            anti-aliasing: 1, 4, 9 or 16 samples a pixel on a k x k grid,\n"
-    "                         averaged before rounding (SPEC 10; default 1)\n"
-    "  --threads N            worker threads (default: all online CPUs)\n"
-    "  --backend cpu|gl       the CPU renderer (default) or OpenGL 3.3 through EGL, headless\n"
-    "  --max-memory MB        the most memory the run may take, all of it (default: no total;\n"
-    "                         no one input or buffer over 4096)\n"
-    "Meshes (SPEC 9):\n"
-    "  --mesh FILE            draw an OBJ, PLY or glTF mesh with uv instead of the quad\n"
-    "  --subdiv L             subdivide it L times (x4 triangles each) before displacing (default 0)\n"
-    "  --height-range LO,HI   map height values LO..HI to 0..1 (float TIFF/EXR: default their min..max)\n";
-
-static const char anim_help[] =
-    "Animation (frame k is at time t = start + k / fps):\n"
-    "  --start T              time of frame 0, seconds (default 0)\n"
-    "  --duration S           length in seconds (animate: required)\n"
-    "  --fps N                frames per second, 1 .. 240 (default 30)\n"
-    "  --pulse BPM            the strength pulses on a beat: S (1 + e^(-5 phase))\n"
-    "  --pulse-audio FILE.wav the strength follows the bass of the WAV: S (1 + h),\n"
-    "                         h = 0.8 h + 0.2 bass each frame\n"
-    "  --fade                 fade in from white over the first second, out to black over the last\n"
-    "  --rotate P,Y,R:P,Y,R   rotation from START to END over the duration\n"
-    "  --env-yaw A:B          environment yaw from A to B over the duration\n";
-
-void cli_print_common(cli_mode mode)
-{
-    if (mode != CLI_BENCH)
-        fputs("  -o, --output FILE      where the result goes (render: .png, .jpg or .exr, or - for stdout)\n", stdout);
-    fputs("  --scene FILE.json      options from a file: {\"strength\": 0.1, \"eye\": [1, 0.5, 1.2], ...},\n"
-          "                         the flags' names without --; flags after it override it\n"
-          "  -h, --help             this help (also: displace help COMMAND)\n"
-          "  --flag=value is the same as --flag value.\n", stdout);
-}
-
-void cli_print_options(cli_mode mode)
-{
-    cli_print_common(mode);
-    fputs(scene_help, stdout);
-    if (mode == CLI_RENDER || mode == CLI_ANIMATE) fputs(anim_help, stdout);
-}
-
 /* The scene file whose keys are being parsed, for the messages (NULL: the
  * command line). */
 static const char *parse_origin;
@@ -180,41 +114,136 @@ static int parse_frame_range(const char *s, int *first, int *last)
     return 1;
 }
 
-typedef cli_flag flag_info;
+/* ---- the one table of flags --------------------------------------------
+ * Every flag a command takes, with its help: parsing looks flags up here,
+ * help and man pages (scripts/man.sh) print it, and the bash completion
+ * lists it (displace __flags CMD), so the three cannot drift apart. A flag
+ * whose help differs by command has a row per variant; a row without a name
+ * is a note under its section. Rows print in this order, a section's title
+ * before its first row that the command takes. */
 #define M_R (1u << CLI_RENDER)
 #define M_A (1u << CLI_ANIMATE)
 #define M_B (1u << CLI_BENCH)
 #define M_K (1u << CLI_BAKE)
 #define M_V (1u << CLI_VIEW)
 #define M_ALL (M_R | M_A | M_B | M_V)
-static const flag_info flags[] = {
-    {"--height", M_ALL | M_K, 1}, {"--logo", M_ALL | M_K, 1}, {"--env", M_ALL, 1}, {"--background", M_ALL, 1},
-    {"--size", M_ALL, 1}, {"--samples", M_ALL, 1}, {"--grid", M_ALL | M_K, 1}, {"--strength", M_ALL | M_K, 1},
-    {"--midlevel", M_ALL | M_K, 1}, {"--mesh", M_ALL | M_K, 1}, {"--subdiv", M_ALL | M_K, 1},
-    {"--height-range", M_ALL | M_K, 1}, {"--max-memory", M_ALL | M_K, 1}, {"--backend", M_ALL, 1}, {"--base", M_K, 1}, {"--max-error", M_K, 1}, {"--max-triangles", M_K, 1},
-    {"--max-vertices", M_K, 1}, {"--tile", M_K, 1}, {"--tiles", M_K, 1},
-    {"--material", M_ALL, 1}, {"--fresnel", M_ALL, 1}, {"--cutoff", M_ALL, 1}, {"--eye", M_ALL, 1},
-    {"--target", M_ALL, 1}, {"--up", M_ALL, 1}, {"--fov", M_ALL, 1}, {"--near", M_ALL, 1},
-    {"--far", M_ALL, 1}, {"--time", M_R | M_B | M_V, 1}, {"--rotate", M_ALL, 1}, {"--env-yaw", M_ALL, 1},
-    {"--threads", M_ALL, 1}, {"-o", M_R | M_A | M_K | M_V, 1}, {"--output", M_R | M_A | M_K | M_V, 1},
-    {"--scene", M_ALL | M_K, 1}, {"--pause", M_V, 0}, {"--screenshot-after", M_V, 1}, {"--depth", M_R, 1}, {"--quality", M_R, 1},
-    {"--frames", M_A | M_B, 1},
-    {"--json", M_B, 0}, {"--start", M_R | M_A, 1}, {"--duration", M_R | M_A, 1}, {"--fps", M_R | M_A | M_V, 1},
-    {"--pulse", M_R | M_A | M_V, 1}, {"--pulse-audio", M_R | M_A | M_V, 1}, {"--fade", M_R | M_A, 0},
-    {"-v", M_A, 0}, {"--verbose", M_A, 0}, {"-q", M_A | M_K, 0}, {"--quiet", M_A | M_K, 0},
+#define M_EVERY (M_ALL | M_K)
+
+static const char S_GEN[] = "", S_IN[] = "Inputs (default: the built-in scene):", S_SURF[] = "Surface:",
+                  S_CAM[] = "Camera:", S_OUT[] = "Output:", S_MESH[] = "Meshes (SPEC 9):",
+                  S_ANIM[] = "Animation (frame k is at time t = start + k / fps):",
+                  S_LEAN[] = "Lean meshes (the grid as a height field: greedy insertion, then decimation):",
+                  S_SOLID[] = "Solids:", S_VIEW[] = "The window:", S_BENCH[] = "Measuring:";
+
+static const cli_flag flags[] = {
+    {"-o", "--output", M_R, 1, "FILE", "OUT.png (8-bit, or 16 with --depth), .jpg/.jpeg or .exr (linear\nfloat); - is PNG on stdout", S_GEN},
+    {"-o", "--output", M_A, 1, "OUT", "frames/%04d.png: a PNG sequence numbered by absolute frame index;\nOUT.mp4, .webm, .gif: a video encoded by ffmpeg (with --pulse-audio,\nmp4 and webm carry that audio, in sync)", S_GEN},
+    {"-o", "--output", M_K, 1, "FILE", "OUT.obj, .ply, .stl or .glb", S_GEN},
+    {"-o", "--output", M_V, 1, "FILE", "where S saves (default displace-view-N.png)", S_GEN},
+    {"--scene", NULL, M_EVERY, 1, "FILE.json", "options from a file: {\"strength\": 0.1, \"eye\": [1, 0.5, 1.2], ...},\nthe flags' names without --; flags after it override it", S_GEN},
+    {"--depth", NULL, M_R, 1, "8|16", "PNG bits a channel (default 8)", S_GEN},
+    {"--quality", NULL, M_R, 1, "Q", "JPEG quality 1 .. 100 (default 90)", S_GEN},
+    {"--frames", NULL, M_A, 1, "A-B", "only frames A to B (inclusive; B may be left out), identical to\nthe same frames of a whole run", S_GEN},
+    {"-v", "--verbose", M_A, 0, NULL, "a line per frame when stderr is not a terminal", S_GEN},
+    {"-q", "--quiet", M_A | M_K, 0, NULL, "no progress bar", S_GEN},
+    {"--height", NULL, M_EVERY, 1, "FILE", "height map: PNG (any type, 8/16 bit), JPEG, .hdr, float TIFF or\nOpenEXR; luma is height", S_IN},
+    {"--logo", NULL, M_EVERY, 1, "FILE", "RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape (its\naspect is the quad's)", S_IN},
+    {"--env", NULL, M_ALL, 1, "FILE", "environment: equirect 2:1, cube strip 1:6 or cross 4:3", S_IN},
+    {"--background", NULL, M_ALL, 1, "R,G,B|env|FILE", "linear colour, the environment, or an image (default 0.06,0.06,0.08)", S_IN},
+    {"--height-range", NULL, M_EVERY, 1, "LO,HI", "map height values LO..HI to 0..1 (float TIFF/EXR: default their\nmin..max)", S_IN},
+    {"--grid", NULL, M_ALL, 1, "NXxNY", "vertex grid, 2x2 .. 4096x4096 (default: height map size)", S_SURF},
+    {"--grid", NULL, M_K, 1, "NXxNY", "vertex grid, 2x2 .. 16384x16384, streamed row by row (default:\nheight map size)", S_SURF},
+    {"--strength", NULL, M_EVERY, 1, "S", "displacement in world units (default 0.05)", S_SURF},
+    {"--midlevel", NULL, M_EVERY, 1, "M", "height of zero displacement (default 0)", S_SURF},
+    {"--material", NULL, M_ALL, 1, "R,G,B", "linear material colour (default 1,0.98,0.53)", S_SURF},
+    {"--fresnel", NULL, M_ALL, 1, "B,S,P", "fresnel bias, scale, power > 0 (default 0,1,2)", S_SURF},
+    {"--cutoff", NULL, M_ALL, 1, "A", "discard fragments with logo alpha <= A, in [0,1] (default 0)", S_SURF},
+    {"--rotate", NULL, M_R | M_A, 1, "P,Y,R[:P,Y,R]", "model pitch, yaw, roll in degrees (default 0,0,0); START:END\nturns over the duration", S_SURF},
+    {"--rotate", NULL, M_B | M_V, 1, "P,Y,R", "model pitch, yaw, roll in degrees (default 0,0,0)", S_SURF},
+    {"--env-yaw", NULL, M_R | M_A, 1, "DEG[:DEG]", "turn the environment about +y (default 0); A:B over the duration", S_SURF},
+    {"--env-yaw", NULL, M_B | M_V, 1, "DEG", "turn the environment about +y (default 0)", S_SURF},
+    {"--mesh", NULL, M_EVERY, 1, "FILE", "an OBJ, PLY or glTF mesh with uv instead of the quad", S_MESH},
+    {"--subdiv", NULL, M_EVERY, 1, "L", "subdivide it L times (x4 triangles each) before displacing\n(default 0)", S_MESH},
+    {NULL, NULL, M_K, 0, NULL, "With --mesh, --max-error and --max-triangles simplify through meshoptimizer.", S_MESH},
+    {"--time", NULL, M_R | M_B | M_V, 1, "T", "seconds; the default eye follows (1.25 sin T, 1.25 cos T/2, 1.5)", S_CAM},
+    {"--eye", NULL, M_ALL, 1, "X,Y,Z", "fixed eye position (default: the path of the time)", S_CAM},
+    {"--target", NULL, M_ALL, 1, "X,Y,Z", "look-at point (default 0,0,0)", S_CAM},
+    {"--up", NULL, M_ALL, 1, "X,Y,Z", "up vector (default 0,1,0)", S_CAM},
+    {"--fov", NULL, M_ALL, 1, "DEG", "vertical field of view, [0.001, 180) (default 60)", S_CAM},
+    {"--near", NULL, M_ALL, 1, "N", "near clip plane, > 0 (default 0.1)", S_CAM},
+    {"--far", NULL, M_ALL, 1, "F", "far clip plane, above --near (default 16)", S_CAM},
+    {"--size", NULL, M_ALL, 1, "WxH", "pixels, up to 16384 a side (default 1280x720)", S_OUT},
+    {"--samples", NULL, M_ALL, 1, "N", "anti-aliasing: 1, 4, 9 or 16 samples a pixel on a k x k grid,\naveraged before rounding (SPEC 10; default 1)", S_OUT},
+    {"--threads", NULL, M_ALL, 1, "N", "worker threads (default: all online CPUs)", S_OUT},
+    {"--backend", NULL, M_ALL, 1, "cpu|gl", "the CPU renderer (default) or OpenGL 3.3 through EGL, headless", S_OUT},
+    {"--max-memory", NULL, M_EVERY, 1, "MB", "the most memory the run may take, all of it (default: no total;\nno one input or buffer over 4096)", S_OUT},
+    {"--start", NULL, M_R | M_A, 1, "T", "time of frame 0, seconds (default 0)", S_ANIM},
+    {"--duration", NULL, M_R | M_A, 1, "S", "length in seconds (animate: required, or the audio's length)", S_ANIM},
+    {"--fps", NULL, M_R | M_A | M_V, 1, "N", "frames per second, 1 .. 240 (default 30)", S_ANIM},
+    {"--pulse", NULL, M_R | M_A | M_V, 1, "BPM", "the strength pulses on a beat: S (1 + e^(-5 phase))", S_ANIM},
+    {"--pulse-audio", NULL, M_R | M_A | M_V, 1, "FILE.wav", "the strength follows the bass of the WAV: S (1 + h),\nh = 0.8 h + 0.2 bass each frame", S_ANIM},
+    {"--fade", NULL, M_R | M_A, 0, NULL, "fade in from white over the first second, out to black over the\nlast", S_ANIM},
+    {"--max-error", NULL, M_K, 1, "E", "at most E vertical error at every grid vertex, 0 < E < 1, a\nfraction of the 0..1 height scale before strength (hmm's unit)", S_LEAN},
+    {"--max-triangles", NULL, M_K, 1, "N", "at most N triangles (N >= 2), the least error found for them", S_LEAN},
+    {"--max-vertices", NULL, M_K, 1, "N", "at most N vertices (N >= 4)", S_LEAN},
+    {"--tile", NULL, M_K, 1, "I,J", "bake tile I,J (from 0,0) of the --tiles split only: tiles share\ntheir border vertices and join without cracks (with --max-error\nthe borders are simplified on their own; no budgets)", S_LEAN},
+    {"--tiles", NULL, M_K, 1, "NI,NJ", "the split of --tile: NI x NJ tiles", S_LEAN},
+    {"--base", NULL, M_K, 1, "H", "close the grid into a solid for printing: walls and a flat\nbottom H below the lowest point (watertight)", S_SOLID},
+    {"--pause", NULL, M_V, 0, NULL, "start paused (at --time)", S_VIEW},
+    {"--screenshot-after", NULL, M_V, 1, "N", "show N frames, write the window's pixels (no display) to -o,\nexit", S_VIEW},
+    {"--frames", NULL, M_B, 1, "K", "frames per case (default 30)", S_BENCH},
+    {"--json", NULL, M_B, 0, NULL, "print a JSON array instead of the table", S_BENCH},
 };
 
-const cli_flag *cli_find_flag(const char *name)
+const cli_flag *cli_find_flag(const char *name, cli_mode mode)
 {
-    for (size_t k = 0; k < sizeof flags / sizeof *flags; k++)
-        if (!strcmp(flags[k].name, name)) return &flags[k];
-    return NULL;
+    const cli_flag *other = NULL;
+    for (size_t k = 0; k < sizeof flags / sizeof *flags; k++) {
+        const cli_flag *f = &flags[k];
+        if (!f->name || (strcmp(f->name, name) && (!f->alias || strcmp(f->alias, name)))) continue;
+        if (f->modes & (1u << mode)) return f;
+        other = other ? other : f;
+    }
+    return other;
+}
+
+void cli_print_options(cli_mode mode)
+{
+    const char *section = NULL;
+    for (size_t k = 0; k < sizeof flags / sizeof *flags; k++) {
+        const cli_flag *f = &flags[k];
+        if (!(f->modes & (1u << mode))) continue;
+        if (f->section != section) {
+            section = f->section;
+            if (*section) printf("%s\n", section);
+        }
+        if (!f->name) {
+            printf("  %s\n", f->help);
+            continue;
+        }
+        char head[64];
+        snprintf(head, sizeof head, "%s%s%s%s%s", f->name, f->alias ? ", " : "", f->alias ? f->alias : "",
+                 f->metavar ? " " : "", f->metavar ? f->metavar : "");
+        printf("  %-22s", head);
+        if (strlen(head) > 21) printf("\n  %-22s", "");
+        for (const char *p = f->help; *p; p++) {   /* continuation lines under the first */
+            putchar(*p);
+            if (*p == '\n') printf("  %-22s", "");
+        }
+        putchar('\n');
+    }
+    printf("  %-22s%s\n  %s\n", "-h, --help", "this help (also: displace help COMMAND)",
+           "--flag=value is the same as --flag value.");
 }
 
 void cli_print_flags(cli_mode mode)
 {
-    for (size_t k = 0; k < sizeof flags / sizeof *flags; k++)
-        if (flags[k].modes & (1u << mode)) puts(flags[k].name);
+    for (size_t k = 0; k < sizeof flags / sizeof *flags; k++) {
+        const cli_flag *f = &flags[k];
+        if (!f->name || !(f->modes & (1u << mode)) || cli_find_flag(f->name, mode) != f) continue;   /* once */
+        puts(f->name);
+        if (f->alias) puts(f->alias);
+    }
     puts("-h");
     puts("--help");
 }
@@ -294,9 +323,7 @@ static int parse_args(int argc, char **argv, int first, cli_mode mode, const cha
             fprintf(stderr, "displace %s: unexpected argument \"%s\" (see displace %s --help)\n", cmd, flag, cmd);
             return EXIT_USAGE;
         }
-        const flag_info *fi = NULL;
-        for (size_t k = 0; k < sizeof flags / sizeof *flags; k++)
-            if (!strcmp(flags[k].name, flag)) fi = &flags[k];
+        const cli_flag *fi = cli_find_flag(flag, mode);
         if (!fi || !(fi->modes & (1u << mode))) {
             if (fi && !strcmp(flag, "--time"))
                 fprintf(stderr, "displace %s: --time: use --start for the time of frame 0\n", cmd);

@@ -52,11 +52,18 @@ typedef struct cli_options {
     int size_given, threads_given, time_given;
 } cli_options;
 
-/* A row of the flag table: the name, the commands (1 << cli_mode) taking it,
- * whether it takes a value. */
-typedef struct cli_flag { const char *name; unsigned modes; int takes_value; } cli_flag;
-/* The row of a flag ("--strength"), or NULL. */
-const cli_flag *cli_find_flag(const char *name);
+/* A row of the one table of flags (options.c): the name and its other
+ * spelling, the commands (1 << cli_mode) taking it, whether it takes a
+ * value, and its help: the value's name, the text, the section. */
+typedef struct cli_flag {
+    const char *name, *alias;
+    unsigned modes;
+    int takes_value;
+    const char *metavar, *help, *section;
+} cli_flag;
+/* The row of a flag ("--strength") for mode, else another command's, else
+ * NULL. */
+const cli_flag *cli_find_flag(const char *name, cli_mode mode);
 
 /* --scene FILE.json (scene_file.c): its keys, the flags' names without
  * "--", as argv tokens ("--strength", "0.1", ...) for `mode`; paths in it
@@ -69,9 +76,7 @@ int cli_scene_tokens(const char *path, cli_mode mode, const char *cmd, char ***t
  * frame. 0 on success, else one error line. */
 int cli_scene_save(const char *path, const cli_options *o, const dsp_scene *base, double t, FILE *cmdline);
 
-/* Help text of the options a mode takes. */
-/* -o/--output, -h/--help and --flag=value, for every command's help. */
-void cli_print_common(cli_mode mode);
+/* The help of every flag a mode takes, by section, from the table. */
 /* Every flag a command takes, a line each, from the table cli_parse reads:
  * what `displace __flags CMD` prints for the shell completion. */
 void cli_print_flags(cli_mode mode);

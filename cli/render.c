@@ -25,9 +25,7 @@ int cmd_render(int argc, char **argv)
                "Renders one frame of the displacement effect (SPEC.md) to an image, its format by\n"
                "the name: PNG (8-bit RGB; - is PNG on stdout), JPEG, or OpenEXR (linear float\n"
                "RGB, the values before clamping and rounding: highlights over 1 are kept).\n"
-               "The file is written atomically: it appears complete or not at all.\n\n"
-               "  --depth 8|16           PNG bits a channel (default 8)\n"
-               "  --quality Q            JPEG quality 1 .. 100 (default 90)\n");
+               "The file is written atomically: it appears complete or not at all.\n\n");
         cli_print_options(CLI_RENDER);
         return 0;
     }

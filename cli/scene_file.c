@@ -115,7 +115,7 @@ int cli_scene_tokens(const char *path, cli_mode mode, const char *cmd, char ***t
         const char *key = item->string, *why = NULL;
         char flag[96];
         snprintf(flag, sizeof flag, "--%s", key);
-        const cli_flag *f = strlen(key) < 64 ? cli_find_flag(flag) : NULL;
+        const cli_flag *f = strlen(key) < 64 ? cli_find_flag(flag, mode) : NULL;
         if (!f || !strcmp(key, "scene") || !strcmp(key, "output")) {
             fprintf(stderr, "displace %s: %s: unknown key \"%s\"%s\n", cmd, path, key,
                     f ? " (not a scene option)" : " (keys are the flags' names without --)");

@@ -62,13 +62,7 @@ int cmd_view(int argc, char **argv)
                "backend and size, and a panel of every live parameter with its value and key:\n"
                "select one with Tab or a click, change it with Left/Right, the wheel or a drag.\n"
                "F2 lists the keys, G shows the effect's per-vertex and per-pixel formulas with\n"
-               "the current values, Ctrl+S saves the state as a scene file (--scene).\n\n%s\n"
-               "  --backend cpu|gl        the renderer (default cpu)\n"
-               "  --pulse BPM, --pulse-audio FILE.wav, --fps N   as for animate\n"
-               "  --pause                 start paused (at --time)\n"
-               "  --screenshot-after N -o FILE.png\n"
-               "                          show N frames, write the window's pixels (no display), exit\n"
-               "  -o FILE.png             where S saves (default displace-view-N.png)\n\n", keys_help);
+               "the current values, Ctrl+S saves the state as a scene file (--scene).\n\n%s\n", keys_help);
         cli_print_options(CLI_VIEW);
         return 0;
     }
