@@ -16,7 +16,7 @@
 #include <stdint.h>
 
 #include "core/mathx.h"
-#include "shade/texture.h"
+#include "sample/sample.h"
 
 /* ---- fixed point --------------------------------------------------------
  * Window positions are snapped to 1/256 pixel (8 sub-pixel bits). The guard
@@ -251,13 +251,6 @@ static inline void dsp__pixel_box(const int32_t x[3], const int32_t y[3], int bo
     box[1] = (miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS;
     box[2] = (maxx - half) >> DSP__SUBPIXEL_BITS;
     box[3] = (maxy - half) >> DSP__SUBPIXEL_BITS;
-}
-
-/* floor for |x| < 2^31, vectorizable without SSE4.1. */
-static inline int32_t dsp__ifloor(float x)
-{
-    int32_t i = (int32_t)x;
-    return i - ((float)i > x);
 }
 
 /* The snapped window coordinate (round half up) of w (SPEC 4). */

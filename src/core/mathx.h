@@ -8,6 +8,7 @@
 #define DSP_MATHX_H
 
 #include <math.h>
+#include <stdint.h>
 
 #include "displace.h"
 
@@ -16,6 +17,13 @@
 typedef dsp_vec3 vec3;
 typedef struct mat3 { float m[3][3]; } mat3;  /* m[col][row] */
 typedef struct mat4 { float m[4][4]; } mat4;  /* m[col][row] */
+
+/* floor for |x| < 2^31, vectorizable without SSE4.1. */
+static inline int32_t dsp__ifloor(float x)
+{
+    int32_t i = (int32_t)x;
+    return i - ((float)i > x);
+}
 
 static inline vec3 v3(float x, float y, float z) { vec3 r = {x, y, z}; return r; }
 static inline vec3 v3_add(vec3 a, vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }

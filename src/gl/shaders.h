@@ -10,7 +10,7 @@
 #define DSP__GLSL_COMMON                                                                     \
     "#version 330 core\n"                                                                    \
     "const float PI = 3.14159265358979;\n"                                                   \
-    /* atan2 of SPEC 7, the polynomial of texture.h */                                       \
+    /* atan2 of SPEC 7, the polynomial of sample.h */                                       \
     "float atan2p(float y, float x) {\n"                                                     \
     "  float ax = abs(x), ay = abs(y), hi = max(ax, ay), lo = min(ax, ay);\n"                \
     "  float a = hi > 0.0 ? lo / hi : 0.0, s = a * a;\n"                                     \

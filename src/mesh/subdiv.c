@@ -8,7 +8,7 @@
 
 #include "core/limits.h"
 #include "mesh/mesh.h"
-#include "shade/texture.h"
+#include "sample/sample.h"
 
 /* ---- hashing ----------------------------------------------------------------- */
 

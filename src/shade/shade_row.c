@@ -1,8 +1,9 @@
 /* shade_row.c - the pixel stage of SPEC 6 for one row of a tile, written as
  * branch-free loops over structure-of-arrays so the compiler vectorizes them
- * across pixels; built portable and for AVX2 + FMA (pipeline.h, kernels). Texel
- * fetches stay per pixel: an RGBA texel is one 16-byte load, cheaper than
- * four gathers.
+ * across pixels; built portable and for AVX2 + FMA (pipeline.h, kernels). The
+ * texture lookups are sample/sample.h's n-point functions, inlined here.
+ * Texel fetches stay per pixel: an RGBA texel is one 16-byte load, cheaper
+ * than four gathers.
  *
  * Per pixel: E = env(R) material, C1 = F material + (1 - F) E,
  * shade = C1 + L.rgb (C1 / 2 - C1), out = L.a shade + (1 - L.a) bg, where bg
@@ -18,106 +19,6 @@
 
 enum { N = DSP__TILE };
 
-/* Branch-free dsp__atan2 (same polynomial, same results). */
-static inline float atan2_bf(float y, float x)
-{
-    float ax = fabsf(x), ay = fabsf(y);
-    float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-    float a = hi > 0.0f ? lo / (hi > 0.0f ? hi : 1.0f) : 0.0f, s = a * a;
-    float r = a * (1.0f + s * (-0.3333314528f + s * (0.1999355085f + s * (-0.1420889944f +
-              s * (0.1065626393f + s * (-0.0752896400f + s * (0.0429096138f +
-              s * (-0.0161657367f + s * 0.0028662257f))))))));
-    r = ay > ax ? 0.5f * DSP_PI - r : r;
-    r = x < 0.0f ? DSP_PI - r : r;
-    return y < 0.0f ? -r : r;
-}
-
-/* Texel pairs for n coordinates, clamped to the edge: the float offsets of
- * texels i and i + 1 (index times `scale`) and the weight of the second.
- * Plain min / max steps, so that the loop vectorizes. */
-static void pairs_clamp(const float *x, int n, int size, int scale, int *i0, int *i1, float *w)
-{
-    const float fs = (float)size;
-    for (int k = 0; k < n; k++) {
-        float v = x[k];
-        v = v > -1.0f ? v : -1.0f;                   /* NaN -> -1 */
-        v = v < fs ? v : fs;
-        int a = dsp__ifloor(v);                      /* -1 .. size */
-        w[k] = v - (float)a;
-        int b = a + 1;
-        a = a > 0 ? a : 0;
-        a = a < size - 1 ? a : size - 1;
-        b = b < size - 1 ? b : size - 1;
-        i0[k] = a * scale;
-        i1[k] = b * scale;
-    }
-}
-
-/* The same, repeating. */
-static void pairs_repeat(const float *x, int n, int size, int scale, int *i0, int *i1, float *w)
-{
-    const float fs = (float)size, inv = 1.0f / fs;
-    for (int k = 0; k < n; k++) {
-        float v = x[k];
-        v = v > -1e7f ? v : -1e7f;                   /* NaN -> -1e7 */
-        v = v < 1e7f ? v : 1e7f;
-        v -= fs * (float)dsp__ifloor(v * inv);       /* [0, size] */
-        int a = dsp__ifloor(v);
-        w[k] = v - (float)a;
-        a = a >= size ? a - size : a;
-        a = a > 0 ? a : 0;
-        int b = a + 1;
-        b = b >= size ? b - size : b;
-        i0[k] = a * scale;
-        i1[k] = b * scale;
-    }
-}
-
-/* Bilinear RGBA of n points of the w x h rectangle at (ox, oy). */
-static void taps(const dsp_image *img, int ox, int oy, int w, int h, const float *x, const float *y,
-                 int n, int repeat_x, dsp__v4 *out)
-{
-    int xa[N], xb[N], ya[N], yb[N];
-    float fx[N], fy[N];
-    if (repeat_x) pairs_repeat(x, n, w, 4, xa, xb, fx);
-    else pairs_clamp(x, n, w, 4, xa, xb, fx);
-    pairs_clamp(y, n, h, img->width * 4, ya, yb, fy);
-    const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4;
-    for (int k = 0; k < n; k++) {
-        const float *r0 = base + ya[k], *r1 = base + yb[k];
-        dsp__v4 a = dsp__load4(r0 + xa[k]), b = dsp__load4(r0 + xb[k]);
-        dsp__v4 c = dsp__load4(r1 + xa[k]), d = dsp__load4(r1 + xb[k]);
-        dsp__v4 top = a + (b - a) * fx[k], bot = c + (d - c) * fx[k];
-        out[k] = top + (bot - top) * fy[k];
-    }
-}
-
-/* env(d) for n directions (SoA). */
-static void env_n(const dsp__env *env, const float *dx, const float *dy, const float *dz, int n, dsp__v4 *out)
-{
-    const mat3 *m = &env->turn;
-    if (env->layout != DSP__ENV_EQUIRECT) {
-        for (int k = 0; k < n; k++) {
-            vec3 d = mat3_mul(m, v3(dx[k], dy[k], dz[k]));
-            out[k] = dsp__env_cube(env, d);
-        }
-        return;
-    }
-    float s[N], t[N];
-    const float W = (float)env->img->width, H = (float)env->img->height;
-    for (int k = 0; k < n; k++) {
-        float x = m->m[0][0] * dx[k] + m->m[1][0] * dy[k] + m->m[2][0] * dz[k];
-        float y = m->m[0][1] * dx[k] + m->m[1][1] * dy[k] + m->m[2][1] * dz[k];
-        float z = m->m[0][2] * dx[k] + m->m[1][2] * dy[k] + m->m[2][2] * dz[k];
-        float h = sqrtf(x * x + z * z);
-        float u = 0.5f + atan2_bf(x, -z) * (0.5f / DSP_PI);
-        float v = ((h == 0.0f) & (y == 0.0f)) ? 0.5f : atan2_bf(h, y) * (1.0f / DSP_PI);
-        s[k] = u * W - 0.5f;
-        t[k] = v * H - 0.5f;
-    }
-    taps(env->img, 0, 0, env->img->width, env->img->height, s, t, n, 1, out);
-}
-
 static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *bg)
 {
     if (f->background == DSP_BACKGROUND_ENV) {
@@ -129,7 +30,7 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
             dy[k] = f->cam_right.y * x + f->cam_up.y * y + f->cam_fwd.y;
             dz[k] = f->cam_right.z * x + f->cam_up.z * y + f->cam_fwd.z;
         }
-        env_n(&f->env, dx, dy, dz, n, bg);
+        dsp__env_n(&f->env, dx, dy, dz, n, bg);
     } else if (f->background == DSP_BACKGROUND_IMAGE) {
         const dsp_image *img = f->background_image;
         float x[N] = {0}, y[N] = {0};   /* as above */
@@ -138,7 +39,7 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
             x[k] = ((float)(px0 + k) + 0.5f) / (float)f->width * (float)img->width - 0.5f;
             y[k] = yy;
         }
-        taps(img, 0, 0, img->width, img->height, x, y, n, 0, bg);
+        dsp__taps(img, 0, 0, img->width, img->height, x, y, n, DSP__CLAMP, DSP__CLAMP, bg);
     }
 }
 
@@ -235,8 +136,8 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             ly[k] = s ? v : 0.0f;
         }
         int m = k1 - k0 + 1;
-        env_n(&f->env, dx + k0, dy + k0, dz + k0, m, e + k0);
-        taps(logo, 0, 0, logo->width, logo->height, lx + k0, ly + k0, m, 0, l + k0);
+        dsp__env_n(&f->env, dx + k0, dy + k0, dz + k0, m, e + k0);
+        dsp__taps(logo, 0, 0, logo->width, logo->height, lx + k0, ly + k0, m, DSP__CLAMP, DSP__CLAMP, l + k0);
         /* C1 = F M + (1 - F) E M = M (F + (1 - F) E); shade = C1 (1 - L / 2);
          * out = bg + A (shade - bg), into e. A colour background is read
          * from one entry (step 0). */

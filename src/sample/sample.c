@@ -1,7 +1,6 @@
-/* texture.c - the out-of-line parts of texture.h: environment layouts, the
- * cube-map face selection (SPEC 7), scalar wrappers. Does not know about the
- * pipeline: every function takes an image and a coordinate. */
-#include "shade/texture.h"
+/* sample.c - the out-of-line parts of sample.h: environment layouts, the
+ * cube-map face selection (SPEC 7), the float wrappers for the tests. */
+#include "sample/sample.h"
 
 void dsp__sample_rgba(const dsp_image *img, float x, float y, dsp__wrap wx, dsp__wrap wy, float out[4])
 {
@@ -67,6 +66,8 @@ dsp__v4 dsp__env_cube(const dsp__env *env, vec3 d)
     if (!(ma > 0.0f)) { face = 4; ma = 1.0f; sc = 0.0f; tc = 0.0f; }
     float s = (sc / ma + 1.0f) * 0.5f, t = (tc / ma + 1.0f) * 0.5f;
     int n = env->face;
-    return dsp__bilinear_rect(env->img, env->origin[face][0], env->origin[face][1], n, n,
-                              s * (float)n - 0.5f, t * (float)n - 0.5f, DSP__CLAMP, DSP__CLAMP);
+    float x = s * (float)n - 0.5f, y = t * (float)n - 0.5f;
+    dsp__v4 out;
+    dsp__taps(env->img, env->origin[face][0], env->origin[face][1], n, n, &x, &y, 1, DSP__CLAMP, DSP__CLAMP, &out);
+    return out;
 }
