@@ -38,7 +38,9 @@ void cli_anim_scene(const cli_anim *a, const dsp_scene *base, float t, dsp_scene
         out->rotate_deg.z = lerp(base->rotate_deg.z, a->rotate_end.z, u);
     }
     if (a->yaw_range) out->env_yaw = lerp(base->env_yaw, a->yaw_end, u);
-    float s = base->has_strength ? base->strength : 0.05f, pulse = -1.0f;
+    dsp_scene defaults;
+    dsp_scene_resolve(base, &defaults);
+    float s = defaults.strength, pulse = -1.0f;
     if (a->pulse_bpm > 0) {
         /* A kick on every beat of absolute time, decaying over the beat. */
         double beats = (double)t * a->pulse_bpm / 60.0;

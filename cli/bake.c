@@ -51,7 +51,9 @@ int cmd_bake(int argc, char **argv)
     dsp_bake_stats st = {0};
     dsp_result r;
     const dsp_image *hm = o.scene.height_map ? o.scene.height_map : dsp_builtin_height();
-    float strength = o.scene.has_strength ? o.scene.strength : 0.05f;
+    dsp_scene defaults;
+    dsp_scene_resolve(&o.scene, &defaults);
+    float strength = defaults.strength;
     if (!o.quiet && isatty(2)) o.bake.progress = bar;
     if (o.scene.mesh) {
         dsp_mesh d;

@@ -44,7 +44,9 @@ static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
     uint8_t *rgba = malloc((size_t)res->w * res->h * 4);
     double *t = malloc((size_t)res->frames * 5 * sizeof *t);
     if (!rgba || !t) { free(rgba); free(t); return EXIT_FAIL; }
-    float strength = base->has_strength ? base->strength : 0.05f;
+    dsp_scene defaults;
+    dsp_scene_resolve(base, &defaults);
+    float strength = defaults.strength;
     const int warmup = 3;
     for (int k = -warmup; k < res->frames; k++) {
         s.time = base->time + (float)(k + warmup) / 60.0f;

@@ -234,8 +234,9 @@ int cli_scene_save(const char *path, const cli_options *o, const dsp_scene *b, d
     if (b->has_strength) put_num(&s, "strength", b->strength);
     if (b->midlevel != 0) put_num(&s, "midlevel", b->midlevel);
     if (b->has_material) put_nums(&s, "material", &b->material.x, 3);
-    const float fresnel[3] = {b->fresnel_bias, b->has_fresnel_scale ? b->fresnel_scale : 1.0f,
-                              b->fresnel_power > 0 ? b->fresnel_power : 2.0f};
+    dsp_scene d;
+    dsp_scene_resolve(b, &d);
+    const float fresnel[3] = {d.fresnel_bias, d.fresnel_scale, d.fresnel_power};
     put_nums(&s, "fresnel", fresnel, 3);
     if (b->alpha_cutoff != 0) put_num(&s, "cutoff", b->alpha_cutoff);
     if (b->has_eye) put_nums(&s, "eye", &b->eye.x, 3);

@@ -147,8 +147,9 @@ int cmd_view(int argc, char **argv)
                 else if (k == SDLK_r) { view_reset(&v, &o); snprintf(line, sizeof line, "reset"); }
                 else if (k == SDLK_UP || k == SDLK_DOWN) {
                     v.live.strength *= k == SDLK_UP ? 1.25f : 0.8f;
-                    snprintf(line, sizeof line, "strength x%.3f",
-                             v.live.strength / (o.scene.has_strength ? o.scene.strength : 0.05f));
+                    dsp_scene given;
+                    dsp_scene_resolve(&o.scene, &given);
+                    snprintf(line, sizeof line, "strength x%.3f", v.live.strength / given.strength);
                 } else if (k == SDLK_LEFTBRACKET || k == SDLK_RIGHTBRACKET) {
                     v.live.fresnel_power = fmaxf(0.25f, v.live.fresnel_power + (k == SDLK_RIGHTBRACKET ? 0.25f : -0.25f));
                     snprintf(line, sizeof line, "fresnel power %.2f", v.live.fresnel_power);
@@ -196,10 +197,10 @@ int cmd_view(int argc, char **argv)
                 if (ev.motion.xrel) view_change(&v, &o, drag_row, (float)ev.motion.xrel / 4.0f, line, sizeof line);
             } else if (ev.type == SDL_MOUSEMOTION && (ev.motion.state & SDL_BUTTON_LMASK)) {
                 if (!v.orbit) {   /* start from where the camera is now */
-                    dsp_scene s;
+                    dsp_scene s, now;
                     view_scene(&v, &o, &s);
-                    dsp_vec3 e = s.has_eye ? s.eye
-                                           : (dsp_vec3){1.25f * sinf((float)v.t), 1.25f * cosf((float)v.t * 0.5f), 1.5f};
+                    dsp_scene_resolve(&s, &now);
+                    dsp_vec3 e = now.eye;
                     dsp_vec3 d = {e.x - s.target.x, e.y - s.target.y, e.z - s.target.z};
                     v.orbit_dist = sqrtf(d.x * d.x + d.y * d.y + d.z * d.z);
                     v.orbit_yaw = atan2f(d.x, d.z);

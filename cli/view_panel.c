@@ -17,14 +17,20 @@ void view_reset(view_state *v, const cli_options *o)
     v->paused = o->pause;
     v->bg = o->scene.background == DSP_BACKGROUND_ENV ? 1 : o->scene.background == DSP_BACKGROUND_IMAGE ? 2 : 0;
     v->pulse_bpm = o->anim.pulse_bpm;
+    /* every live parameter explicit, at the library's default when not
+     * given (the eye, though, keeps following the time) */
+    dsp_scene d;
+    dsp_scene_resolve(&o->scene, &d);
     dsp_scene *s = &v->live;
     *s = o->scene;
-    /* every live parameter explicit, at its SPEC default when not given */
-    if (!s->has_strength) { s->has_strength = true; s->strength = 0.05f; }
-    if (!s->has_fresnel_scale) { s->has_fresnel_scale = true; s->fresnel_scale = 1.0f; }
-    if (s->fresnel_power == 0) s->fresnel_power = 2.0f;
-    if (!s->has_material) { s->has_material = true; s->material = (dsp_vec3){1.00f, 0.98f, 0.53f}; }
-    if (s->fov_deg == 0) s->fov_deg = 60.0f;
+    s->has_strength = true;
+    s->strength = d.strength;
+    s->has_fresnel_scale = true;
+    s->fresnel_scale = d.fresnel_scale;
+    s->fresnel_power = d.fresnel_power;
+    s->has_material = true;
+    s->material = d.material;
+    s->fov_deg = d.fov_deg;
 }
 
 void view_base(const view_state *v, const cli_options *o, dsp_scene *b, cli_anim *a)

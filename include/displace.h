@@ -223,6 +223,15 @@ typedef struct dsp_scene {
 /* Fills `out` with the output size the scene renders at. */
 void dsp_scene_size(const dsp_scene *scene, int *width, int *height);
 
+/* The scene as the library reads it: `in` with every default made
+ * explicit (SPEC values): size, grid (the height map's, or the built-in's),
+ * strength, material, fresnel scale and power, eye (has_eye, the path
+ * eye(time) of SPEC 4), up, fov, near and far, the background colour, one
+ * sample. Images stay as given (NULL: the built-in). A program reads its
+ * defaults here instead of repeating them; note that the resolved eye no
+ * longer follows `time`. */
+void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out);
+
 /* Validates every field; on failure writes one line naming the field. */
 dsp_result dsp_scene_check(const dsp_scene *scene, char *err, size_t err_size);
 

@@ -16,25 +16,15 @@ void dsp_scene_size(const dsp_scene *s, int *w, int *h)
     *h = s->height ? s->height : 720;
 }
 
-void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r)
+/* Every number of the scene, no image touched: what dsp_scene_resolve()
+ * gives, and the resolvers below start from. */
+static void resolve_numbers(const dsp_scene *s, dsp__resolved *r)
 {
-    r->height = s->height_map ? s->height_map : dsp_builtin_height();
     /* The built-in logo and a mesh's plain one are square. */
     r->aspect = s->logo ? (float)s->logo->height / (float)s->logo->width : 1.0f;
-    r->grid_x = s->grid_x ? s->grid_x : (r->height ? r->height->width : 0);
-    r->grid_y = s->grid_y ? s->grid_y : (r->height ? r->height->height : 0);
+    r->grid_x = s->grid_x ? s->grid_x : (s->height_map ? s->height_map->width : DSP__BUILTIN_SIDE);
+    r->grid_y = s->grid_y ? s->grid_y : (s->height_map ? s->height_map->height : DSP__BUILTIN_SIDE);
     r->strength = s->has_strength ? s->strength : 0.05f;
-}
-
-void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
-{
-    dsp__scene_resolve_surface(s, r);
-    /* The built-in logo's disc would cut holes into a mesh: a mesh without a
-     * logo gets a plain one (no decal, opaque). */
-    static float plain_texel[4] = {0, 0, 0, 1};
-    static const dsp_image plain = {.width = 1, .height = 1, .rgba = plain_texel};
-    r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
-    r->env = s->env ? s->env : dsp_builtin_env();
     dsp_scene_size(s, &r->width, &r->height_px);
     r->k = s->samples == 16 ? 4 : s->samples == 9 ? 3 : s->samples == 4 ? 2 : 1;
     r->material = s->has_material ? s->material : v3(1.00f, 0.98f, 0.53f);
@@ -48,6 +38,49 @@ void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
     r->background = s->background ? s->background : DSP_BACKGROUND_COLOR;
     r->background_color = s->background == DSP_BACKGROUND_DEFAULT ? v3(0.06f, 0.06f, 0.08f)
                                                                    : s->background_color;
+}
+
+void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r)
+{
+    resolve_numbers(s, r);
+    r->height = s->height_map ? s->height_map : dsp_builtin_height();
+}
+
+void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
+{
+    dsp__scene_resolve_surface(s, r);
+    /* The built-in logo's disc would cut holes into a mesh: a mesh without a
+     * logo gets a plain one (no decal, opaque). */
+    static float plain_texel[4] = {0, 0, 0, 1};
+    static const dsp_image plain = {.width = 1, .height = 1, .rgba = plain_texel};
+    r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
+    r->env = s->env ? s->env : dsp_builtin_env();
+}
+
+void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out)
+{
+    dsp__resolved v;
+    resolve_numbers(in, &v);
+    *out = *in;
+    out->width = v.width;
+    out->height = v.height_px;
+    if (!in->mesh) { out->grid_x = v.grid_x; out->grid_y = v.grid_y; }
+    out->has_strength = true;
+    out->strength = v.strength;
+    out->has_material = true;
+    out->material = v.material;
+    out->has_fresnel_scale = true;
+    out->fresnel_scale = v.fresnel_scale;
+    out->fresnel_power = v.fresnel_power;
+    out->has_eye = true;
+    out->eye = v.eye;
+    out->up = v.up;
+    out->fov_deg = v.fov;
+    out->near_plane = v.near_plane;
+    out->far_plane = v.far_plane;
+    out->background = v.background;
+    out->background_color = v.background_color;
+    out->samples = v.k * v.k;
 }
 
 static dsp_result check_image(const dsp_image *img, const char *what, char *err, size_t n)

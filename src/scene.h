@@ -14,6 +14,9 @@ typedef struct dsp__resolved {
     dsp_background background;   /* never DSP_BACKGROUND_DEFAULT */
 } dsp__resolved;
 
+/* The built-in height map and logo are this many texels a side. */
+#define DSP__BUILTIN_SIDE 256
+
 void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r);
 /* Only what the surface needs (height map, grid, strength, aspect), as a
  * bake does: the rest of r is left alone, and neither the built-in logo nor

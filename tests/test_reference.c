@@ -102,6 +102,23 @@ int main(void)
         compare("4 samples, background image", 77, (dsp_scene){.samples = 4, .background = DSP_BACKGROUND_IMAGE,
                                                                .background_image = &sky, .width = 150, .height = 100,
                                                                .time = 3.0f});
+    /* dsp_scene_resolve: the same scene with every default explicit renders
+     * the same frame, bit for bit. */
+    const dsp_scene plain[] = {{.time = 1.3f, .width = 96, .height = 64},
+                               {.env = &cross, .background = DSP_BACKGROUND_ENV, .samples = 4, .width = 80, .height = 60},
+                               {.grid_x = 33, .grid_y = 17, .rotate_deg = {10, 20, 0}, .width = 64, .height = 64}};
+    for (size_t k = 0; k < sizeof plain / sizeof *plain; k++) {
+        dsp_scene r;
+        dsp_scene_resolve(&plain[k], &r);
+        size_t bytes = (size_t)r.width * r.height * 4;
+        uint8_t *a = malloc(bytes), *b = malloc(bytes);
+        CHECK(r.has_eye && r.has_strength && r.fov_deg > 0 && r.grid_x > 0 && r.width == plain[k].width,
+              "resolved scene %zu: defaults not explicit", k);
+        CHECK(dsp_render(renderer, &plain[k], a) == DSP_OK && dsp_render(renderer, &r, b) == DSP_OK &&
+                  !memcmp(a, b, bytes), "resolved scene %zu renders another frame", k);
+        free(a);
+        free(b);
+    }
     dsp_image *all[] = {&earth, &bricks, &ferris, &dresden, &beach, &sky, &cross, &strip};
     for (size_t i = 0; i < sizeof all / sizeof *all; i++) dsp_image_free(all[i]);
     dsp_renderer_destroy(renderer);

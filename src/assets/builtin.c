@@ -13,8 +13,9 @@
 #include <string.h>
 
 #include "core/mathx.h"
+#include "scene.h"
 
-#define SIDE 256
+#define SIDE DSP__BUILTIN_SIDE
 
 static const char *const glyphs[8][7] = {
     {"11110", "10001", "10001", "10001", "10001", "10001", "11110"},  /* D */
