@@ -16,6 +16,9 @@ function(dsp_harness name source)
       list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     endif()
     add_test(NAME fuzz_replay_${name} COMMAND fuzz_${name} ${inputs})
+    # without the fuzzers' suppression of assimp's leaks: a regression must
+    # not leak at all, also where the leak would be assimp's
+    set_tests_properties(fuzz_replay_${name} PROPERTIES ENVIRONMENT "LSAN_OPTIONS=")
   endif()
   target_include_directories(fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/cli)
   target_link_libraries(fuzz_${name} PRIVATE displace_static)

@@ -27,12 +27,17 @@ static int b64(int c)
     return c == '+' ? 62 : c == '/' ? 63 : -1;
 }
 
-/* Decodes a "data:...;base64," URI; NULL when it is not one. */
+/* Decodes a buffer's data URI: "data:" and one of the two media types
+ * glTF 2.0 allows for buffers, ";base64," and base64; NULL otherwise (assimp
+ * 5.2 leaks on other media types: a fuzz regression). */
 static unsigned char *decode_data_uri(const char *uri, uint64_t *size)
 {
-    const char *comma = strstr(uri, ";base64,");
-    if (strncmp(uri, "data:", 5) != 0 || !comma) return NULL;
-    const char *p = comma + 8;
+    static const char *const heads[] = {"data:application/octet-stream;base64,",
+                                        "data:application/gltf-buffer;base64,"};
+    const char *p = NULL;
+    for (int k = 0; k < 2 && !p; k++)
+        if (!strncmp(uri, heads[k], strlen(heads[k]))) p = uri + strlen(heads[k]);
+    if (!p) return NULL;
     size_t len = strlen(p);
     unsigned char *out = malloc(len / 4 * 3 + 3);
     if (!out) return NULL;
