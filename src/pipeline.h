@@ -155,6 +155,13 @@ struct dsp__frame {
     float *samples;
 };
 
+struct dsp__resolved;
+struct dsp_scene;
+/* The frame of scene s resolved as v (frame.c): everything above but the
+ * CPU backend's own fields (mask, tri_class, kernels) and SPEC 10's k and
+ * samples, which the front end sets. */
+void dsp__frame_setup(const dsp_scene *s, const struct dsp__resolved *v, dsp__frame *f);
+
 /* SPEC 6 rounding of one channel: clamp to [0, 1] (NaN to 0), then
  * (int)(255 x + 0.5). */
 static inline uint8_t dsp__unorm8(float x)

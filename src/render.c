@@ -1,37 +1,22 @@
-/* render.c - the front end: dsp_renderer owns the stage buffers and the
- * thread pool, and dsp_render() runs the stages in order, each split over the
- * pool:  displace (only when the geometry changed) -> vertex -> bin ->
- * raster + shade per tile. It holds no rendering math of its own. */
+/* render.c - the front end: dsp_renderer is a backend (cpu/cpu_backend.c
+ * or gl/gl_backend.c) behind one interface, and dsp_render() checks and
+ * resolves the scene once, describes the frame once (frame.c), keeps the
+ * float image SPEC 10 may need, and hands them to the backend. */
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "core/limits.h"
-#include "core/pool.h"
+#include "cpu/cpu_backend.h"
 #include "gl/gl_backend.h"
 #include "pipeline.h"
 #include "scene.h"
 
 struct dsp_renderer {
-    dsp__pool *pool;
-    dsp__grid grid;
-    dsp__verts verts;
-    dsp__binjob *jobs;
-    int njobs;
-    dsp__vis *vis;                 /* one per thread */
-    int *split;                    /* threads + 1 task bounds for dsp__pool_run_owned */
-    int *tile_order, *tile_first;  /* tiles by owning worker (see dsp_render), and where each worker's start */
-    int tile_cap;
+    dsp__cpu *cpu;                 /* one of the two */
+    dsp__gl *gl;
     dsp_stage_times times;
-    dsp__mask mask;                /* of the last logo */
-    uint8_t *tri_class;            /* per triangle, for the grid, logo and cutoff: */
-    uint32_t class_cap;
-    unsigned class_uv_version;
-    float class_cutoff;
-    const dsp_image *class_logo;
-    const dsp__kernels *kernels;
-    dsp__gl *gl;                   /* the GL backend, when asked for */
     float *samples;                /* SPEC 10: the k x k larger image, float RGBA */
     size_t samples_cap;            /* floats */
 };
@@ -40,31 +25,17 @@ dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out
 {
     *out = NULL;
     int threads = desc ? desc->threads : 0;
-    if (threads < 0 || threads > 256) return DSP_ERR_INVALID_ARG;
+    if (threads < 0 || threads > 256 || (desc && desc->backend > DSP_BACKEND_GL)) return DSP_ERR_INVALID_ARG;
     if (threads == 0) {
         long n = sysconf(_SC_NPROCESSORS_ONLN);
         threads = n < 1 ? 1 : (n > 256 ? 256 : (int)n);
     }
     dsp_renderer *r = calloc(1, sizeof *r);
     if (!r) return DSP_ERR_NOMEM;
-    if (desc && desc->backend == DSP_BACKEND_GL) {
-        dsp_result e = dsp__gl_create(&r->gl);
-        if (e != DSP_OK) { free(r); return e; }
-        threads = 1;
-    } else if (desc && desc->backend > DSP_BACKEND_GL) {
+    dsp_result e = desc && desc->backend == DSP_BACKEND_GL ? dsp__gl_create(&r->gl) : dsp__cpu_create(threads, &r->cpu);
+    if (e != DSP_OK) {
         free(r);
-        return DSP_ERR_INVALID_ARG;
-    }
-    r->njobs = threads;
-    r->kernels = dsp__kernels_select();
-    r->pool = dsp__pool_create(threads);
-    r->jobs = calloc((size_t)r->njobs, sizeof *r->jobs);
-    r->vis = calloc((size_t)threads, sizeof *r->vis);   /* the padding stays defined */
-    r->split = malloc((size_t)(threads + 1) * sizeof *r->split);
-    r->tile_first = malloc((size_t)(threads + 1) * sizeof *r->tile_first);
-    if (!r->pool || !r->jobs || !r->vis || !r->split || !r->tile_first) {
-        dsp_renderer_destroy(r);
-        return DSP_ERR_NOMEM;
+        return e;
     }
     *out = r;
     return DSP_OK;
@@ -73,23 +44,13 @@ dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out
 void dsp_renderer_destroy(dsp_renderer *r)
 {
     if (!r) return;
-    if (r->pool) dsp__pool_destroy(r->pool);
+    dsp__cpu_destroy(r->cpu);
     dsp__gl_destroy(r->gl);
-    dsp__grid_free(&r->grid);
-    dsp__verts_free(&r->verts);
-    dsp__mask_free(&r->mask);
-    free(r->tri_class);
-    for (int j = 0; r->jobs && j < r->njobs; j++) dsp__binjob_free(&r->jobs[j]);
-    free(r->jobs);
-    free(r->vis);
-    free(r->split);
-    free(r->tile_first);
-    free(r->tile_order);
     free(r->samples);
     free(r);
 }
 
-int dsp_renderer_threads(const dsp_renderer *r) { return dsp__pool_threads(r->pool); }
+int dsp_renderer_threads(const dsp_renderer *r) { return r->cpu ? dsp__cpu_threads(r->cpu) : 1; }
 dsp_backend dsp_renderer_backend(const dsp_renderer *r) { return r->gl ? DSP_BACKEND_GL : DSP_BACKEND_CPU; }
 
 void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out) { *out = r->times; }
@@ -101,165 +62,6 @@ static double now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-/* ---- per-stage tasks ----------------------------------------------------- */
-
-typedef struct frame_ctx {
-    dsp_renderer *r;
-    const dsp__frame *f;
-    const dsp_image *height;       /* the height map to sample, or NULL: samples kept */
-    uint8_t *rgba;
-    float *out_f;                  /* or floats */
-    int rows_per_task, verts_per_task;
-    int out_w;                     /* SPEC 10 resolve: the output width */
-} frame_ctx;
-
-static void task_displace(void *p, int task, int worker)
-{
-    frame_ctx *c = p;
-    (void)worker;
-    int r0 = task * c->rows_per_task, r1 = r0 + c->rows_per_task;
-    dsp__grid_displace_rows(&c->r->grid, c->height, r0, r1 < c->r->grid.ny ? r1 : c->r->grid.ny);
-}
-
-static void task_normals(void *p, int task, int worker)
-{
-    frame_ctx *c = p;
-    (void)worker;
-    int r0 = task * c->rows_per_task, r1 = r0 + c->rows_per_task;
-    dsp__grid_normal_rows(&c->r->grid, r0, r1 < c->r->grid.ny ? r1 : c->r->grid.ny);
-}
-
-static void task_classify(void *p, int task, int worker)
-{
-    frame_ctx *c = p;
-    (void)worker;
-    const dsp__grid *g = &c->r->grid;
-    uint32_t t0 = (uint32_t)task * 4096, t1 = t0 + 4096 < g->ntris ? t0 + 4096 : g->ntris;
-    for (uint32_t t = t0; t < t1; t++) {
-        const uint32_t *tri = g->idx + 3 * (size_t)t;
-        float u[3], v[3];
-        for (int k = 0; k < 3; k++) { u[k] = g->uv[2 * (size_t)tri[k]]; v[k] = g->uv[2 * (size_t)tri[k] + 1]; }
-        c->r->tri_class[t] = (uint8_t)dsp__mask_classify(&c->r->mask, c->f->cutoff, u, v);
-    }
-}
-
-static void task_vertex(void *p, int task, int worker)
-{
-    frame_ctx *c = p;
-    (void)worker;
-    int n0 = task * c->verts_per_task, n1 = n0 + c->verts_per_task;
-    c->r->kernels->vertex_stage(&c->r->verts, &c->r->grid, c->f, n0, n1 < c->r->grid.nverts ? n1 : c->r->grid.nverts);
-}
-
-static void task_bin(void *p, int task, int worker)
-{
-    frame_ctx *c = p;
-    (void)worker;
-    dsp__bin_triangles(&c->r->jobs[task], &c->r->verts, c->r->grid.idx, c->f);
-}
-
-static void task_resolve(void *p, int task, int worker)
-{
-    frame_ctx *c = p;
-    (void)worker;
-    const int k = c->f->k, out_h = c->f->height / k, y0 = task * c->rows_per_task;
-    const int y1 = y0 + c->rows_per_task < out_h ? y0 + c->rows_per_task : out_h;
-    const size_t stride = (size_t)c->f->width * 4;
-    const size_t o = (size_t)y0 * (size_t)c->out_w * 4;
-    dsp__resolve(c->f->samples + (size_t)y0 * k * stride, stride, k, c->out_w, y1 - y0, c->rgba ? c->rgba + o : NULL,
-                 c->out_f ? c->out_f + o : NULL, (size_t)c->out_w * 4);
-}
-
-static void task_tile(void *p, int task, int worker)
-{
-    frame_ctx *c = p;
-    dsp_renderer *r = c->r;
-    int tile = r->tile_order[task];
-    r->kernels->raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, tile, &r->vis[worker]);
-    dsp__shade_tile(c->f, tile, &r->vis[worker], c->rgba);
-}
-
-/* Tasks 0..ntasks-1 in even contiguous runs, one a worker, in r->split:
- * the per-row and per-vertex stages then give worker w the same part of
- * the grid each time, and that part stays in w's cache. */
-static const int *split_tasks(dsp_renderer *r, int ntasks)
-{
-    for (int w = 0; w <= r->njobs; w++) r->split[w] = (int)((int64_t)ntasks * w / r->njobs);
-    return r->split;
-}
-
-/* Tiles in the order the workers start on them. Worker w transformed the
- * vertices of job w and binned its triangles, which are then in w's cache:
- * it owns the tiles where job w binned the most triangles (most of a
- * tile's triangles come from one job: they are neighbours on the grid),
- * and starts on those. Crossing cores costs: with tiles handed out in
- * plain order the second core read half its vertices from the first's
- * cache, and the vertex stage on two threads ran no faster than on one.
- * Which worker draws a tile does not change its pixels. */
-static int tile_owner(const dsp_renderer *r, int tile)
-{
-    int owner = 0;
-    for (int j = 1; j < r->njobs; j++)
-        if (r->jobs[j].bins[tile].count > r->jobs[owner].bins[tile].count) owner = j;
-    return owner;
-}
-
-static int order_tiles(dsp_renderer *r, int ntiles)
-{
-    if (r->tile_cap < ntiles) {
-        int *o = realloc(r->tile_order, (size_t)ntiles * sizeof *o);
-        if (!o) return 0;
-        r->tile_order = o;
-        r->tile_cap = ntiles;
-    }
-    /* A counting sort by owner, stable: each worker's tiles in tile order. */
-    int *first = r->tile_first, *next = r->split, nw = r->njobs;   /* split: free scratch here */
-    memset(first, 0, (size_t)(nw + 1) * sizeof *first);
-    for (int t = 0; t < ntiles; t++) first[tile_owner(r, t) + 1]++;
-    for (int w = 0; w < nw; w++) first[w + 1] += first[w];
-    memcpy(next, first, (size_t)nw * sizeof *next);
-    for (int t = 0; t < ntiles; t++) r->tile_order[next[tile_owner(r, t)]++] = t;
-    return 1;
-}
-
-/* ---- frame set-up ------------------------------------------------------------ */
-
-static void setup_frame(dsp_renderer *r, const dsp_scene *s, const dsp__resolved *v, dsp__frame *f)
-{
-    memset(f, 0, sizeof *f);
-    f->width = v->width;
-    f->height = v->height_px;
-    f->tiles_x = (f->width + DSP__TILE - 1) / DSP__TILE;
-    f->tiles_y = (f->height + DSP__TILE - 1) / DSP__TILE;
-    f->aspect = (float)f->width / (float)f->height;
-    mat4 view = dsp__look_at(v->eye, s->target, v->up);
-    mat4 proj = dsp__perspective(v->fov, f->aspect, v->near_plane, v->far_plane);
-    f->view_proj = dsp__mat4_mul(&proj, &view);
-    f->model = dsp__model_rotation(s->rotate_deg.x, s->rotate_deg.y, s->rotate_deg.z);
-    f->eye = v->eye;
-    f->guard_x = 2.0f * DSP__GUARD_PX / (float)f->width - 1.0f;
-    f->guard_y = 2.0f * DSP__GUARD_PX / (float)f->height - 1.0f;
-    f->cam_fwd = v3_normalize(v3_sub(s->target, v->eye));
-    f->cam_right = v3_normalize(v3_cross(f->cam_fwd, v->up));
-    f->cam_up = v3_cross(f->cam_right, f->cam_fwd);
-    f->tan_half_fov = tanf(v->fov * (DSP_PI / 360.0f));
-    dsp__env_init(&f->env, v->env, s->env_yaw);
-    f->logo = v->logo;
-    f->cutoff = s->alpha_cutoff;
-    f->mask = &r->mask;
-    f->material = v->material;
-    f->fresnel_bias = s->fresnel_bias;
-    f->fresnel_scale = v->fresnel_scale;
-    f->fresnel_power = v->fresnel_power;
-    f->background = v->background;
-    f->background_color = v->background_color;
-    f->background_image = s->background_image;
-    const float bc[3] = {f->background_color.x, f->background_color.y, f->background_color.z};
-    for (int c = 0; c < 3; c++) f->background_rgba8[c] = dsp__unorm8(bc[c]);
-    f->background_rgba8[3] = 255;
-    f->kernels = r->kernels;
-}
-
 /* One frame to bytes (rgba) or to floats before clamping (out_f). */
 static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f)
 {
@@ -268,14 +70,14 @@ static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, flo
     dsp__resolved v;
     dsp__scene_resolve(s, &v);
     /* SPEC 10: the k x k larger image of the same camera, each pixel the
-     * mean of its samples: resolved in the tiles where k divides their side,
-     * else (on GL, and for floats) from a float image of all samples; one
-     * sample to floats is that image itself. */
+     * mean of its samples: resolved in the CPU's tiles where k divides their
+     * side, else (on GL, and for floats) from a float image of all samples;
+     * one sample to floats is that image itself. */
     const int out_w = v.width, out_h = v.height_px, k = v.k;
     v.width *= k;
     v.height_px *= k;
     dsp__frame f;
-    setup_frame(r, s, &v, &f);
+    dsp__frame_setup(s, &v, &f);
     f.k = k;
     if (k == 1 && out_f) {
         f.samples = out_f;
@@ -290,94 +92,14 @@ static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, flo
         }
         f.samples = r->samples;
     }
-    const int resolve = k > 1 && f.samples;
-    if (r->gl) {
-        double g0 = now_ms();
-        dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba);
-        if (e == DSP_OK && resolve)
-            dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, out_f, (size_t)out_w * 4);
-        memset(&r->times, 0, sizeof r->times);
-        r->times.raster_ms = now_ms() - g0;   /* one number: the GPU's whole frame */
-        return e;
-    }
-    /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
-    if (r->mask.logo != v.logo && !dsp__mask_build(&r->mask, v.logo)) return DSP_ERR_NOMEM;
-    int threads = dsp__pool_threads(r->pool);
-    frame_ctx c = {r, &f, NULL, rgba, out_f, 0, 0, out_w};
-
-    double t0 = now_ms();
-    dsp__grid *g = &r->grid;
-    if (s->mesh) {
-        if (g->mesh != s->mesh || g->subdiv != s->subdiv || g->height != v.height || g->strength != v.strength ||
-            g->midlevel != s->midlevel) {
-            dsp_result e = dsp__grid_set_mesh(g, s->mesh, s->subdiv, v.height, v.strength, s->midlevel);
-            if (e != DSP_OK) return e;
-            if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
-        }
-    } else if (g->mesh || g->nx != v.grid_x || g->ny != v.grid_y || g->height != v.height || g->aspect != v.aspect ||
-               g->strength != v.strength || g->midlevel != s->midlevel) {
-        if (!dsp__grid_reserve(g, v.grid_x, v.grid_y) || !dsp__verts_reserve(&r->verts, g->nverts))
-            return DSP_ERR_NOMEM;
-        /* The height samples stay while the map and grid do: an animated
-         * strength or midlevel recomputes positions and normals only. */
-        c.height = g->height != v.height || g->aspect != v.aspect ? v.height : NULL;
-        g->aspect = v.aspect;
-        g->strength = v.strength;
-        g->midlevel = s->midlevel;
-        c.rows_per_task = (g->ny + threads * 4 - 1) / (threads * 4);
-        int ntasks = (g->ny + c.rows_per_task - 1) / c.rows_per_task;
-        const int *rows = split_tasks(r, ntasks);
-        dsp__pool_run_owned(r->pool, task_displace, &c, ntasks, rows);
-        dsp__pool_run_owned(r->pool, task_normals, &c, ntasks, rows);
-        g->height = v.height;
-    }
-    /* Mask classes change with the texture coordinates, logo and cutoff,
-     * not with the animation. */
-    if (r->class_uv_version != g->uv_version || r->class_logo != v.logo || r->class_cutoff != s->alpha_cutoff) {
-        if (r->class_cap < g->ntris) {
-            free(r->tri_class);
-            r->class_cap = 0;
-            r->class_uv_version = 0;
-            if (!(r->tri_class = malloc(g->ntris))) return DSP_ERR_NOMEM;
-            r->class_cap = g->ntris;
-        }
-        dsp__pool_run(r->pool, task_classify, &c, (int)((g->ntris + 4095) / 4096));
-        r->class_uv_version = g->uv_version;
-        r->class_logo = v.logo; r->class_cutoff = s->alpha_cutoff;
-    }
-    f.tri_class = r->tri_class;
-    double t1 = now_ms();
-    /* One contiguous range per thread, as the binning jobs have: the
-     * vertices a job's triangles read are then mostly its own thread's. */
-    c.verts_per_task = (g->nverts + threads - 1) / threads;
-    r->verts.uv = g->uv;
-    int nvtasks = (g->nverts + c.verts_per_task - 1) / c.verts_per_task;
-    dsp__pool_run_owned(r->pool, task_vertex, &c, nvtasks, split_tasks(r, nvtasks));
-    double t2 = now_ms();
-
-    int ntiles = f.tiles_x * f.tiles_y;
-    for (int j = 0; j < r->njobs; j++) {
-        dsp__binjob *job = &r->jobs[j];
-        if (!dsp__binjob_reserve(job, ntiles)) return DSP_ERR_NOMEM;
-        job->tri_begin = (uint32_t)((uint64_t)g->ntris * j / r->njobs);
-        job->tri_end = (uint32_t)((uint64_t)g->ntris * (j + 1) / r->njobs);
-    }
-    dsp__pool_run_owned(r->pool, task_bin, &c, r->njobs, split_tasks(r, r->njobs));
-    for (int j = 0; j < r->njobs; j++)
-        if (r->jobs[j].nomem) return DSP_ERR_NOMEM;
-    if (!order_tiles(r, ntiles)) return DSP_ERR_NOMEM;
-    double t3 = now_ms();
-    dsp__pool_run_owned(r->pool, task_tile, &c, ntiles, r->tile_first);
-    if (resolve) {
-        c.rows_per_task = (out_h + threads * 4 - 1) / (threads * 4);
-        dsp__pool_run(r->pool, task_resolve, &c, (out_h + c.rows_per_task - 1) / c.rows_per_task);
-    }
-    double t4 = now_ms();
-    r->times.displace_ms = t1 - t0;
-    r->times.vertex_ms = t2 - t1;
-    r->times.bin_ms = t3 - t2;
-    r->times.raster_ms = t4 - t3;
-    return DSP_OK;
+    if (r->cpu) return dsp__cpu_render(r->cpu, s, &v, &f, rgba, out_f, out_w, out_h, &r->times);
+    double g0 = now_ms();
+    dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba);
+    if (e == DSP_OK && k > 1)
+        dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, out_f, (size_t)out_w * 4);
+    memset(&r->times, 0, sizeof r->times);
+    r->times.raster_ms = now_ms() - g0;   /* one number: the GPU's whole frame */
+    return e;
 }
 
 dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)

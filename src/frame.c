@@ -1,0 +1,42 @@
+/* frame.c - the one complete description of a frame (dsp__frame) from a
+ * resolved scene: the camera (view, projection, the basis of background
+ * rays), the model rotation, the environment's layout and turn, the
+ * shading constants; both backends draw from it. */
+#include <string.h>
+
+#include "pipeline.h"
+#include "scene.h"
+
+void dsp__frame_setup(const dsp_scene *s, const dsp__resolved *v, dsp__frame *f)
+{
+    memset(f, 0, sizeof *f);
+    f->width = v->width;
+    f->height = v->height_px;
+    f->tiles_x = (f->width + DSP__TILE - 1) / DSP__TILE;
+    f->tiles_y = (f->height + DSP__TILE - 1) / DSP__TILE;
+    f->aspect = (float)f->width / (float)f->height;
+    mat4 view = dsp__look_at(v->eye, s->target, v->up);
+    mat4 proj = dsp__perspective(v->fov, f->aspect, v->near_plane, v->far_plane);
+    f->view_proj = dsp__mat4_mul(&proj, &view);
+    f->model = dsp__model_rotation(s->rotate_deg.x, s->rotate_deg.y, s->rotate_deg.z);
+    f->eye = v->eye;
+    f->guard_x = 2.0f * DSP__GUARD_PX / (float)f->width - 1.0f;
+    f->guard_y = 2.0f * DSP__GUARD_PX / (float)f->height - 1.0f;
+    f->cam_fwd = v3_normalize(v3_sub(s->target, v->eye));
+    f->cam_right = v3_normalize(v3_cross(f->cam_fwd, v->up));
+    f->cam_up = v3_cross(f->cam_right, f->cam_fwd);
+    f->tan_half_fov = tanf(v->fov * (DSP_PI / 360.0f));
+    dsp__env_init(&f->env, v->env, s->env_yaw);
+    f->logo = v->logo;
+    f->cutoff = s->alpha_cutoff;
+    f->material = v->material;
+    f->fresnel_bias = s->fresnel_bias;
+    f->fresnel_scale = v->fresnel_scale;
+    f->fresnel_power = v->fresnel_power;
+    f->background = v->background;
+    f->background_color = v->background_color;
+    f->background_image = s->background_image;
+    const float bc[3] = {f->background_color.x, f->background_color.y, f->background_color.z};
+    for (int c = 0; c < 3; c++) f->background_rgba8[c] = dsp__unorm8(bc[c]);
+    f->background_rgba8[3] = 255;
+}
