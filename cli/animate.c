@@ -320,7 +320,7 @@ int cmd_animate(int argc, char **argv)
         cli_anim_scene(&o.anim, &o.scene, t, &scene);
         dsp_result res = dsp_render(r, &scene, rgba);
         if (res != DSP_OK) {
-            fprintf(stderr, "%sdisplace animate: frame %ld: %s\n", bar ? "\n" : "", k, dsp_result_str(res));
+            fprintf(stderr, "%sdisplace animate: frame %ld: %s\n", bar ? "\n" : "", k, dsp_renderer_error(r));
             rc = EXIT_FAIL;
             break;
         }

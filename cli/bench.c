@@ -58,7 +58,7 @@ static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
         dsp_result e = dsp_render(r, &s, rgba);
         double t1 = now_ms();
         if (e != DSP_OK) {
-            fprintf(stderr, "displace bench: %s\n", dsp_result_str(e));
+            fprintf(stderr, "displace bench: %s\n", dsp_renderer_error(r));
             free(rgba); free(t);
             return EXIT_FAIL;
         }

@@ -64,7 +64,7 @@ int cmd_render(int argc, char **argv)
     dsp_result res = !px ? DSP_ERR_NOMEM : bytes ? dsp_render(r, &scene, px) : dsp_render_float(r, &scene, px);
     char err[512];
     if (res != DSP_OK) {
-        fprintf(stderr, "displace render: %s\n", dsp_result_str(res));
+        fprintf(stderr, "displace render: %s\n", px ? dsp_renderer_error(r) : dsp_result_str(res));
         rc = EXIT_FAIL;
     } else {
         if (bytes) {

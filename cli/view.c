@@ -231,7 +231,7 @@ int cmd_view(int argc, char **argv)
         uint64_t r0 = sdl.SDL_GetPerformanceCounter();
         dsp_result e = dsp_render(r, &s, rgba);
         if (e != DSP_OK) {
-            fprintf(stderr, "displace view: %s\n", dsp_result_str(e));
+            fprintf(stderr, "displace view: %s\n", dsp_renderer_error(r));
             rc = EXIT_FAIL;
             break;
         }

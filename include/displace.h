@@ -303,6 +303,11 @@ dsp_result dsp_render(dsp_renderer *r, const dsp_scene *scene, uint8_t *rgba);
  * their mean), so it may exceed 1; dsp_render's bytes are these rounded. */
 dsp_result dsp_render_float(dsp_renderer *r, const dsp_scene *scene, float *rgba);
 
+/* The line that explains the last failed dsp_render or dsp_render_float
+ * call (the scene's field and range, the memory it needed, the backend's
+ * trouble); "" after a success. Valid until the next call. */
+const char *dsp_renderer_error(const dsp_renderer *r);
+
 /* Per-stage wall time of the last dsp_render call, in milliseconds. */
 typedef struct dsp_stage_times {
     double displace_ms;  /* displacement + normals (0 when reused) */

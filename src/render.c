@@ -2,11 +2,13 @@
  * or gl/gl_backend.c) behind one interface, and dsp_render() checks and
  * resolves the scene once, describes the frame once (frame.c), keeps the
  * float image SPEC 10 may need, and hands them to the backend. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "core/error.h"
 #include "core/limits.h"
 #include "cpu/cpu_backend.h"
 #include "gl/gl_backend.h"
@@ -19,6 +21,7 @@ struct dsp_renderer {
     dsp_stage_times times;
     float *samples;                /* SPEC 10: the k x k larger image, float RGBA */
     size_t samples_cap;            /* floats */
+    char err[256];                 /* why the last frame failed */
 };
 
 dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
@@ -54,6 +57,7 @@ int dsp_renderer_threads(const dsp_renderer *r) { return r->cpu ? dsp__cpu_threa
 dsp_backend dsp_renderer_backend(const dsp_renderer *r) { return r->gl ? DSP_BACKEND_GL : DSP_BACKEND_CPU; }
 
 void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out) { *out = r->times; }
+const char *dsp_renderer_error(const dsp_renderer *r) { return r->err; }
 
 static double now_ms(void)
 {
@@ -63,9 +67,9 @@ static double now_ms(void)
 }
 
 /* One frame to bytes (rgba) or to floats before clamping (out_f). */
-static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f)
+static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f)
 {
-    dsp_result res = dsp_scene_check(s, NULL, 0);
+    dsp_result res = dsp_scene_check(s, r->err, sizeof r->err);
     if (res != DSP_OK) return res;
     dsp__resolved v;
     dsp__scene_resolve(s, &v);
@@ -87,7 +91,10 @@ static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, flo
             free(r->samples);
             r->samples_cap = 0;
             r->samples = dsp__fits_memory(need * sizeof(float)) ? dsp__malloc_big(need * sizeof(float)) : NULL;
-            if (!r->samples) return DSP_ERR_NOMEM;
+            if (!r->samples)
+                return dsp__fail(r->err, sizeof r->err, DSP_ERR_NOMEM, "samples: the %dx%d image of %d samples "
+                                 "needs %.0f MB (--max-memory)", v.width, v.height_px, k * k,
+                                 (double)need * sizeof(float) / 1e6);
             r->samples_cap = need;
         }
         f.samples = r->samples;
@@ -99,6 +106,16 @@ static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, flo
         dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, out_f, (size_t)out_w * 4);
     memset(&r->times, 0, sizeof r->times);
     r->times.raster_ms = now_ms() - g0;   /* one number: the GPU's whole frame */
+    return e;
+}
+
+/* The frame, and a line for a failure that did not say more. */
+static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f)
+{
+    r->err[0] = 0;
+    dsp_result e = frame(r, s, rgba, out_f);
+    if (e != DSP_OK && !r->err[0])
+        snprintf(r->err, sizeof r->err, "%s%s", r->gl ? "GL backend: " : "", dsp_result_str(e));
     return e;
 }
 

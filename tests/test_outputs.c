@@ -60,6 +60,15 @@ int main(void)
         CHECK(off == 0, "%d samples: %ld bytes are not the floats rounded", samples, off);
     }
     CHECK(top > 1.5f, "the floats keep highlights over 1 (max %g)", top);
+    /* dsp_renderer_error: the line of the last failure, "" after a success */
+    dsp_scene bad = {.width = W, .height = H, .samples = 3};
+    uint8_t *scratch = malloc(W * H * 4);
+    CHECK(dsp_render(r, &bad, scratch) == DSP_ERR_INVALID_ARG &&
+              !strcmp(dsp_renderer_error(r), "samples: 3 is not 1, 4, 9 or 16"), "error: \"%s\"", dsp_renderer_error(r));
+    bad.samples = 1;
+    CHECK(dsp_render(r, &bad, scratch) == DSP_OK && !dsp_renderer_error(r)[0], "error after a success: \"%s\"",
+          dsp_renderer_error(r));
+    free(scratch);
 
     /* OpenEXR: R G B float32, as given. */
     CHECK(dsp_write_image(path("a.exr"), f, W, H, NULL, err, sizeof err) == DSP_OK, "exr: %s", err);
