@@ -13,6 +13,14 @@
 #ifndef DSP_RASTER_SETUP_H
 #define DSP_RASTER_SETUP_H
 
+/* The top-left fill rule, once for scalars and vector lanes: an edge going
+ * up the screen (y down), or a horizontal one going right, owns the pixel
+ * centres on it. Its edge function's bias is 0 where it does and 1 where
+ * not, so that e >= 0 keeps exactly the centres it owns. (A comparison is
+ * 1 in a scalar and -1 in a lane: adding 1 and keeping bit 0 gives the
+ * bias from either.) */
+#define DSP__FILL_BIAS(dx, dy) (((((dy) < 0) | (((dy) == 0) & ((dx) > 0))) + 1) & 1)
+
 #include <math.h>
 
 #include "core/simd.h"
@@ -114,8 +122,7 @@ static inline void dsp__setup8_lanes(dsp__setup8 *S, v8i x[3], v8i y[3], v8f wx[
         /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2 */
         int a = (k + 1) % 3, b = (k + 2) % 3;
         v8i dx = ex[b] - ex[a], dy = ey[b] - ey[a];
-        v8i top_left = (dy < 0) | ((dy == 0) & (dx > 0));   /* owns the centres on it */
-        v8i e = dx * (cy - ey[a]) - dy * (cx - ex[a]) - (~top_left & 1);
+        v8i e = dx * (cy - ey[a]) - dy * (cx - ex[a]) - DSP__FILL_BIAS(dx, dy);
         v8i sx = -dy * DSP__SUBPIXEL, sy = dx * DSP__SUBPIXEL;
         memcpy(S->e[k], &e, 32); memcpy(S->sx[k], &sx, 32); memcpy(S->sy[k], &sy, 32);
         c00 &= e >= 0;
@@ -160,8 +167,7 @@ static inline int dsp__setup_large(const dsp__rvert *const t[3], int rx0, int ry
     for (int k = 0; k < 3; k++) {
         int a = (k + 1) % 3, b = (k + 2) % 3;
         int32_t dx = x[b] - x[a], dy = y[b] - y[a];
-        int bias = !(dy < 0 || (dy == 0 && dx > 0));
-        E->e[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - bias;
+        E->e[k] = (int64_t)dx * (cy - y[a]) - (int64_t)dy * (cx - x[a]) - DSP__FILL_BIAS(dx, dy);
         E->sx[k] = -(int64_t)dy * DSP__SUBPIXEL;
         E->sy[k] = (int64_t)dx * DSP__SUBPIXEL;
     }
