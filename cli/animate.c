@@ -253,13 +253,13 @@ int cmd_animate(int argc, char **argv)
                         "or a .mp4, .webm or .gif file\n", o.output);
         return EXIT_USAGE;
     }
-    if (o.anim.duration == 0 && o.anim.pulse_audio) {   /* the audio's length, from --start on */
+    if (o.anim.duration == 0 && o.pulse_audio) {   /* the audio's length, from --start on */
         double secs;
-        if ((rc = cli_anim_audio_seconds(o.anim.pulse_audio, "animate", &secs))) return rc;
+        if ((rc = cli_anim_audio_seconds(o.pulse_audio, "animate", &secs))) return rc;
         o.anim.duration = secs - o.anim.start;
         if (!(o.anim.duration * o.anim.fps >= 1)) {
             fprintf(stderr, "displace animate: %s: %.3f s of audio leaves no frame after --start %g\n",
-                    o.anim.pulse_audio, secs, o.anim.start);
+                    o.pulse_audio, secs, o.anim.start);
             return EXIT_USAGE;
         }
     }
@@ -267,7 +267,7 @@ int cmd_animate(int argc, char **argv)
         fprintf(stderr, "displace animate: --duration is required (or --pulse-audio, whose length it takes)\n");
         return EXIT_USAGE;
     }
-    long total = cli_anim_frames(&o.anim);
+    long total = dsp_animation_frames(&o.anim);
     long first = o.first, last = o.last < 0 ? total - 1 : o.last;
     if (first > last || last >= total) {
         fprintf(stderr, "displace animate: --frames %ld-%ld: the animation has frames 0-%ld\n", first, last, total - 1);
@@ -296,7 +296,7 @@ int cmd_animate(int argc, char **argv)
     if (kind == OUT_PNG && make_parents(o.output) != 0) {
         fprintf(stderr, "displace animate: %s: cannot create its folder: %s\n", o.output, strerror(errno));
         rc = EXIT_FAIL;
-    } else if (kind != OUT_PNG && start_ffmpeg(&enc, kind, o.output, w, h, o.anim.fps, o.anim.pulse_audio,
+    } else if (kind != OUT_PNG && start_ffmpeg(&enc, kind, o.output, w, h, o.anim.fps, o.pulse_audio,
                                                o.anim.start + (double)first / o.anim.fps) != 0) {
         fprintf(stderr, "displace animate: cannot run ffmpeg (%s): install it (apt-get install ffmpeg), "
                         "or write PNG frames with -o frames/%%04d.png\n", strerror(errno));
@@ -316,15 +316,15 @@ int cmd_animate(int argc, char **argv)
     char err[512];
     for (long k = first; !rc && k <= last && !stop_signal; k++) {
         dsp_scene scene;
-        float t = cli_anim_time(&o.anim, k);
-        cli_anim_scene(&o.anim, &o.scene, t, &scene);
+        float t = dsp_animation_time(&o.anim, k);
+        dsp_animation_scene(&o.anim, &o.scene, t, &scene);
         dsp_result res = dsp_render(r, &scene, rgba);
         if (res != DSP_OK) {
             fprintf(stderr, "%sdisplace animate: frame %ld: %s\n", bar ? "\n" : "", k, dsp_renderer_error(r));
             rc = EXIT_FAIL;
             break;
         }
-        cli_anim_fade(&o.anim, t, rgba, (size_t)w * h);
+        dsp_animation_fade(&o.anim, t, rgba, (size_t)w * h);
         if (kind == OUT_PNG) {
             char path[4096];
             snprintf(path, sizeof path, o.output, (int)k);

@@ -356,7 +356,7 @@ static int parse_args(int argc, char **argv, int first, cli_mode mode, const cha
         } else if (!strcmp(flag, "--height")) o->height_path = val;
         else if (!strcmp(flag, "--logo")) o->logo_path = val;
         else if (!strcmp(flag, "--env")) o->env_path = val;
-        else if (!strcmp(flag, "--pulse-audio")) o->anim.pulse_audio = val;
+        else if (!strcmp(flag, "--pulse-audio")) o->pulse_audio = val;
         else if (!strcmp(flag, "--mesh")) o->mesh_path = val;
         else if (!strcmp(flag, "--subdiv")) {
             if (!parse_int(val, &s->subdiv, 0, DSP_MAX_SUBDIV)) return bad(cmd, flag, "expected a level 0 .. 8", val);
@@ -492,12 +492,12 @@ static int check_options(cli_mode mode, const char *cmd, cli_options *o)
 {
     dsp_scene *s = &o->scene;
     cli_anim *a = &o->anim;
-    if ((a->rotate_range || a->yaw_range || a->fade) && a->duration == 0 && !(mode == CLI_ANIMATE && a->pulse_audio)) {
+    if ((a->rotate_range || a->yaw_range || a->fade) && a->duration == 0 && !(mode == CLI_ANIMATE && o->pulse_audio)) {
         fprintf(stderr, "displace %s: %s needs --duration\n", cmd,
                 a->fade ? "--fade" : a->rotate_range ? "--rotate START:END" : "--env-yaw A:B");
         return EXIT_USAGE;
     }
-    if (a->pulse_bpm > 0 && a->pulse_audio) {
+    if (a->pulse_bpm > 0 && o->pulse_audio) {
         fprintf(stderr, "displace %s: --pulse and --pulse-audio exclude each other\n", cmd);
         return EXIT_USAGE;
     }
@@ -537,7 +537,7 @@ static int output_is_input(const cli_options *o, const char *cmd)
     if (!o->output || strchr(o->output, '%') || stat(o->output, &out) != 0 || !S_ISREG(out.st_mode)) return 0;
     const struct { const char *flag, *path; } inputs[] = {
         {"--height", o->height_path}, {"--logo", o->logo_path}, {"--env", o->env_path},
-        {"--background", o->background_path}, {"--mesh", o->mesh_path}, {"--pulse-audio", o->anim.pulse_audio}};
+        {"--background", o->background_path}, {"--mesh", o->mesh_path}, {"--pulse-audio", o->pulse_audio}};
     for (size_t k = 0; k < sizeof inputs / sizeof *inputs; k++)
         if (inputs[k].path && stat(inputs[k].path, &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino) {
             fprintf(stderr, "displace %s: -o %s is the %s input: refusing to replace it\n", cmd, o->output,
@@ -579,7 +579,7 @@ int cli_prepare(cli_options *o, const char *cmd)
     int rc;
     if (o->max_memory_mb) limit_total_memory(o);
     if (output_is_input(o, cmd)) return EXIT_USAGE;
-    if (o->anim.pulse_audio && (rc = cli_anim_load_audio(&o->anim, cmd))) return rc;
+    if (o->pulse_audio && (rc = cli_anim_load_audio(&o->anim, o->pulse_audio, cmd))) return rc;
     if ((rc = load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
         (rc = load(o->logo_path, &o->logo, &o->scene.logo, cmd)) ||
         (rc = load(o->env_path, &o->env, &o->scene.env, cmd)) ||
@@ -615,7 +615,7 @@ int cli_prepare(cli_options *o, const char *cmd)
 void cli_options_free(cli_options *o)
 {
     free_owned(o);
-    free(o->anim.envelope);
+    free((void *)o->anim.envelope);   /* the envelope cli_anim_load_audio() made */
     dsp_mesh_free(&o->mesh);
     dsp_image_free(&o->height);
     dsp_image_free(&o->logo);

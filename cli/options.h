@@ -12,26 +12,15 @@ enum { EXIT_USAGE = 2, EXIT_FAIL = 1 };
 
 typedef enum cli_mode { CLI_RENDER, CLI_ANIMATE, CLI_BENCH, CLI_BAKE, CLI_VIEW } cli_mode;
 
-/* What changes with time (anim.c). */
-typedef struct cli_anim {
-    double start;            /* --start: time of frame 0 */
-    double duration;         /* --duration, 0 = not given */
-    double fps;              /* --fps */
-    float pulse_bpm;         /* --pulse, 0 = off */
-    const char *pulse_audio; /* --pulse-audio WAV */
-    float *envelope;         /* smoothed bass envelope, one value a frame */
-    int envelope_frames;
-    int fade;                /* --fade */
-    int rotate_range, yaw_range;
-    dsp_vec3 rotate_end;     /* --rotate START:END */
-    float yaw_end;           /* --env-yaw START:END */
-} cli_anim;
+/* What changes with time: the library's animation (dsp_animation). */
+typedef dsp_animation cli_anim;
 
 typedef struct cli_options {
     cli_mode mode;
     dsp_scene scene;
     cli_anim anim;
     const char *height_path, *logo_path, *env_path, *background_path, *output, *mesh_path;
+    const char *pulse_audio;  /* --pulse-audio WAV: its envelope is anim.envelope */
     dsp_image height, logo, env, background;
     dsp_mesh mesh;
     int has_height_range;

@@ -50,7 +50,7 @@ int cmd_render(int argc, char **argv)
         return rc;
     }
     dsp_scene scene;
-    cli_anim_scene(&o.anim, &o.scene, o.scene.time, &scene);
+    dsp_animation_scene(&o.anim, &o.scene, o.scene.time, &scene);
     int w, h;
     dsp_scene_size(&scene, &w, &h);
     const int bytes = png && o.write.depth != 16;
@@ -68,10 +68,10 @@ int cmd_render(int argc, char **argv)
         rc = EXIT_FAIL;
     } else {
         if (bytes) {
-            cli_anim_fade(&o.anim, scene.time, px, (size_t)w * h);
+            dsp_animation_fade(&o.anim, scene.time, px, (size_t)w * h);
             res = dsp_write_png(o.output, px, w, h, err, sizeof err);
         } else {
-            cli_anim_fade_float(&o.anim, scene.time, px, (size_t)w * h);
+            dsp_animation_fade_float(&o.anim, scene.time, px, (size_t)w * h);
             res = dsp_write_image(o.output, px, w, h, &o.write, err, sizeof err);
         }
         if (res != DSP_OK) {

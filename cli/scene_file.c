@@ -264,7 +264,7 @@ int cli_scene_save(const char *path, const cli_options *o, const dsp_scene *b, d
     if (a->duration > 0) put_num(&s, "duration", a->duration);
     if (a->fps != 30) put_num(&s, "fps", a->fps);
     if (a->pulse_bpm > 0) put_num(&s, "pulse", a->pulse_bpm);
-    put_path(&s, "pulse-audio", a->pulse_audio);
+    put_path(&s, "pulse-audio", o->pulse_audio);
     if (a->fade) put_true(&s, "fade");
     put_num(&s, "time", t);
     if (o->backend == DSP_BACKEND_GL) put_str(&s, "backend", "gl");

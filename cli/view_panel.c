@@ -54,7 +54,7 @@ void view_scene(const view_state *v, const cli_options *o, dsp_scene *s)
     dsp_scene b;
     cli_anim a;
     view_base(v, o, &b, &a);
-    cli_anim_scene(&a, &b, (float)v->t, s);
+    dsp_animation_scene(&a, &b, (float)v->t, s);
 }
 
 /* ---- the table of live parameters ---- */
@@ -103,7 +103,7 @@ void view_change(view_state *v, const cli_options *o, int row, float steps, char
         snprintf(line, n, "background %s", v->bg == 0 ? "colour" : v->bg == 1 ? "env" : "image");
         return;
     }
-    if (row == 15 && o->anim.pulse_audio) {   /* the audio drives the pulse */
+    if (row == 15 && o->pulse_audio) {   /* the audio drives the pulse */
         snprintf(line, n, "pulse bpm: off (--pulse-audio)");
         return;
     }
@@ -166,7 +166,7 @@ int view_lines(const view_state *v, const cli_options *o, const char *status, ch
         char val[32];
         if (row == 16) snprintf(val, sizeof val, "%s", v->bg == 0 ? "colour" : v->bg == 1 ? "env" : "image");
         else if (row == 14) snprintf(val, sizeof val, "%.2f%s", v->t, v->paused ? " (paused)" : "");
-        else if (row == 15 && o->anim.pulse_audio) snprintf(val, sizeof val, "audio");
+        else if (row == 15 && o->pulse_audio) snprintf(val, sizeof val, "audio");
         else snprintf(val, sizeof val, "%.4g", value(v, row));
         if (row == v->selected) *highlight = n;
         snprintf(lines[n++], 160, "%c %-14s %-16s %s", row == v->selected ? '>' : ' ', params[row].name, val,

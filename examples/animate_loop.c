@@ -1,10 +1,11 @@
 /* animate_loop.c - a loop of frames into numbered PNGs, one renderer for
- * all of them (it allocates once; every frame reuses the displaced grid).
+ * all of them (it allocates once; every frame reuses the displaced grid),
+ * the strength pulsing on a beat through the library's animation.
  *
  *     animate_loop DIR FRAMES
  *
- * Frame k is at t = k / 30 s: the same as
- * `displace animate --size 320x240 --fps 30 --duration FRAMES/30 -o DIR/%04d.png`. */
+ * Frame k is at t = k / 30 s: the same as `displace animate --size 320x240
+ * --fps 30 --pulse 120 --duration FRAMES/30 -o DIR/%04d.png`. */
 #include <displace.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,8 +25,11 @@ int main(int argc, char **argv)
     }
     uint8_t *rgba = malloc(320 * 240 * 4);
     char err[256] = "", path[4096];
+    const dsp_animation anim = {.fps = 30, .pulse_bpm = 120, .duration = frames / 30.0};
+    const dsp_scene base = {.width = 320, .height = 240};
     for (int k = 0; k < frames && res == DSP_OK && rgba; k++) {
-        dsp_scene scene = {.time = (float)((double)k / 30.0), .width = 320, .height = 240};
+        dsp_scene scene;
+        dsp_animation_scene(&anim, &base, dsp_animation_time(&anim, k), &scene);
         res = dsp_render(r, &scene, rgba);
         snprintf(path, sizeof path, "%s/%04d.png", argv[1], k);
         if (res == DSP_OK) res = dsp_write_png(path, rgba, 320, 240, err, sizeof err);

@@ -32,7 +32,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static const cli_mode modes[4] = {CLI_RENDER, CLI_ANIMATE, CLI_BENCH, CLI_BAKE};
     if (cli_parse(argc, argv, 2, modes[data[0] % 4], "fuzz", &o) == 0) {
         o.height_path = o.logo_path = o.env_path = o.background_path = o.mesh_path = NULL;
-        o.anim.pulse_audio = NULL;
+        o.pulse_audio = NULL;
         o.scene.background_image = NULL;
         if (o.scene.background == DSP_BACKGROUND_IMAGE) o.scene.background = DSP_BACKGROUND_ENV;
         dsp_scene_check(&o.scene, NULL, 0);

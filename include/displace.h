@@ -318,6 +318,42 @@ typedef struct dsp_stage_times {
 
 void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out);
 
+/* ---- animation ----------------------------------------------------------- */
+
+/* What changes with time in an animation of the effect, every value a
+ * function of the frame's time alone (any frame renders on its own): the
+ * strength's pulse on a beat or from an envelope (dsp_bass_envelope), the
+ * rotation and the environment's yaw from the scene's to an end over the
+ * duration, a fade. Zero is off, and fps 0 is 30. */
+typedef struct dsp_animation {
+    double start;            /* time of frame 0, seconds */
+    double duration;         /* seconds; 0: none (the ranges and the fade need one) */
+    double fps;              /* frames per second */
+    float pulse_bpm;         /* > 0: strength S (1 + e^(-5 phase)) on each beat of the time */
+    const float *envelope;   /* else S (1 + envelope[frame]) where given */
+    int envelope_frames;
+    int fade;                /* from white over the first second, to black over the last */
+    int rotate_range;        /* rotate_deg -> rotate_end over the duration */
+    dsp_vec3 rotate_end;
+    int yaw_range;           /* env_yaw -> yaw_end over the duration */
+    float yaw_end;
+} dsp_animation;
+
+/* Time of frame k: (float)(start + k / fps). */
+float dsp_animation_time(const dsp_animation *a, long frame);
+/* Frames in the duration: round(duration fps), at least 1. */
+long dsp_animation_frames(const dsp_animation *a);
+/* The scene at time t: base with the animated fields replaced. */
+void dsp_animation_scene(const dsp_animation *a, const dsp_scene *base, float t, dsp_scene *out);
+/* Fades a frame of time t: RGBA8 (rounded), or float RGBA (1 is white). */
+void dsp_animation_fade(const dsp_animation *a, float t, uint8_t *rgba, size_t pixels);
+void dsp_animation_fade_float(const dsp_animation *a, float t, float *rgba, size_t pixels);
+/* The bass envelope of mono samples at `rate`, a value a frame at fps:
+ * low-passed at 150 Hz, RMS over each frame's 1/fps window, normalised to
+ * its maximum, then h = 0.8 h + 0.2 x frame by frame; *out is malloc'd.
+ * Returns the frames (0 on error, with errno). */
+int dsp_bass_envelope(const float *mono, long samples, double rate, double fps, float **out);
+
 /* The built-in assets (SPEC 1: "the implementation's own choice"), generated
  * on first use and owned by the library. */
 const dsp_image *dsp_builtin_height(void);

@@ -42,7 +42,7 @@ target_link_libraries(make_png PRIVATE ZLIB::ZLIB)
 add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:displace> ${DSP_SHARED_DATA}
          $<TARGET_FILE:make_png> $<TARGET_FILE:peak_rss> "$<BOOL:${DSP_SANITIZE}>")
 
-# The animation parameters live in the CLI (cli/anim.c).
+# The audio loading lives in the CLI (cli/anim.c), the animation in the library.
 add_executable(test_anim test_anim.c ${CMAKE_SOURCE_DIR}/cli/anim.c)
 target_include_directories(test_anim PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
                            ${SNDFILE_INCLUDE_DIRS})

@@ -1,6 +1,7 @@
-/* test_anim.c - the animated parameters of cli/anim.c: the bass envelope of
- * a synthetic WAV rises during bursts and decays in silence; the beat pulse;
- * ranges interpolated over the duration; the fade from white and to black. */
+/* test_anim.c - the library's animation (dsp_animation) and the CLI's audio
+ * loading (cli/anim.c): the bass envelope of a synthetic WAV rises during
+ * bursts and decays in silence; the beat pulse; ranges interpolated over the
+ * duration; the fade from white and to black. */
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -15,8 +16,8 @@ static void test_envelope(void)
     int fd = mkstemp(path);
     close(fd);
     CHECK(write_test_wav(path) == 0, "write wav");
-    cli_anim a = {.fps = 30, .pulse_audio = path};
-    CHECK(cli_anim_load_audio(&a, "test") == 0, "load wav");
+    cli_anim a = {.fps = 30};
+    CHECK(cli_anim_load_audio(&a, path, "test") == 0, "load wav");
     unlink(path);
     CHECK(a.envelope_frames == 120, "%d frames for 4 s at 30 fps", a.envelope_frames);
     if (a.envelope_frames != 120) return;
@@ -33,9 +34,9 @@ static void test_envelope(void)
     CHECK_NEAR(h[40] / h[39], 0.8, 1e-4);
     /* It drives the strength: S (1 + h). */
     dsp_scene base = {.has_strength = true, .strength = 0.1f}, out;
-    cli_anim_scene(&a, &base, cli_anim_time(&a, 14), &out);
+    dsp_animation_scene(&a, &base, dsp_animation_time(&a, 14), &out);
     CHECK_NEAR(out.strength, 0.1 * (1 + h[14]), 1e-6);
-    free(a.envelope);
+    free((void *)a.envelope);
 }
 
 static void test_pulse_ranges_fade(void)
@@ -43,27 +44,27 @@ static void test_pulse_ranges_fade(void)
     cli_anim a = {.fps = 25, .duration = 4, .pulse_bpm = 120, .rotate_range = 1, .rotate_end = {0, 90, 0},
                   .yaw_range = 1, .yaw_end = 180, .start = 1};
     dsp_scene base = {.rotate_deg = {0, 10, 0}}, out;
-    CHECK(cli_anim_frames(&a) == 100, "frames %ld", cli_anim_frames(&a));
-    cli_anim_scene(&a, &base, 3.0f, &out);            /* half way: u = 0.5 */
+    CHECK(dsp_animation_frames(&a) == 100, "frames %ld", dsp_animation_frames(&a));
+    dsp_animation_scene(&a, &base, 3.0f, &out);            /* half way: u = 0.5 */
     CHECK_NEAR(out.rotate_deg.y, 50, 1e-5);
     CHECK_NEAR(out.env_yaw, 90, 1e-5);
     CHECK_NEAR(out.strength, 0.05 * 2, 1e-6);         /* on a beat: pulse 1 */
-    cli_anim_scene(&a, &base, 3.25f, &out);           /* half a beat later */
+    dsp_animation_scene(&a, &base, 3.25f, &out);           /* half a beat later */
     CHECK_NEAR(out.strength, 0.05 * (1 + exp(-2.5)), 1e-6);
-    cli_anim_scene(&a, &base, 10.0f, &out);           /* past the end: clamped */
+    dsp_animation_scene(&a, &base, 10.0f, &out);           /* past the end: clamped */
     CHECK_NEAR(out.rotate_deg.y, 90, 1e-5);
     a.fade = 1;
     uint8_t px[8] = {100, 100, 100, 255, 0, 0, 0, 255};
-    cli_anim_fade(&a, 1.0f, px, 2);                   /* t = start: all white */
+    dsp_animation_fade(&a, 1.0f, px, 2);                   /* t = start: all white */
     CHECK(px[0] == 255 && px[4] == 255, "fade in start %d %d", px[0], px[4]);
     uint8_t q[4] = {100, 50, 0, 255};
-    cli_anim_fade(&a, 1.5f, q, 1);                    /* half way from white */
+    dsp_animation_fade(&a, 1.5f, q, 1);                    /* half way from white */
     CHECK(q[0] == 178 && q[1] == 153 && q[2] == 128, "fade in %d %d %d", q[0], q[1], q[2]);
     uint8_t r[4] = {100, 50, 0, 255};
-    cli_anim_fade(&a, 4.5f, r, 1);                    /* half a second from the end */
+    dsp_animation_fade(&a, 4.5f, r, 1);                    /* half a second from the end */
     CHECK(r[0] == 50 && r[1] == 25 && r[2] == 0 && r[3] == 255, "fade out %d %d %d", r[0], r[1], r[2]);
     uint8_t m[4] = {100, 50, 0, 255};
-    cli_anim_fade(&a, 3.0f, m, 1);                    /* middle: untouched */
+    dsp_animation_fade(&a, 3.0f, m, 1);                    /* middle: untouched */
     CHECK(m[0] == 100 && m[1] == 50, "middle %d %d", m[0], m[1]);
 }
 

@@ -48,7 +48,7 @@ LD_LIBRARY_PATH="$LIB" "$T/own_buffers" "$T/own.png" "$T/own_height.png" &&
     cmp -s "$T/own.png" "$T/own_ref.png" || bad "own_buffers differs from displace render of its height map"
 mkdir "$T/loop"
 LD_LIBRARY_PATH="$LIB" "$T/animate_loop" "$T/loop" 3 &&
-    "$P/bin/displace" animate --quiet --size 320x240 --fps 30 --duration 0.1 -o "$T/loop_ref/%04d.png" &&
+    "$P/bin/displace" animate --quiet --size 320x240 --fps 30 --pulse 120 --duration 0.1 -o "$T/loop_ref/%04d.png" &&
     cmp -s "$T/loop/0002.png" "$T/loop_ref/0002.png" || bad "animate_loop frame 2 differs from displace animate"
 # 2. static, through pkg-config --static: libdisplace.a and its private dependencies
 libs=$(pkg-config --static --libs displace | sed 's/-ldisplace/-l:libdisplace.a/')
