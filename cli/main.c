@@ -16,15 +16,16 @@ static void usage(FILE *out)
             "displace %s - displacement mapping: a height map displaces a finely subdivided\n"
             "quad, shaded with an environment reflection, a fresnel term and an RGBA logo.\n\n"
             "Usage:\n"
-            "  displace render [options] -o OUT.png   render one frame to a PNG\n"
+            "  displace render [options] -o OUT.png   one frame to PNG (8/16-bit), JPEG or OpenEXR\n"
             "  displace animate [options] --duration S -o OUT\n"
             "                                         frames or a video (.mp4 .webm .gif)\n"
-            "  displace view [options]                a window, in real time (SDL2)\n"
+            "  displace view [options]                a window, in real time, with a settings panel\n"
             "  displace bake [options] -o OUT.obj|.ply|.stl|.glb\n"
             "                                         the displaced surface as a mesh\n"
             "  displace bench [options]               time the renderer (ms/frame, frames/s)\n"
             "  displace --help | --version\n\n"
-            "Run 'displace help COMMAND' (or 'displace COMMAND --help') for its options.\n"
+            "Run 'displace help COMMAND' (or 'displace COMMAND --help') for its options; every\n"
+            "command also reads them from a JSON file (--scene FILE.json).\n"
             "Without input files the built-in scene is used: 'displace render -o demo.png'.\n",
             DSP_VERSION_STRING);
 }
