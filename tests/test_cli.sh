@@ -135,6 +135,20 @@ done
 mkfifo "$T/sc/fifo.json"
 expect 1 --scene "$T/sc/fifo.json"
 
+# A signal during a long render (12000x8000, its PNG encoding takes
+# seconds): the temporary file removed, one line, 128 + the signal.
+for sig in TERM:143 HUP:129; do   # (INT: ignored in a background job of sh)
+    "$BIN" render --size 12000x8000 -o "$T/big.png" 2> "$T/sigerr" &
+    pid=$!
+    sleep 1.5
+    kill -"${sig%:*}" $pid
+    wait $pid
+    rc=$?
+    left=$(ls "$T" | grep "big.png" || true)
+    [ "$rc" -eq "${sig#*:}" ] && [ -z "$left" ] && [ "$(wc -l < "$T/sigerr")" -eq 1 ] && ok ||
+        bad "SIG${sig%:*} during render: exit $rc, left: $left, $(cat "$T/sigerr")"
+done
+
 # Output formats by extension (their contents: test_outputs).
 status 0 render --size 64x48 -o "$T/f.exr"
 [ "$(od -An -tx1 -N4 "$T/f.exr" | tr -d ' ')" = 762f3101 ] && ok || bad "f.exr is not OpenEXR"
