@@ -114,6 +114,319 @@ static int parse_frame_range(const char *s, int *first, int *last)
     return 1;
 }
 
+/* ---- a parser for each flag (the table's `parse`) --------------------------
+ * Each reads its flag's value (NULL for a switch) into o, or prints one
+ * line and returns EXIT_USAGE. */
+#define PARSER(fn)                                                                                  \
+    static int fn(const char *flag __attribute__((unused)), const char *val __attribute__((unused)), \
+                  cli_options *o, cli_mode mode __attribute__((unused)), const char *cmd __attribute__((unused)))
+
+static int parse_scene_file(const char *path, cli_mode mode, const char *cmd, cli_options *o);
+
+/* One finite number, or three A,B,C, into f; else the line. */
+static int number(const char *cmd, const char *flag, const char *val, float *f)
+{
+    return parse_floats(val, f, 1) ? 0 : bad(cmd, flag, "expected a finite number", val);
+}
+static int numbers3(const char *cmd, const char *flag, const char *val, float *f)
+{
+    return parse_floats(val, f, 3) ? 0 : bad(cmd, flag, "expected three finite numbers A,B,C", val);
+}
+
+PARSER(p_scene) { return parse_scene_file(val, mode, cmd, o); }
+PARSER(p_output) { o->output = val; return 0; }
+PARSER(p_height) { o->height_path = val; return 0; }
+PARSER(p_logo) { o->logo_path = val; return 0; }
+PARSER(p_env) { o->env_path = val; return 0; }
+PARSER(p_mesh) { o->mesh_path = val; return 0; }
+PARSER(p_pulse_audio) { o->pulse_audio = val; return 0; }
+PARSER(p_json) { return o->json = 1, 0; }
+PARSER(p_fade) { return o->anim.fade = 1, 0; }
+PARSER(p_verbose) { return o->verbose = 1, 0; }
+PARSER(p_quiet) { return o->quiet = 1, 0; }
+PARSER(p_pause) { return o->pause = 1, 0; }
+
+PARSER(p_subdiv)
+{
+    return parse_int(val, &o->scene.subdiv, 0, DSP_MAX_SUBDIV) ? 0 : bad(cmd, flag, "expected a level 0 .. 8", val);
+}
+
+PARSER(p_max_triangles)
+{
+    int t;
+    if (!parse_int(val, &t, 2, 2000000000)) return bad(cmd, flag, "expected a count >= 2", val);
+    o->bake.max_triangles = (uint32_t)t;
+    return 0;
+}
+
+PARSER(p_max_vertices)
+{
+    int t;
+    if (!parse_int(val, &t, 4, 2000000000)) return bad(cmd, flag, "expected a count >= 4", val);
+    o->bake.max_vertices = (uint32_t)t;
+    return 0;
+}
+
+PARSER(p_tile)
+{
+    int ij[2];
+    if (!parse_int_pair(val, ij, 0, DSP_MAX_BAKE_GRID_SIDE)) return bad(cmd, flag, "expected I,J, each >= 0", val);
+    o->bake.tile_x = ij[0];
+    o->bake.tile_y = ij[1];
+    o->tile_given = 1;
+    return 0;
+}
+
+PARSER(p_tiles)
+{
+    int ij[2];
+    if (!parse_int_pair(val, ij, 1, DSP_MAX_BAKE_GRID_SIDE)) return bad(cmd, flag, "expected NI,NJ, each 1 .. 16384", val);
+    o->bake.tiles_x = ij[0];
+    o->bake.tiles_y = ij[1];
+    return 0;
+}
+
+PARSER(p_backend)
+{
+    if (!strcmp(val, "cpu")) o->backend = DSP_BACKEND_CPU;
+    else if (!strcmp(val, "gl")) o->backend = DSP_BACKEND_GL;
+    else return bad(cmd, flag, "expected cpu or gl", val);
+    return 0;
+}
+
+PARSER(p_samples)
+{
+    int n;
+    if (!parse_int(val, &n, 1, 16) || (n != 1 && n != 4 && n != 9 && n != 16))
+        return bad(cmd, flag, "expected 1, 4, 9 or 16", val);
+    o->scene.samples = n;
+    return 0;
+}
+
+PARSER(p_depth)
+{
+    if (!parse_int(val, &o->write.depth, 8, 16) || (o->write.depth != 8 && o->write.depth != 16))
+        return bad(cmd, flag, "expected 8 or 16 bits", val);
+    return 0;
+}
+
+PARSER(p_quality)
+{
+    return parse_int(val, &o->write.quality, 1, 100) ? 0 : bad(cmd, flag, "expected 1 .. 100", val);
+}
+
+PARSER(p_screenshot_after)
+{
+    return parse_int(val, &o->screenshot_after, 1, 1000000) ? 0 : bad(cmd, flag, "expected frames >= 1", val);
+}
+
+PARSER(p_max_memory)
+{
+    int mb;
+    if (!parse_int(val, &mb, 16, 1 << 30)) return bad(cmd, flag, "expected megabytes, 16 or more", val);
+    dsp_set_memory_limit((uint64_t)mb << 20);
+    o->max_memory_mb = mb;
+    return 0;
+}
+
+PARSER(p_height_range)
+{
+    if (!parse_floats(val, o->height_range, 2) || !(o->height_range[1] > o->height_range[0]))
+        return bad(cmd, flag, "expected LO,HI with LO < HI", val);
+    o->has_height_range = 1;
+    return 0;
+}
+
+PARSER(p_background)
+{
+    dsp_scene *s = &o->scene;
+    float f[3];
+    o->background_path = NULL;
+    if (!strcmp(val, "env")) s->background = DSP_BACKGROUND_ENV;
+    else if (parse_floats(val, f, 3)) { s->background = DSP_BACKGROUND_COLOR; s->background_color = vec3_of(f); }
+    else if (strchr(val, ',') && access(val, F_OK) != 0) return bad(cmd, flag, "expected R,G,B, env or an image file", val);
+    else { s->background = DSP_BACKGROUND_IMAGE; o->background_path = val; }
+    return 0;
+}
+
+PARSER(p_size)
+{
+    if (!parse_dims(val, &o->scene.width, &o->scene.height, DSP_MAX_OUTPUT_SIDE))
+        return bad(cmd, flag, "expected WxH, each 1 .. 16384", val);
+    o->size_given = 1;
+    return 0;
+}
+
+PARSER(p_grid)
+{
+    int max = mode == CLI_BAKE ? DSP_MAX_BAKE_GRID_SIDE : DSP_MAX_GRID_SIDE;
+    if (!parse_dims(val, &o->scene.grid_x, &o->scene.grid_y, max) || o->scene.grid_x < 2 || o->scene.grid_y < 2)
+        return bad(cmd, flag, mode == CLI_BAKE ? "expected NXxNY, each 2 .. 16384" : "expected NXxNY, each 2 .. 4096", val);
+    return 0;
+}
+
+PARSER(p_threads)
+{
+    if (!parse_int(val, &o->threads, 1, 256)) return bad(cmd, flag, "expected an integer 1 .. 256", val);
+    o->threads_given = 1;
+    return 0;
+}
+
+PARSER(p_bench_frames)
+{
+    return parse_int(val, &o->frames, 1, 100000) ? 0 : bad(cmd, flag, "expected an integer 1 .. 100000", val);
+}
+
+PARSER(p_frame_range)
+{
+    return parse_frame_range(val, &o->first, &o->last) ? 0 : bad(cmd, flag, "expected A-B, 0 <= A <= B", val);
+}
+
+PARSER(p_rotate)
+{
+    float f[3], g[3];
+    int range;
+    if (!parse_range(val, f, g, 3, &range) || (range && mode == CLI_BENCH))
+        return bad(cmd, flag, mode == CLI_BENCH ? "expected P,Y,R" : "expected P,Y,R or P,Y,R:P,Y,R", val);
+    o->scene.rotate_deg = vec3_of(f);
+    o->anim.rotate_range = range;
+    if (range) o->anim.rotate_end = vec3_of(g);
+    return 0;
+}
+
+PARSER(p_env_yaw)
+{
+    float f[3], g[3];
+    int range;
+    if (!parse_range(val, f, g, 1, &range) || (range && mode == CLI_BENCH))
+        return bad(cmd, flag, mode == CLI_BENCH ? "expected degrees" : "expected DEG or A:B", val);
+    o->scene.env_yaw = f[0];
+    o->anim.yaw_range = range;
+    if (range) o->anim.yaw_end = g[0];
+    return 0;
+}
+
+PARSER(p_strength)
+{
+    float f[3];
+    if (number(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.has_strength = true;
+    o->scene.strength = f[0];
+    return 0;
+}
+
+PARSER(p_midlevel)
+{
+    float f[3];
+    if (number(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.midlevel = f[0];
+    return 0;
+}
+
+PARSER(p_cutoff)
+{
+    float f[3];
+    if (number(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.alpha_cutoff = f[0];
+    return 0;
+}
+
+PARSER(p_time)
+{
+    float f[3];
+    if (number(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.time = f[0];
+    o->time_given = 1;
+    return 0;
+}
+
+PARSER(p_material)
+{
+    float f[3];
+    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.has_material = true;
+    o->scene.material = vec3_of(f);
+    return 0;
+}
+
+PARSER(p_fresnel)
+{
+    float f[3];
+    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
+    if (!(f[2] > 0.0f)) return bad(cmd, flag, "power must be > 0", val);
+    dsp_scene *s = &o->scene;
+    s->fresnel_bias = f[0];
+    s->has_fresnel_scale = true;
+    s->fresnel_scale = f[1];
+    s->fresnel_power = f[2];
+    return 0;
+}
+
+PARSER(p_eye)
+{
+    float f[3];
+    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.has_eye = true;
+    o->scene.eye = vec3_of(f);
+    return 0;
+}
+
+PARSER(p_target)
+{
+    float f[3];
+    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.target = vec3_of(f);
+    return 0;
+}
+
+PARSER(p_up)
+{
+    float f[3];
+    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
+    if (f[0] == 0 && f[1] == 0 && f[2] == 0) return bad(cmd, flag, "must not be zero", val);
+    o->scene.up = vec3_of(f);
+    return 0;
+}
+
+/* A number in a range, into *out; `why` names the range when it is not. */
+static int ranged(const char *cmd, const char *flag, const char *val, int ok_range, float f, float *out,
+                  const char *why)
+{
+    if (!ok_range) return bad(cmd, flag, why, val);
+    *out = f;
+    return 0;
+}
+
+#define RANGED(fn, cond, target, why)                                \
+    PARSER(fn)                                                       \
+    {                                                                \
+        float f[3];                                                  \
+        if (number(cmd, flag, val, f)) return EXIT_USAGE;            \
+        float x = f[0];                                              \
+        return ranged(cmd, flag, val, (cond), x, &(target), (why));  \
+    }
+RANGED(p_fov, x >= DSP_MIN_FOV && x < 180.0f, o->scene.fov_deg, "must be in [0.001, 180) degrees")
+RANGED(p_near, x > 0.0f, o->scene.near_plane, "must be > 0")
+RANGED(p_far, x > 0.0f, o->scene.far_plane, "must be > 0 and above --near")
+RANGED(p_base, x > 0.0f && x <= 1e6f, o->bake.base, "must be in (0, 1e6]")
+RANGED(p_max_error, x > 0.0f && x < 1.0f, o->bake.max_error, "must be in (0, 1)")
+RANGED(p_pulse, x > 0.0f && x <= 1000.0f, o->anim.pulse_bpm, "must be in (0, 1000] beats per minute")
+
+/* The animation's times are doubles. */
+#define RANGED_D(fn, cond, target, why)                              \
+    PARSER(fn)                                                       \
+    {                                                                \
+        float f[3], y;                                               \
+        if (number(cmd, flag, val, f)) return EXIT_USAGE;            \
+        float x = f[0];                                              \
+        int rc = ranged(cmd, flag, val, (cond), x, &y, (why));       \
+        if (!rc) (target) = y;                                       \
+        return rc;                                                   \
+    }
+RANGED_D(p_start, fabsf(x) <= 1e6f, o->anim.start, "must be within +-1e6 seconds")
+RANGED_D(p_duration, x > 0.0f && x <= 86400.0f, o->anim.duration, "must be in (0, 86400] seconds")
+RANGED_D(p_fps, x >= 1.0f && x <= 240.0f, o->anim.fps, "must be in [1, 240]")
+
 /* ---- the one table of flags --------------------------------------------
  * Every flag a command takes, with its help: parsing looks flags up here,
  * help and man pages (scripts/man.sh) print it, and the bash completion
@@ -136,63 +449,63 @@ static const char S_GEN[] = "", S_IN[] = "Inputs (default: the built-in scene):"
                   S_SOLID[] = "Solids:", S_VIEW[] = "The window:", S_BENCH[] = "Measuring:";
 
 static const cli_flag flags[] = {
-    {"-o", "--output", M_R, 1, "FILE", "OUT.png (8-bit, or 16 with --depth), .jpg/.jpeg or .exr (linear\nfloat); - is PNG on stdout", S_GEN},
-    {"-o", "--output", M_A, 1, "OUT", "frames/%04d.png: a PNG sequence numbered by absolute frame index;\nOUT.mp4, .webm, .gif: a video encoded by ffmpeg (with --pulse-audio,\nmp4 and webm carry that audio, in sync)", S_GEN},
-    {"-o", "--output", M_K, 1, "FILE", "OUT.obj, .ply, .stl or .glb", S_GEN},
-    {"-o", "--output", M_V, 1, "FILE", "where S saves (default displace-view-N.png)", S_GEN},
-    {"--scene", NULL, M_EVERY, 1, "FILE.json", "options from a file: {\"strength\": 0.1, \"eye\": [1, 0.5, 1.2], ...},\nthe flags' names without --; flags after it override it", S_GEN},
-    {"--depth", NULL, M_R, 1, "8|16", "PNG bits a channel (default 8)", S_GEN},
-    {"--quality", NULL, M_R, 1, "Q", "JPEG quality 1 .. 100 (default 90)", S_GEN},
-    {"--frames", NULL, M_A, 1, "A-B", "only frames A to B (inclusive; B may be left out), identical to\nthe same frames of a whole run", S_GEN},
-    {"-v", "--verbose", M_A, 0, NULL, "a line per frame when stderr is not a terminal", S_GEN},
-    {"-q", "--quiet", M_A | M_K, 0, NULL, "no progress bar", S_GEN},
-    {"--height", NULL, M_EVERY, 1, "FILE", "height map: PNG (any type, 8/16 bit), JPEG, .hdr, float TIFF or\nOpenEXR; luma is height", S_IN},
-    {"--logo", NULL, M_EVERY, 1, "FILE", "RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape (its\naspect is the quad's)", S_IN},
-    {"--env", NULL, M_ALL, 1, "FILE", "environment: equirect 2:1, cube strip 1:6 or cross 4:3", S_IN},
-    {"--background", NULL, M_ALL, 1, "R,G,B|env|FILE", "linear colour, the environment, or an image (default 0.06,0.06,0.08)", S_IN},
-    {"--height-range", NULL, M_EVERY, 1, "LO,HI", "map height values LO..HI to 0..1 (float TIFF/EXR: default their\nmin..max)", S_IN},
-    {"--grid", NULL, M_ALL, 1, "NXxNY", "vertex grid, 2x2 .. 4096x4096 (default: height map size)", S_SURF},
-    {"--grid", NULL, M_K, 1, "NXxNY", "vertex grid, 2x2 .. 16384x16384, streamed row by row (default:\nheight map size)", S_SURF},
-    {"--strength", NULL, M_EVERY, 1, "S", "displacement in world units (default 0.05)", S_SURF},
-    {"--midlevel", NULL, M_EVERY, 1, "M", "height of zero displacement (default 0)", S_SURF},
-    {"--material", NULL, M_ALL, 1, "R,G,B", "linear material colour (default 1,0.98,0.53)", S_SURF},
-    {"--fresnel", NULL, M_ALL, 1, "B,S,P", "fresnel bias, scale, power > 0 (default 0,1,2)", S_SURF},
-    {"--cutoff", NULL, M_ALL, 1, "A", "discard fragments with logo alpha <= A, in [0,1] (default 0)", S_SURF},
-    {"--rotate", NULL, M_R | M_A, 1, "P,Y,R[:P,Y,R]", "model pitch, yaw, roll in degrees (default 0,0,0); START:END\nturns over the duration", S_SURF},
-    {"--rotate", NULL, M_B | M_V, 1, "P,Y,R", "model pitch, yaw, roll in degrees (default 0,0,0)", S_SURF},
-    {"--env-yaw", NULL, M_R | M_A, 1, "DEG[:DEG]", "turn the environment about +y (default 0); A:B over the duration", S_SURF},
-    {"--env-yaw", NULL, M_B | M_V, 1, "DEG", "turn the environment about +y (default 0)", S_SURF},
-    {"--mesh", NULL, M_EVERY, 1, "FILE", "an OBJ, PLY or glTF mesh with uv instead of the quad", S_MESH},
-    {"--subdiv", NULL, M_EVERY, 1, "L", "subdivide it L times (x4 triangles each) before displacing\n(default 0)", S_MESH},
-    {NULL, NULL, M_K, 0, NULL, "With --mesh, --max-error and --max-triangles simplify through meshoptimizer.", S_MESH},
-    {"--time", NULL, M_R | M_B | M_V, 1, "T", "seconds; the default eye follows (1.25 sin T, 1.25 cos T/2, 1.5)", S_CAM},
-    {"--eye", NULL, M_ALL, 1, "X,Y,Z", "fixed eye position (default: the path of the time)", S_CAM},
-    {"--target", NULL, M_ALL, 1, "X,Y,Z", "look-at point (default 0,0,0)", S_CAM},
-    {"--up", NULL, M_ALL, 1, "X,Y,Z", "up vector (default 0,1,0)", S_CAM},
-    {"--fov", NULL, M_ALL, 1, "DEG", "vertical field of view, [0.001, 180) (default 60)", S_CAM},
-    {"--near", NULL, M_ALL, 1, "N", "near clip plane, > 0 (default 0.1)", S_CAM},
-    {"--far", NULL, M_ALL, 1, "F", "far clip plane, above --near (default 16)", S_CAM},
-    {"--size", NULL, M_ALL, 1, "WxH", "pixels, up to 16384 a side (default 1280x720)", S_OUT},
-    {"--samples", NULL, M_ALL, 1, "N", "anti-aliasing: 1, 4, 9 or 16 samples a pixel on a k x k grid,\naveraged before rounding (SPEC 10; default 1)", S_OUT},
-    {"--threads", NULL, M_ALL, 1, "N", "worker threads (default: all online CPUs)", S_OUT},
-    {"--backend", NULL, M_ALL, 1, "cpu|gl", "the CPU renderer (default) or OpenGL 3.3 through EGL, headless", S_OUT},
-    {"--max-memory", NULL, M_EVERY, 1, "MB", "the most memory the run may take, all of it (default: no total;\nno one input or buffer over 4096)", S_OUT},
-    {"--start", NULL, M_R | M_A, 1, "T", "time of frame 0, seconds (default 0)", S_ANIM},
-    {"--duration", NULL, M_R | M_A, 1, "S", "length in seconds (animate: required, or the audio's length)", S_ANIM},
-    {"--fps", NULL, M_R | M_A | M_V, 1, "N", "frames per second, 1 .. 240 (default 30)", S_ANIM},
-    {"--pulse", NULL, M_R | M_A | M_V, 1, "BPM", "the strength pulses on a beat: S (1 + e^(-5 phase))", S_ANIM},
-    {"--pulse-audio", NULL, M_R | M_A | M_V, 1, "FILE.wav", "the strength follows the bass of the WAV: S (1 + h),\nh = 0.8 h + 0.2 bass each frame", S_ANIM},
-    {"--fade", NULL, M_R | M_A, 0, NULL, "fade in from white over the first second, out to black over the\nlast", S_ANIM},
-    {"--max-error", NULL, M_K, 1, "E", "at most E vertical error at every grid vertex, 0 < E < 1, a\nfraction of the 0..1 height scale before strength (hmm's unit)", S_LEAN},
-    {"--max-triangles", NULL, M_K, 1, "N", "at most N triangles (N >= 2), the least error found for them", S_LEAN},
-    {"--max-vertices", NULL, M_K, 1, "N", "at most N vertices (N >= 4)", S_LEAN},
-    {"--tile", NULL, M_K, 1, "I,J", "bake tile I,J (from 0,0) of the --tiles split only: tiles share\ntheir border vertices and join without cracks (with --max-error\nthe borders are simplified on their own; no budgets)", S_LEAN},
-    {"--tiles", NULL, M_K, 1, "NI,NJ", "the split of --tile: NI x NJ tiles", S_LEAN},
-    {"--base", NULL, M_K, 1, "H", "close the grid into a solid for printing: walls and a flat\nbottom H below the lowest point (watertight)", S_SOLID},
-    {"--pause", NULL, M_V, 0, NULL, "start paused (at --time)", S_VIEW},
-    {"--screenshot-after", NULL, M_V, 1, "N", "show N frames, write the window's pixels (no display) to -o,\nexit", S_VIEW},
-    {"--frames", NULL, M_B, 1, "K", "frames per case (default 30)", S_BENCH},
-    {"--json", NULL, M_B, 0, NULL, "print a JSON array instead of the table", S_BENCH},
+    {"-o", "--output", M_R, 1, "FILE", "OUT.png (8-bit, or 16 with --depth), .jpg/.jpeg or .exr (linear\nfloat); - is PNG on stdout", S_GEN, p_output},
+    {"-o", "--output", M_A, 1, "OUT", "frames/%04d.png: a PNG sequence numbered by absolute frame index;\nOUT.mp4, .webm, .gif: a video encoded by ffmpeg (with --pulse-audio,\nmp4 and webm carry that audio, in sync)", S_GEN, p_output},
+    {"-o", "--output", M_K, 1, "FILE", "OUT.obj, .ply, .stl or .glb", S_GEN, p_output},
+    {"-o", "--output", M_V, 1, "FILE", "where S saves (default displace-view-N.png)", S_GEN, p_output},
+    {"--scene", NULL, M_EVERY, 1, "FILE.json", "options from a file: {\"strength\": 0.1, \"eye\": [1, 0.5, 1.2], ...},\nthe flags' names without --; flags after it override it", S_GEN, p_scene},
+    {"--depth", NULL, M_R, 1, "8|16", "PNG bits a channel (default 8)", S_GEN, p_depth},
+    {"--quality", NULL, M_R, 1, "Q", "JPEG quality 1 .. 100 (default 90)", S_GEN, p_quality},
+    {"--frames", NULL, M_A, 1, "A-B", "only frames A to B (inclusive; B may be left out), identical to\nthe same frames of a whole run", S_GEN, p_frame_range},
+    {"-v", "--verbose", M_A, 0, NULL, "a line per frame when stderr is not a terminal", S_GEN, p_verbose},
+    {"-q", "--quiet", M_A | M_K, 0, NULL, "no progress bar", S_GEN, p_quiet},
+    {"--height", NULL, M_EVERY, 1, "FILE", "height map: PNG (any type, 8/16 bit), JPEG, .hdr, float TIFF or\nOpenEXR; luma is height", S_IN, p_height},
+    {"--logo", NULL, M_EVERY, 1, "FILE", "RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape (its\naspect is the quad's)", S_IN, p_logo},
+    {"--env", NULL, M_ALL, 1, "FILE", "environment: equirect 2:1, cube strip 1:6 or cross 4:3", S_IN, p_env},
+    {"--background", NULL, M_ALL, 1, "R,G,B|env|FILE", "linear colour, the environment, or an image (default 0.06,0.06,0.08)", S_IN, p_background},
+    {"--height-range", NULL, M_EVERY, 1, "LO,HI", "map height values LO..HI to 0..1 (float TIFF/EXR: default their\nmin..max)", S_IN, p_height_range},
+    {"--grid", NULL, M_ALL, 1, "NXxNY", "vertex grid, 2x2 .. 4096x4096 (default: height map size)", S_SURF, p_grid},
+    {"--grid", NULL, M_K, 1, "NXxNY", "vertex grid, 2x2 .. 16384x16384, streamed row by row (default:\nheight map size)", S_SURF, p_grid},
+    {"--strength", NULL, M_EVERY, 1, "S", "displacement in world units (default 0.05)", S_SURF, p_strength},
+    {"--midlevel", NULL, M_EVERY, 1, "M", "height of zero displacement (default 0)", S_SURF, p_midlevel},
+    {"--material", NULL, M_ALL, 1, "R,G,B", "linear material colour (default 1,0.98,0.53)", S_SURF, p_material},
+    {"--fresnel", NULL, M_ALL, 1, "B,S,P", "fresnel bias, scale, power > 0 (default 0,1,2)", S_SURF, p_fresnel},
+    {"--cutoff", NULL, M_ALL, 1, "A", "discard fragments with logo alpha <= A, in [0,1] (default 0)", S_SURF, p_cutoff},
+    {"--rotate", NULL, M_R | M_A, 1, "P,Y,R[:P,Y,R]", "model pitch, yaw, roll in degrees (default 0,0,0); START:END\nturns over the duration", S_SURF, p_rotate},
+    {"--rotate", NULL, M_B | M_V, 1, "P,Y,R", "model pitch, yaw, roll in degrees (default 0,0,0)", S_SURF, p_rotate},
+    {"--env-yaw", NULL, M_R | M_A, 1, "DEG[:DEG]", "turn the environment about +y (default 0); A:B over the duration", S_SURF, p_env_yaw},
+    {"--env-yaw", NULL, M_B | M_V, 1, "DEG", "turn the environment about +y (default 0)", S_SURF, p_env_yaw},
+    {"--mesh", NULL, M_EVERY, 1, "FILE", "an OBJ, PLY or glTF mesh with uv instead of the quad", S_MESH, p_mesh},
+    {"--subdiv", NULL, M_EVERY, 1, "L", "subdivide it L times (x4 triangles each) before displacing\n(default 0)", S_MESH, p_subdiv},
+    {NULL, NULL, M_K, 0, NULL, "With --mesh, --max-error and --max-triangles simplify through meshoptimizer.", S_MESH, NULL},
+    {"--time", NULL, M_R | M_B | M_V, 1, "T", "seconds; the default eye follows (1.25 sin T, 1.25 cos T/2, 1.5)", S_CAM, p_time},
+    {"--eye", NULL, M_ALL, 1, "X,Y,Z", "fixed eye position (default: the path of the time)", S_CAM, p_eye},
+    {"--target", NULL, M_ALL, 1, "X,Y,Z", "look-at point (default 0,0,0)", S_CAM, p_target},
+    {"--up", NULL, M_ALL, 1, "X,Y,Z", "up vector (default 0,1,0)", S_CAM, p_up},
+    {"--fov", NULL, M_ALL, 1, "DEG", "vertical field of view, [0.001, 180) (default 60)", S_CAM, p_fov},
+    {"--near", NULL, M_ALL, 1, "N", "near clip plane, > 0 (default 0.1)", S_CAM, p_near},
+    {"--far", NULL, M_ALL, 1, "F", "far clip plane, above --near (default 16)", S_CAM, p_far},
+    {"--size", NULL, M_ALL, 1, "WxH", "pixels, up to 16384 a side (default 1280x720)", S_OUT, p_size},
+    {"--samples", NULL, M_ALL, 1, "N", "anti-aliasing: 1, 4, 9 or 16 samples a pixel on a k x k grid,\naveraged before rounding (SPEC 10; default 1)", S_OUT, p_samples},
+    {"--threads", NULL, M_ALL, 1, "N", "worker threads (default: all online CPUs)", S_OUT, p_threads},
+    {"--backend", NULL, M_ALL, 1, "cpu|gl", "the CPU renderer (default) or OpenGL 3.3 through EGL, headless", S_OUT, p_backend},
+    {"--max-memory", NULL, M_EVERY, 1, "MB", "the most memory the run may take, all of it (default: no total;\nno one input or buffer over 4096)", S_OUT, p_max_memory},
+    {"--start", NULL, M_R | M_A, 1, "T", "time of frame 0, seconds (default 0)", S_ANIM, p_start},
+    {"--duration", NULL, M_R | M_A, 1, "S", "length in seconds (animate: required, or the audio's length)", S_ANIM, p_duration},
+    {"--fps", NULL, M_R | M_A | M_V, 1, "N", "frames per second, 1 .. 240 (default 30)", S_ANIM, p_fps},
+    {"--pulse", NULL, M_R | M_A | M_V, 1, "BPM", "the strength pulses on a beat: S (1 + e^(-5 phase))", S_ANIM, p_pulse},
+    {"--pulse-audio", NULL, M_R | M_A | M_V, 1, "FILE.wav", "the strength follows the bass of the WAV: S (1 + h),\nh = 0.8 h + 0.2 bass each frame", S_ANIM, p_pulse_audio},
+    {"--fade", NULL, M_R | M_A, 0, NULL, "fade in from white over the first second, out to black over the\nlast", S_ANIM, p_fade},
+    {"--max-error", NULL, M_K, 1, "E", "at most E vertical error at every grid vertex, 0 < E < 1, a\nfraction of the 0..1 height scale before strength (hmm's unit)", S_LEAN, p_max_error},
+    {"--max-triangles", NULL, M_K, 1, "N", "at most N triangles (N >= 2), the least error found for them", S_LEAN, p_max_triangles},
+    {"--max-vertices", NULL, M_K, 1, "N", "at most N vertices (N >= 4)", S_LEAN, p_max_vertices},
+    {"--tile", NULL, M_K, 1, "I,J", "bake tile I,J (from 0,0) of the --tiles split only: tiles share\ntheir border vertices and join without cracks (with --max-error\nthe borders are simplified on their own; no budgets)", S_LEAN, p_tile},
+    {"--tiles", NULL, M_K, 1, "NI,NJ", "the split of --tile: NI x NJ tiles", S_LEAN, p_tiles},
+    {"--base", NULL, M_K, 1, "H", "close the grid into a solid for printing: walls and a flat\nbottom H below the lowest point (watertight)", S_SOLID, p_base},
+    {"--pause", NULL, M_V, 0, NULL, "start paused (at --time)", S_VIEW, p_pause},
+    {"--screenshot-after", NULL, M_V, 1, "N", "show N frames, write the window's pixels (no display) to -o,\nexit", S_VIEW, p_screenshot_after},
+    {"--frames", NULL, M_B, 1, "K", "frames per case (default 30)", S_BENCH, p_bench_frames},
+    {"--json", NULL, M_B, 0, NULL, "print a JSON array instead of the table", S_BENCH, p_json},
 };
 
 const cli_flag *cli_find_flag(const char *name, cli_mode mode)
@@ -306,7 +619,6 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
 
 static int parse_args(int argc, char **argv, int first, cli_mode mode, const char *cmd, cli_options *o)
 {
-    dsp_scene *s = &o->scene;
     for (int i = first; i < argc; i++) {
         const char *flag = argv[i], *inline_val = NULL;
         char name[64];
@@ -336,11 +648,7 @@ static int parse_args(int argc, char **argv, int first, cli_mode mode, const cha
             return EXIT_USAGE;
         }
         if (!fi->takes_value) {
-            if (!strcmp(flag, "--json")) o->json = 1;
-            else if (!strcmp(flag, "--fade")) o->anim.fade = 1;
-            else if (!strcmp(flag, "-v") || !strcmp(flag, "--verbose")) o->verbose = 1;
-            else if (!strcmp(flag, "--pause")) o->pause = 1;
-            else o->quiet = 1;
+            fi->parse(flag, NULL, o, mode, cmd);
             continue;
         }
         if (!inline_val && i + 1 >= argc) {
@@ -348,141 +656,8 @@ static int parse_args(int argc, char **argv, int first, cli_mode mode, const cha
             return EXIT_USAGE;
         }
         const char *val = inline_val ? inline_val : argv[++i];
-        float f[3], g[3];
-        int range;
-        if (!strcmp(flag, "--scene")) {
-            int rc = parse_scene_file(val, mode, cmd, o);
-            if (rc) return rc;
-        } else if (!strcmp(flag, "--height")) o->height_path = val;
-        else if (!strcmp(flag, "--logo")) o->logo_path = val;
-        else if (!strcmp(flag, "--env")) o->env_path = val;
-        else if (!strcmp(flag, "--pulse-audio")) o->pulse_audio = val;
-        else if (!strcmp(flag, "--mesh")) o->mesh_path = val;
-        else if (!strcmp(flag, "--subdiv")) {
-            if (!parse_int(val, &s->subdiv, 0, DSP_MAX_SUBDIV)) return bad(cmd, flag, "expected a level 0 .. 8", val);
-        } else if (!strcmp(flag, "--max-triangles")) {
-            int t;
-            if (!parse_int(val, &t, 2, 2000000000)) return bad(cmd, flag, "expected a count >= 2", val);
-            o->bake.max_triangles = (uint32_t)t;
-        } else if (!strcmp(flag, "--max-vertices")) {
-            int t;
-            if (!parse_int(val, &t, 4, 2000000000)) return bad(cmd, flag, "expected a count >= 4", val);
-            o->bake.max_vertices = (uint32_t)t;
-        } else if (!strcmp(flag, "--tile") || !strcmp(flag, "--tiles")) {
-            int ij[2], tiles = flag[6] == 's';
-            if (!parse_int_pair(val, ij, tiles ? 1 : 0, DSP_MAX_BAKE_GRID_SIDE))
-                return bad(cmd, flag, tiles ? "expected NI,NJ, each 1 .. 16384" : "expected I,J, each >= 0", val);
-            if (tiles) { o->bake.tiles_x = ij[0]; o->bake.tiles_y = ij[1]; }
-            else { o->bake.tile_x = ij[0]; o->bake.tile_y = ij[1]; o->tile_given = 1; }
-        } else if (!strcmp(flag, "--backend")) {
-            if (!strcmp(val, "cpu")) o->backend = DSP_BACKEND_CPU;
-            else if (!strcmp(val, "gl")) o->backend = DSP_BACKEND_GL;
-            else return bad(cmd, flag, "expected cpu or gl", val);
-        } else if (!strcmp(flag, "--samples")) {
-            int n;
-            if (!parse_int(val, &n, 1, 16) || (n != 1 && n != 4 && n != 9 && n != 16))
-                return bad(cmd, flag, "expected 1, 4, 9 or 16", val);
-            s->samples = n;
-        } else if (!strcmp(flag, "--depth")) {
-            if (!parse_int(val, &o->write.depth, 8, 16) || (o->write.depth != 8 && o->write.depth != 16))
-                return bad(cmd, flag, "expected 8 or 16 bits", val);
-        } else if (!strcmp(flag, "--quality")) {
-            if (!parse_int(val, &o->write.quality, 1, 100)) return bad(cmd, flag, "expected 1 .. 100", val);
-        } else if (!strcmp(flag, "--screenshot-after")) {
-            if (!parse_int(val, &o->screenshot_after, 1, 1000000)) return bad(cmd, flag, "expected frames >= 1", val);
-        } else if (!strcmp(flag, "--max-memory")) {
-            int mb;
-            if (!parse_int(val, &mb, 16, 1 << 30)) return bad(cmd, flag, "expected megabytes, 16 or more", val);
-            dsp_set_memory_limit((uint64_t)mb << 20);
-            o->max_memory_mb = mb;
-        } else if (!strcmp(flag, "--height-range")) {
-            if (!parse_floats(val, o->height_range, 2) || !(o->height_range[1] > o->height_range[0]))
-                return bad(cmd, flag, "expected LO,HI with LO < HI", val);
-            o->has_height_range = 1;
-        }
-        else if (!strcmp(flag, "-o") || !strcmp(flag, "--output")) o->output = val;
-        else if (!strcmp(flag, "--background")) {
-            o->background_path = NULL;
-            if (!strcmp(val, "env")) s->background = DSP_BACKGROUND_ENV;
-            else if (parse_floats(val, f, 3)) { s->background = DSP_BACKGROUND_COLOR; s->background_color = vec3_of(f); }
-            else if (strchr(val, ',') && access(val, F_OK) != 0)
-                return bad(cmd, flag, "expected R,G,B, env or an image file", val);
-            else { s->background = DSP_BACKGROUND_IMAGE; o->background_path = val; }
-        } else if (!strcmp(flag, "--size")) {
-            if (!parse_dims(val, &s->width, &s->height, DSP_MAX_OUTPUT_SIDE))
-                return bad(cmd, flag, "expected WxH, each 1 .. 16384", val);
-            o->size_given = 1;
-        } else if (!strcmp(flag, "--grid")) {
-            int max = mode == CLI_BAKE ? DSP_MAX_BAKE_GRID_SIDE : DSP_MAX_GRID_SIDE;
-            if (!parse_dims(val, &s->grid_x, &s->grid_y, max) || s->grid_x < 2 || s->grid_y < 2)
-                return bad(cmd, flag, mode == CLI_BAKE ? "expected NXxNY, each 2 .. 16384" : "expected NXxNY, each 2 .. 4096",
-                           val);
-        } else if (!strcmp(flag, "--threads")) {
-            if (!parse_int(val, &o->threads, 1, 256)) return bad(cmd, flag, "expected an integer 1 .. 256", val);
-            o->threads_given = 1;
-        } else if (!strcmp(flag, "--frames") && mode == CLI_BENCH) {
-            if (!parse_int(val, &o->frames, 1, 100000)) return bad(cmd, flag, "expected an integer 1 .. 100000", val);
-        } else if (!strcmp(flag, "--frames")) {
-            if (!parse_frame_range(val, &o->first, &o->last)) return bad(cmd, flag, "expected A-B, 0 <= A <= B", val);
-        } else if (!strcmp(flag, "--rotate")) {
-            if (!parse_range(val, f, g, 3, &range) || (range && mode == CLI_BENCH))
-                return bad(cmd, flag, mode == CLI_BENCH ? "expected P,Y,R" : "expected P,Y,R or P,Y,R:P,Y,R", val);
-            s->rotate_deg = vec3_of(f);
-            o->anim.rotate_range = range;
-            if (range) o->anim.rotate_end = vec3_of(g);
-        } else if (!strcmp(flag, "--env-yaw")) {
-            if (!parse_range(val, f, g, 1, &range) || (range && mode == CLI_BENCH))
-                return bad(cmd, flag, mode == CLI_BENCH ? "expected degrees" : "expected DEG or A:B", val);
-            s->env_yaw = f[0];
-            o->anim.yaw_range = range;
-            if (range) o->anim.yaw_end = g[0];
-        } else {
-            int n = (!strcmp(flag, "--material") || !strcmp(flag, "--fresnel") || !strcmp(flag, "--eye") ||
-                     !strcmp(flag, "--target") || !strcmp(flag, "--up")) ? 3 : 1;
-            if (!parse_floats(val, f, n))
-                return bad(cmd, flag, n == 3 ? "expected three finite numbers A,B,C" : "expected a finite number", val);
-            if (!strcmp(flag, "--strength")) { s->has_strength = true; s->strength = f[0]; }
-            else if (!strcmp(flag, "--midlevel")) s->midlevel = f[0];
-            else if (!strcmp(flag, "--material")) { s->has_material = true; s->material = vec3_of(f); }
-            else if (!strcmp(flag, "--fresnel")) {
-                if (!(f[2] > 0.0f)) return bad(cmd, flag, "power must be > 0", val);
-                s->fresnel_bias = f[0]; s->has_fresnel_scale = true; s->fresnel_scale = f[1]; s->fresnel_power = f[2];
-            } else if (!strcmp(flag, "--cutoff")) s->alpha_cutoff = f[0];
-            else if (!strcmp(flag, "--eye")) { s->has_eye = true; s->eye = vec3_of(f); }
-            else if (!strcmp(flag, "--target")) s->target = vec3_of(f);
-            else if (!strcmp(flag, "--up")) {
-                if (f[0] == 0 && f[1] == 0 && f[2] == 0) return bad(cmd, flag, "must not be zero", val);
-                s->up = vec3_of(f);
-            } else if (!strcmp(flag, "--fov")) {
-                if (!(f[0] >= DSP_MIN_FOV && f[0] < 180.0f)) return bad(cmd, flag, "must be in [0.001, 180) degrees", val);
-                s->fov_deg = f[0];
-            } else if (!strcmp(flag, "--near")) {
-                if (!(f[0] > 0.0f)) return bad(cmd, flag, "must be > 0", val);
-                s->near_plane = f[0];
-            } else if (!strcmp(flag, "--far")) {
-                if (!(f[0] > 0.0f)) return bad(cmd, flag, "must be > 0 and above --near", val);
-                s->far_plane = f[0];
-            } else if (!strcmp(flag, "--time")) { s->time = f[0]; o->time_given = 1; }
-            else if (!strcmp(flag, "--start")) {
-                if (fabsf(f[0]) > 1e6f) return bad(cmd, flag, "must be within +-1e6 seconds", val);
-                o->anim.start = f[0];
-            } else if (!strcmp(flag, "--duration")) {
-                if (!(f[0] > 0.0f && f[0] <= 86400.0f)) return bad(cmd, flag, "must be in (0, 86400] seconds", val);
-                o->anim.duration = f[0];
-            } else if (!strcmp(flag, "--fps")) {
-                if (!(f[0] >= 1.0f && f[0] <= 240.0f)) return bad(cmd, flag, "must be in [1, 240]", val);
-                o->anim.fps = f[0];
-            } else if (!strcmp(flag, "--base")) {
-                if (!(f[0] > 0.0f && f[0] <= 1e6f)) return bad(cmd, flag, "must be in (0, 1e6]", val);
-                o->bake.base = f[0];
-            } else if (!strcmp(flag, "--max-error")) {
-                if (!(f[0] > 0.0f && f[0] < 1.0f)) return bad(cmd, flag, "must be in (0, 1)", val);
-                o->bake.max_error = f[0];
-            } else if (!strcmp(flag, "--pulse")) {
-                if (!(f[0] > 0.0f && f[0] <= 1000.0f)) return bad(cmd, flag, "must be in (0, 1000] beats per minute", val);
-                o->anim.pulse_bpm = f[0];
-            }
-        }
+        int rc = fi->parse(flag, val, o, mode, cmd);
+        if (rc) return rc;
     }
     return 0;
 }

@@ -43,12 +43,15 @@ typedef struct cli_options {
 
 /* A row of the one table of flags (options.c): the name and its other
  * spelling, the commands (1 << cli_mode) taking it, whether it takes a
- * value, and its help: the value's name, the text, the section. */
+ * value, its help (the value's name, the text, the section) and its
+ * parser. */
 typedef struct cli_flag {
     const char *name, *alias;
     unsigned modes;
     int takes_value;
     const char *metavar, *help, *section;
+    /* reads the value (NULL for a switch) into o; EXIT_USAGE after a line */
+    int (*parse)(const char *flag, const char *val, cli_options *o, cli_mode mode, const char *cmd);
 } cli_flag;
 /* The row of a flag ("--strength") for mode, else another command's, else
  * NULL. */
