@@ -60,6 +60,29 @@ int main(void)
         CHECK(off == 0, "%d samples: %ld bytes are not the floats rounded", samples, off);
     }
     CHECK(top > 1.5f, "the floats keep highlights over 1 (max %g)", top);
+    /* SPEC 10 by its definition: the image k times larger each way (its
+     * floats, the same camera), averaged here over each k x k block before
+     * clamping and rounding, is the --samples image, byte for byte. */
+    for (int k = 2; k <= 4; k++) {
+        dsp_scene big = {.width = W * k, .height = H * k, .background = DSP_BACKGROUND_ENV, .time = 1.1f};
+        dsp_scene ss = {.width = W, .height = H, .samples = k * k, .background = DSP_BACKGROUND_ENV, .time = 1.1f};
+        float *fb = malloc(sizeof(float) * 4 * (size_t)(W * k) * (size_t)(H * k));
+        uint8_t *mine = malloc(W * H * 4);
+        CHECK(dsp_render_float(r, &big, fb) == DSP_OK && dsp_render(r, &ss, mine) == DSP_OK, "%d x %d samples", k, k);
+        long differ = 0;
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++)
+                for (int c = 0; c < 3; c++) {
+                    float sum = 0;
+                    for (int j = 0; j < k; j++)
+                        for (int i = 0; i < k; i++) sum += fb[(((size_t)(y * k + j) * (size_t)(W * k)) + (size_t)(x * k + i)) * 4 + c];
+                    float m = clamp01(sum * (1.0f / (float)(k * k)));
+                    differ += (int)(m * 255.0f + 0.5f) != mine[(y * W + x) * 4 + c];
+                }
+        CHECK(differ == 0, "%d x %d samples: %ld bytes are not the mean of the larger image", k, k, differ);
+        free(fb);
+        free(mine);
+    }
     /* dsp_renderer_error: the line of the last failure, "" after a success */
     dsp_scene bad = {.width = W, .height = H, .samples = 3};
     uint8_t *scratch = malloc(W * H * 4);
