@@ -315,22 +315,6 @@ PARSER(p_strength)
     return 0;
 }
 
-PARSER(p_midlevel)
-{
-    float f[3];
-    if (number(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.midlevel = f[0];
-    return 0;
-}
-
-PARSER(p_cutoff)
-{
-    float f[3];
-    if (number(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.alpha_cutoff = f[0];
-    return 0;
-}
-
 PARSER(p_time)
 {
     float f[3];
@@ -388,44 +372,29 @@ PARSER(p_up)
     return 0;
 }
 
-/* A number in a range, into *out; `why` names the range when it is not. */
-static int ranged(const char *cmd, const char *flag, const char *val, int ok_range, float f, float *out,
-                  const char *why)
-{
-    if (!ok_range) return bad(cmd, flag, why, val);
-    *out = f;
-    return 0;
-}
-
-#define RANGED(fn, cond, target, why)                                \
-    PARSER(fn)                                                       \
-    {                                                                \
-        float f[3];                                                  \
-        if (number(cmd, flag, val, f)) return EXIT_USAGE;            \
-        float x = f[0];                                              \
-        return ranged(cmd, flag, val, (cond), x, &(target), (why));  \
+/* A finite number x into target (a float or a double) when cond holds;
+ * `why` names the range when it does not. */
+#define NUMBER(fn, cond, target, why)                                       \
+    PARSER(fn)                                                              \
+    {                                                                       \
+        float f[3];                                                         \
+        if (number(cmd, flag, val, f)) return EXIT_USAGE;                   \
+        const float x = f[0];                                               \
+        if (!(cond)) return bad(cmd, flag, (why), val);                     \
+        (target) = x;                                                       \
+        return 0;                                                           \
     }
-RANGED(p_fov, x >= DSP_MIN_FOV && x < 180.0f, o->scene.fov_deg, "must be in [0.001, 180) degrees")
-RANGED(p_near, x > 0.0f, o->scene.near_plane, "must be > 0")
-RANGED(p_far, x > 0.0f, o->scene.far_plane, "must be > 0 and above --near")
-RANGED(p_base, x > 0.0f && x <= 1e6f, o->bake.base, "must be in (0, 1e6]")
-RANGED(p_max_error, x > 0.0f && x < 1.0f, o->bake.max_error, "must be in (0, 1)")
-RANGED(p_pulse, x > 0.0f && x <= 1000.0f, o->anim.pulse_bpm, "must be in (0, 1000] beats per minute")
-
-/* The animation's times are doubles. */
-#define RANGED_D(fn, cond, target, why)                              \
-    PARSER(fn)                                                       \
-    {                                                                \
-        float f[3], y;                                               \
-        if (number(cmd, flag, val, f)) return EXIT_USAGE;            \
-        float x = f[0];                                              \
-        int rc = ranged(cmd, flag, val, (cond), x, &y, (why));       \
-        if (!rc) (target) = y;                                       \
-        return rc;                                                   \
-    }
-RANGED_D(p_start, fabsf(x) <= 1e6f, o->anim.start, "must be within +-1e6 seconds")
-RANGED_D(p_duration, x > 0.0f && x <= 86400.0f, o->anim.duration, "must be in (0, 86400] seconds")
-RANGED_D(p_fps, x >= 1.0f && x <= 240.0f, o->anim.fps, "must be in [1, 240]")
+NUMBER(p_midlevel, 1, o->scene.midlevel, "")
+NUMBER(p_cutoff, 1, o->scene.alpha_cutoff, "")
+NUMBER(p_fov, x >= DSP_MIN_FOV && x < 180.0f, o->scene.fov_deg, "must be in [0.001, 180) degrees")
+NUMBER(p_near, x > 0.0f, o->scene.near_plane, "must be > 0")
+NUMBER(p_far, x > 0.0f, o->scene.far_plane, "must be > 0 and above --near")
+NUMBER(p_base, x > 0.0f && x <= 1e6f, o->bake.base, "must be in (0, 1e6]")
+NUMBER(p_max_error, x > 0.0f && x < 1.0f, o->bake.max_error, "must be in (0, 1)")
+NUMBER(p_pulse, x > 0.0f && x <= 1000.0f, o->anim.pulse_bpm, "must be in (0, 1000] beats per minute")
+NUMBER(p_start, fabsf(x) <= 1e6f, o->anim.start, "must be within +-1e6 seconds")
+NUMBER(p_duration, x > 0.0f && x <= 86400.0f, o->anim.duration, "must be in (0, 86400] seconds")
+NUMBER(p_fps, x >= 1.0f && x <= 240.0f, o->anim.fps, "must be in [1, 240]")
 
 /* ---- the one table of flags --------------------------------------------
  * Every flag a command takes, with its help: parsing looks flags up here,

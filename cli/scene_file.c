@@ -175,8 +175,10 @@ static void put_nums(saver *s, const char *key, const float *v, int n)
 {
     cJSON *a = cJSON_AddArrayToObject(s->json, key);
     for (int i = 0; i < n; i++) cJSON_AddItemToArray(a, cJSON_CreateNumber((double)v[i]));
-    if (s->cmdline)
-        for (int i = 0; i < n; i++) fprintf(s->cmdline, "%s%.9g", i ? "," : (fprintf(s->cmdline, " --%s ", key), ""), v[i]);
+    if (s->cmdline) {
+        fprintf(s->cmdline, " --%s ", key);
+        for (int i = 0; i < n; i++) fprintf(s->cmdline, "%s%.9g", i ? "," : "", v[i]);
+    }
 }
 
 static void put_str(saver *s, const char *key, const char *v)

@@ -32,41 +32,52 @@ for backend in cpu gl; do
     echo "view vs render, $backend: $(cat "$T/cmp")"
 done
 
+# The key runs below share these: start_view NAME ARGS... starts the viewer
+# (stdout and stderr to $T/NAME.out, .err) and waits for its window;
+# stop_view waits for it to quit (after q), then kills it; its status is the
+# viewer's.
+cat > "$T/viewer.sh" <<'VIEWER'
+start_view() {
+    name=$1; shift
+    "$BIN" view "$@" > "$T/$name.out" 2> "$T/$name.err" &
+    pid=$!
+    n=0
+    while ! xdotool search --name displace > /dev/null 2>&1 && [ $n -lt 100 ]; do sleep 0.1; n=$((n + 1)); done
+    win=$(xdotool search --name displace | head -1)
+}
+stop_view() {
+    n=0
+    while kill -0 $pid 2> /dev/null && [ $n -lt 100 ]; do sleep 0.1; n=$((n + 1)); done
+    kill $pid 2> /dev/null
+    wait $pid
+}
+VIEWER
+
 # Keys through xdotool: each changes the state, which the viewer prints.
 cat > "$T/keys.sh" <<KEYS
-"$BIN" view --size 160x120 --pause > "$T/keys.out" 2> "$T/keys.err" &
-pid=\$!
-n=0
-while ! xdotool search --name displace > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
-win=\$(xdotool search --name displace | head -1)
+T="$T" BIN="$BIN"
+. "$T/viewer.sh"
+start_view keys --size 160x120 --pause
 for k in Up Up Down bracketright bracketleft bracketleft b e space space s; do
     xdotool key --window "\$win" \$k
     sleep 0.15
 done
 xdotool key --window "\$win" q
-n=0
-while kill -0 \$pid 2> /dev/null && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
-kill \$pid 2> /dev/null
-wait \$pid
+stop_view
 echo "exit \$?" >> "$T/keys.out"
 KEYS
 # Ctrl+S saves the state as a scene file and prints the render command:
 # both give the window's frame bit for bit (paused; strength, environment
 # yaw and background changed by keys first, S saving the window).
 cat > "$T/save.sh" <<SAVE
-"$BIN" view --size 160x120 --pause --time 0.7 --pulse 100 -o "$T/shot.png" > "$T/save.out" 2> "$T/save.err" &
-pid=\$!
-n=0
-while ! xdotool search --name displace > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
-win=\$(xdotool search --name displace | head -1)
+T="$T" BIN="$BIN"
+. "$T/viewer.sh"
+start_view save --size 160x120 --pause --time 0.7 --pulse 100 -o "$T/shot.png"
 for k in h Up e b ctrl+s s q; do
     xdotool key --window "\$win" \$k
     sleep 0.3
 done
-n=0
-while kill -0 \$pid 2> /dev/null && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
-kill \$pid 2> /dev/null
-wait \$pid
+stop_view
 SAVE
 (cd "$T" && timeout 120 sh "$T/save.sh")
 check '[ -f "$T/displace-view-0.json" ] && grep -q "^scene displace-view-0.json" "$T/save.out"' \
@@ -82,11 +93,9 @@ check 'cmp -s "$T/shot.png" "$T/frame.png"' "the printed command line differs fr
 # parameter and the panel shows it; a click selects a row, the wheel
 # changes it; G and F2 turn pages. Each shot is S of the window, paused.
 cat > "$T/osd.sh" <<OSD
-"$BIN" view --size 480x400 --pause --time 0.9 > "$T/osd.out" 2> "$T/osd.err" &
-pid=\$!
-n=0
-while ! xdotool search --name displace > /dev/null 2>&1 && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
-win=\$(xdotool search --name displace | head -1)
+T="$T" BIN="$BIN"
+. "$T/viewer.sh"
+start_view osd --size 480x400 --pause --time 0.9
 shot() { xdotool key --window "\$win" s; sleep 0.4; mv displace-view-\$1.png osd-\$2.png; }
 sleep 0.5
 shot 0 on
@@ -101,10 +110,7 @@ xdotool mousemove --window "\$win" 40 \$((8 + 16 * 15 + 6)); sleep 0.2
 xdotool click --window "\$win" 1; sleep 0.2; xdotool click --window "\$win" 4; sleep 0.3
 for k in g F2 F2; do xdotool key --window "\$win" \$k; sleep 0.3; done
 xdotool key --window "\$win" q
-n=0
-while kill -0 \$pid 2> /dev/null && [ \$n -lt 100 ]; do sleep 0.1; n=\$((n + 1)); done
-kill \$pid 2> /dev/null
-wait \$pid
+stop_view
 OSD
 (cd "$T" && timeout 120 sh "$T/osd.sh")
 out=$(cat "$T/osd.out")

@@ -6,7 +6,6 @@
 #include <malloc.h>
 #include <stdatomic.h>
 #include <stdlib.h>
-#include <string.h>
 #include <sys/mman.h>
 
 #include "core/error.h"
@@ -51,16 +50,4 @@ static void *advise(void *p, size_t bytes)
 }
 
 void *dsp__malloc_big(size_t bytes) { return advise(malloc(rounded(bytes)), bytes); }
-/* A block that grows past 2 MB from a smaller one is moved by hand: realloc
- * would copy it into the new mapping before the advice, in small pages. A
- * bigger one is left to realloc, which remaps its pages without a copy. */
-void *dsp__realloc_big(void *p, size_t bytes)
-{
-    size_t old = p ? malloc_usable_size(p) : 0;
-    if (!p || old >= HUGE || bytes < HUGE) return advise(realloc(p, rounded(bytes)), bytes);
-    void *q = dsp__malloc_big(bytes);
-    if (!q) return NULL;
-    memcpy(q, p, old < bytes ? old : bytes);
-    free(p);
-    return q;
-}
+void *dsp__realloc_big(void *p, size_t bytes) { return advise(realloc(p, rounded(bytes)), bytes); }
