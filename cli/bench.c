@@ -1,7 +1,9 @@
 /* bench.c - `displace bench`: median ms/frame and frames/s of the renderer
  * for static geometry (the displaced grid reused) and animated geometry (the
  * strength pulses, so displacement and normals are recomputed every frame),
- * with per-stage medians. A benchmark, not a test: it asserts nothing. */
+ * with per-stage medians; on GL also the plain draw of the same animated
+ * triangles (render.h), the most the driver allows, and the ratio. A
+ * benchmark, not a test: it asserts nothing. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,9 +12,13 @@
 
 #include "commands.h"
 #include "options.h"
+#include "render.h"
+
+enum { STATIC, ANIMATED, PLAIN };
+static const char *const mode_name[] = {"static", "animated", "plain"};
 
 typedef struct result {
-    int w, h, threads, animated, frames;
+    int w, h, threads, mode, frames;
     double median_ms, stage_ms[4];
 } result;
 
@@ -50,12 +56,12 @@ static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
     const int warmup = 3;
     for (int k = -warmup; k < res->frames; k++) {
         s.time = base->time + (float)(k + warmup) / 60.0f;
-        if (res->animated) {   /* a beat-like pulse: new geometry every frame */
+        if (res->mode != STATIC) {   /* a beat-like pulse: new geometry every frame */
             s.has_strength = true;
             s.strength = strength * (0.75f + 0.25f * (float)((k + warmup) % 8) / 7.0f);
         }
         double t0 = now_ms();
-        dsp_result e = dsp_render(r, &s, rgba);
+        dsp_result e = res->mode == PLAIN ? dsp__render_plain(r, &s, rgba) : dsp_render(r, &s, rgba);
         double t1 = now_ms();
         if (e != DSP_OK) {
             fprintf(stderr, "displace bench: %s\n", dsp_renderer_error(r));
@@ -89,7 +95,9 @@ int cmd_bench(int argc, char **argv)
                "with 1 thread and all,\n"
                "for static and animated geometry, after a warm-up; prints median ms/frame,\n"
                "frames/s and the median time of each stage (--size and --threads: only that\n"
-               "size and thread count).\n\n");
+               "size and thread count). On GL it also times a plain draw of the same\n"
+               "triangles (per-frame vertex buffer, depth test, one varying, no effect) and\n"
+               "prints the effect's time over it.\n\n");
         cli_print_options(CLI_BENCH);
         return 0;
     }
@@ -106,7 +114,7 @@ int cmd_bench(int argc, char **argv)
     const dsp_image *hm = o.scene.height_map ? o.scene.height_map : dsp_builtin_height();
     int gx = o.scene.grid_x ? o.scene.grid_x : hm->width, gy = o.scene.grid_y ? o.scene.grid_y : hm->height;
 
-    result results[3 * 2 * 2];
+    result results[3 * 3 * 2];
     int n = 0;
     for (int ti = 0; ti < nthreads && !rc; ti++) {
         dsp_renderer *r = cli_renderer(&o, thread_list[ti], "bench");
@@ -116,10 +124,10 @@ int cmd_bench(int argc, char **argv)
         }
         for (int si = 0; si < 3 && !rc; si++) {
             int w = o.size_given ? o.scene.width : sizes[si][0], h = o.size_given ? o.scene.height : sizes[si][1];
-            for (int anim = 0; anim < 2 && !rc; anim++) {
+            for (int mode = STATIC; mode <= (o.backend == DSP_BACKEND_GL ? PLAIN : ANIMATED) && !rc; mode++) {
                 result *res = &results[n++];
                 memset(res, 0, sizeof *res);
-                res->w = w; res->h = h; res->threads = thread_list[ti]; res->animated = anim; res->frames = frames;
+                res->w = w; res->h = h; res->threads = thread_list[ti]; res->mode = mode; res->frames = frames;
                 rc = run_case(r, &o.scene, res);
             }
             if (o.size_given) break;
@@ -133,7 +141,7 @@ int cmd_bench(int argc, char **argv)
             printf("%s\n  {\"backend\": \"%s\", \"size\": \"%dx%d\", \"grid\": \"%dx%d\", \"threads\": %d, \"mode\": \"%s\", "
                    "\"frames\": %d, \"median_ms\": %.4f, \"fps\": %.2f, \"stages_ms\": {\"displace\": %.4f, "
                    "\"vertex\": %.4f, \"bin\": %.4f, \"raster\": %.4f}}",
-                   i ? "," : "", o.backend == DSP_BACKEND_GL ? "gl" : "cpu", r->w, r->h, gx, gy, r->threads, r->animated ? "animated" : "static", r->frames,
+                   i ? "," : "", o.backend == DSP_BACKEND_GL ? "gl" : "cpu", r->w, r->h, gx, gy, r->threads, mode_name[r->mode], r->frames,
                    r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0], r->stage_ms[1], r->stage_ms[2],
                    r->stage_ms[3]);
         }
@@ -148,9 +156,14 @@ int cmd_bench(int argc, char **argv)
             char size[32];
             snprintf(size, sizeof size, "%dx%d", r->w, r->h);
             printf("%-10s %7d %-8s %10.3f %9.1f | %9.3f %8.3f %8.3f %8.3f\n", size, r->threads,
-                   r->animated ? "animated" : "static", r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0],
+                   mode_name[r->mode], r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0],
                    r->stage_ms[1], r->stage_ms[2], r->stage_ms[3]);
         }
+        for (int i = 0; i < n; i++)
+            if (results[i].mode == PLAIN)
+                printf("%s%dx%d animated / plain %.2f", i == 2 ? "\neffect over the plain draw: " : ", ", results[i].w,
+                       results[i].h, results[i - 1].median_ms / results[i].median_ms);
+        if (o.backend == DSP_BACKEND_GL) printf("\n");
     }
     cli_options_free(&o);
     return rc;

@@ -63,6 +63,12 @@ int main(int argc, char **argv)
      * and serve later big buffers from the heap, where every realloc of a
      * growing array copies it (a third of a bake's page faults). */
     mallopt(M_MMAP_THRESHOLD, 1 << 20);
+    /* Freed memory at the top of the heap stays there up to 256 MB: Mesa's
+     * llvmpipe frees its scene (bins, triangle setup) after every frame and
+     * takes it again for the next, and the default trim (128 kB) handed it
+     * back each time, so the GL backend spent 70 ms a 1080p frame in page
+     * faults (this kernel takes 8 us a 4 KiB page). */
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
     if (argc < 2) {
         usage(stderr);
         return 2;

@@ -57,6 +57,7 @@ typedef struct dsp__grid {
     const dsp_mesh *mesh;          /* SPEC 9 instead of the quad, subdivided `subdiv` times */
     int subdiv;
     unsigned uv_version;           /* changes whenever uv or triangles change */
+    unsigned pos_version;          /* changes whenever positions or normals change */
 } dsp__grid;
 
 /* A vertex as the rasterizer reads it: 32 bytes, two a cache line (the
@@ -295,6 +296,13 @@ void dsp__grid_free(dsp__grid *g);
  * so an animated strength does not move it). */
 dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const dsp_image *height,
                               float strength, float midlevel);
+/* Brings g to the surface of the frame (s, v): a mesh is displaced here;
+ * for the quad, *displace says whether its rows must be displaced and then
+ * their normals computed (by the caller, on its threads), sampling the
+ * heights from *sample first, or with the samples kept when it is NULL. */
+struct dsp__resolved;
+dsp_result dsp__grid_update(dsp__grid *g, const dsp_scene *s, const struct dsp__resolved *v,
+                            const dsp_image **sample, int *displace);
 /* Positions of rows [row0, row1), sampling the heights from `height`
  * first, or with the samples of the last call when it is NULL. */
 void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1);

@@ -13,6 +13,7 @@
 #include "cpu/cpu_backend.h"
 #include "gl/gl_backend.h"
 #include "pipeline.h"
+#include "render.h"
 #include "scene.h"
 
 struct dsp_renderer {
@@ -67,7 +68,7 @@ static double now_ms(void)
 }
 
 /* One frame to bytes (rgba) or to floats before clamping (out_f). */
-static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f)
+static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f, dsp__gl_mode mode)
 {
     dsp_result res = dsp_scene_check(s, r->err, sizeof r->err);
     if (res != DSP_OK) return res;
@@ -99,9 +100,10 @@ static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, floa
         }
         f.samples = r->samples;
     }
+    if (r->cpu && mode == DSP__GL_PLAIN) return DSP_ERR_UNSUPPORTED;
     if (r->cpu) return dsp__cpu_render(r->cpu, s, &v, &f, rgba, out_f, out_w, out_h, &r->times);
     double g0 = now_ms();
-    dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba);
+    dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba, mode);
     if (e == DSP_OK && k > 1)
         dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, out_f, (size_t)out_w * 4);
     memset(&r->times, 0, sizeof r->times);
@@ -110,10 +112,10 @@ static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, floa
 }
 
 /* The frame, and a line for a failure that did not say more. */
-static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f)
+static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f, dsp__gl_mode mode)
 {
     r->err[0] = 0;
-    dsp_result e = frame(r, s, rgba, out_f);
+    dsp_result e = frame(r, s, rgba, out_f, mode);
     if (e != DSP_OK && !r->err[0])
         snprintf(r->err, sizeof r->err, "%s%s", r->gl ? "GL backend: " : "", dsp_result_str(e));
     return e;
@@ -122,11 +124,17 @@ static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, flo
 dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
 {
     if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
-    return render(r, s, rgba, NULL);
+    return render(r, s, rgba, NULL, DSP__GL_EFFECT);
 }
 
 dsp_result dsp_render_float(dsp_renderer *r, const dsp_scene *s, float *rgba)
 {
     if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
-    return render(r, s, NULL, rgba);
+    return render(r, s, NULL, rgba, DSP__GL_EFFECT);
+}
+
+dsp_result dsp__render_plain(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
+{
+    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
+    return render(r, s, rgba, NULL, DSP__GL_PLAIN);
 }

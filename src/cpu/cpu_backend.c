@@ -210,29 +210,16 @@ dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved 
 
     double t0 = now_ms();
     dsp__grid *g = &r->grid;
-    if (s->mesh) {
-        if (g->mesh != s->mesh || g->subdiv != s->subdiv || g->height != v->height || g->strength != v->strength ||
-            g->midlevel != s->midlevel) {
-            dsp_result e = dsp__grid_set_mesh(g, s->mesh, s->subdiv, v->height, v->strength, s->midlevel);
-            if (e != DSP_OK) return e;
-            if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
-        }
-    } else if (g->mesh || g->nx != v->grid_x || g->ny != v->grid_y || g->height != v->height || g->aspect != v->aspect ||
-               g->strength != v->strength || g->midlevel != s->midlevel) {
-        if (!dsp__grid_reserve(g, v->grid_x, v->grid_y) || !dsp__verts_reserve(&r->verts, g->nverts))
-            return DSP_ERR_NOMEM;
-        /* The height samples stay while the map and grid do: an animated
-         * strength or midlevel recomputes positions and normals only. */
-        c.height = g->height != v->height || g->aspect != v->aspect ? v->height : NULL;
-        g->aspect = v->aspect;
-        g->strength = v->strength;
-        g->midlevel = s->midlevel;
+    int displace;
+    dsp_result e = dsp__grid_update(g, s, v, &c.height, &displace);
+    if (e != DSP_OK) return e;
+    if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
+    if (displace) {
         c.rows_per_task = (g->ny + threads * 4 - 1) / (threads * 4);
         int ntasks = (g->ny + c.rows_per_task - 1) / c.rows_per_task;
         const int *rows = split_tasks(r, ntasks);
         dsp__pool_run_owned(r->pool, task_displace, &c, ntasks, rows);
         dsp__pool_run_owned(r->pool, task_normals, &c, ntasks, rows);
-        g->height = v->height;
     }
     /* Mask classes change with the texture coordinates, logo and cutoff,
      * not with the animation. */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "pipeline.h"
+#include "scene.h"
 
 int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
 {
@@ -235,4 +236,33 @@ void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1)
         dsp__grid_normal_row(g->nx, g->ny, g->aspect, j, z + ju * nx, z + j * nx, z + jd * nx,
                              g->nrm[0] + j * nx, g->nrm[1] + j * nx, g->nrm[2] + j * nx, 1);
     }
+}
+
+dsp_result dsp__grid_update(dsp__grid *g, const dsp_scene *s, const dsp__resolved *v, const dsp_image **sample,
+                            int *displace)
+{
+    *sample = NULL;
+    *displace = 0;
+    if (s->mesh) {
+        if (g->mesh == s->mesh && g->subdiv == s->subdiv && g->height == v->height && g->strength == v->strength &&
+            g->midlevel == s->midlevel)
+            return DSP_OK;
+        dsp_result e = dsp__grid_set_mesh(g, s->mesh, s->subdiv, v->height, v->strength, s->midlevel);
+        if (e == DSP_OK) g->pos_version++;
+        return e;
+    }
+    if (!g->mesh && g->nx == v->grid_x && g->ny == v->grid_y && g->height == v->height && g->aspect == v->aspect &&
+        g->strength == v->strength && g->midlevel == s->midlevel)
+        return DSP_OK;
+    if (!dsp__grid_reserve(g, v->grid_x, v->grid_y)) return DSP_ERR_NOMEM;
+    /* The height samples stay while the map and grid do: an animated
+     * strength or midlevel recomputes positions and normals only. */
+    *sample = g->height != v->height || g->aspect != v->aspect ? v->height : NULL;
+    g->height = v->height;
+    g->aspect = v->aspect;
+    g->strength = v->strength;
+    g->midlevel = s->midlevel;
+    g->pos_version++;
+    *displace = 1;
+    return DSP_OK;
 }

@@ -1,13 +1,16 @@
 /* gl_backend.c - the OpenGL 3.3 core backend: a headless EGL context
  * (surfaceless platform, else the first EGL device, else the default
  * display) with functions loaded by libepoxy; the scene drawn into an
- * RGBA8 + 32-bit float depth framebuffer object and read back. The grid is a
- * static vertex buffer of (i, j) and the height map a texture: the vertex
- * shader displaces, so an animated frame changes only uniforms. Meshes are
- * displaced on the CPU (SPEC 9) and uploaded. The mask is order-independent:
- * a discarded fragment never writes depth, and the nearest survivor blends
- * itself over the background computed in the same shader. The projection is
- * flipped in y so that framebuffer row 0 is the image's top row. */
+ * RGBA8 (or, for SPEC 10's samples, RGBA32F) + 32-bit float depth
+ * framebuffer object and read back. The surface is the CPU's displacement
+ * stage (displace/grid.c, the same dsp__grid and cache rule): its positions
+ * and normals are uploaded when they change, so an animated frame costs one
+ * 1.5 MB upload, and the vertex shader does SPEC 5 only. The mask is
+ * order-independent: a discarded fragment never writes depth, and the
+ * nearest survivor blends itself over the background computed in the same
+ * shader. The projection is flipped in y so that framebuffer row 0 is the
+ * image's top row. DSP__GL_PLAIN draws the same triangles with no effect,
+ * the baseline `displace bench` measures the backend against. */
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 #include <stdio.h>
@@ -24,16 +27,13 @@ typedef struct tex { GLuint id; const dsp_image *src; int w, h, kind; } tex;
 struct dsp__gl {
     EGLDisplay dpy;
     EGLContext ctx;
-    GLuint prog, prog_bg, vao, vbo[3], ibo, fbo, rb_color, rb_depth;
+    GLuint prog[2][3][2];          /* [background pass][background kind - COLOR][cube env] */
+    GLuint prog_plain, vao, vbo_pos, vbo_uv, ibo, fbo, rb_color, rb_depth;
     int fb_w, fb_h, fb_float;
-    GLsizei nidx;
-    /* what the vertex buffers hold */
-    int grid_x, grid_y;
-    const dsp_mesh *mesh;
-    int subdiv;
-    const dsp_image *mesh_height;
-    float mesh_strength, mesh_midlevel;
-    tex height, logo, env, background;
+    dsp__grid grid;                /* the displaced surface, as the CPU backend keeps it */
+    unsigned pos_version, uv_version;   /* the grid's, when the buffers were last filled */
+    int uploaded;
+    tex logo, env, background;
 };
 
 static EGLDisplay open_display(void)
@@ -54,10 +54,11 @@ static EGLDisplay open_display(void)
     return d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL) ? d : EGL_NO_DISPLAY;
 }
 
-static GLuint compile(GLenum kind, const char *src)
+static GLuint compile(GLenum kind, const char *defines, const char *src)
 {
+    const char *parts[3] = {"#version 330 core\n", defines, src};
     GLuint s = glCreateShader(kind);
-    glShaderSource(s, 1, &src, NULL);
+    glShaderSource(s, 3, parts, NULL);
     glCompileShader(s);
     GLint ok = 0;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -71,9 +72,9 @@ static GLuint compile(GLenum kind, const char *src)
     return s;
 }
 
-static GLuint link(const char *vs, const char *fs)
+static GLuint link(const char *vs, const char *fs, const char *defines)
 {
-    GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs), p = 0;
+    GLuint v = compile(GL_VERTEX_SHADER, "", vs), f = compile(GL_FRAGMENT_SHADER, defines, fs), p = 0;
     if (v && f) {
         p = glCreateProgram();
         glAttachShader(p, v);
@@ -86,6 +87,20 @@ static GLuint link(const char *vs, const char *fs)
     if (v) glDeleteShader(v);
     if (f) glDeleteShader(f);
     return p;
+}
+
+/* The effect's program for a pass, background kind and environment layout,
+ * linked when first asked for (0: it did not link). */
+static GLuint effect_program(dsp__gl *g, int background_pass, dsp_background bg, int cube)
+{
+    GLuint *p = &g->prog[background_pass][bg - DSP_BACKGROUND_COLOR][cube];
+    if (!*p) {
+        char defines[96];
+        snprintf(defines, sizeof defines, "#define BACKGROUND_PASS %d\n#define BG_KIND %d\n#define ENV_CUBE %d\n",
+                 background_pass, (int)bg, cube);
+        *p = link(background_pass ? dsp__gl_vs_background : dsp__gl_vs, dsp__gl_fs, defines);
+    }
+    return *p;
 }
 
 dsp_result dsp__gl_create(dsp__gl **out)
@@ -102,15 +117,15 @@ dsp_result dsp__gl_create(dsp__gl **out)
         dsp__gl_destroy(g);
         return DSP_ERR_UNSUPPORTED;
     }
-    g->prog = link(dsp__gl_vs, dsp__gl_fs);
-    g->prog_bg = link(dsp__gl_vs_background, dsp__gl_fs);
-    if (!g->prog || !g->prog_bg) {
+    g->prog_plain = link(dsp__gl_vs_plain, dsp__gl_fs_plain, "");
+    if (!g->prog_plain || !effect_program(g, 0, DSP_BACKGROUND_COLOR, 0)) {
         dsp__gl_destroy(g);
         return DSP_ERR_UNSUPPORTED;
     }
     glGenVertexArrays(1, &g->vao);
-    glGenBuffers(3, g->vbo);
-    glGenBuffers(1, &g->ibo);
+    GLuint b[3];
+    glGenBuffers(3, b);
+    g->vbo_pos = b[0]; g->vbo_uv = b[1]; g->ibo = b[2];
     glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);     /* SPEC 7: clamped per face */
     *out = g;
     return DSP_OK;
@@ -121,63 +136,49 @@ void dsp__gl_destroy(dsp__gl *g)
     if (!g) return;
     if (g->ctx) {
         eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx);
-        GLuint t[4] = {g->height.id, g->logo.id, g->env.id, g->background.id};
-        glDeleteTextures(4, t);
-        glDeleteBuffers(3, g->vbo);
-        glDeleteBuffers(1, &g->ibo);
+        GLuint t[3] = {g->logo.id, g->env.id, g->background.id}, b[3] = {g->vbo_pos, g->vbo_uv, g->ibo};
+        glDeleteTextures(3, t);
+        glDeleteBuffers(3, b);
         glDeleteVertexArrays(1, &g->vao);
         glDeleteFramebuffers(1, &g->fbo);
         glDeleteRenderbuffers(1, &g->rb_color);
         glDeleteRenderbuffers(1, &g->rb_depth);
-        glDeleteProgram(g->prog);
-        glDeleteProgram(g->prog_bg);
+        for (int k = 0; k < 12; k++) glDeleteProgram((&g->prog[0][0][0])[k]);
+        glDeleteProgram(g->prog_plain);
         eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(g->dpy, g->ctx);
     }
     if (g->dpy != EGL_NO_DISPLAY) eglTerminate(g->dpy);
+    dsp__grid_free(&g->grid);
     free(g);
 }
 
-static void tex_params(GLenum target, GLint filter)
-{
-    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
-    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
-    glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(target, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-}
-
-/* Uploads img unless it is the one already there. kind: 0 RGBA, 1 luma
- * (height), 2 cube map (SPEC 7 layouts). */
+/* Uploads img unless it is the one already there, filtered bilinearly and
+ * clamped at the edges: 0 RGBA, 1 RGBA repeating in s (equirectangular), 2 a
+ * cube map of SPEC 7's layouts. */
 static void upload(tex *t, const dsp_image *img, int kind)
 {
     if (t->id && t->src == img && t->w == img->width && t->h == img->height && t->kind == kind) return;
     if (t->id) glDeleteTextures(1, &t->id);
     glGenTextures(1, &t->id);
+    GLenum target = kind == 2 ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D;
+    glBindTexture(target, t->id);
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(target, GL_TEXTURE_WRAP_S, kind == 1 ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+    glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(target, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     if (kind == 2) {
         dsp__env e;
         dsp__env_init(&e, img, 0);
-        glBindTexture(GL_TEXTURE_CUBE_MAP, t->id);
-        tex_params(GL_TEXTURE_CUBE_MAP, GL_LINEAR);
         glPixelStorei(GL_UNPACK_ROW_LENGTH, img->width);
         for (int f = 0; f < 6; f++)
             glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, GL_RGBA32F, e.face, e.face, 0, GL_RGBA, GL_FLOAT,
                          img->rgba + ((size_t)e.origin[f][1] * img->width + e.origin[f][0]) * 4);
         glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
     } else {
-        glBindTexture(GL_TEXTURE_2D, t->id);
-        tex_params(GL_TEXTURE_2D, GL_NEAREST);
-        if (kind == 1) {
-            size_t n = (size_t)img->width * img->height;
-            float *l = malloc(n * sizeof *l);
-            for (size_t i = 0; l && i < n; i++)
-                l[i] = 0.2126f * img->rgba[4 * i] + 0.7152f * img->rgba[4 * i + 1] + 0.0722f * img->rgba[4 * i + 2];
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, img->width, img->height, 0, GL_RED, GL_FLOAT, l);
-            free(l);
-        } else {
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img->width, img->height, 0, GL_RGBA, GL_FLOAT, img->rgba);
-        }
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img->width, img->height, 0, GL_RGBA, GL_FLOAT, img->rgba);
     }
     t->src = img;
     t->w = img->width;
@@ -185,76 +186,43 @@ static void upload(tex *t, const dsp_image *img, int kind)
     t->kind = kind;
 }
 
-static void buffer(GLuint vbo, GLenum target, size_t bytes, const void *data)
-{
-    glBindBuffer(target, vbo);
-    glBufferData(target, (GLsizeiptr)bytes, data, GL_STATIC_DRAW);
-}
-
-/* The grid (i, j) and its triangles in SPEC 3 order, or the displaced mesh. */
+/* The displaced surface (the CPU's stage, one thread), uploaded where it
+ * changed: positions and normals as six arrays of floats (the grid's own
+ * layout, no copy), texture coordinates and triangles with the grid. */
 static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v)
 {
+    dsp__grid *m = &g->grid;
+    const dsp_image *sample;
+    int displace;
+    dsp_result e = dsp__grid_update(m, s, v, &sample, &displace);
+    if (e != DSP_OK) return e;
+    if (displace) {
+        dsp__grid_displace_rows(m, sample, 0, m->ny);
+        dsp__grid_normal_rows(m, 0, m->ny);
+    }
     glBindVertexArray(g->vao);
-    if (!s->mesh) {
-        if (!g->mesh && g->grid_x == v->grid_x && g->grid_y == v->grid_y) return DSP_OK;
-        dsp__grid grid;
-        memset(&grid, 0, sizeof grid);
-        if (!dsp__grid_reserve(&grid, v->grid_x, v->grid_y)) return DSP_ERR_NOMEM;
-        float *ij = malloc(sizeof(float) * 3 * (size_t)grid.nverts);
-        if (!ij) { dsp__grid_free(&grid); return DSP_ERR_NOMEM; }
-        for (int n = 0; n < grid.nverts; n++) {
-            ij[3 * n] = (float)(n % grid.nx);
-            ij[3 * n + 1] = (float)(n / grid.nx);
-            ij[3 * n + 2] = 0.0f;
-        }
-        buffer(g->vbo[0], GL_ARRAY_BUFFER, sizeof(float) * 3 * grid.nverts, ij);
-        buffer(g->ibo, GL_ELEMENT_ARRAY_BUFFER, sizeof(uint32_t) * 3 * grid.ntris, grid.idx);
-        g->nidx = (GLsizei)(3 * grid.ntris);
-        free(ij);
-        dsp__grid_free(&grid);
-        g->grid_x = v->grid_x;
-        g->grid_y = v->grid_y;
-        g->mesh = NULL;
-    } else {
-        if (g->mesh == s->mesh && g->subdiv == s->subdiv && g->mesh_height == v->height &&
-            g->mesh_strength == v->strength && g->mesh_midlevel == s->midlevel)
-            return DSP_OK;
-        dsp__grid m;
-        memset(&m, 0, sizeof m);
-        dsp_result r = dsp__grid_set_mesh(&m, s->mesh, s->subdiv, v->height, v->strength, s->midlevel);
-        if (r != DSP_OK) return r;
-        float *a = malloc(sizeof(float) * 8 * (size_t)m.nverts);
-        if (!a) { dsp__grid_free(&m); return DSP_ERR_NOMEM; }
-        for (int k = 0; k < 3; k++)
-            for (int n = 0; n < m.nverts; n++) {
-                a[3 * n + k] = m.pos[k][n];
-                a[3 * (size_t)m.nverts + 3 * n + k] = m.nrm[k][n];
-            }
-        memcpy(a + 6 * (size_t)m.nverts, m.uv, sizeof(float) * 2 * (size_t)m.nverts);
-        buffer(g->vbo[0], GL_ARRAY_BUFFER, sizeof(float) * 3 * m.nverts, a);
-        buffer(g->vbo[1], GL_ARRAY_BUFFER, sizeof(float) * 3 * m.nverts, a + 3 * (size_t)m.nverts);
-        buffer(g->vbo[2], GL_ARRAY_BUFFER, sizeof(float) * 2 * m.nverts, a + 6 * (size_t)m.nverts);
-        buffer(g->ibo, GL_ELEMENT_ARRAY_BUFFER, sizeof(uint32_t) * 3 * m.ntris, m.idx);
-        g->nidx = (GLsizei)(3 * m.ntris);
-        free(a);
-        dsp__grid_free(&m);
-        g->mesh = s->mesh;
-        g->subdiv = s->subdiv;
-        g->mesh_height = v->height;
-        g->mesh_strength = v->strength;
-        g->mesh_midlevel = s->midlevel;
-        g->grid_x = g->grid_y = 0;
+    const GLsizeiptr n = (GLsizeiptr)m->nverts * (GLsizeiptr)sizeof(float);
+    if (!g->uploaded || g->uv_version != m->uv_version) {
+        glBindBuffer(GL_ARRAY_BUFFER, g->vbo_uv);
+        glBufferData(GL_ARRAY_BUFFER, 2 * n, m->uv, GL_STATIC_DRAW);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->ibo);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)m->ntris * 3 * (GLsizeiptr)sizeof(uint32_t), m->idx,
+                     GL_STATIC_DRAW);
+        glEnableVertexAttribArray(6);
+        glVertexAttribPointer(6, 2, GL_FLOAT, GL_FALSE, 0, NULL);
     }
-    const int comps[3] = {3, 3, 2};
-    for (int k = 0; k < 3; k++) {
-        glBindBuffer(GL_ARRAY_BUFFER, g->vbo[k]);
-        if (s->mesh || k == 0) {
+    if (!g->uploaded || g->uv_version != m->uv_version || g->pos_version != m->pos_version) {
+        glBindBuffer(GL_ARRAY_BUFFER, g->vbo_pos);
+        glBufferData(GL_ARRAY_BUFFER, 6 * n, NULL, GL_STREAM_DRAW);   /* orphaned: no wait on the last frame */
+        for (int k = 0; k < 6; k++) {
+            glBufferSubData(GL_ARRAY_BUFFER, k * n, n, k < 3 ? m->pos[k] : m->nrm[k - 3]);
             glEnableVertexAttribArray((GLuint)k);
-            glVertexAttribPointer((GLuint)k, comps[k], GL_FLOAT, GL_FALSE, 0, NULL);
-        } else {
-            glDisableVertexAttribArray((GLuint)k);
+            glVertexAttribPointer((GLuint)k, 1, GL_FLOAT, GL_FALSE, 0, (const void *)(k * n));
         }
     }
+    g->uv_version = m->uv_version;
+    g->pos_version = m->pos_version;
+    g->uploaded = 1;
     return DSP_OK;
 }
 
@@ -279,26 +247,19 @@ static void framebuffer(dsp__gl *g, int w, int h, int floats)
     g->fb_float = floats;
 }
 
-static void uniforms(GLuint p, const dsp__frame *f, const dsp_scene *s, const dsp__resolved *v, int grid_mode)
+static void uniforms(GLuint p, const dsp__frame *f)
 {
     glUseProgram(p);
 #define LOC(name) glGetUniformLocation(p, name)
-    glUniform1i(LOC("grid_mode"), grid_mode);
-    glUniform2i(LOC("grid"), v->grid_x, v->grid_y);
-    glUniform1f(LOC("aspect"), v->aspect);
-    glUniform1f(LOC("strength"), v->strength);
-    glUniform1f(LOC("midlevel"), s->midlevel);
     glUniformMatrix3fv(LOC("model"), 1, GL_FALSE, &f->model.m[0][0]);
     mat4 flip = {{{1, 0, 0, 0}, {0, -1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
     mat4 vp = dsp__mat4_mul(&flip, &f->view_proj);
     glUniformMatrix4fv(LOC("view_proj"), 1, GL_FALSE, &vp.m[0][0]);
     glUniform3f(LOC("eye"), f->eye.x, f->eye.y, f->eye.z);
     glUniform3f(LOC("fresnel"), f->fresnel_bias, f->fresnel_scale, f->fresnel_power);
-    glUniform1i(LOC("env_layout"), f->env.layout != DSP__ENV_EQUIRECT);
     glUniformMatrix3fv(LOC("env_turn"), 1, GL_FALSE, &f->env.turn.m[0][0]);
     glUniform3f(LOC("material"), f->material.x, f->material.y, f->material.z);
     glUniform1f(LOC("cutoff"), f->cutoff);
-    glUniform1i(LOC("bg_kind"), (int)f->background);
     glUniform3f(LOC("bg_color"), f->background_color.x, f->background_color.y, f->background_color.z);
     glUniform2f(LOC("viewport"), (float)f->width, (float)f->height);
     glUniform3f(LOC("cam_right"), f->cam_right.x, f->cam_right.y, f->cam_right.z);
@@ -306,60 +267,66 @@ static void uniforms(GLuint p, const dsp__frame *f, const dsp_scene *s, const ds
     glUniform3f(LOC("cam_fwd"), f->cam_fwd.x, f->cam_fwd.y, f->cam_fwd.z);
     glUniform1f(LOC("tan_half_fov"), f->tan_half_fov);
     glUniform1f(LOC("aspect_wh"), f->aspect);
-    /* texture units: 0 height, 1 logo, 2 env 2D, 3 env cube, 4 background */
-    glUniform1i(LOC("height"), 0);
+    /* texture units: 1 logo, 2 env (2D or cube), 3 background */
     glUniform1i(LOC("logo"), 1);
-    glUniform1i(LOC("env2d"), 2);
-    glUniform1i(LOC("env_cube"), 3);
-    glUniform1i(LOC("bg_image"), 4);
+    glUniform1i(LOC("env_map"), 2);
+    glUniform1i(LOC("bg_image"), 3);
 #undef LOC
 }
 
-dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v, const dsp__frame *f, uint8_t *rgba)
+/* The frame's textures on their units. */
+static void textures(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v, int cube)
+{
+    glActiveTexture(GL_TEXTURE1);
+    upload(&g->logo, v->logo, 0);
+    glActiveTexture(GL_TEXTURE2);
+    upload(&g->env, v->env, cube ? 2 : 1);
+    if (s->background_image) {
+        glActiveTexture(GL_TEXTURE3);
+        upload(&g->background, s->background_image, 0);
+    }
+}
+
+dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v, const dsp__frame *f, uint8_t *rgba,
+                          dsp__gl_mode mode)
 {
     if (!eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) return DSP_ERR_UNSUPPORTED;
     GLint max_tex = 0, max_rb = 0;
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
-    const dsp_image *imgs[4] = {v->height, v->logo, v->env, s->background_image};
-    for (int k = 0; k < 4; k++)
+    const dsp_image *imgs[3] = {v->logo, v->env, s->background_image};
+    for (int k = 0; k < 3; k++)
         if (imgs[k] && (imgs[k]->width > max_tex || imgs[k]->height > max_tex)) return DSP_ERR_TOO_LARGE;
     if (f->width > max_rb || f->height > max_rb) return DSP_ERR_TOO_LARGE;
     dsp_result r = geometry(g, s, v);
     if (r != DSP_OK) return r;
-    glActiveTexture(GL_TEXTURE0);
-    upload(&g->height, v->height, 1);
-    glActiveTexture(GL_TEXTURE1);
-    upload(&g->logo, v->logo, 0);
-    int cube = f->env.layout != DSP__ENV_EQUIRECT;
-    glActiveTexture(cube ? GL_TEXTURE3 : GL_TEXTURE2);
-    upload(&g->env, v->env, cube ? 2 : 0);
-    if (s->background_image) {
-        glActiveTexture(GL_TEXTURE4);
-        upload(&g->background, s->background_image, 0);
-    }
-    /* every unit bound, so that no sampler reads an unbound unit */
-    glActiveTexture(GL_TEXTURE0); glBindTexture(GL_TEXTURE_2D, g->height.id);
-    glActiveTexture(GL_TEXTURE1); glBindTexture(GL_TEXTURE_2D, g->logo.id);
-    glActiveTexture(GL_TEXTURE2); glBindTexture(GL_TEXTURE_2D, cube ? g->logo.id : g->env.id);
-    glActiveTexture(GL_TEXTURE3); glBindTexture(GL_TEXTURE_CUBE_MAP, cube ? g->env.id : 0);
-    glActiveTexture(GL_TEXTURE4); glBindTexture(GL_TEXTURE_2D, s->background_image ? g->background.id : g->logo.id);
     framebuffer(g, f->width, f->height, f->samples != NULL);
     glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
     glViewport(0, 0, f->width, f->height);
     glBindVertexArray(g->vao);
-    /* the background everywhere, then the surface over it */
-    glDisable(GL_DEPTH_TEST);
-    uniforms(g->prog_bg, f, s, v, 0);
-    glUniform1i(glGetUniformLocation(g->prog_bg, "background_pass"), 1);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    /* The background everywhere, then the surface over it. A colour is a
+     * clear (the float converted to 8 bits as dsp__unorm8 does: rounded). */
+    const vec3 bc = f->background_color;
+    glClearColor(bc.x, bc.y, bc.z, 1.0f);
     glClearDepth(1.0);
-    glClear(GL_DEPTH_BUFFER_BIT);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    int cube = f->env.layout != DSP__ENV_EQUIRECT;
+    GLuint p = g->prog_plain;
+    if (mode == DSP__GL_EFFECT) {
+        textures(g, s, v, cube);
+        if (f->background != DSP_BACKGROUND_COLOR) {
+            GLuint pb = effect_program(g, 1, f->background, cube);
+            if (!pb) return DSP_ERR_UNSUPPORTED;
+            glDisable(GL_DEPTH_TEST);
+            uniforms(pb, f);
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+        }
+        if (!(p = effect_program(g, 0, f->background, cube))) return DSP_ERR_UNSUPPORTED;
+    }
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    uniforms(g->prog, f, s, v, s->mesh == NULL);
-    glUniform1i(glGetUniformLocation(g->prog, "background_pass"), 0);
-    glDrawElements(GL_TRIANGLES, g->nidx, GL_UNSIGNED_INT, NULL);
+    uniforms(p, f);
+    glDrawElements(GL_TRIANGLES, (GLsizei)(3 * g->grid.ntris), GL_UNSIGNED_INT, NULL);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     if (f->samples) glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_FLOAT, f->samples);
     else glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
