@@ -12,16 +12,23 @@
 #include "raster/setup.h"
 
 /* +1 on every covered lane of a block (raster_loop.h's layout). */
-static void count_block(uint8_t *count, v8i in, int p, int h)
+static void count_block(uint8_t *count, const dsp__setup8 *S, int lane, v8i in, int p, int h, v8f x, v8f y)
 {
+    (void)S; (void)lane; (void)x; (void)y;
     for (int l = 0; l < 8; l++)
         if (in[l]) count[l < 4 ? p + l : p + h + l - 4]++;
 }
 
+static void no_triangle_state(uint8_t *count, const dsp__rvert *const t[3], const float *const uv[3],
+                              const dsp__binjob *job, uint32_t item)
+{
+    (void)count; (void)t; (void)uv; (void)job; (void)item;
+}
+
 #define DSP__RASTER_NAME raster_count
 #define DSP__RASTER_CTX uint8_t *
-#define DSP__RASTER_TRIANGLE (void)t, (void)uv, (void)item
-#define DSP__RASTER_FRAGMENT (void)S, (void)l, (void)x, (void)y, count_block(ctx, in, p, h)
+#define DSP__RASTER_TRIANGLE no_triangle_state
+#define DSP__RASTER_FRAGMENT count_block
 #include "raster/raster_loop.h"
 
 enum { W = 160, H = 120 };

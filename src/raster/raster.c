@@ -78,8 +78,8 @@ static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const flo
 
 #define DSP__RASTER_NAME raster_visibility
 #define DSP__RASTER_CTX frag_ctx *
-#define DSP__RASTER_TRIANGLE triangle(ctx, t, uv, job, item)
-#define DSP__RASTER_FRAGMENT fragments(ctx, S, l, in, p, h, x, y)
+#define DSP__RASTER_TRIANGLE triangle
+#define DSP__RASTER_FRAGMENT fragments
 #include "raster/raster_loop.h"
 
 void DSP__KERNEL(dsp__raster_tile)(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx,

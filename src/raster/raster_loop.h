@@ -1,18 +1,24 @@
 /* raster_loop.h - template of a tile's rasterization loop: the tile's bins
  * in SPEC order, setup eight triangles at a time (setup.h), and coverage,
- * eight pixel centres (lanes) at a time. Include after defining:
+ * eight pixel centres (lanes) at a time. Include after defining three
+ * names (the template passes everything they use as arguments):
  *   DSP__RASTER_NAME      the function's name
- *   DSP__RASTER_CTX       the type of its last parameter, `ctx`
- *   DSP__RASTER_TRIANGLE  the statement run for each set-up triangle before
- *                         its blocks; it sees `t` (its vertices), `uv` (their
- *                         texture coordinates), `item` (its bin item), `job`
- *                         and `ctx`
- *   DSP__RASTER_FRAGMENT  the statement run for each block with a covered
- *                         centre; it sees `S`, `l` (the setup and its lane,
- *                         setup.h), `in` (v8i lane
- *                         mask), `p` (tile index of lane 0: lanes 0-3 are at
- *                         p + 0..3, lanes 4-7 at p + h + 0..3), `x`, `y` (v8f:
- *                         each lane's pixel minus (px0, py0)) and `ctx`
+ *   DSP__RASTER_CTX       the type of its last parameter, ctx
+ *   DSP__RASTER_TRIANGLE  a function called for each set-up triangle before
+ *                         its blocks:
+ *                           void (DSP__RASTER_CTX ctx, const dsp__rvert *const t[3],
+ *                                 const float *const uv[3], const dsp__binjob *job,
+ *                                 uint32_t item)
+ *                         t: its vertices, uv: their texture coordinates,
+ *                         item: its bin item in job
+ *   DSP__RASTER_FRAGMENT  a function called for each block with a covered
+ *                         centre:
+ *                           void (DSP__RASTER_CTX ctx, const dsp__setup8 *S, int l,
+ *                                 v8i in, int p, int h, v8f x, v8f y)
+ *                         S, l: the setup and its lane (setup.h); in: the
+ *                         covered lanes; p: tile index of lane 0 (lanes 0-3
+ *                         are at p + 0..3, lanes 4-7 at p + h + 0..3); x, y:
+ *                         each lane's pixel minus (px0, py0)
  * raster.c instantiates the visibility-buffer variant, the tests a +1
  * counter, so both run the same setup and coverage code.
  *
@@ -53,8 +59,7 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
         const int ox = b.ox0, p = p0 + ox;
         v8i in = ((v8i)(c0 | c1 | c2) >= 0) & (b.lx + ox <= b.last);
         if (v8i_any(in)) {
-            const v8f x = b.fx + (float)ox, y = b.fy;
-            DSP__RASTER_FRAGMENT;
+            DSP__RASTER_FRAGMENT(ctx, S, l, in, p, h, b.fx + (float)ox, b.fy);
         }
         return;
     }
@@ -67,10 +72,7 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
         int p = p0 + ox;
         for (int oy = 0; oy <= b.ny; oy += b.bh, p += prow) {
             v8i in = ((v8i)(e0 | e1 | e2) >= 0) & cols;
-            if (v8i_any(in)) {
-                const v8f y = b.fy + (float)oy;
-                DSP__RASTER_FRAGMENT;
-            }
+            if (v8i_any(in)) DSP__RASTER_FRAGMENT(ctx, S, l, in, p, h, x, b.fy + (float)oy);
             e0 += dy0; e1 += dy1; e2 += dy2;
         }
         c0 += bw * sx0; c1 += bw * sx1; c2 += bw * sx2;
@@ -100,10 +102,7 @@ static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__setup8 *S, int l, cons
         for (int oy = 0; oy <= b.ny; oy += b.bh, p += prow) {
             v8i in = v8i_join((e0l >= 0.0) & (e1l >= 0.0) & (e2l >= 0.0), (e0h >= 0.0) & (e1h >= 0.0) & (e2h >= 0.0)) &
                      cols;
-            if (v8i_any(in)) {
-                const v8f y = b.fy + (float)oy;
-                DSP__RASTER_FRAGMENT;
-            }
+            if (v8i_any(in)) DSP__RASTER_FRAGMENT(ctx, S, l, in, p, h, x, b.fy + (float)oy);
             e0l += b.bh * sy0; e1l += b.bh * sy1; e2l += b.bh * sy2;
             e0h += b.bh * sy0; e1h += b.bh * sy1; e2h += b.bh * sy2;
         }
@@ -133,8 +132,7 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
                 const dsp__rvert *const *t = tris[l];
                 const float *const *uv = uvs[l];
                 if (!S.ok[l] || (S.ok[l] < 0 && !dsp__setup_large(t, tx0, ty0, tx1, ty1, &S, l, &E))) continue;
-                const uint32_t item = bin->items[k0 + l];
-                DSP__RASTER_TRIANGLE;
+                DSP__RASTER_TRIANGLE(ctx, t, uv, job, bin->items[k0 + l]);
                 if (S.ok[l] > 0) DSP__CAT(DSP__RASTER_NAME, _small)(&S, l, tx0, ty0, ctx);
                 else DSP__CAT(DSP__RASTER_NAME, _large)(&S, l, &E, tx0, ty0, ctx);
             }

@@ -5,6 +5,8 @@
 #include <immintrin.h>
 #endif
 
+#include <string.h>
+
 #include "pipeline.h"
 
 void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t *rgba)
@@ -23,14 +25,35 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
 #endif
     } else if (!f->samples) {
         /* k divides the tile side (and the image's, k times the output's):
-         * the tile holds whole pixels, resolved k rows of samples at a time. */
+         * the tile holds whole pixels, resolved k rows of samples at a time.
+         * With a colour background, the pixels left and right of the rows'
+         * covered span are that colour (the mean of k^2 equal values) and
+         * only the span is shaded and resolved. */
         float rows[4 * 4 * DSP__TILE];
-        const int out_w = f->width / k;
+        const int out_w = f->width / k, colour = f->background == DSP_BACKGROUND_COLOR;
         for (int py = ty0; py < ty1; py += k) {
+            int s0 = 0, s1 = n;   /* the sample columns shaded, whole pixels */
+            if (colour) {
+                int lo = n, hi = -1;
+                for (int j = 0; v && j < k; j++) {
+                    const float *z = v->z + (py + j - ty0) * DSP__TILE;
+                    for (int x = 0; x < n; x++) {
+                        int in = z[x] < 1.0f, a = in ? x : n, b = in ? x : -1;
+                        lo = a < lo ? a : lo;
+                        hi = b > hi ? b : hi;
+                    }
+                }
+                s0 = hi < 0 ? n : lo / k * k;
+                s1 = hi < 0 ? n : (hi / k + 1) * k;
+            }
+            uint8_t *out = rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4;
+            for (int x = 0; x < n / k; x++)
+                if (x < s0 / k || x >= s1 / k) memcpy(out + 4 * x, f->background_rgba8, 4);
+            if (s0 >= s1) continue;
             for (int j = 0; j < k; j++)
-                f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE, tx0, py + j, n, NULL,
+                f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE + s0, tx0 + s0, py + j, s1 - s0, NULL,
                                       rows + j * 4 * DSP__TILE);
-            dsp__resolve(rows, 4 * DSP__TILE, k, n / k, 1, rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4, NULL, 0);
+            dsp__resolve(rows, 4 * DSP__TILE, k, (s1 - s0) / k, 1, out + 4 * (s0 / k), NULL, 0);
         }
     } else {
         for (int py = ty0; py < ty1; py++)
@@ -45,6 +68,30 @@ void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint
     const float inv = 1.0f / (float)(k * k);
     for (int y = 0; y < h; y++) {
         const float *row = src + (size_t)y * (size_t)k * src_stride;
+#if defined(__SSE2__)
+        /* Bytes: the four channels at once, summed in the scalar order below
+         * and rounded as dsp__unorm8 does (max, min, multiply, add,
+         * truncate: the same operations, so the same bits; max(NaN, 0) is 0
+         * in both). */
+        if (dst8) {
+            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f),
+                         half = _mm_set1_ps(0.5f), vinv = _mm_set1_ps(inv);
+            uint8_t *out = dst8 + (size_t)y * dst_stride;
+            for (int x = 0; x < w; x++) {
+                __m128 sum = zero;
+                for (int j = 0; j < k; j++) {
+                    const float *p = row + (size_t)j * src_stride + (size_t)x * (size_t)k * 4;
+                    for (int i = 0; i < k; i++) sum = _mm_add_ps(sum, _mm_loadu_ps(p + 4 * i));
+                }
+                __m128 c = _mm_min_ps(_mm_max_ps(_mm_mul_ps(sum, vinv), zero), one);
+                __m128i q = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(c, scale), half));
+                q = _mm_packus_epi16(_mm_packs_epi32(q, q), q);
+                uint32_t px = (uint32_t)_mm_cvtsi128_si32(q) | 0xff000000u;   /* RGBA in memory order */
+                memcpy(out + 4 * (size_t)x, &px, 4);
+            }
+            continue;
+        }
+#endif
         for (int x = 0; x < w; x++) {
             float sum[3] = {0, 0, 0};
             for (int j = 0; j < k; j++) {
