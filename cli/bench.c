@@ -56,10 +56,8 @@ static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
     const int warmup = 3;
     for (int k = -warmup; k < res->frames; k++) {
         s.time = base->time + (float)(k + warmup) / 60.0f;
-        if (res->mode != STATIC) {   /* a beat-like pulse: new geometry every frame */
-            s.has_strength = true;
+        if (res->mode != STATIC)   /* a beat-like pulse: new geometry every frame */
             s.strength = strength * (0.75f + 0.25f * (float)((k + warmup) % 8) / 7.0f);
-        }
         double t0 = now_ms();
         dsp_result e = res->mode == PLAIN ? dsp__render_plain(r, &s, rgba) : dsp_render(r, &s, rgba);
         double t1 = now_ms();

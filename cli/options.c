@@ -310,7 +310,7 @@ PARSER(p_strength)
 {
     float f[3];
     if (number(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.has_strength = true;
+    o->scene.zero_is_value |= DSP_ZERO_STRENGTH;
     o->scene.strength = f[0];
     return 0;
 }
@@ -328,7 +328,7 @@ PARSER(p_material)
 {
     float f[3];
     if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.has_material = true;
+    o->scene.zero_is_value |= DSP_ZERO_MATERIAL;
     o->scene.material = vec3_of(f);
     return 0;
 }
@@ -340,7 +340,7 @@ PARSER(p_fresnel)
     if (!(f[2] > 0.0f)) return bad(cmd, flag, "power must be > 0", val);
     dsp_scene *s = &o->scene;
     s->fresnel_bias = f[0];
-    s->has_fresnel_scale = true;
+    s->zero_is_value |= DSP_ZERO_FRESNEL_SCALE;
     s->fresnel_scale = f[1];
     s->fresnel_power = f[2];
     return 0;
@@ -350,7 +350,7 @@ PARSER(p_eye)
 {
     float f[3];
     if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.has_eye = true;
+    o->scene.zero_is_value |= DSP_ZERO_EYE;
     o->scene.eye = vec3_of(f);
     return 0;
 }

@@ -165,6 +165,8 @@ typedef struct saver {
     FILE *cmdline;   /* or NULL */
 } saver;
 
+static int is_zero3(const float *v) { return v[0] == 0 && v[1] == 0 && v[2] == 0; }
+
 static void put_num(saver *s, const char *key, double v)
 {
     cJSON_AddNumberToObject(s->json, key, (double)(float)v);
@@ -233,17 +235,18 @@ int cli_scene_save(const char *path, const cli_options *o, const dsp_scene *b, d
         put_str(&s, "grid", dims);
     }
     if (b->samples > 1) put_num(&s, "samples", b->samples);
-    if (b->has_strength) put_num(&s, "strength", b->strength);
+    const unsigned zero = b->zero_is_value;
+    if (b->strength != 0 || (zero & DSP_ZERO_STRENGTH)) put_num(&s, "strength", b->strength);
     if (b->midlevel != 0) put_num(&s, "midlevel", b->midlevel);
-    if (b->has_material) put_nums(&s, "material", &b->material.x, 3);
+    if (!is_zero3(&b->material.x) || (zero & DSP_ZERO_MATERIAL)) put_nums(&s, "material", &b->material.x, 3);
     dsp_scene d;
     dsp_scene_resolve(b, &d);
     const float fresnel[3] = {d.fresnel_bias, d.fresnel_scale, d.fresnel_power};
     put_nums(&s, "fresnel", fresnel, 3);
     if (b->alpha_cutoff != 0) put_num(&s, "cutoff", b->alpha_cutoff);
-    if (b->has_eye) put_nums(&s, "eye", &b->eye.x, 3);
-    if (b->target.x != 0 || b->target.y != 0 || b->target.z != 0) put_nums(&s, "target", &b->target.x, 3);
-    if (b->up.x != 0 || b->up.y != 0 || b->up.z != 0) put_nums(&s, "up", &b->up.x, 3);
+    if (!is_zero3(&b->eye.x) || (zero & DSP_ZERO_EYE)) put_nums(&s, "eye", &b->eye.x, 3);
+    if (!is_zero3(&b->target.x)) put_nums(&s, "target", &b->target.x, 3);
+    if (!is_zero3(&b->up.x)) put_nums(&s, "up", &b->up.x, 3);
     if (b->fov_deg != 0) put_num(&s, "fov", b->fov_deg);
     if (b->near_plane != 0) put_num(&s, "near", b->near_plane);
     if (b->far_plane != 0) put_num(&s, "far", b->far_plane);

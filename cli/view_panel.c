@@ -23,12 +23,10 @@ void view_reset(view_state *v, const cli_options *o)
     dsp_scene_resolve(&o->scene, &d);
     dsp_scene *s = &v->live;
     *s = o->scene;
-    s->has_strength = true;
+    s->zero_is_value |= DSP_ZERO_STRENGTH | DSP_ZERO_FRESNEL_SCALE | DSP_ZERO_MATERIAL;
     s->strength = d.strength;
-    s->has_fresnel_scale = true;
     s->fresnel_scale = d.fresnel_scale;
     s->fresnel_power = d.fresnel_power;
-    s->has_material = true;
     s->material = d.material;
     s->fov_deg = d.fov_deg;
 }
@@ -39,7 +37,7 @@ void view_base(const view_state *v, const cli_options *o, dsp_scene *b, cli_anim
     b->background = v->bg == 1 ? DSP_BACKGROUND_ENV : v->bg == 2 ? DSP_BACKGROUND_IMAGE : DSP_BACKGROUND_COLOR;
     if (v->bg == 0 && o->scene.background != DSP_BACKGROUND_COLOR) b->background = DSP_BACKGROUND_DEFAULT;
     if (v->orbit) {
-        b->has_eye = true;
+        b->zero_is_value |= DSP_ZERO_EYE;
         b->eye.x = b->target.x + v->orbit_dist * cosf(v->orbit_pitch) * sinf(v->orbit_yaw);
         b->eye.y = b->target.y + v->orbit_dist * sinf(v->orbit_pitch);
         b->eye.z = b->target.z + v->orbit_dist * cosf(v->orbit_pitch) * cosf(v->orbit_yaw);

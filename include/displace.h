@@ -179,8 +179,19 @@ typedef enum dsp_background {
  * representable. */
 #define DSP_MIN_FOV 0.001f
 
-/* Everything one frame depends on. Images are borrowed for the call; NULL
- * means the built-in procedural asset. */
+/* Everything one frame depends on. One rule for what is not given: a field
+ * left 0 (NULL, a zero vector, DSP_BACKGROUND_DEFAULT) takes the default
+ * written beside it; NULL images are the built-in procedural assets. The four
+ * fields whose 0 is also a value one may want (no displacement, a black
+ * material, no fresnel term, the eye at the origin) take it as that value
+ * when their bit is in zero_is_value. Images are borrowed for the call. */
+enum {
+    DSP_ZERO_STRENGTH = 1 << 0,
+    DSP_ZERO_MATERIAL = 1 << 1,
+    DSP_ZERO_FRESNEL_SCALE = 1 << 2,
+    DSP_ZERO_EYE = 1 << 3,
+    DSP_ZERO_ALL = 15
+};
 typedef struct dsp_scene {
     const dsp_image *height_map;  /* luma of RGB is the height */
     const dsp_image *logo;        /* decal: RGB value, A mask; sets the quad aspect */
@@ -191,29 +202,30 @@ typedef struct dsp_scene {
     dsp_vec3 background_color;    /* DSP_BACKGROUND_COLOR */
     const dsp_image *background_image; /* DSP_BACKGROUND_IMAGE */
 
-    bool has_material;  dsp_vec3 material;   /* default (1.00, 0.98, 0.53) */
-    bool has_strength;  float strength;      /* default 0.05 */
-    float midlevel;                          /* default 0 */
-    float fresnel_bias;                      /* default 0 */
-    bool has_fresnel_scale; float fresnel_scale; /* default 1 */
-    float fresnel_power;                     /* 0 = default 2; must be > 0 */
-    float alpha_cutoff;                      /* default 0, in [0, 1] */
+    dsp_vec3 material;            /* default (1.00, 0.98, 0.53); DSP_ZERO_MATERIAL: black */
+    float strength;               /* default 0.05; DSP_ZERO_STRENGTH: flat */
+    float midlevel;               /* default 0 */
+    float fresnel_bias;           /* default 0 */
+    float fresnel_scale;          /* default 1; DSP_ZERO_FRESNEL_SCALE: 0 */
+    float fresnel_power;          /* default 2; must be > 0 */
+    float alpha_cutoff;           /* default 0, in [0, 1] */
 
     int grid_x, grid_y;           /* 0 = the height map's width / height */
     const dsp_mesh *mesh;         /* instead of the quad: a mesh with uv (SPEC 9), */
     int subdiv;                   /* subdivided this many times, then displaced */
 
-    bool has_eye;  dsp_vec3 eye;  /* default eye(t) of SPEC 4 */
+    dsp_vec3 eye;                 /* default eye(time) of SPEC 4; DSP_ZERO_EYE: the origin */
     dsp_vec3 target;              /* default origin */
-    dsp_vec3 up;                  /* zero = (0, 1, 0) */
-    float fov_deg;                /* 0 = 60; else in [DSP_MIN_FOV, 180) */
-    float near_plane, far_plane;  /* 0 = 0.1, 16 */
+    dsp_vec3 up;                  /* default (0, 1, 0) */
+    float fov_deg;                /* default 60; else in [DSP_MIN_FOV, 180) */
+    float near_plane, far_plane;  /* default 0.1, 16 */
     float time;                   /* seconds */
     dsp_vec3 rotate_deg;          /* pitch, yaw, roll */
 
-    int width, height;            /* 0 = 1280 x 720 */
-    int samples;                  /* 0 or 1: one a pixel; 4, 9, 16: SPEC 10 supersampling on a
+    int width, height;            /* default 1280 x 720 */
+    int samples;                  /* default 1: one a pixel; 4, 9, 16: SPEC 10 supersampling on a
                                      2x2, 3x3 or 4x4 grid (the larger image within the size limit) */
+    unsigned zero_is_value;       /* DSP_ZERO_* bits, above */
 } dsp_scene;
 
 /* Limits checked by dsp_scene_check(). */
@@ -224,10 +236,10 @@ typedef struct dsp_scene {
 void dsp_scene_size(const dsp_scene *scene, int *width, int *height);
 
 /* The scene as the library reads it: `in` with every default made
- * explicit (SPEC values): size, grid (the height map's, or the built-in's),
- * strength, material, fresnel scale and power, eye (has_eye, the path
- * eye(time) of SPEC 4), up, fov, near and far, the background colour, one
- * sample. Images stay as given (NULL: the built-in). A program reads its
+ * explicit (SPEC values) and zero_is_value = DSP_ZERO_ALL: size, grid (the
+ * height map's, or the built-in's), strength, material, fresnel scale and
+ * power, eye (the path eye(time) of SPEC 4), up, fov, near and far, the
+ * background colour, one sample. Images stay as given (NULL: the built-in). A program reads its
  * defaults here instead of repeating them; note that the resolved eye no
  * longer follows `time`. */
 void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out);

@@ -7,6 +7,7 @@
 #include "scene.h"
 
 static int finite3(dsp_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+static int v3_is_zero(dsp_vec3 v) { return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f; }
 
 vec3 dsp__default_eye(float t) { return v3(1.25f * sinf(t), 1.25f * cosf(t * 0.5f), 1.5f); }
 
@@ -24,14 +25,15 @@ static void resolve_numbers(const dsp_scene *s, dsp__resolved *r)
     r->aspect = s->logo ? (float)s->logo->height / (float)s->logo->width : 1.0f;
     r->grid_x = s->grid_x ? s->grid_x : (s->height_map ? s->height_map->width : DSP__BUILTIN_SIDE);
     r->grid_y = s->grid_y ? s->grid_y : (s->height_map ? s->height_map->height : DSP__BUILTIN_SIDE);
-    r->strength = s->has_strength ? s->strength : 0.05f;
+    const unsigned zero = s->zero_is_value;
+    r->strength = s->strength != 0.0f || (zero & DSP_ZERO_STRENGTH) ? s->strength : 0.05f;
     dsp_scene_size(s, &r->width, &r->height_px);
     r->k = s->samples == 16 ? 4 : s->samples == 9 ? 3 : s->samples == 4 ? 2 : 1;
-    r->material = s->has_material ? s->material : v3(1.00f, 0.98f, 0.53f);
-    r->fresnel_scale = s->has_fresnel_scale ? s->fresnel_scale : 1.0f;
+    r->material = !v3_is_zero(s->material) || (zero & DSP_ZERO_MATERIAL) ? s->material : v3(1.00f, 0.98f, 0.53f);
+    r->fresnel_scale = s->fresnel_scale != 0.0f || (zero & DSP_ZERO_FRESNEL_SCALE) ? s->fresnel_scale : 1.0f;
     r->fresnel_power = s->fresnel_power != 0.0f ? s->fresnel_power : 2.0f;
-    r->eye = s->has_eye ? s->eye : dsp__default_eye(s->time);
-    r->up = (s->up.x == 0.0f && s->up.y == 0.0f && s->up.z == 0.0f) ? v3(0, 1, 0) : s->up;
+    r->eye = !v3_is_zero(s->eye) || (zero & DSP_ZERO_EYE) ? s->eye : dsp__default_eye(s->time);
+    r->up = v3_is_zero(s->up) ? v3(0, 1, 0) : s->up;
     r->fov = s->fov_deg != 0.0f ? s->fov_deg : 60.0f;
     r->near_plane = s->near_plane != 0.0f ? s->near_plane : 0.1f;
     r->far_plane = s->far_plane != 0.0f ? s->far_plane : 16.0f;
@@ -65,14 +67,11 @@ void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out)
     out->width = v.width;
     out->height = v.height_px;
     if (!in->mesh) { out->grid_x = v.grid_x; out->grid_y = v.grid_y; }
-    out->has_strength = true;
+    out->zero_is_value = DSP_ZERO_ALL;
     out->strength = v.strength;
-    out->has_material = true;
     out->material = v.material;
-    out->has_fresnel_scale = true;
     out->fresnel_scale = v.fresnel_scale;
     out->fresnel_power = v.fresnel_power;
-    out->has_eye = true;
     out->eye = v.eye;
     out->up = v.up;
     out->fov_deg = v.fov;

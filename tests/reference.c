@@ -197,12 +197,15 @@ int ref_render(const dsp_scene *s, uint8_t *rgba)
     int W = s->width * ss, H = s->height * ss;
     double *acc = calloc((size_t)s->width * s->height * 3, sizeof *acc);
     int NX = s->grid_x ? s->grid_x : hm->width, NY = s->grid_y ? s->grid_y : hm->height;
-    double strength = s->has_strength ? s->strength : 0.05, mid = s->midlevel;
-    dvec mat = s->has_material ? dv(s->material.x, s->material.y, s->material.z) : dv(1.0, 0.98, 0.53);
-    double bias = s->fresnel_bias, scale = s->has_fresnel_scale ? s->fresnel_scale : 1;
+    /* 0 is the default, or the value where its DSP_ZERO_ bit says so */
+    const unsigned zero = s->zero_is_value;
+    double strength = s->strength || (zero & DSP_ZERO_STRENGTH) ? s->strength : 0.05, mid = s->midlevel;
+    dvec mat = s->material.x || s->material.y || s->material.z || (zero & DSP_ZERO_MATERIAL)
+                   ? dv(s->material.x, s->material.y, s->material.z) : dv(1.0, 0.98, 0.53);
+    double bias = s->fresnel_bias, scale = s->fresnel_scale || (zero & DSP_ZERO_FRESNEL_SCALE) ? s->fresnel_scale : 1;
     double power = s->fresnel_power ? s->fresnel_power : 2;
-    dvec eye = s->has_eye ? dv(s->eye.x, s->eye.y, s->eye.z)
-                          : dv(1.25 * sin(s->time), 1.25 * cos(s->time / 2), 1.5);
+    dvec eye = s->eye.x || s->eye.y || s->eye.z || (zero & DSP_ZERO_EYE)
+                   ? dv(s->eye.x, s->eye.y, s->eye.z) : dv(1.25 * sin(s->time), 1.25 * cos(s->time / 2), 1.5);
     dvec tgt = dv(s->target.x, s->target.y, s->target.z);
     dvec up = (s->up.x || s->up.y || s->up.z) ? dv(s->up.x, s->up.y, s->up.z) : dv(0, 1, 0);
     double fov = s->fov_deg ? s->fov_deg : 60, zn = s->near_plane ? s->near_plane : 0.1;

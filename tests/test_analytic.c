@@ -39,9 +39,9 @@ static uint8_t *render(dsp_scene *s, dsp_image *logo)
     *logo = make_image(64, 64, logo_fn);
     s->height_map = &hm; s->env = &env; s->logo = logo;
     s->width = W; s->height = H;
-    s->has_eye = true; s->eye = (dsp_vec3){0, 0, 2};
-    s->fresnel_bias = 0.25f; s->has_fresnel_scale = true; s->fresnel_scale = 0;
-    s->has_material = true; s->material = (dsp_vec3){0.9f, 0.8f, 0.7f};
+    s->eye = (dsp_vec3){0, 0, 2};
+    s->fresnel_bias = 0.25f; s->fresnel_scale = 0; s->zero_is_value = DSP_ZERO_FRESNEL_SCALE;
+    s->material = (dsp_vec3){0.9f, 0.8f, 0.7f};
     s->background = DSP_BACKGROUND_COLOR; s->background_color = (dsp_vec3){0.1f, 0.2f, 0.3f};
     uint8_t *rgba = malloc(W * H * 4);
     dsp_renderer *r;

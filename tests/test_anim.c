@@ -33,7 +33,7 @@ static void test_envelope(void)
     /* The smoothing: h = 0.8 h + 0.2 x, so in silence h shrinks by 0.8 a frame. */
     CHECK_NEAR(h[40] / h[39], 0.8, 1e-4);
     /* It drives the strength: S (1 + h). */
-    dsp_scene base = {.has_strength = true, .strength = 0.1f}, out;
+    dsp_scene base = {.strength = 0.1f}, out;
     dsp_animation_scene(&a, &base, dsp_animation_time(&a, 14), &out);
     CHECK_NEAR(out.strength, 0.1 * (1 + h[14]), 1e-6);
     free((void *)a.envelope);

@@ -49,27 +49,26 @@ int main(void)
     dsp_image cross = make_cube(48, 1), strip = make_cube(40, 0), earth = {0}, bricks = {0}, ferris = {0}, sky = {0};
     dsp_image dresden = {0};
     compare("builtin, t=0", (dsp_scene){0});
-    compare("builtin, big strength", (dsp_scene){.time = 2.1f, .has_strength = true, .strength = 0.25f});
-    compare("rotated, fresnel", (dsp_scene){.rotate_deg = {-20, 30, 15}, .time = 1.3f, .has_strength = true,
-                                            .strength = 0.15f, .fresnel_bias = 0.1f, .has_fresnel_scale = true,
-                                            .fresnel_scale = 0.9f, .fresnel_power = 3});
+    compare("builtin, big strength", (dsp_scene){.time = 2.1f, .strength = 0.25f});
+    compare("rotated, fresnel", (dsp_scene){.rotate_deg = {-20, 30, 15}, .time = 1.3f, .strength = 0.15f,
+                                            .fresnel_bias = 0.1f, .fresnel_scale = 0.9f, .fresnel_power = 3});
     compare("grid 97x61, env yaw", (dsp_scene){.grid_x = 97, .grid_y = 61, .env_yaw = 75, .time = 0.4f});
     compare("back face", (dsp_scene){.rotate_deg = {0, 160, 0}});
     compare("cube cross, bg env", (dsp_scene){.env = &cross, .background = DSP_BACKGROUND_ENV, .time = 0.8f,
                                               .env_yaw = 30});
     compare("cube strip, rotated", (dsp_scene){.env = &strip, .background = DSP_BACKGROUND_ENV,
                                                .rotate_deg = {40, 20, 0}});
-    compare("near clipping", (dsp_scene){.has_eye = true, .eye = {0.25f, -0.3f, 0.22f}, .target = {0, 0.2f, 0},
-                                         .fov_deg = 100, .near_plane = 0.2f, .has_strength = true, .strength = 0.2f});
+    compare("near clipping", (dsp_scene){.eye = {0.25f, -0.3f, 0.22f}, .target = {0, 0.2f, 0},
+                                         .fov_deg = 100, .near_plane = 0.2f, .strength = 0.2f});
     compare("cutoff 0.5, odd size", (dsp_scene){.alpha_cutoff = 0.5f, .width = 203, .height = 117});
     if (load_shared("height-earth-gebco-16bit.png", &earth) && load_shared("env-dresden-square-1k.hdr", &dresden))
         compare("16-bit earth, HDR env", (dsp_scene){.height_map = &earth, .env = &dresden, .grid_x = 180,
-                                                     .grid_y = 120, .has_strength = true, .strength = 0.6f,
+                                                     .grid_y = 120, .strength = 0.6f,
                                                      .midlevel = 0.45f, .background = DSP_BACKGROUND_ENV});
     if (load_shared("disp-bricks102-ambientcg.jpg", &bricks) && load_shared("decal-ferris.png", &ferris))
         compare("bricks, ferris, cutoff", (dsp_scene){.height_map = &bricks, .logo = &ferris, .grid_x = 200,
-                                                      .grid_y = 100, .alpha_cutoff = 0.5f, .has_strength = true,
-                                                      .strength = 0.08f, .rotate_deg = {-20, 0, 0}});
+                                                      .grid_y = 100, .alpha_cutoff = 0.5f, .strength = 0.08f,
+                                                      .rotate_deg = {-20, 0, 0}});
     if (load_shared("env-daysky046a-ambientcg-1k.jpg", &sky))
         compare("background image", (dsp_scene){.background = DSP_BACKGROUND_IMAGE, .background_image = &sky,
                                                 .width = 300, .height = 200, .time = 3.0f});
@@ -80,14 +79,14 @@ int main(void)
     float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
     uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
     tri = (dsp_mesh){.nverts = 4, .ntris = 2, .pos = pos, .nrm = nrm, .uv = uv, .idx = idx};
-    compare("mesh, subdiv 4", (dsp_scene){.mesh = &tri, .subdiv = 4, .has_strength = true, .strength = 0.2f,
+    compare("mesh, subdiv 4", (dsp_scene){.mesh = &tri, .subdiv = 4, .strength = 0.2f,
                                           .time = 0.7f, .background = DSP_BACKGROUND_ENV});
     compare("9 samples, cube bg, odd size", (dsp_scene){.samples = 9, .env = &cross, .width = 203, .height = 117,
                                                         .background = DSP_BACKGROUND_ENV, .time = 0.8f});
     if (earth.rgba && dresden.rgba)
         compare("16 samples, HDR env", (dsp_scene){.samples = 16, .height_map = &earth, .env = &dresden,
                                                    .width = 160, .height = 100, .grid_x = 180, .grid_y = 120,
-                                                   .has_strength = true, .strength = 0.6f, .midlevel = 0.45f,
+                                                   .strength = 0.6f, .midlevel = 0.45f,
                                                    .background = DSP_BACKGROUND_ENV});
     dsp_image *all[] = {&cross, &strip, &earth, &bricks, &ferris, &sky, &dresden};
     for (size_t i = 0; i < sizeof all / sizeof *all; i++) dsp_image_free(all[i]);

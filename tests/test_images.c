@@ -242,7 +242,7 @@ static void test_shared_data(void)
 static void test_determinism(void)
 {
     dsp_scene s = {.width = 333, .height = 211, .time = 1.7f, .rotate_deg = {10, 20, 5},
-                   .background = DSP_BACKGROUND_ENV, .has_strength = true, .strength = 0.2f};
+                   .background = DSP_BACKGROUND_ENV, .strength = 0.2f};
     uint8_t *first = malloc(333 * 211 * 4), *other = malloc(333 * 211 * 4);
     const int counts[] = {1, 2, 3, 7};
     for (int k = 0; k < 4; k++) {

@@ -260,7 +260,7 @@ static void test_formats(void)
 static void test_grid_bake(void)
 {
     dsp_image img = make_image(40, 30, bumpy);
-    dsp_scene s = {.height_map = &img, .grid_x = 21, .grid_y = 13, .has_strength = true, .strength = 0.3f,
+    dsp_scene s = {.height_map = &img, .grid_x = 21, .grid_y = 13, .strength = 0.3f,
                    .midlevel = 0.2f};
     dsp_image logo = make_image(8, 4, bumpy);   /* aspect 0.5 */
     s.logo = &logo;
@@ -334,7 +334,7 @@ static void test_simplify(void)
     for (int i = 0; i < 64 * 64; i++)    /* smoother: most of the area is simplifiable */
         img.rgba[i * 4] = img.rgba[i * 4 + 1] = img.rgba[i * 4 + 2] =
             0.5f + 0.3f * sinf((float)(i % 64) * 0.08f) * cosf((float)(i / 64) * 0.05f);
-    dsp_scene s = {.height_map = &img, .has_strength = true, .strength = 0.4f};
+    dsp_scene s = {.height_map = &img, .strength = 0.4f};
     const float bounds[3] = {0.002f, 0.01f, 0.05f};
     for (int k = 0; k < 3; k++) {
         dsp_bake_desc b = {.max_error = bounds[k]};

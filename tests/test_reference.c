@@ -56,52 +56,62 @@ int main(void)
     dsp_image cross = make_cube(48, 1), strip = make_cube(40, 0);
 
     compare("builtin, t=0", 75, (dsp_scene){0});
-    compare("builtin, t=2.1, big strength", 75, (dsp_scene){.time = 2.1f, .has_strength = true, .strength = 0.25f});
-    compare("rotated, fresnel", 45, (dsp_scene){.rotate_deg = {-20, 30, 15}, .time = 1.3f, .has_strength = true,
-                                            .strength = 0.15f, .fresnel_bias = 0.1f, .has_fresnel_scale = true,
-                                            .fresnel_scale = 0.9f, .fresnel_power = 3});
+    compare("builtin, t=2.1, big strength", 75, (dsp_scene){.time = 2.1f, .strength = 0.25f});
+    compare("rotated, fresnel", 45, (dsp_scene){.rotate_deg = {-20, 30, 15}, .time = 1.3f, .strength = 0.15f,
+                                            .fresnel_bias = 0.1f, .fresnel_scale = 0.9f, .fresnel_power = 3});
     compare("grid 97x61, env yaw", 85, (dsp_scene){.grid_x = 97, .grid_y = 61, .env_yaw = 75, .time = 0.4f});
     compare("back face", 85, (dsp_scene){.rotate_deg = {0, 160, 0}, .background = DSP_BACKGROUND_COLOR,
                                      .background_color = {0.3f, 0.5f, 0.2f}});
     compare("cube cross, bg env", 75, (dsp_scene){.env = &cross, .background = DSP_BACKGROUND_ENV, .time = 0.8f,
                                               .env_yaw = 30});
     compare("cube strip, rotated", 80, (dsp_scene){.env = &strip, .background = DSP_BACKGROUND_ENV,
-                                               .rotate_deg = {40, 20, 0}, .has_strength = true, .strength = 0.1f});
-    compare("near clipping, wide fov", 80, (dsp_scene){.has_eye = true, .eye = {0.25f, -0.3f, 0.22f},
+                                               .rotate_deg = {40, 20, 0}, .strength = 0.1f});
+    compare("near clipping, wide fov", 80, (dsp_scene){.eye = {0.25f, -0.3f, 0.22f},
                                                    .target = {0.0f, 0.2f, 0.0f}, .fov_deg = 100, .near_plane = 0.2f,
-                                                   .has_strength = true, .strength = 0.2f});
-    compare("far clipping", 50, (dsp_scene){.has_eye = true, .eye = {0, -2.5f, 1.2f}, .far_plane = 2.6f,
+                                                   .strength = 0.2f});
+    compare("far clipping", 50, (dsp_scene){.eye = {0, -2.5f, 1.2f}, .far_plane = 2.6f,
                                         .near_plane = 1.0f});
     if (load_shared("height-earth-gebco-16bit.png", &earth) && load_shared("env-dresden-square-1k.hdr", &dresden))
         compare("16-bit earth, HDR env", 66, (dsp_scene){.height_map = &earth, .env = &dresden, .grid_x = 180,
-                                                     .grid_y = 120, .has_strength = true, .strength = 0.6f,
+                                                     .grid_y = 120, .strength = 0.6f,
                                                      .midlevel = 0.45f, .env_yaw = 40, .time = 0.6f,
                                                      .background = DSP_BACKGROUND_ENV});
     if (load_shared("disp-bricks102-ambientcg.jpg", &bricks) && load_shared("decal-ferris.png", &ferris) &&
         load_shared("env-spiaggia-di-mondello-1k-tonemapped.png", &beach))
         compare("bricks, ferris logo, cutoff", 77, (dsp_scene){.height_map = &bricks, .logo = &ferris, .env = &beach,
                                                            .grid_x = 200, .grid_y = 100, .alpha_cutoff = 0.5f,
-                                                           .has_strength = true, .strength = 0.08f,
+                                                           .strength = 0.08f,
                                                            .rotate_deg = {-20, 0, 0}});
     if (load_shared("env-daysky046a-ambientcg-1k.jpg", &sky))
         compare("background image, 300x200", 72, (dsp_scene){.background = DSP_BACKGROUND_IMAGE,
                                                          .background_image = &sky, .width = 300, .height = 200,
-                                                         .time = 3.0f, .has_material = true,
-                                                         .material = {0.7f, 0.8f, 1.0f}});
+                                                         .time = 3.0f, .material = {0.7f, 0.8f, 1.0f}});
+    /* 0 as a value, where its bit says so: a flat quad, fresnel F = bias
+     * (the reference reads the bits on its own); without the bits the same
+     * zeros are the defaults. */
+    compare("zeros as values", 75, (dsp_scene){.zero_is_value = DSP_ZERO_STRENGTH | DSP_ZERO_FRESNEL_SCALE,
+                                               .fresnel_bias = 0.4f, .time = 0.9f, .width = 160, .height = 120});
+    compare("zeros as defaults", 75, (dsp_scene){.fresnel_bias = 0.4f, .time = 0.9f, .width = 160, .height = 120});
     /* SPEC 10: the mean of k x k samples before clamping (the HDR scene's
      * highlights are over 1: clamping first gives another image). */
-    compare("4 samples", 64, (dsp_scene){.samples = 4, .time = 2.1f, .has_strength = true, .strength = 0.25f});
+    compare("4 samples", 64, (dsp_scene){.samples = 4, .time = 2.1f, .strength = 0.25f});
     compare("9 samples, cube bg, odd size", 80, (dsp_scene){.samples = 9, .env = &cross, .width = 203, .height = 117,
                                                             .background = DSP_BACKGROUND_ENV, .time = 0.8f});
     if (earth.rgba && dresden.rgba)
         compare("16 samples, HDR env", 70, (dsp_scene){.samples = 16, .height_map = &earth, .env = &dresden,
                                                        .width = 160, .height = 100, .grid_x = 180, .grid_y = 120,
-                                                       .has_strength = true, .strength = 0.6f, .midlevel = 0.45f,
+                                                       .strength = 0.6f, .midlevel = 0.45f,
                                                        .time = 0.6f, .background = DSP_BACKGROUND_ENV});
     if (sky.rgba)
         compare("4 samples, background image", 77, (dsp_scene){.samples = 4, .background = DSP_BACKGROUND_IMAGE,
                                                                .background_image = &sky, .width = 150, .height = 100,
                                                                .time = 3.0f});
+    dsp_scene z, d;
+    dsp_scene_resolve(&(dsp_scene){.zero_is_value = DSP_ZERO_ALL}, &z);
+    dsp_scene_resolve(&(dsp_scene){0}, &d);
+    CHECK(z.strength == 0 && z.fresnel_scale == 0 && z.material.y == 0 && z.eye.z == 0 && d.strength == 0.05f &&
+              d.fresnel_scale == 1 && d.material.y == 0.98f && d.eye.z == 1.5f,
+          "zero_is_value: zeros kept with their bits, defaults without");
     /* dsp_scene_resolve: the same scene with every default explicit renders
      * the same frame, bit for bit. */
     const dsp_scene plain[] = {{.time = 1.3f, .width = 96, .height = 64},
@@ -112,7 +122,7 @@ int main(void)
         dsp_scene_resolve(&plain[k], &r);
         size_t bytes = (size_t)r.width * r.height * 4;
         uint8_t *a = malloc(bytes), *b = malloc(bytes);
-        CHECK(r.has_eye && r.has_strength && r.fov_deg > 0 && r.grid_x > 0 && r.width == plain[k].width,
+        CHECK(r.zero_is_value == DSP_ZERO_ALL && r.fov_deg > 0 && r.grid_x > 0 && r.width == plain[k].width,
               "resolved scene %zu: defaults not explicit", k);
         CHECK(dsp_render(renderer, &plain[k], a) == DSP_OK && dsp_render(renderer, &r, b) == DSP_OK &&
                   !memcmp(a, b, bytes), "resolved scene %zu renders another frame", k);

@@ -157,7 +157,7 @@ static void test_bounds(const dsp_image *img, const float *hm)
     const struct { float e; uint32_t n; long most; } cases[] = {
         {0.01f, 0, HMM_TRIS_0_01 * 6 / 10}, {0.003f, 0, HMM_TRIS_0_003 * 7 / 10}, {0, 50000, 50000}};
     const char *names[] = {"e.ply", "e.glb", "n.obj"};
-    dsp_scene s = {.height_map = img, .logo = &square_logo, .has_strength = true, .strength = 0.2f};
+    dsp_scene s = {.height_map = img, .logo = &square_logo, .strength = 0.2f};
     for (int k = 0; k < 3; k++) {
         dsp_bake_desc b = {.max_error = cases[k].e, .max_triangles = cases[k].n};
         dsp_bake_stats st;
@@ -187,7 +187,7 @@ static void test_bounds(const dsp_image *img, const float *hm)
  * outer border, and each is within the bound. */
 static void test_tiles(const dsp_image *img, const float *hm)
 {
-    dsp_scene s = {.height_map = img, .logo = &square_logo, .has_strength = true, .strength = 0.2f};
+    dsp_scene s = {.height_map = img, .logo = &square_logo, .strength = 0.2f};
     lean t[4];
     unsigned nv = 0, nf = 0;
     for (int k = 0; k < 4; k++) {

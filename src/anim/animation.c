@@ -46,7 +46,7 @@ void dsp_animation_scene(const dsp_animation *a, const dsp_scene *base, float t,
         pulse = k >= 0 && k < a->envelope_frames ? a->envelope[k] : 0.0f;
     }
     if (pulse >= 0.0f) {
-        out->has_strength = true;
+        out->zero_is_value |= DSP_ZERO_STRENGTH;
         out->strength = s * (1.0f + pulse);
     }
 }
