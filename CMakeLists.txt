@@ -69,7 +69,7 @@ set(DSP_SOURCES
   src/core/dynlib.c src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
   src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/exr.c
   src/assets/builtin.c
-  src/displace/grid.c
+  src/displace/grid.c src/displace/surface.c
   src/vertex/vertex.c src/vertex/vertex_stage.c
   src/bin/bin.c
   src/raster/raster.c src/raster/mask.c

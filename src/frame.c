@@ -11,12 +11,12 @@ void dsp__frame_setup(const dsp_scene *s, const dsp__resolved *v, dsp__frame *f)
 {
     memset(f, 0, sizeof *f);
     f->width = v->width;
-    f->height = v->height_px;
+    f->height = v->height;
     f->tiles_x = (f->width + DSP__TILE - 1) / DSP__TILE;
     f->tiles_y = (f->height + DSP__TILE - 1) / DSP__TILE;
-    f->aspect = (float)f->width / (float)f->height;
+    f->view_aspect = (float)f->width / (float)f->height;
     mat4 view = dsp__look_at(v->eye, s->target, v->up);
-    mat4 proj = dsp__perspective(v->fov, f->aspect, v->near_plane, v->far_plane);
+    mat4 proj = dsp__perspective(v->fov, f->view_aspect, v->near_plane, v->far_plane);
     f->view_proj = dsp__mat4_mul(&proj, &view);
     f->model = dsp__model_rotation(s->rotate_deg.x, s->rotate_deg.y, s->rotate_deg.z);
     f->eye = v->eye;

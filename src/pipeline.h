@@ -43,8 +43,9 @@ enum {
     DSP__OUT_X0 = 64, DSP__OUT_X1 = 128, DSP__OUT_Y0 = 256, DSP__OUT_Y1 = 512
 };
 
-/* The displaced grid in model space (SPEC 3) and its triangles. */
-typedef struct dsp__grid {
+/* The displaced surface in model space and its triangles: the quad's grid
+ * of nx x ny vertices (SPEC 3), or a mesh (SPEC 9; nx = ny = 0). */
+typedef struct dsp__surface {
     int nx, ny, nverts;
     uint32_t ntris;
     float *pos[3], *nrm[3];
@@ -52,13 +53,13 @@ typedef struct dsp__grid {
     float *h;                      /* height samples h(u, v), before strength and midlevel */
     uint32_t *idx;                 /* 3 per triangle, in SPEC 3 order */
     /* what the displaced positions were computed from */
-    const dsp_image *height;
-    float aspect, strength, midlevel;
+    const dsp_image *height_map;
+    float quad_aspect, strength, midlevel;
     const dsp_mesh *mesh;          /* SPEC 9 instead of the quad, subdivided `subdiv` times */
     int subdiv;
     unsigned uv_version;           /* changes whenever uv or triangles change */
     unsigned pos_version;          /* changes whenever positions or normals change */
-} dsp__grid;
+} dsp__surface;
 
 /* A vertex as the rasterizer reads it: 32 bytes, two a cache line (the
  * grid's neighbours share lines; structure of arrays would touch eight lines
@@ -136,7 +137,7 @@ struct dsp__frame {
     vec3 eye;
     float guard_x, guard_y;        /* guard band, in NDC units */
     vec3 cam_right, cam_up, cam_fwd; /* camera basis, for background rays */
-    float tan_half_fov, aspect;
+    float tan_half_fov, view_aspect; /* width / height of the image */
     dsp__env env;
     const dsp_image *logo;
     const dsp__mask *mask;
@@ -206,7 +207,7 @@ struct dsp__terrain_desc;
 struct dsp__terrain;
 
 #define DSP__DECLARE_KERNELS(suffix)                                                              \
-    void dsp__vertex_stage_##suffix(dsp__verts *v, const dsp__grid *g, const dsp__frame *f,      \
+    void dsp__vertex_stage_##suffix(dsp__verts *v, const dsp__surface *g, const dsp__frame *f,      \
                                     int begin, int end);                                          \
     void dsp__raster_tile_##suffix(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, \
                                    const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);  \
@@ -219,7 +220,7 @@ DSP__DECLARE_KERNELS(avx2)
 struct dsp__kernels {
     const char *name;
     /* Vertices [begin, end) of the grid (SPEC 5). */
-    void (*vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end);
+    void (*vertex_stage)(dsp__verts *v, const dsp__surface *g, const dsp__frame *f, int begin, int end);
     /* Rasterizes tile `tile` into vis (SPEC 4 coverage, depth, mask). */
     void (*raster_tile)(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, const dsp__binjob *jobs,
                         int njobs, int tile, dsp__vis *vis);
@@ -288,26 +289,24 @@ static inline void dsp__tri_verts(const dsp__verts *v, const uint32_t *idx, cons
     }
 }
 
-/* displace/grid.c */
-int dsp__grid_reserve(dsp__grid *g, int nx, int ny);
-void dsp__grid_free(dsp__grid *g);
-/* The displaced mesh (SPEC 9) in place of the quad, fitted into the unit
- * sphere the camera defaults frame (by the bounds of the undisplaced mesh,
- * so an animated strength does not move it). */
-dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const dsp_image *height,
-                              float strength, float midlevel);
+/* displace/surface.c */
+void dsp__surface_free(dsp__surface *g);
 /* Brings g to the surface of the frame (s, v): a mesh is displaced here;
  * for the quad, *displace says whether its rows must be displaced and then
- * their normals computed (by the caller, on its threads), sampling the
- * heights from *sample first, or with the samples kept when it is NULL. */
+ * their normals computed (by the caller, on its threads: grid.c below),
+ * sampling the heights from *sample first, or with the samples kept when it
+ * is NULL. */
 struct dsp__resolved;
-dsp_result dsp__grid_update(dsp__grid *g, const dsp_scene *s, const struct dsp__resolved *v,
-                            const dsp_image **sample, int *displace);
+dsp_result dsp__surface_update(dsp__surface *g, const dsp_scene *s, const struct dsp__resolved *v,
+                               const dsp_image **sample, int *displace);
+
+/* displace/grid.c: the quad's grid */
+int dsp__grid_reserve(dsp__surface *g, int nx, int ny);
 /* Positions of rows [row0, row1), sampling the heights from `height`
  * first, or with the samples of the last call when it is NULL. */
-void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1);
+void dsp__grid_displace_rows(dsp__surface *g, const dsp_image *height, int row0, int row1);
 /* Normals of rows [row0, row1), once all positions are in place. */
-void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1);
+void dsp__grid_normal_rows(dsp__surface *g, int row0, int row1);
 /* One row on its own, for streaming bakes: the heights h(u, v) of row j,
  * columns [i0, i1) (before strength), and the normals of row j from the displaced z of rows
  * j - 1, j, j + 1 (clamped), written to ox, oy, oz with a stride. */

@@ -78,23 +78,23 @@ static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, floa
      * mean of its samples: resolved in the CPU's tiles where k divides their
      * side, else (on GL, and for floats) from a float image of all samples;
      * one sample to floats is that image itself. */
-    const int out_w = v.width, out_h = v.height_px, k = v.k;
+    const int out_w = v.width, out_h = v.height, k = v.k;
     v.width *= k;
-    v.height_px *= k;
+    v.height *= k;
     dsp__frame f;
     dsp__frame_setup(s, &v, &f);
     f.k = k;
     if (k == 1 && out_f) {
         f.samples = out_f;
     } else if (k > 1 && (DSP__TILE % k != 0 || r->gl || out_f)) {
-        size_t need = (size_t)v.width * (size_t)v.height_px * 4;
+        size_t need = (size_t)v.width * (size_t)v.height * 4;
         if (need > r->samples_cap) {
             free(r->samples);
             r->samples_cap = 0;
             r->samples = dsp__fits_memory(need * sizeof(float)) ? dsp__malloc_big(need * sizeof(float)) : NULL;
             if (!r->samples)
                 return dsp__fail(r->err, sizeof r->err, DSP_ERR_NOMEM, "samples: the %dx%d image of %d samples "
-                                 "needs %.0f MB (--max-memory)", v.width, v.height_px, k * k,
+                                 "needs %.0f MB (--max-memory)", v.width, v.height, k * k,
                                  (double)need * sizeof(float) / 1e6);
             r->samples_cap = need;
         }

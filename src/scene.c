@@ -22,12 +22,12 @@ void dsp_scene_size(const dsp_scene *s, int *w, int *h)
 static void resolve_numbers(const dsp_scene *s, dsp__resolved *r)
 {
     /* The built-in logo and a mesh's plain one are square. */
-    r->aspect = s->logo ? (float)s->logo->height / (float)s->logo->width : 1.0f;
+    r->quad_aspect = s->logo ? (float)s->logo->height / (float)s->logo->width : 1.0f;
     r->grid_x = s->grid_x ? s->grid_x : (s->height_map ? s->height_map->width : DSP__BUILTIN_SIDE);
     r->grid_y = s->grid_y ? s->grid_y : (s->height_map ? s->height_map->height : DSP__BUILTIN_SIDE);
     const unsigned zero = s->zero_is_value;
     r->strength = s->strength != 0.0f || (zero & DSP_ZERO_STRENGTH) ? s->strength : 0.05f;
-    dsp_scene_size(s, &r->width, &r->height_px);
+    dsp_scene_size(s, &r->width, &r->height);
     r->k = s->samples == 16 ? 4 : s->samples == 9 ? 3 : s->samples == 4 ? 2 : 1;
     r->material = !v3_is_zero(s->material) || (zero & DSP_ZERO_MATERIAL) ? s->material : v3(1.00f, 0.98f, 0.53f);
     r->fresnel_scale = s->fresnel_scale != 0.0f || (zero & DSP_ZERO_FRESNEL_SCALE) ? s->fresnel_scale : 1.0f;
@@ -45,7 +45,7 @@ static void resolve_numbers(const dsp_scene *s, dsp__resolved *r)
 void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r)
 {
     resolve_numbers(s, r);
-    r->height = s->height_map ? s->height_map : dsp_builtin_height();
+    r->height_map = s->height_map ? s->height_map : dsp_builtin_height();
 }
 
 void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
@@ -65,7 +65,7 @@ void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out)
     resolve_numbers(in, &v);
     *out = *in;
     out->width = v.width;
-    out->height = v.height_px;
+    out->height = v.height;
     if (!in->mesh) { out->grid_x = v.grid_x; out->grid_y = v.grid_y; }
     out->zero_is_value = DSP_ZERO_ALL;
     out->strength = v.strength;
@@ -102,7 +102,7 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
         return r;
     dsp__resolved v;
     dsp__scene_resolve(s, &v);
-    if (!v.height || !v.logo || !v.env)
+    if (!v.height_map || !v.logo || !v.env)
         return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
     if (s->background == DSP_BACKGROUND_IMAGE && !s->background_image)
         BAD("background: image background without an image");
@@ -130,14 +130,14 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
                              s->mesh->ntris, s->subdiv, DSP_MAX_MESH_TRIANGLES);
     } else if (v.grid_x < 2 || v.grid_y < 2 || v.grid_x > DSP_MAX_GRID_SIDE || v.grid_y > DSP_MAX_GRID_SIDE)
         BAD("grid: %dx%d is outside 2x2 .. %dx%d", v.grid_x, v.grid_y, DSP_MAX_GRID_SIDE, DSP_MAX_GRID_SIDE);
-    if (v.width < 1 || v.height_px < 1 || v.width > DSP_MAX_OUTPUT_SIDE || v.height_px > DSP_MAX_OUTPUT_SIDE)
-        BAD("size: %dx%d is outside 1x1 .. %dx%d", v.width, v.height_px, DSP_MAX_OUTPUT_SIDE,
+    if (v.width < 1 || v.height < 1 || v.width > DSP_MAX_OUTPUT_SIDE || v.height > DSP_MAX_OUTPUT_SIDE)
+        BAD("size: %dx%d is outside 1x1 .. %dx%d", v.width, v.height, DSP_MAX_OUTPUT_SIDE,
             DSP_MAX_OUTPUT_SIDE);
     if (s->samples != 0 && s->samples != 1 && s->samples != 4 && s->samples != 9 && s->samples != 16)
         BAD("samples: %d is not 1, 4, 9 or 16", s->samples);
-    if ((int64_t)v.width * v.k > DSP_MAX_OUTPUT_SIDE || (int64_t)v.height_px * v.k > DSP_MAX_OUTPUT_SIDE)
-        BAD("samples: %d of a %dx%d image make it %dx%d, over %d a side", s->samples, v.width, v.height_px,
-            v.width * v.k, v.height_px * v.k, DSP_MAX_OUTPUT_SIDE);
+    if ((int64_t)v.width * v.k > DSP_MAX_OUTPUT_SIDE || (int64_t)v.height * v.k > DSP_MAX_OUTPUT_SIDE)
+        BAD("samples: %d of a %dx%d image make it %dx%d, over %d a side", s->samples, v.width, v.height,
+            v.width * v.k, v.height * v.k, DSP_MAX_OUTPUT_SIDE);
     if (!isfinite(s->time) || fabsf(s->time) > 1e7f) BAD("time: must be finite, |T| <= 1e7");
     if (!finite3(s->rotate_deg) || fabsf(s->rotate_deg.x) > 1e6f || fabsf(s->rotate_deg.y) > 1e6f ||
         fabsf(s->rotate_deg.z) > 1e6f)

@@ -5,11 +5,11 @@
 #include "core/mathx.h"
 
 typedef struct dsp__resolved {
-    const dsp_image *height, *logo, *env;
-    int width, height_px, grid_x, grid_y;
+    const dsp_image *height_map, *logo, *env;
+    int width, height, grid_x, grid_y;  /* pixels, vertices */
     vec3 material, eye, up, background_color;
     float strength, fresnel_scale, fresnel_power, fov, near_plane, far_plane;
-    float aspect;                /* the quad's height / width: the logo's (SPEC 3) */
+    float quad_aspect;           /* the quad's height / width: the logo's (SPEC 3) */
     int k;                       /* SPEC 10: k x k samples a pixel */
     dsp_background background;   /* never DSP_BACKGROUND_DEFAULT */
 } dsp__resolved;

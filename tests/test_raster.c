@@ -49,7 +49,7 @@ static dsp__frame make_frame(int w, int h, mat4 view_proj)
 }
 
 /* Runs vertex stage, binning over `njobs` jobs and the counting raster. */
-static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *count)
+static void coverage(dsp__surface *g, const dsp__frame *fin, int njobs, uint8_t *count)
 {
     dsp__frame frame = *fin, *f = &frame;
     uint8_t *classes = malloc(g->ntris);
@@ -86,9 +86,9 @@ static void coverage(dsp__grid *g, const dsp__frame *fin, int njobs, uint8_t *co
     dsp__verts_free(&v);
 }
 
-/* A mesh in a dsp__grid, positions given directly (the vertex stage only
+/* A mesh in a dsp__surface, positions given directly (the vertex stage only
  * reads positions, normals and uv). */
-static void mesh(dsp__grid *g, int nverts, const float (*p)[3], int ntris, const uint32_t *tris)
+static void mesh(dsp__surface *g, int nverts, const float (*p)[3], int ntris, const uint32_t *tris)
 {
     memset(g, 0, sizeof *g);
     g->nverts = nverts;
@@ -117,14 +117,14 @@ static void test_full_screen(void)
     const uint32_t *splits[2] = {a, b};
     uint8_t *count = malloc(W * H);
     for (int s = 0; s < 2; s++) {
-        dsp__grid g;
+        dsp__surface g;
         mesh(&g, 4, p, 2, splits[s]);
         dsp__frame f = make_frame(W, H, identity());
         coverage(&g, &f, 1 + s, count);
         int bad = 0;
         for (int i = 0; i < W * H; i++) bad += count[i] != 1;
         CHECK(bad == 0, "split %d: %d pixels not covered exactly once", s, bad);
-        dsp__grid_free(&g);
+        dsp__surface_free(&g);
     }
     free(count);
 }
@@ -146,7 +146,7 @@ static void test_fan(void)
         tris[i * 3] = 0; tris[i * 3 + 1] = (uint32_t)(i + 1); tris[i * 3 + 2] = (uint32_t)((i + 1) % N + 1);
         if (i % 2) { uint32_t t = tris[i * 3 + 1]; tris[i * 3 + 1] = tris[i * 3 + 2]; tris[i * 3 + 2] = t; }
     }
-    dsp__grid g;
+    dsp__surface g;
     mesh(&g, N + 1, (const float (*)[3])p, N, tris);
     dsp__frame f = make_frame(W, H, identity());
     uint8_t *count = malloc(W * H);
@@ -161,7 +161,7 @@ static void test_fan(void)
         }
     CHECK(twice == 0, "fan: %d pixels covered twice", twice);
     CHECK(holes == 0, "fan: %d holes inside", holes);
-    dsp__grid_free(&g);
+    dsp__surface_free(&g);
     free(count);
 }
 
@@ -174,10 +174,10 @@ static double side(const double a[2], const double b[2], double x, double y)
 
 static void test_grid_at_angle(void)
 {
-    dsp__grid g;
+    dsp__surface g;
     memset(&g, 0, sizeof g);
     dsp__grid_reserve(&g, 256, 256);
-    g.aspect = 1.0f;
+    g.quad_aspect = 1.0f;
     dsp_image flat = {.width = 2, .height = 2, .rgba = (float[16]){0}};
     dsp__grid_displace_rows(&g, &flat, 0, 256);
     dsp__grid_normal_rows(&g, 0, 256);
@@ -216,7 +216,7 @@ static void test_grid_at_angle(void)
     CHECK(twice == 0, "grid: %d pixels covered twice", twice);
     CHECK(holes == 0, "grid: %d holes inside the outline", holes);
     CHECK(spill == 0, "grid: %d pixels covered outside the outline", spill);
-    dsp__grid_free(&g);
+    dsp__surface_free(&g);
     free(count);
 }
 
@@ -226,7 +226,7 @@ static void test_near_far_clip(void)
 {
     const float p[4][3] = {{-200, -0.5f, 200}, {200, -0.5f, 200}, {-200, -0.5f, -200}, {200, -0.5f, -200}};
     const uint32_t tris[6] = {0, 1, 2, 2, 1, 3};
-    dsp__grid g;
+    dsp__surface g;
     mesh(&g, 4, p, 2, tris);
     int w = 200, h = 150;
     float n = 0.1f, fa = 16.0f, fov = 70.0f;
@@ -255,7 +255,7 @@ static void test_near_far_clip(void)
         }
     CHECK(covered > 1000 && empty > 1000, "scene too small: %d / %d", covered, empty);
     CHECK(wrong == 0, "ground plane: %d pixels wrong", wrong);
-    dsp__grid_free(&g);
+    dsp__surface_free(&g);
 
     /* Near plane only: a triangle from in front of the eye to behind it. */
     const float q[3][3] = {{-0.3f, -0.2f, -2.0f}, {0.3f, -0.2f, -2.0f}, {0.0f, -0.2f, 3.0f}};
@@ -269,7 +269,7 @@ static void test_near_far_clip(void)
     }
     CHECK(bottom > 0, "near-clipped triangle does not reach the bottom row");
     CHECK(top == 0, "near-clipped triangle wraps to the top row (%d)", top);
-    dsp__grid_free(&g);
+    dsp__surface_free(&g);
     free(count);
 }
 
@@ -286,7 +286,7 @@ static int covered_on(const double (*tri)[2], int row, int col)
         p[k][2] = 0;
     }
     const uint32_t idx[3] = {0, 1, 2};
-    dsp__grid g;
+    dsp__surface g;
     mesh(&g, 3, (const float (*)[3])p, 1, idx);
     dsp__frame f = make_frame(W, H, identity());
     uint8_t *count = malloc(W * H);
@@ -294,7 +294,7 @@ static int covered_on(const double (*tri)[2], int row, int col)
     int n = 0;
     for (int i = 0; i < (row >= 0 ? W : H); i++) n += row >= 0 ? count[row * W + i] : count[i * W + col];
     free(count);
-    dsp__grid_free(&g);
+    dsp__surface_free(&g);
     return n;
 }
 

@@ -72,11 +72,11 @@ static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0
 static void test_heights_and_normals(void)
 {
     dsp_image img = make_image(3, 2, coded);
-    dsp__grid g;
+    dsp__surface g;
     memset(&g, 0, sizeof g);
     /* Grid = map: vertex (i, j) takes texel (i, j) exactly. */
     dsp__grid_reserve(&g, 3, 2);
-    g.aspect = 0.5f; g.strength = 2.0f; g.midlevel = 0.25f;
+    g.quad_aspect = 0.5f; g.strength = 2.0f; g.midlevel = 0.25f;
     dsp__grid_displace_rows(&g, &img, 0, 2);
     for (int j = 0; j < 2; j++)
         for (int i = 0; i < 3; i++) {
@@ -87,7 +87,7 @@ static void test_heights_and_normals(void)
         }
     /* Grid 5x3: midpoints are averages of neighbouring texels. */
     dsp__grid_reserve(&g, 5, 3);
-    g.aspect = 0.5f; g.strength = 1.0f; g.midlevel = 0;
+    g.quad_aspect = 0.5f; g.strength = 1.0f; g.midlevel = 0;
     dsp__grid_displace_rows(&g, &img, 0, 3);
     float h00 = luma(img.rgba), h10 = luma(img.rgba + 4), h01 = luma(img.rgba + 12), h11 = luma(img.rgba + 16);
     CHECK_NEAR(g.pos[2][1], 0.5f * (h00 + h10), 1e-6);                  /* (1, 0) */
@@ -98,7 +98,7 @@ static void test_heights_and_normals(void)
      * everywhere, the one-sided borders included. */
     dsp_image r = make_image(17, 9, ramp);
     dsp__grid_reserve(&g, 17, 9);
-    g.aspect = 0.75f; g.strength = 0.8f; g.midlevel = 0;
+    g.quad_aspect = 0.75f; g.strength = 0.8f; g.midlevel = 0;
     dsp__grid_displace_rows(&g, &r, 0, 9);
     dsp__grid_normal_rows(&g, 0, 9);
     vec3 want = v3_normalize(v3(-0.4f, 0, 1));
@@ -112,7 +112,7 @@ static void test_heights_and_normals(void)
     dsp_image flat = make_image(4, 4, ramp);
     for (int k = 0; k < 16; k++) flat.rgba[k * 4] = flat.rgba[k * 4 + 1] = flat.rgba[k * 4 + 2] = 0.3f;
     dsp__grid_reserve(&g, 6, 6);
-    g.strength = 1; g.aspect = 1;
+    g.strength = 1; g.quad_aspect = 1;
     dsp__grid_displace_rows(&g, &flat, 0, 6);
     dsp__grid_normal_rows(&g, 0, 6);
     CHECK_NEAR(g.nrm[2][14], 1, 1e-7); CHECK_NEAR(g.nrm[0][14], 0, 1e-7);
@@ -120,13 +120,13 @@ static void test_heights_and_normals(void)
     /* Triangle order of SPEC 3, cell (0, 0) of a 6-wide grid. */
     CHECK(g.idx[0] == 0 && g.idx[1] == 6 && g.idx[2] == 1 && g.idx[3] == 1 && g.idx[4] == 6 && g.idx[5] == 7,
           "cell 0 triangles %u %u %u / %u %u %u", g.idx[0], g.idx[1], g.idx[2], g.idx[3], g.idx[4], g.idx[5]);
-    dsp__grid_free(&g);
+    dsp__surface_free(&g);
 }
 
 /* One vertex at the origin, normal +z, seen from `eye`. */
 static void vertex_at(vec3 eye, float bias, float scale, float power, float *F, vec3 *R)
 {
-    dsp__grid g;
+    dsp__surface g;
     memset(&g, 0, sizeof g);
     dsp__grid_reserve(&g, 2, 2);
     for (int n = 0; n < 4; n++) {
@@ -151,7 +151,7 @@ static void vertex_at(vec3 eye, float bias, float scale, float power, float *F, 
     *F = v.rv[0].attr[DSP__A_F];
     *R = v3(v.rv[0].attr[DSP__A_RX], v.rv[0].attr[DSP__A_RY], v.rv[0].attr[DSP__A_RZ]);
     dsp__verts_free(&v);
-    dsp__grid_free(&g);
+    dsp__surface_free(&g);
 }
 
 static void test_vertex_stage(void)

@@ -28,10 +28,10 @@
 enum { ZROWS = 8 };
 
 typedef struct grid_src {
-    const dsp_image *height;
+    const dsp_image *height_map;
     int nx, ny;                /* the whole grid */
     int i0, j0, w, h;          /* the tile baked: w x h vertices from (i0, j0) */
-    float aspect, strength, mid;
+    float quad_aspect, strength, mid;
     float *z[ZROWS];           /* displaced z of cached rows */
     int zrow[ZROWS];
     unsigned long zuse[ZROWS], clock;
@@ -48,7 +48,7 @@ static const float *grid_z(grid_src *g, int j)
         if (g->zrow[s] == j) { g->zuse[s] = ++g->clock; g->last = s; return g->z[s]; }
         if (g->zuse[s] < g->zuse[victim]) victim = s;
     }
-    dsp__grid_height_row(g->height, g->nx, g->ny, j, 0, g->nx, g->z[victim]);
+    dsp__grid_height_row(g->height_map, g->nx, g->ny, j, 0, g->nx, g->z[victim]);
     for (int i = 0; i < g->nx; i++) g->z[victim][i] = g->strength * (g->z[victim][i] - g->mid);
     g->zrow[victim] = j;
     g->zuse[victim] = ++g->clock;
@@ -63,7 +63,7 @@ static void grid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float
     uint32_t j = (uint32_t)g->j0 + kk / (uint32_t)g->w;
     float u = (float)i / (float)(g->nx - 1), v = (float)j / (float)(g->ny - 1);
     pos[0] = 2.0f * u - 1.0f;
-    pos[1] = g->aspect - 2.0f * g->aspect * v;
+    pos[1] = g->quad_aspect - 2.0f * g->quad_aspect * v;
     pos[2] = grid_z(g, (int)j)[i];
     if (uv) { uv[0] = u; uv[1] = v; }
     if (!nrm) return;
@@ -71,7 +71,7 @@ static void grid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float
         int jj = (int)j;
         const float *up = grid_z(g, jj > 0 ? jj - 1 : jj), *mid = grid_z(g, jj);
         const float *dn = grid_z(g, jj + 1 < g->ny ? jj + 1 : jj);
-        dsp__grid_normal_row(g->nx, g->ny, g->aspect, jj, up, mid, dn, g->nrm, g->nrm + 1, g->nrm + 2, 3);
+        dsp__grid_normal_row(g->nx, g->ny, g->quad_aspect, jj, up, mid, dn, g->nrm, g->nrm + 1, g->nrm + 2, 3);
         g->nrm_row = jj;
     }
     memcpy(nrm, g->nrm + 3 * (size_t)i, sizeof(float) * 3);
@@ -180,7 +180,7 @@ static void lean_position(const lean_src *l, uint32_t k, float pos[3], float uv[
     uint32_t x = l->t->xy[2 * k], y = l->t->xy[2 * k + 1];
     float u = (float)(g->i0 + (int)x) / (float)(g->nx - 1), v = (float)(g->j0 + (int)y) / (float)(g->ny - 1);
     pos[0] = 2.0f * u - 1.0f;
-    pos[1] = g->aspect - 2.0f * g->aspect * v;
+    pos[1] = g->quad_aspect - 2.0f * g->quad_aspect * v;
     pos[2] = g->strength * (l->h[(size_t)y * l->stride + x] - g->mid);
     if (uv) { uv[0] = u; uv[1] = v; }
 }
@@ -226,7 +226,7 @@ static void lean_normals(lean_src *l, int tiled)
             const float *hp = l->h + (ptrdiff_t)y * (ptrdiff_t)l->stride + x;
             float tx = 2.0f * (float)(il + ir) / (float)(g->nx - 1);
             float tz = g->strength * (hp[ir] - hp[-il]);
-            float by = 2.0f * g->aspect * (float)(ju + jd) / (float)(g->ny - 1);
+            float by = 2.0f * g->quad_aspect * (float)(ju + jd) / (float)(g->ny - 1);
             float bz = g->strength * (hp[-(ptrdiff_t)ju * (ptrdiff_t)l->stride] - hp[(ptrdiff_t)jd * (ptrdiff_t)l->stride]);
             n[0] = -tz * by; n[1] = -tx * bz; n[2] = tx * by;
         }
@@ -247,7 +247,7 @@ static float *tile_heights(const grid_src *g, size_t *stride)
     for (size_t r = 0; r < rows; r++) {
         int j = g->j0 + (int)r - 1;
         float *row = h + r * s;
-        dsp__grid_height_row(g->height, g->nx, g->ny, j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j, g->i0 - left,
+        dsp__grid_height_row(g->height_map, g->nx, g->ny, j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j, g->i0 - left,
                              g->i0 + g->w + right, row + 1 - left);
         if (!left) row[0] = row[1];
         if (!right) row[s - 1] = row[s - 2];
@@ -268,7 +268,7 @@ static void mapped_progress(void *user, double f)
 
 static dsp_result check(const dsp_scene *s, const dsp__resolved *v, const dsp_bake_desc *d, char *err, size_t n)
 {
-    if (!v->height) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
+    if (!v->height_map) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
     if (v->grid_x < 2 || v->grid_y < 2 || v->grid_x > DSP_MAX_BAKE_GRID_SIDE || v->grid_y > DSP_MAX_BAKE_GRID_SIDE)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "grid: %dx%d is outside 2x2 .. %dx%d", v->grid_x, v->grid_y,
                          DSP_MAX_BAKE_GRID_SIDE, DSP_MAX_BAKE_GRID_SIDE);
@@ -305,8 +305,8 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     if (!dsp__mesh_format(path))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
 
-    grid_src g = {v.height, v.grid_x, v.grid_y, 0, 0, v.grid_x, v.grid_y,
-                  v.aspect, v.strength, s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
+    grid_src g = {v.height_map, v.grid_x, v.grid_y, 0, 0, v.grid_x, v.grid_y,
+                  v.quad_aspect, v.strength, s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
     int tiled = d.tiles_x > 0;
     if (tiled) {               /* tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI */
         int64_t cx = g.nx - 1, cy = g.ny - 1;
@@ -362,7 +362,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         if (!ring) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
         float cu = ((float)g.i0 + 0.5f * (float)(g.w - 1)) / (float)(g.nx - 1);
         float cv = ((float)g.j0 + 0.5f * (float)(g.h - 1)) / (float)(g.ny - 1);
-        solid = (solid_src){&top, ring, nring, zmin - d.base, {2.0f * cu - 1.0f, g.aspect - 2.0f * g.aspect * cv}, {cu, cv}};
+        solid = (solid_src){&top, ring, nring, zmin - d.base, {2.0f * cu - 1.0f, g.quad_aspect - 2.0f * g.quad_aspect * cv}, {cu, cv}};
         out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle,
                               NULL, NULL, 0};
     }

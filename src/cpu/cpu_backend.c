@@ -14,7 +14,7 @@
 
 struct dsp__cpu {
     dsp__pool *pool;
-    dsp__grid grid;
+    dsp__surface surface;
     dsp__verts verts;
     dsp__binjob *jobs;
     int njobs;
@@ -55,7 +55,7 @@ void dsp__cpu_destroy(dsp__cpu *r)
 {
     if (!r) return;
     if (r->pool) dsp__pool_destroy(r->pool);
-    dsp__grid_free(&r->grid);
+    dsp__surface_free(&r->surface);
     dsp__verts_free(&r->verts);
     dsp__mask_free(&r->mask);
     free(r->tri_class);
@@ -94,7 +94,7 @@ static void task_displace(void *p, int task, int worker)
     frame_ctx *c = p;
     (void)worker;
     int r0 = task * c->rows_per_task, r1 = r0 + c->rows_per_task;
-    dsp__grid_displace_rows(&c->r->grid, c->height, r0, r1 < c->r->grid.ny ? r1 : c->r->grid.ny);
+    dsp__grid_displace_rows(&c->r->surface, c->height, r0, r1 < c->r->surface.ny ? r1 : c->r->surface.ny);
 }
 
 static void task_normals(void *p, int task, int worker)
@@ -102,14 +102,14 @@ static void task_normals(void *p, int task, int worker)
     frame_ctx *c = p;
     (void)worker;
     int r0 = task * c->rows_per_task, r1 = r0 + c->rows_per_task;
-    dsp__grid_normal_rows(&c->r->grid, r0, r1 < c->r->grid.ny ? r1 : c->r->grid.ny);
+    dsp__grid_normal_rows(&c->r->surface, r0, r1 < c->r->surface.ny ? r1 : c->r->surface.ny);
 }
 
 static void task_classify(void *p, int task, int worker)
 {
     frame_ctx *c = p;
     (void)worker;
-    const dsp__grid *g = &c->r->grid;
+    const dsp__surface *g = &c->r->surface;
     uint32_t t0 = (uint32_t)task * 4096, t1 = t0 + 4096 < g->ntris ? t0 + 4096 : g->ntris;
     for (uint32_t t = t0; t < t1; t++) {
         const uint32_t *tri = g->idx + 3 * (size_t)t;
@@ -124,14 +124,14 @@ static void task_vertex(void *p, int task, int worker)
     frame_ctx *c = p;
     (void)worker;
     int n0 = task * c->verts_per_task, n1 = n0 + c->verts_per_task;
-    c->r->kernels->vertex_stage(&c->r->verts, &c->r->grid, c->f, n0, n1 < c->r->grid.nverts ? n1 : c->r->grid.nverts);
+    c->r->kernels->vertex_stage(&c->r->verts, &c->r->surface, c->f, n0, n1 < c->r->surface.nverts ? n1 : c->r->surface.nverts);
 }
 
 static void task_bin(void *p, int task, int worker)
 {
     frame_ctx *c = p;
     (void)worker;
-    dsp__bin_triangles(&c->r->jobs[task], &c->r->verts, c->r->grid.idx, c->f);
+    dsp__bin_triangles(&c->r->jobs[task], &c->r->verts, c->r->surface.idx, c->f);
 }
 
 static void task_resolve(void *p, int task, int worker)
@@ -151,7 +151,7 @@ static void task_tile(void *p, int task, int worker)
     frame_ctx *c = p;
     dsp__cpu *r = c->r;
     int tile = r->tile_order[task];
-    r->kernels->raster_tile(c->f, &r->verts, r->grid.idx, r->jobs, r->njobs, tile, &r->vis[worker]);
+    r->kernels->raster_tile(c->f, &r->verts, r->surface.idx, r->jobs, r->njobs, tile, &r->vis[worker]);
     dsp__shade_tile(c->f, tile, &r->vis[worker], c->rgba);
 }
 
@@ -209,9 +209,9 @@ dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved 
     frame_ctx c = {r, f, NULL, rgba, out_f, 0, 0, out_w};
 
     double t0 = now_ms();
-    dsp__grid *g = &r->grid;
+    dsp__surface *g = &r->surface;
     int displace;
-    dsp_result e = dsp__grid_update(g, s, v, &c.height, &displace);
+    dsp_result e = dsp__surface_update(g, s, v, &c.height, &displace);
     if (e != DSP_OK) return e;
     if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
     if (displace) {

@@ -2,17 +2,16 @@
  * read bilinearly (corner-aligned) from the height map's luma, positions moved
  * along +z, normals by central differences of the displaced grid. Runs by
  * rows so the renderer can split it over threads; it does not project or
- * shade anything. */
+ * shade anything (and a mesh instead of the quad is surface.c's). */
 #include <stdlib.h>
 #include <string.h>
 
 #include "pipeline.h"
-#include "scene.h"
 
-int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
+int dsp__grid_reserve(dsp__surface *g, int nx, int ny)
 {
     if (g->nx == nx && g->ny == ny) return 1;
-    dsp__grid_free(g);
+    dsp__surface_free(g);
     size_t n = (size_t)nx * ny, ntris = (size_t)(nx - 1) * (ny - 1) * 2;
     int ok = 1;
     for (int k = 0; k < 3; k++) {
@@ -22,7 +21,7 @@ int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
     ok &= (g->uv = malloc(n * 2 * sizeof(float))) != NULL;
     ok &= (g->h = malloc(n * sizeof(float))) != NULL;
     ok &= (g->idx = malloc(ntris * 3 * sizeof(uint32_t))) != NULL;
-    if (!ok) { dsp__grid_free(g); return 0; }
+    if (!ok) { dsp__surface_free(g); return 0; }
     g->nx = nx; g->ny = ny; g->nverts = (int)n; g->ntris = (uint32_t)ntris;
     for (int j = 0; j < ny; j++)
         for (int i = 0; i < nx; i++) {
@@ -38,65 +37,10 @@ int dsp__grid_reserve(dsp__grid *g, int nx, int ny)
             t[3] = a + 1; t[4] = b; t[5] = b + 1;
             t += 6;
         }
-    g->height = NULL;
+    g->height_map = NULL;
     g->mesh = NULL;
     g->uv_version++;
     return 1;
-}
-
-void dsp__grid_free(dsp__grid *g)
-{
-    unsigned version = g->uv_version;
-    for (int k = 0; k < 3; k++) { free(g->pos[k]); free(g->nrm[k]); }
-    free(g->uv);
-    free(g->h);
-    free(g->idx);
-    memset(g, 0, sizeof *g);
-    g->uv_version = version + 1;
-}
-
-dsp_result dsp__grid_set_mesh(dsp__grid *g, const dsp_mesh *m, int subdiv, const dsp_image *height,
-                              float strength, float midlevel)
-{
-    dsp_mesh d;
-    dsp_result r = dsp_mesh_displace(m, subdiv, height, strength, midlevel, &d, NULL, 0);
-    if (r != DSP_OK) return r;
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (uint32_t v = 0; v < m->nverts; v++)
-        for (int k = 0; k < 3; k++) {
-            lo[k] = fminf(lo[k], m->pos[3 * (size_t)v + k]);
-            hi[k] = fmaxf(hi[k], m->pos[3 * (size_t)v + k]);
-        }
-    float c[3], r2 = 0;
-    for (int k = 0; k < 3; k++) { c[k] = 0.5f * (lo[k] + hi[k]); r2 += 0.25f * (hi[k] - lo[k]) * (hi[k] - lo[k]); }
-    float scale = r2 > 0 ? 1.0f / sqrtf(r2) : 1.0f;
-    dsp__grid_free(g);
-    size_t n = d.nverts;
-    int ok = 1;
-    for (int k = 0; k < 3; k++) {
-        ok &= (g->pos[k] = malloc(n * sizeof(float))) != NULL;
-        ok &= (g->nrm[k] = malloc(n * sizeof(float))) != NULL;
-    }
-    ok &= (g->uv = malloc(n * 2 * sizeof(float))) != NULL;
-    ok &= (g->idx = malloc((size_t)d.ntris * 3 * sizeof(uint32_t))) != NULL;
-    if (!ok) { dsp__grid_free(g); dsp_mesh_free(&d); return DSP_ERR_NOMEM; }
-    for (size_t v = 0; v < n; v++) {
-        for (int k = 0; k < 3; k++) {
-            g->pos[k][v] = (d.pos[3 * v + k] - c[k]) * scale;
-            g->nrm[k][v] = d.nrm[3 * v + k];
-        }
-    }
-    memcpy(g->uv, d.uv, n * 2 * sizeof(float));
-    memcpy(g->idx, d.idx, (size_t)d.ntris * 3 * sizeof(uint32_t));
-    g->nverts = (int)n;
-    g->ntris = d.ntris;
-    g->mesh = m;
-    g->subdiv = subdiv;
-    g->height = height;
-    g->strength = strength;
-    g->midlevel = midlevel;
-    dsp_mesh_free(&d);
-    return DSP_OK;
 }
 
 static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
@@ -210,9 +154,9 @@ void dsp__grid_normal_row(int nx, int ny, float aspect, int j, const float *z_up
     }
 }
 
-void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, int row1)
+void dsp__grid_displace_rows(dsp__surface *g, const dsp_image *height, int row0, int row1)
 {
-    const float a = g->aspect, k = g->strength, mid = g->midlevel;
+    const float a = g->quad_aspect, k = g->strength, mid = g->midlevel;
     for (int j = row0; j < row1; j++) {
         const size_t n0 = (size_t)j * g->nx;
         float *h = g->h + n0, *pz = g->pos[2] + n0;
@@ -227,42 +171,13 @@ void dsp__grid_displace_rows(dsp__grid *g, const dsp_image *height, int row0, in
     }
 }
 
-void dsp__grid_normal_rows(dsp__grid *g, int row0, int row1)
+void dsp__grid_normal_rows(dsp__surface *g, int row0, int row1)
 {
     const size_t nx = (size_t)g->nx;
     const float *z = g->pos[2];
     for (int j = row0; j < row1; j++) {
         int ju = j > 0 ? j - 1 : j, jd = j + 1 < g->ny ? j + 1 : j;
-        dsp__grid_normal_row(g->nx, g->ny, g->aspect, j, z + ju * nx, z + j * nx, z + jd * nx,
+        dsp__grid_normal_row(g->nx, g->ny, g->quad_aspect, j, z + ju * nx, z + j * nx, z + jd * nx,
                              g->nrm[0] + j * nx, g->nrm[1] + j * nx, g->nrm[2] + j * nx, 1);
     }
-}
-
-dsp_result dsp__grid_update(dsp__grid *g, const dsp_scene *s, const dsp__resolved *v, const dsp_image **sample,
-                            int *displace)
-{
-    *sample = NULL;
-    *displace = 0;
-    if (s->mesh) {
-        if (g->mesh == s->mesh && g->subdiv == s->subdiv && g->height == v->height && g->strength == v->strength &&
-            g->midlevel == s->midlevel)
-            return DSP_OK;
-        dsp_result e = dsp__grid_set_mesh(g, s->mesh, s->subdiv, v->height, v->strength, s->midlevel);
-        if (e == DSP_OK) g->pos_version++;
-        return e;
-    }
-    if (!g->mesh && g->nx == v->grid_x && g->ny == v->grid_y && g->height == v->height && g->aspect == v->aspect &&
-        g->strength == v->strength && g->midlevel == s->midlevel)
-        return DSP_OK;
-    if (!dsp__grid_reserve(g, v->grid_x, v->grid_y)) return DSP_ERR_NOMEM;
-    /* The height samples stay while the map and grid do: an animated
-     * strength or midlevel recomputes positions and normals only. */
-    *sample = g->height != v->height || g->aspect != v->aspect ? v->height : NULL;
-    g->height = v->height;
-    g->aspect = v->aspect;
-    g->strength = v->strength;
-    g->midlevel = s->midlevel;
-    g->pos_version++;
-    *displace = 1;
-    return DSP_OK;
 }

@@ -3,7 +3,7 @@
  * display) with functions loaded by libepoxy; the scene drawn into an
  * RGBA8 (or, for SPEC 10's samples, RGBA32F) + 32-bit float depth
  * framebuffer object and read back. The surface is the CPU's displacement
- * stage (displace/grid.c, the same dsp__grid and cache rule): its positions
+ * stage (displace/grid.c, the same dsp__surface and cache rule): its positions
  * and normals are uploaded when they change, so an animated frame costs one
  * 1.5 MB upload, and the vertex shader does SPEC 5 only. The mask is
  * order-independent: a discarded fragment never writes depth, and the
@@ -30,7 +30,7 @@ struct dsp__gl {
     GLuint prog[2][3][2];          /* [background pass][background kind - COLOR][cube env] */
     GLuint prog_plain, vao, vbo_pos, vbo_uv, ibo, fbo, rb_color, rb_depth;
     int fb_w, fb_h, fb_float;
-    dsp__grid grid;                /* the displaced surface, as the CPU backend keeps it */
+    dsp__surface surface;          /* the displaced surface, as the CPU backend keeps it */
     unsigned pos_version, uv_version;   /* the grid's, when the buffers were last filled */
     int uploaded;
     tex logo, env, background;
@@ -149,7 +149,7 @@ void dsp__gl_destroy(dsp__gl *g)
         eglDestroyContext(g->dpy, g->ctx);
     }
     if (g->dpy != EGL_NO_DISPLAY) eglTerminate(g->dpy);
-    dsp__grid_free(&g->grid);
+    dsp__surface_free(&g->surface);
     free(g);
 }
 
@@ -191,10 +191,10 @@ static void upload(tex *t, const dsp_image *img, int kind)
  * layout, no copy), texture coordinates and triangles with the grid. */
 static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v)
 {
-    dsp__grid *m = &g->grid;
+    dsp__surface *m = &g->surface;
     const dsp_image *sample;
     int displace;
-    dsp_result e = dsp__grid_update(m, s, v, &sample, &displace);
+    dsp_result e = dsp__surface_update(m, s, v, &sample, &displace);
     if (e != DSP_OK) return e;
     if (displace) {
         dsp__grid_displace_rows(m, sample, 0, m->ny);
@@ -266,7 +266,7 @@ static void uniforms(GLuint p, const dsp__frame *f)
     glUniform3f(LOC("cam_up"), f->cam_up.x, f->cam_up.y, f->cam_up.z);
     glUniform3f(LOC("cam_fwd"), f->cam_fwd.x, f->cam_fwd.y, f->cam_fwd.z);
     glUniform1f(LOC("tan_half_fov"), f->tan_half_fov);
-    glUniform1f(LOC("aspect_wh"), f->aspect);
+    glUniform1f(LOC("view_aspect"), f->view_aspect);
     /* texture units: 1 logo, 2 env (2D or cube), 3 background */
     glUniform1i(LOC("logo"), 1);
     glUniform1i(LOC("env_map"), 2);
@@ -326,7 +326,7 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     uniforms(p, f);
-    glDrawElements(GL_TRIANGLES, (GLsizei)(3 * g->grid.ntris), GL_UNSIGNED_INT, NULL);
+    glDrawElements(GL_TRIANGLES, (GLsizei)(3 * g->surface.ntris), GL_UNSIGNED_INT, NULL);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     if (f->samples) glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_FLOAT, f->samples);
     else glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);

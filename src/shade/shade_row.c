@@ -25,7 +25,7 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
         float dx[N] = {0}, dy[N] = {0}, dz[N] = {0};   /* n <= N; zeros keep the analysis quiet */
         const float y = (1.0f - 2.0f * ((float)py + 0.5f) / (float)f->height) * f->tan_half_fov;
         for (int k = 0; k < n; k++) {
-            float x = (((float)(px0 + k) + 0.5f) * (2.0f / (float)f->width) - 1.0f) * f->tan_half_fov * f->aspect;
+            float x = (((float)(px0 + k) + 0.5f) * (2.0f / (float)f->width) - 1.0f) * f->tan_half_fov * f->view_aspect;
             dx[k] = f->cam_right.x * x + f->cam_up.x * y + f->cam_fwd.x;
             dy[k] = f->cam_right.y * x + f->cam_up.y * y + f->cam_fwd.y;
             dz[k] = f->cam_right.z * x + f->cam_up.z * y + f->cam_fwd.z;

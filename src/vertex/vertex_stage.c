@@ -39,7 +39,7 @@ static inline void store_records4(dsp__rvert *o, const float *const fields[8], i
     }
 }
 
-void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__grid *g, const dsp__frame *f, int begin, int end)
+void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__surface *g, const dsp__frame *f, int begin, int end)
 {
     /* Scalars only in the loop (no structs), so that it vectorizes. */
     float m[4][4], r[3][3];
