@@ -162,7 +162,7 @@ struct dsp_scene;
 /* The frame of scene s resolved as v (frame.c): everything above but the
  * CPU backend's own fields (mask, tri_class, kernels) and SPEC 10's k and
  * samples, which the front end sets. */
-void dsp__frame_setup(const dsp_scene *s, const struct dsp__resolved *v, dsp__frame *f);
+void dsp__frame_setup(const dsp_scene *s, const struct dsp__resolved *rs, dsp__frame *f);
 
 /* SPEC 6 rounding of one channel: clamp to [0, 1] (NaN to 0), then
  * (int)(255 x + 0.5). */
@@ -297,7 +297,7 @@ void dsp__surface_free(dsp__surface *g);
  * sampling the heights from *sample first, or with the samples kept when it
  * is NULL. */
 struct dsp__resolved;
-dsp_result dsp__surface_update(dsp__surface *g, const dsp_scene *s, const struct dsp__resolved *v,
+dsp_result dsp__surface_update(dsp__surface *g, const dsp_scene *s, const struct dsp__resolved *rs,
                                const dsp_image **sample, int *displace);
 
 /* displace/grid.c: the quad's grid */

@@ -72,38 +72,38 @@ static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, floa
 {
     dsp_result res = dsp_scene_check(s, r->err, sizeof r->err);
     if (res != DSP_OK) return res;
-    dsp__resolved v;
-    dsp__scene_resolve(s, &v);
+    dsp__resolved rs;
+    dsp__scene_resolve(s, &rs);
     /* SPEC 10: the k x k larger image of the same camera, each pixel the
      * mean of its samples: resolved in the CPU's tiles where k divides their
      * side, else (on GL, and for floats) from a float image of all samples;
      * one sample to floats is that image itself. */
-    const int out_w = v.width, out_h = v.height, k = v.k;
-    v.width *= k;
-    v.height *= k;
+    const int out_w = rs.width, out_h = rs.height, k = rs.k;
+    rs.width *= k;
+    rs.height *= k;
     dsp__frame f;
-    dsp__frame_setup(s, &v, &f);
+    dsp__frame_setup(s, &rs, &f);
     f.k = k;
     if (k == 1 && out_f) {
         f.samples = out_f;
     } else if (k > 1 && (DSP__TILE % k != 0 || r->gl || out_f)) {
-        size_t need = (size_t)v.width * (size_t)v.height * 4;
+        size_t need = (size_t)rs.width * (size_t)rs.height * 4;
         if (need > r->samples_cap) {
             free(r->samples);
             r->samples_cap = 0;
             r->samples = dsp__fits_memory(need * sizeof(float)) ? dsp__malloc_big(need * sizeof(float)) : NULL;
             if (!r->samples)
                 return dsp__fail(r->err, sizeof r->err, DSP_ERR_NOMEM, "samples: the %dx%d image of %d samples "
-                                 "needs %.0f MB (--max-memory)", v.width, v.height, k * k,
+                                 "needs %.0f MB (--max-memory)", rs.width, rs.height, k * k,
                                  (double)need * sizeof(float) / 1e6);
             r->samples_cap = need;
         }
         f.samples = r->samples;
     }
     if (r->cpu && mode == DSP__GL_PLAIN) return DSP_ERR_UNSUPPORTED;
-    if (r->cpu) return dsp__cpu_render(r->cpu, s, &v, &f, rgba, out_f, out_w, out_h, &r->times);
+    if (r->cpu) return dsp__cpu_render(r->cpu, s, &rs, &f, rgba, out_f, out_w, out_h, &r->times);
     double g0 = now_ms();
-    dsp_result e = dsp__gl_render(r->gl, s, &v, &f, rgba, mode);
+    dsp_result e = dsp__gl_render(r->gl, s, &rs, &f, rgba, mode);
     if (e == DSP_OK && k > 1)
         dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, out_f, (size_t)out_w * 4);
     memset(&r->times, 0, sizeof r->times);

@@ -61,25 +61,25 @@ void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
 
 void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out)
 {
-    dsp__resolved v;
-    resolve_numbers(in, &v);
+    dsp__resolved rs;
+    resolve_numbers(in, &rs);
     *out = *in;
-    out->width = v.width;
-    out->height = v.height;
-    if (!in->mesh) { out->grid_x = v.grid_x; out->grid_y = v.grid_y; }
+    out->width = rs.width;
+    out->height = rs.height;
+    if (!in->mesh) { out->grid_x = rs.grid_x; out->grid_y = rs.grid_y; }
     out->zero_is_value = DSP_ZERO_ALL;
-    out->strength = v.strength;
-    out->material = v.material;
-    out->fresnel_scale = v.fresnel_scale;
-    out->fresnel_power = v.fresnel_power;
-    out->eye = v.eye;
-    out->up = v.up;
-    out->fov_deg = v.fov;
-    out->near_plane = v.near_plane;
-    out->far_plane = v.far_plane;
-    out->background = v.background;
-    out->background_color = v.background_color;
-    out->samples = v.k * v.k;
+    out->strength = rs.strength;
+    out->material = rs.material;
+    out->fresnel_scale = rs.fresnel_scale;
+    out->fresnel_power = rs.fresnel_power;
+    out->eye = rs.eye;
+    out->up = rs.up;
+    out->fov_deg = rs.fov;
+    out->near_plane = rs.near_plane;
+    out->far_plane = rs.far_plane;
+    out->background = rs.background;
+    out->background_color = rs.background_color;
+    out->samples = rs.k * rs.k;
 }
 
 static dsp_result check_image(const dsp_image *img, const char *what, char *err, size_t n)
@@ -100,24 +100,24 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
         (r = check_image(s->env, "environment", err, n)) ||
         (r = check_image(s->background_image, "background", err, n)))
         return r;
-    dsp__resolved v;
-    dsp__scene_resolve(s, &v);
-    if (!v.height_map || !v.logo || !v.env)
+    dsp__resolved rs;
+    dsp__scene_resolve(s, &rs);
+    if (!rs.height_map || !rs.logo || !rs.env)
         return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
     if (s->background == DSP_BACKGROUND_IMAGE && !s->background_image)
         BAD("background: image background without an image");
     if ((unsigned)s->background > DSP_BACKGROUND_IMAGE) BAD("background: unknown kind %d", (int)s->background);
     if (!isfinite(s->env_yaw) || fabsf(s->env_yaw) > 1e6f) BAD("env-yaw: must be a finite number of degrees");
     if (!finite3(s->background_color)) BAD("background: colour must be finite");
-    if (!finite3(v.material) || fabsf(v.material.x) > 1e6f || fabsf(v.material.y) > 1e6f ||
-        fabsf(v.material.z) > 1e6f)
+    if (!finite3(rs.material) || fabsf(rs.material.x) > 1e6f || fabsf(rs.material.y) > 1e6f ||
+        fabsf(rs.material.z) > 1e6f)
         BAD("material: each component must be within +-1e6");
-    if (!isfinite(v.strength) || fabsf(v.strength) > 1e4f) BAD("strength: must be finite, |S| <= 10000");
+    if (!isfinite(rs.strength) || fabsf(rs.strength) > 1e4f) BAD("strength: must be finite, |S| <= 10000");
     if (!isfinite(s->midlevel) || fabsf(s->midlevel) > 1e4f) BAD("midlevel: must be finite, |M| <= 10000");
-    if (!isfinite(s->fresnel_bias) || !isfinite(v.fresnel_scale) || fabsf(s->fresnel_bias) > 1e6f ||
-        fabsf(v.fresnel_scale) > 1e6f)
+    if (!isfinite(s->fresnel_bias) || !isfinite(rs.fresnel_scale) || fabsf(s->fresnel_bias) > 1e6f ||
+        fabsf(rs.fresnel_scale) > 1e6f)
         BAD("fresnel: bias and scale must be within +-1e6");
-    if (!isfinite(v.fresnel_power) || v.fresnel_power <= 0.0f || v.fresnel_power > 1e6f)
+    if (!isfinite(rs.fresnel_power) || rs.fresnel_power <= 0.0f || rs.fresnel_power > 1e6f)
         BAD("fresnel: power must be in (0, 1e6]");
     if (!isfinite(s->alpha_cutoff) || s->alpha_cutoff < 0.0f || s->alpha_cutoff > 1.0f)
         BAD("cutoff: must be in [0, 1]");
@@ -128,31 +128,31 @@ dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
         if ((uint64_t)s->mesh->ntris << (2 * s->subdiv) > DSP_MAX_MESH_TRIANGLES)
             return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "subdiv: %u triangles x 4^%d is above the limit of %u",
                              s->mesh->ntris, s->subdiv, DSP_MAX_MESH_TRIANGLES);
-    } else if (v.grid_x < 2 || v.grid_y < 2 || v.grid_x > DSP_MAX_GRID_SIDE || v.grid_y > DSP_MAX_GRID_SIDE)
-        BAD("grid: %dx%d is outside 2x2 .. %dx%d", v.grid_x, v.grid_y, DSP_MAX_GRID_SIDE, DSP_MAX_GRID_SIDE);
-    if (v.width < 1 || v.height < 1 || v.width > DSP_MAX_OUTPUT_SIDE || v.height > DSP_MAX_OUTPUT_SIDE)
-        BAD("size: %dx%d is outside 1x1 .. %dx%d", v.width, v.height, DSP_MAX_OUTPUT_SIDE,
+    } else if (rs.grid_x < 2 || rs.grid_y < 2 || rs.grid_x > DSP_MAX_GRID_SIDE || rs.grid_y > DSP_MAX_GRID_SIDE)
+        BAD("grid: %dx%d is outside 2x2 .. %dx%d", rs.grid_x, rs.grid_y, DSP_MAX_GRID_SIDE, DSP_MAX_GRID_SIDE);
+    if (rs.width < 1 || rs.height < 1 || rs.width > DSP_MAX_OUTPUT_SIDE || rs.height > DSP_MAX_OUTPUT_SIDE)
+        BAD("size: %dx%d is outside 1x1 .. %dx%d", rs.width, rs.height, DSP_MAX_OUTPUT_SIDE,
             DSP_MAX_OUTPUT_SIDE);
     if (s->samples != 0 && s->samples != 1 && s->samples != 4 && s->samples != 9 && s->samples != 16)
         BAD("samples: %d is not 1, 4, 9 or 16", s->samples);
-    if ((int64_t)v.width * v.k > DSP_MAX_OUTPUT_SIDE || (int64_t)v.height * v.k > DSP_MAX_OUTPUT_SIDE)
-        BAD("samples: %d of a %dx%d image make it %dx%d, over %d a side", s->samples, v.width, v.height,
-            v.width * v.k, v.height * v.k, DSP_MAX_OUTPUT_SIDE);
+    if ((int64_t)rs.width * rs.k > DSP_MAX_OUTPUT_SIDE || (int64_t)rs.height * rs.k > DSP_MAX_OUTPUT_SIDE)
+        BAD("samples: %d of a %dx%d image make it %dx%d, over %d a side", s->samples, rs.width, rs.height,
+            rs.width * rs.k, rs.height * rs.k, DSP_MAX_OUTPUT_SIDE);
     if (!isfinite(s->time) || fabsf(s->time) > 1e7f) BAD("time: must be finite, |T| <= 1e7");
     if (!finite3(s->rotate_deg) || fabsf(s->rotate_deg.x) > 1e6f || fabsf(s->rotate_deg.y) > 1e6f ||
         fabsf(s->rotate_deg.z) > 1e6f)
         BAD("rotate: angles must be within +-1e6 degrees");
-    if (!finite3(v.eye) || !finite3(s->target) || !finite3(v.up) || fabsf(v.eye.x) > 1e6f ||
-        fabsf(v.eye.y) > 1e6f || fabsf(v.eye.z) > 1e6f || fabsf(s->target.x) > 1e6f ||
+    if (!finite3(rs.eye) || !finite3(s->target) || !finite3(rs.up) || fabsf(rs.eye.x) > 1e6f ||
+        fabsf(rs.eye.y) > 1e6f || fabsf(rs.eye.z) > 1e6f || fabsf(s->target.x) > 1e6f ||
         fabsf(s->target.y) > 1e6f || fabsf(s->target.z) > 1e6f)
         BAD("camera: eye, target and up must be finite (|x| <= 1e6)");
-    vec3 fwd = v3_sub(s->target, v.eye);
+    vec3 fwd = v3_sub(s->target, rs.eye);
     if (v3_len(fwd) < 1e-6f) BAD("eye: equal to target");
-    vec3 side = v3_cross(v3_normalize(fwd), v3_normalize(v.up));
+    vec3 side = v3_cross(v3_normalize(fwd), v3_normalize(rs.up));
     if (v3_len(side) < 1e-6f) BAD("up: parallel to the view direction");
-    if (!isfinite(v.fov) || !(v.fov >= DSP_MIN_FOV) || v.fov >= 180.0f) BAD("fov: must be in [0.001, 180) degrees");
-    if (!isfinite(v.near_plane) || v.near_plane <= 0.0f) BAD("near: must be > 0");
-    if (!isfinite(v.far_plane) || v.far_plane <= v.near_plane) BAD("far: must be > near");
-    if (v.far_plane / v.near_plane > 1e7f) BAD("far/near: ratio above 1e7 leaves no depth precision");
+    if (!isfinite(rs.fov) || !(rs.fov >= DSP_MIN_FOV) || rs.fov >= 180.0f) BAD("fov: must be in [0.001, 180) degrees");
+    if (!isfinite(rs.near_plane) || rs.near_plane <= 0.0f) BAD("near: must be > 0");
+    if (!isfinite(rs.far_plane) || rs.far_plane <= rs.near_plane) BAD("far: must be > near");
+    if (rs.far_plane / rs.near_plane > 1e7f) BAD("far/near: ratio above 1e7 leaves no depth precision");
     return DSP_OK;
 }

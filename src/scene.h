@@ -4,6 +4,8 @@
 
 #include "core/mathx.h"
 
+/* Passed to the backends as `rs` (the scene as resolved), beside the
+ * scene `s` itself. */
 typedef struct dsp__resolved {
     const dsp_image *height_map, *logo, *env;
     int width, height, grid_x, grid_y;  /* pixels, vertices */

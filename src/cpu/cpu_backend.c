@@ -198,20 +198,20 @@ static int order_tiles(dsp__cpu *r, int ntiles)
     return 1;
 }
 
-dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved *v, dsp__frame *f, uint8_t *rgba,
+dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved *rs, dsp__frame *f, uint8_t *rgba,
                            float *out_f, int out_w, int out_h, dsp_stage_times *times)
 {
     f->mask = &r->mask;
     f->kernels = r->kernels;
     /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
-    if (r->mask.logo != v->logo && !dsp__mask_build(&r->mask, v->logo)) return DSP_ERR_NOMEM;
+    if (r->mask.logo != rs->logo && !dsp__mask_build(&r->mask, rs->logo)) return DSP_ERR_NOMEM;
     int threads = dsp__pool_threads(r->pool);
     frame_ctx c = {r, f, NULL, rgba, out_f, 0, 0, out_w};
 
     double t0 = now_ms();
     dsp__surface *g = &r->surface;
     int displace;
-    dsp_result e = dsp__surface_update(g, s, v, &c.height, &displace);
+    dsp_result e = dsp__surface_update(g, s, rs, &c.height, &displace);
     if (e != DSP_OK) return e;
     if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
     if (displace) {
@@ -223,7 +223,7 @@ dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved 
     }
     /* Mask classes change with the texture coordinates, logo and cutoff,
      * not with the animation. */
-    if (r->class_uv_version != g->uv_version || r->class_logo != v->logo || r->class_cutoff != s->alpha_cutoff) {
+    if (r->class_uv_version != g->uv_version || r->class_logo != rs->logo || r->class_cutoff != s->alpha_cutoff) {
         if (r->class_cap < g->ntris) {
             free(r->tri_class);
             r->class_cap = 0;
@@ -233,7 +233,7 @@ dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved 
         }
         dsp__pool_run(r->pool, task_classify, &c, (int)((g->ntris + 4095) / 4096));
         r->class_uv_version = g->uv_version;
-        r->class_logo = v->logo; r->class_cutoff = s->alpha_cutoff;
+        r->class_logo = rs->logo; r->class_cutoff = s->alpha_cutoff;
     }
     f->tri_class = r->tri_class;
     double t1 = now_ms();

@@ -67,29 +67,29 @@ static dsp_result set_mesh(dsp__surface *g, const dsp_mesh *m, int subdiv, const
     return DSP_OK;
 }
 
-dsp_result dsp__surface_update(dsp__surface *g, const dsp_scene *s, const dsp__resolved *v, const dsp_image **sample,
-                            int *displace)
+dsp_result dsp__surface_update(dsp__surface *g, const dsp_scene *s, const dsp__resolved *rs,
+                               const dsp_image **sample, int *displace)
 {
     *sample = NULL;
     *displace = 0;
     if (s->mesh) {
-        if (g->mesh == s->mesh && g->subdiv == s->subdiv && g->height_map == v->height_map && g->strength == v->strength &&
-            g->midlevel == s->midlevel)
+        if (g->mesh == s->mesh && g->subdiv == s->subdiv && g->height_map == rs->height_map &&
+            g->strength == rs->strength && g->midlevel == s->midlevel)
             return DSP_OK;
-        dsp_result e = set_mesh(g, s->mesh, s->subdiv, v->height_map, v->strength, s->midlevel);
+        dsp_result e = set_mesh(g, s->mesh, s->subdiv, rs->height_map, rs->strength, s->midlevel);
         if (e == DSP_OK) g->pos_version++;
         return e;
     }
-    if (!g->mesh && g->nx == v->grid_x && g->ny == v->grid_y && g->height_map == v->height_map && g->quad_aspect == v->quad_aspect &&
-        g->strength == v->strength && g->midlevel == s->midlevel)
+    if (!g->mesh && g->nx == rs->grid_x && g->ny == rs->grid_y && g->height_map == rs->height_map &&
+        g->quad_aspect == rs->quad_aspect && g->strength == rs->strength && g->midlevel == s->midlevel)
         return DSP_OK;
-    if (!dsp__grid_reserve(g, v->grid_x, v->grid_y)) return DSP_ERR_NOMEM;
+    if (!dsp__grid_reserve(g, rs->grid_x, rs->grid_y)) return DSP_ERR_NOMEM;
     /* The height samples stay while the map and grid do: an animated
      * strength or midlevel recomputes positions and normals only. */
-    *sample = g->height_map != v->height_map || g->quad_aspect != v->quad_aspect ? v->height_map : NULL;
-    g->height_map = v->height_map;
-    g->quad_aspect = v->quad_aspect;
-    g->strength = v->strength;
+    *sample = g->height_map != rs->height_map || g->quad_aspect != rs->quad_aspect ? rs->height_map : NULL;
+    g->height_map = rs->height_map;
+    g->quad_aspect = rs->quad_aspect;
+    g->strength = rs->strength;
     g->midlevel = s->midlevel;
     g->pos_version++;
     *displace = 1;

@@ -189,12 +189,12 @@ static void upload(tex *t, const dsp_image *img, int kind)
 /* The displaced surface (the CPU's stage, one thread), uploaded where it
  * changed: positions and normals as six arrays of floats (the grid's own
  * layout, no copy), texture coordinates and triangles with the grid. */
-static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v)
+static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs)
 {
     dsp__surface *m = &g->surface;
     const dsp_image *sample;
     int displace;
-    dsp_result e = dsp__surface_update(m, s, v, &sample, &displace);
+    dsp_result e = dsp__surface_update(m, s, rs, &sample, &displace);
     if (e != DSP_OK) return e;
     if (displace) {
         dsp__grid_displace_rows(m, sample, 0, m->ny);
@@ -275,30 +275,30 @@ static void uniforms(GLuint p, const dsp__frame *f)
 }
 
 /* The frame's textures on their units. */
-static void textures(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v, int cube)
+static void textures(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs, int cube)
 {
     glActiveTexture(GL_TEXTURE1);
-    upload(&g->logo, v->logo, 0);
+    upload(&g->logo, rs->logo, 0);
     glActiveTexture(GL_TEXTURE2);
-    upload(&g->env, v->env, cube ? 2 : 1);
+    upload(&g->env, rs->env, cube ? 2 : 1);
     if (s->background_image) {
         glActiveTexture(GL_TEXTURE3);
         upload(&g->background, s->background_image, 0);
     }
 }
 
-dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v, const dsp__frame *f, uint8_t *rgba,
+dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
                           dsp__gl_mode mode)
 {
     if (!eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) return DSP_ERR_UNSUPPORTED;
     GLint max_tex = 0, max_rb = 0;
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
-    const dsp_image *imgs[3] = {v->logo, v->env, s->background_image};
+    const dsp_image *imgs[3] = {rs->logo, rs->env, s->background_image};
     for (int k = 0; k < 3; k++)
         if (imgs[k] && (imgs[k]->width > max_tex || imgs[k]->height > max_tex)) return DSP_ERR_TOO_LARGE;
     if (f->width > max_rb || f->height > max_rb) return DSP_ERR_TOO_LARGE;
-    dsp_result r = geometry(g, s, v);
+    dsp_result r = geometry(g, s, rs);
     if (r != DSP_OK) return r;
     framebuffer(g, f->width, f->height, f->samples != NULL);
     glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
@@ -313,7 +313,7 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *v
     int cube = f->env.layout != DSP__ENV_EQUIRECT;
     GLuint p = g->prog_plain;
     if (mode == DSP__GL_EFFECT) {
-        textures(g, s, v, cube);
+        textures(g, s, rs, cube);
         if (f->background != DSP_BACKGROUND_COLOR) {
             GLuint pb = effect_program(g, 1, f->background, cube);
             if (!pb) return DSP_ERR_UNSUPPORTED;
