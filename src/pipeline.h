@@ -212,7 +212,7 @@ struct dsp__terrain;
     void dsp__raster_tile_##suffix(const dsp__frame *f, const dsp__verts *v, const uint32_t *idx, \
                                    const dsp__binjob *jobs, int njobs, int tile, dsp__vis *vis);  \
     void dsp__shade_row_##suffix(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, \
-                                 int n, uint8_t *dst, float *fdst);                              \
+                                 int n, uint8_t *dst, float *fdst, int sum_k);                   \
     dsp_result dsp__terrain_tin_##suffix(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 DSP__DECLARE_KERNELS(generic)
 DSP__DECLARE_KERNELS(avx2)
@@ -226,9 +226,12 @@ struct dsp__kernels {
                         int njobs, int tile, dsp__vis *vis);
     /* n pixels of a tile row: vis entries p0.. (vis NULL: no surface in the
      * tile), pixels (px0.., py), RGBA8 to dst (SPEC 6), or with fdst the
-     * float RGBA before clamping (SPEC 10's samples). */
+     * float RGBA before clamping (SPEC 10's samples); with sum_k > 1 (px0 a
+     * multiple of it), fdst holds n / sum_k running sums instead, each of
+     * sum_k neighbouring columns, in SPEC 10's order (dsp__resolve's): the
+     * first row of a pixel (py % sum_k == 0) starts them. */
     void (*shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *dst,
-                      float *fdst);
+                      float *fdst, int sum_k);
     /* A height field triangulated in one piece (terrain/terrain.h). */
     dsp_result (*terrain_tin)(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 };

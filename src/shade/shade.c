@@ -9,6 +9,49 @@
 
 #include "pipeline.h"
 
+#if defined(__SSE2__)
+/* A pixel's bytes from the sum of its samples: the mean rounded as
+ * dsp__unorm8 does (max, min, multiply, add, truncate: the same operations,
+ * so the same bits; max(NaN, 0) is 0 in both), alpha 255. */
+static inline uint32_t mean_rgba8(__m128 sum, __m128 inv)
+{
+    const __m128 c = _mm_min_ps(_mm_max_ps(_mm_mul_ps(sum, inv), _mm_setzero_ps()), _mm_set1_ps(1.0f));
+    __m128i q = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(c, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)));
+    q = _mm_packus_epi16(_mm_packs_epi32(q, q), q);
+    return (uint32_t)_mm_cvtsi128_si32(q) | 0xff000000u;   /* RGBA in memory order */
+}
+#endif
+
+/* n pixels' bytes from their sums (shade_row's sum_k), times inv = 1 / k^2. */
+static void resolve_sums(const float *sums, int n, float inv, uint8_t *dst)
+{
+    for (int x = 0; x < n; x++) {
+#if defined(__SSE2__)
+        uint32_t px = mean_rgba8(_mm_loadu_ps(sums + 4 * x), _mm_set1_ps(inv));
+        memcpy(dst + 4 * x, &px, 4);
+#else
+        for (int c = 0; c < 3; c++) dst[4 * x + c] = dsp__unorm8(sums[4 * x + c] * inv);
+        dst[4 * x + 3] = 255;
+#endif
+    }
+}
+
+/* Bit x: column x < n of a visibility row has a surface (a tile row is 64
+ * columns: one bit each). */
+_Static_assert(DSP__TILE == 64, "covered() packs a tile row into 64 bits");
+static inline uint64_t covered(const float *z, int n)
+{
+    uint64_t m = 0;
+#if defined(__SSE2__)
+    const __m128 one = _mm_set1_ps(1.0f);
+    for (int x = 0; x < DSP__TILE; x += 4)
+        m |= (uint64_t)_mm_movemask_ps(_mm_cmplt_ps(_mm_loadu_ps(z + x), one)) << x;
+#else
+    for (int x = 0; x < DSP__TILE; x++) m |= (uint64_t)(z[x] < 1.0f) << x;
+#endif
+    return n < 64 ? m & ((UINT64_C(1) << n) - 1) : m;
+}
+
 void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t *rgba)
 {
     int tx0 = (tile % f->tiles_x) * DSP__TILE, ty0 = (tile / f->tiles_x) * DSP__TILE;
@@ -19,7 +62,7 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
     if (!f->samples && k == 1) {
         for (int py = ty0; py < ty1; py++)
             f->kernels->shade_row(f, v, (py - ty0) * DSP__TILE, tx0, py, n, rgba + ((size_t)py * f->width + tx0) * 4,
-                                  NULL);
+                                  NULL, 0);
 #if defined(__SSE2__)
         _mm_sfence();   /* the row kernel's streaming stores, before the tile counts as done */
 #endif
@@ -29,36 +72,28 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
          * With a colour background, the pixels left and right of the rows'
          * covered span are that colour (the mean of k^2 equal values) and
          * only the span is shaded and resolved. */
-        float rows[4 * 4 * DSP__TILE];
+        float sums[4 * DSP__TILE];
         const int out_w = f->width / k, colour = f->background == DSP_BACKGROUND_COLOR;
         for (int py = ty0; py < ty1; py += k) {
             int s0 = 0, s1 = n;   /* the sample columns shaded, whole pixels */
             if (colour) {
-                int lo = n, hi = -1;
-                for (int j = 0; v && j < k; j++) {
-                    const float *z = v->z + (py + j - ty0) * DSP__TILE;
-                    for (int x = 0; x < n; x++) {
-                        int in = z[x] < 1.0f, a = in ? x : n, b = in ? x : -1;
-                        lo = a < lo ? a : lo;
-                        hi = b > hi ? b : hi;
-                    }
-                }
-                s0 = hi < 0 ? n : lo / k * k;
-                s1 = hi < 0 ? n : (hi / k + 1) * k;
+                uint64_t m = 0;
+                for (int j = 0; v && j < k; j++) m |= covered(v->z + (py + j - ty0) * DSP__TILE, n);
+                s0 = m ? __builtin_ctzll(m) / k * k : n;
+                s1 = m ? (63 - __builtin_clzll(m)) / k * k + k : n;
             }
             uint8_t *out = rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4;
             for (int x = 0; x < n / k; x++)
                 if (x < s0 / k || x >= s1 / k) memcpy(out + 4 * x, f->background_rgba8, 4);
             if (s0 >= s1) continue;
             for (int j = 0; j < k; j++)
-                f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE + s0, tx0 + s0, py + j, s1 - s0, NULL,
-                                      rows + j * 4 * DSP__TILE);
-            dsp__resolve(rows, 4 * DSP__TILE, k, (s1 - s0) / k, 1, out + 4 * (s0 / k), NULL, 0);
+                f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE + s0, tx0 + s0, py + j, s1 - s0, NULL, sums, k);
+            resolve_sums(sums, (s1 - s0) / k, 1.0f / (float)(k * k), out + 4 * (s0 / k));
         }
     } else {
         for (int py = ty0; py < ty1; py++)
             f->kernels->shade_row(f, v, (py - ty0) * DSP__TILE, tx0, py, n, NULL,
-                                  f->samples + ((size_t)py * f->width + tx0) * 4);
+                                  f->samples + ((size_t)py * f->width + tx0) * 4, 0);
     }
 }
 
@@ -69,24 +104,15 @@ void dsp__resolve(const float *src, size_t src_stride, int k, int w, int h, uint
     for (int y = 0; y < h; y++) {
         const float *row = src + (size_t)y * (size_t)k * src_stride;
 #if defined(__SSE2__)
-        /* Bytes: the four channels at once, summed in the scalar order below
-         * and rounded as dsp__unorm8 does (max, min, multiply, add,
-         * truncate: the same operations, so the same bits; max(NaN, 0) is 0
-         * in both). */
-        if (dst8) {
-            const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), scale = _mm_set1_ps(255.0f),
-                         half = _mm_set1_ps(0.5f), vinv = _mm_set1_ps(inv);
+        if (dst8) {   /* the four channels at once, in the order below */
             uint8_t *out = dst8 + (size_t)y * dst_stride;
             for (int x = 0; x < w; x++) {
-                __m128 sum = zero;
+                __m128 sum = _mm_setzero_ps();
                 for (int j = 0; j < k; j++) {
                     const float *p = row + (size_t)j * src_stride + (size_t)x * (size_t)k * 4;
                     for (int i = 0; i < k; i++) sum = _mm_add_ps(sum, _mm_loadu_ps(p + 4 * i));
                 }
-                __m128 c = _mm_min_ps(_mm_max_ps(_mm_mul_ps(sum, vinv), zero), one);
-                __m128i q = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(c, scale), half));
-                q = _mm_packus_epi16(_mm_packs_epi32(q, q), q);
-                uint32_t px = (uint32_t)_mm_cvtsi128_si32(q) | 0xff000000u;   /* RGBA in memory order */
+                uint32_t px = mean_rgba8(sum, _mm_set1_ps(inv));
                 memcpy(out + 4 * (size_t)x, &px, 4);
             }
             continue;

@@ -86,17 +86,40 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
         for (int i = 0; i < 4; i++) dst[4 * k + i] = dsp__unorm8(i == 3 ? 1.0f : c[k][i]);
 }
 
+/* The running sums of SPEC 10's mean, sum_k columns a pixel (n a multiple
+ * of it): column c's colour is e[c] on the covered span [k0, k1], the
+ * background elsewhere (bg[c], or *bg for a colour: step 0). The first row
+ * of a pixel starts its sums (0 + x is x). Alpha is not read. */
+static void to_sums(const dsp__v4 *e, int k0, int k1, const dsp__v4 *bg, int step, int n, int k, int first,
+                    float *sums)
+{
+    for (int x = 0; x < n / k; x++) {
+        dsp__v4 s;
+        if (first) s = (dsp__v4){0, 0, 0, 0};
+        else memcpy(&s, sums + 4 * x, sizeof s);
+        const int c0 = x * k, c1 = c0 + k - 1;
+        if (c0 >= k0 && c1 <= k1)   /* inside the span, outside it, or across its end */
+            for (int c = c0; c <= c1; c++) s += e[c];
+        else if (c1 < k0 || c0 > k1)
+            for (int c = c0; c <= c1; c++) s += bg[c * step];
+        else
+            for (int c = c0; c <= c1; c++) s += c >= k0 && c <= k1 ? e[c] : bg[c * step];
+        memcpy(sums + 4 * x, &s, sizeof s);
+    }
+}
+
 /* n colours as float RGBA (alpha 1), for SPEC 10's mean. */
 static void to_float(const dsp__v4 *c, int step, int n, float *dst)
 {
-    for (int k = 0; k < n; k++) {
-        const dsp__v4 x = c[k * step];
-        dst[4 * k] = x[0]; dst[4 * k + 1] = x[1]; dst[4 * k + 2] = x[2]; dst[4 * k + 3] = 1.0f;
+    for (int k = 0; k < n; k++) {   /* one 16-byte store a pixel */
+        dsp__v4 x = c[k * step];
+        x[3] = 1.0f;
+        memcpy(dst + 4 * k, &x, sizeof x);
     }
 }
 
 void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p0, int px0, int py, int n, uint8_t *out,
-                                 float *fdst)
+                                 float *fdst, int sum_k)
 {
     dsp__v4 bg[N], e[N], l[N];
     uint8_t dst[4 * N];
@@ -110,7 +133,7 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             k1 = hi > k1 ? hi : k1;
         }
     const int colour = f->background == DSP_BACKGROUND_COLOR;
-    if (colour) {   /* the colour's 4 bytes, the span overwritten below */
+    if (colour && !fdst) {   /* the colour's 4 bytes, the span overwritten below */
         const uint8_t *c8 = f->background_rgba8;
         for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
     } else {
@@ -153,6 +176,11 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             e[k] = c + A * (shade - c);
         }
         if (!fdst) to_rgba8(e + k0, m, dst + 4 * k0);
+    }
+    if (fdst && sum_k > 1) {
+        const dsp__v4 cbg = {f->background_color.x, f->background_color.y, f->background_color.z, 1};
+        to_sums(e, k0, k1, colour ? &cbg : bg, !colour, n, sum_k, py % sum_k == 0, fdst);
+        return;
     }
     if (fdst) {   /* floats: the span, and the background outside it */
         float *o = fdst;
