@@ -288,7 +288,10 @@ dsp_result dsp_bake_grid(const dsp_scene *scene, const dsp_bake_desc *desc, cons
 typedef enum dsp_backend {
     DSP_BACKEND_DEFAULT = 0,   /* the CPU renderer */
     DSP_BACKEND_CPU,
-    DSP_BACKEND_GL             /* OpenGL 3.3 core, headless through EGL */
+    DSP_BACKEND_GL             /* OpenGL 3.3 core, headless through EGL. On Mesa's llvmpipe with
+                                  glibc, mallopt(M_TRIM_THRESHOLD, 256 << 20) at start-up keeps the
+                                  driver's per-frame memory in the heap (the displace program does):
+                                  a 1080p frame without it spends 70 ms in page faults */
 } dsp_backend;
 
 typedef struct dsp_renderer_desc {
