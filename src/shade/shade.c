@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "pipeline.h"
+#include "shade/store_row.h"
 
 #if defined(__SSE2__)
 /* A pixel's bytes from the sum of its samples: the mean rounded as
@@ -82,14 +83,20 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
                 s0 = m ? __builtin_ctzll(m) / k * k : n;
                 s1 = m ? (63 - __builtin_clzll(m)) / k * k + k : n;
             }
-            uint8_t *out = rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4;
+            uint8_t line[4 * DSP__TILE];   /* the output row's pixels, then streamed out */
             for (int x = 0; x < n / k; x++)
-                if (x < s0 / k || x >= s1 / k) memcpy(out + 4 * x, f->background_rgba8, 4);
-            if (s0 >= s1) continue;
-            for (int j = 0; j < k; j++)
-                f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE + s0, tx0 + s0, py + j, s1 - s0, NULL, sums, k);
-            resolve_sums(sums, (s1 - s0) / k, 1.0f / (float)(k * k), out + 4 * (s0 / k));
+                if (x < s0 / k || x >= s1 / k) memcpy(line + 4 * x, f->background_rgba8, 4);
+            if (s0 < s1) {
+                for (int j = 0; j < k; j++)
+                    f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE + s0, tx0 + s0, py + j, s1 - s0, NULL,
+                                          sums, k);
+                resolve_sums(sums, (s1 - s0) / k, 1.0f / (float)(k * k), line + 4 * (s0 / k));
+            }
+            dsp__store_row(rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4, line, n / k);
         }
+#if defined(__SSE2__)
+        _mm_sfence();
+#endif
     } else {
         for (int py = ty0; py < ty1; py++)
             f->kernels->shade_row(f, v, (py - ty0) * DSP__TILE, tx0, py, n, NULL,

@@ -16,6 +16,7 @@
 #endif
 
 #include "pipeline.h"
+#include "shade/store_row.h"
 
 enum { N = DSP__TILE };
 
@@ -41,24 +42,6 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
         }
         dsp__taps(img, 0, 0, img->width, img->height, x, y, n, DSP__CLAMP, DSP__CLAMP, bg);
     }
-}
-
-/* A row's n RGBA8 pixels to the image. The image is written once and not
- * read back by the renderer, so where it is aligned the stores stream past
- * the cache: its lines are then not read from memory first (shade.c fences
- * them at the end of the tile). */
-static void store_row(uint8_t *dst, const uint8_t *src, int n)
-{
-    int k = 0;
-#if defined(__SSE2__)
-    if (((uintptr_t)dst & 15) == 0)
-        for (; k + 4 <= n; k += 4) {
-            __m128i q;
-            memcpy(&q, src + 4 * k, 16);
-            _mm_stream_si128((__m128i *)(void *)(dst + 4 * k), q);
-        }
-#endif
-    memcpy(dst + 4 * k, src + 4 * k, 4 * (size_t)(n - k));
 }
 
 /* RGBA8 of n colours (SPEC 6 rounding: clamp to [0, 1], NaN to 0, then
@@ -197,5 +180,5 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         to_rgba8(bg, k1 >= 0 ? k0 : n, dst);
         if (k1 >= 0) to_rgba8(bg + k1 + 1, n - k1 - 1, dst + 4 * (k1 + 1));
     }
-    store_row(out, dst, n);
+    dsp__store_row(out, dst, n);
 }
