@@ -228,6 +228,124 @@ static void progress(long done, long total, double elapsed, long frame, int bar)
     fprintf(stderr, "\r[%s] frame %ld/%ld  %.1f frames/s  %s elapsed  ETA %s ", b, done, total, fps, el, eta);
 }
 
+/* What the options ask for, checked before anything is rendered: the
+ * output kind, the duration (or the audio's length) and the frames. 0 or
+ * an exit status after one line. */
+static int check_animation(cli_options *o, out_kind *kind, long *first, long *last)
+{
+    if (!o->output) {
+        fprintf(stderr, "displace animate: -o is required (frames/%%04d.png, .mp4, .webm or .gif)\n");
+        return EXIT_USAGE;
+    }
+    if (!output_kind(o->output, kind)) {
+        fprintf(stderr, "displace animate: -o %s: expected a frame pattern with one %%d ending in .png, "
+                        "or a .mp4, .webm or .gif file\n", o->output);
+        return EXIT_USAGE;
+    }
+    if (o->anim.duration == 0 && o->pulse_audio) {   /* the audio's length, from --start on */
+        double secs;
+        int rc = cli_anim_audio_seconds(o->pulse_audio, "animate", &secs);
+        if (rc) return rc;
+        o->anim.duration = secs - o->anim.start;
+        if (!(o->anim.duration * o->anim.fps >= 1)) {
+            fprintf(stderr, "displace animate: %s: %.3f s of audio leaves no frame after --start %g\n",
+                    o->pulse_audio, secs, o->anim.start);
+            return EXIT_USAGE;
+        }
+    }
+    if (o->anim.duration == 0) {
+        fprintf(stderr, "displace animate: --duration is required (or --pulse-audio, whose length it takes)\n");
+        return EXIT_USAGE;
+    }
+    long total = dsp_animation_frames(&o->anim);
+    *first = o->first;
+    *last = o->last < 0 ? total - 1 : o->last;
+    if (*first > *last || *last >= total) {
+        fprintf(stderr, "displace animate: --frames %ld-%ld: the animation has frames 0-%ld\n", *first, *last,
+                total - 1);
+        return EXIT_USAGE;
+    }
+    int w, h;
+    dsp_scene_size(&o->scene, &w, &h);
+    if ((*kind == OUT_MP4 || *kind == OUT_WEBM) && (w % 2 || h % 2)) {
+        fprintf(stderr, "displace animate: --size %dx%d: H.264 and VP9 (yuv420p) need even sides\n", w, h);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* SIGINT, SIGTERM and SIGHUP (unless ignored) stop after the current frame;
+ * a closed pipe is an error of the write, not a signal. */
+static void catch_stop_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    struct sigaction old;
+    if (sigaction(SIGHUP, NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(SIGHUP, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+}
+
+/* Frames first..last to PNG files or into ffmpeg; *done counts those
+ * written. 0 or an exit status. */
+static int render_frames(const cli_options *o, dsp_renderer *r, out_kind kind, encoder *enc, long first, long last,
+                         uint8_t *rgba, int w, int h, long *done)
+{
+    int bar = !o->quiet && isatty(2), lines = !bar && o->verbose, rc = 0;
+    double t0 = now_s();
+    char err[512];
+    for (long k = first; !rc && k <= last && !stop_signal; k++) {
+        dsp_scene scene;
+        float t = dsp_animation_time(&o->anim, k);
+        dsp_animation_scene(&o->anim, &o->scene, t, &scene);
+        if (dsp_render(r, &scene, rgba) != DSP_OK) {
+            fprintf(stderr, "%sdisplace animate: frame %ld: %s\n", bar ? "\n" : "", k, dsp_renderer_error(r));
+            rc = EXIT_FAIL;
+            break;
+        }
+        dsp_animation_fade(&o->anim, t, rgba, (size_t)w * h);
+        if (kind == OUT_PNG) {
+            char path[4096];
+            snprintf(path, sizeof path, o->output, (int)k);
+            if (dsp_write_png(path, rgba, w, h, err, sizeof err) != DSP_OK) {
+                fprintf(stderr, "%sdisplace animate: %s\n", bar ? "\n" : "", err);
+                rc = EXIT_FAIL;
+            }
+        } else if (fwrite(rgba, 4, (size_t)w * h, enc->pipe) != (size_t)w * h) {
+            fprintf(stderr, "%sdisplace animate: ffmpeg stopped taking frames\n", bar ? "\n" : "");
+            rc = EXIT_FAIL;
+        }
+        if (!rc) (*done)++;
+        if (bar || lines) progress(*done, last - first + 1, now_s() - t0, k, bar);
+    }
+    if (bar) fputc('\n', stderr);
+    return rc;
+}
+
+/* Waits for ffmpeg and puts its file in place, or removes it; rc: the
+ * frames' status so far. Returns the final one. */
+static int finish_video(encoder *enc, const char *output, long done, int rc)
+{
+    int ok = finish_ffmpeg(enc) == 0 && done > 0 && !rc;
+    if (ok && rename(enc->tmp, output) != 0) {
+        fprintf(stderr, "displace animate: %s: %s\n", output, strerror(errno));
+        ok = 0;
+        rc = EXIT_FAIL;
+    }
+    if (!ok) {
+        unlink(enc->tmp);
+        if (!rc) {
+            char why[256];
+            ffmpeg_reason(enc, why, sizeof why);
+            fprintf(stderr, "displace animate: %s: ffmpeg failed%s, nothing written\n", output, why);
+            rc = EXIT_FAIL;
+        }
+    }
+    return rc;
+}
+
 int cmd_animate(int argc, char **argv)
 {
     cli_options o;
@@ -244,45 +362,14 @@ int cmd_animate(int argc, char **argv)
     }
     if (rc) return rc;
     out_kind kind;
-    if (!o.output) {
-        fprintf(stderr, "displace animate: -o is required (frames/%%04d.png, .mp4, .webm or .gif)\n");
-        return EXIT_USAGE;
-    }
-    if (!output_kind(o.output, &kind)) {
-        fprintf(stderr, "displace animate: -o %s: expected a frame pattern with one %%d ending in .png, "
-                        "or a .mp4, .webm or .gif file\n", o.output);
-        return EXIT_USAGE;
-    }
-    if (o.anim.duration == 0 && o.pulse_audio) {   /* the audio's length, from --start on */
-        double secs;
-        if ((rc = cli_anim_audio_seconds(o.pulse_audio, "animate", &secs))) return rc;
-        o.anim.duration = secs - o.anim.start;
-        if (!(o.anim.duration * o.anim.fps >= 1)) {
-            fprintf(stderr, "displace animate: %s: %.3f s of audio leaves no frame after --start %g\n",
-                    o.pulse_audio, secs, o.anim.start);
-            return EXIT_USAGE;
-        }
-    }
-    if (o.anim.duration == 0) {
-        fprintf(stderr, "displace animate: --duration is required (or --pulse-audio, whose length it takes)\n");
-        return EXIT_USAGE;
-    }
-    long total = dsp_animation_frames(&o.anim);
-    long first = o.first, last = o.last < 0 ? total - 1 : o.last;
-    if (first > last || last >= total) {
-        fprintf(stderr, "displace animate: --frames %ld-%ld: the animation has frames 0-%ld\n", first, last, total - 1);
-        return EXIT_USAGE;
-    }
-    int w, h;
-    dsp_scene_size(&o.scene, &w, &h);
-    if ((kind == OUT_MP4 || kind == OUT_WEBM) && (w % 2 || h % 2)) {
-        fprintf(stderr, "displace animate: --size %dx%d: H.264 and VP9 (yuv420p) need even sides\n", w, h);
-        return EXIT_USAGE;
-    }
+    long first, last;
+    if ((rc = check_animation(&o, &kind, &first, &last))) return rc;
     if ((rc = cli_prepare(&o, "animate"))) {
         cli_options_free(&o);
         return rc;
     }
+    int w, h;
+    dsp_scene_size(&o.scene, &w, &h);
     uint8_t *rgba = malloc((size_t)w * h * 4);
     dsp_renderer *r = cli_renderer(&o, o.threads, "animate");
     if (!rgba || !r) {
@@ -302,64 +389,13 @@ int cmd_animate(int argc, char **argv)
                         "or write PNG frames with -o frames/%%04d.png\n", strerror(errno));
         rc = EXIT_FAIL;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    struct sigaction old;
-    if (sigaction(SIGHUP, NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(SIGHUP, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN);
-    int bar = !o.quiet && isatty(2), lines = !bar && o.verbose;
-    double t0 = now_s();
-    long done = 0, count = last - first + 1;
-    char err[512];
-    for (long k = first; !rc && k <= last && !stop_signal; k++) {
-        dsp_scene scene;
-        float t = dsp_animation_time(&o.anim, k);
-        dsp_animation_scene(&o.anim, &o.scene, t, &scene);
-        dsp_result res = dsp_render(r, &scene, rgba);
-        if (res != DSP_OK) {
-            fprintf(stderr, "%sdisplace animate: frame %ld: %s\n", bar ? "\n" : "", k, dsp_renderer_error(r));
-            rc = EXIT_FAIL;
-            break;
-        }
-        dsp_animation_fade(&o.anim, t, rgba, (size_t)w * h);
-        if (kind == OUT_PNG) {
-            char path[4096];
-            snprintf(path, sizeof path, o.output, (int)k);
-            if (dsp_write_png(path, rgba, w, h, err, sizeof err) != DSP_OK) {
-                fprintf(stderr, "%sdisplace animate: %s\n", bar ? "\n" : "", err);
-                rc = EXIT_FAIL;
-            }
-        } else if (fwrite(rgba, 4, (size_t)w * h, enc.pipe) != (size_t)w * h) {
-            fprintf(stderr, "%sdisplace animate: ffmpeg stopped taking frames\n", bar ? "\n" : "");
-            rc = EXIT_FAIL;
-        }
-        if (!rc) done++;
-        if (bar || lines) progress(done, count, now_s() - t0, k, bar);
-    }
-    if (bar) fputc('\n', stderr);
-    if (kind != OUT_PNG && enc.pid) {
-        int ok = finish_ffmpeg(&enc) == 0 && done > 0 && !rc;
-        if (ok && rename(enc.tmp, o.output) != 0) {
-            fprintf(stderr, "displace animate: %s: %s\n", o.output, strerror(errno));
-            ok = 0;
-            rc = EXIT_FAIL;
-        }
-        if (!ok) {
-            unlink(enc.tmp);
-            if (!rc) {
-                char why[256];
-                ffmpeg_reason(&enc, why, sizeof why);
-                fprintf(stderr, "displace animate: %s: ffmpeg failed%s, nothing written\n", o.output, why);
-                rc = EXIT_FAIL;
-            }
-        }
-    }
+    catch_stop_signals();
+    long done = 0;
+    if (!rc) rc = render_frames(&o, r, kind, &enc, first, last, rgba, w, h, &done);
+    if (kind != OUT_PNG && enc.pid) rc = finish_video(&enc, o.output, done, rc);
     if (enc.log >= 0) close(enc.log);
     if (stop_signal && !rc) {
-        fprintf(stderr, "displace animate: interrupted after %ld of %ld frames%s\n", done, count,
+        fprintf(stderr, "displace animate: interrupted after %ld of %ld frames%s\n", done, last - first + 1,
                 kind == OUT_PNG ? "" : done ? " (video finalised)" : " (no video written)");
         rc = 128 + stop_signal;
     }
