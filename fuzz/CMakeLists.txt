@@ -17,8 +17,9 @@ function(dsp_harness name source)
     endif()
     add_test(NAME fuzz_replay_${name} COMMAND fuzz_${name} ${inputs})
     # without the fuzzers' suppression of assimp's leaks: a regression must
-    # not leak at all, also where the leak would be assimp's
-    set_tests_properties(fuzz_replay_${name} PROPERTIES ENVIRONMENT "LSAN_OPTIONS=")
+    # not leak at all, also where the leak would be assimp's; and no input
+    # may take long (a fuzzer's out-of-memory case ran 70 s to 22 GB)
+    set_tests_properties(fuzz_replay_${name} PROPERTIES ENVIRONMENT "LSAN_OPTIONS=" TIMEOUT 60)
   endif()
   target_include_directories(fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/cli)
   target_link_libraries(fuzz_${name} PRIVATE displace_static)

@@ -3,6 +3,7 @@
  * shorter than the header promises. Checked here: every header line is one
  * the format defines, types are PLY types, counts are sane, and a binary
  * body holds every element the header declares (list lengths included). */
+#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,9 +93,70 @@ static unsigned long long read_count(const unsigned char *p, int size, int big)
     return v;
 }
 
-dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *name, char *err, size_t n)
+/* The header as parsed: its elements and format (0 ascii, 1 little, 2 big
+ * endian), and where the body starts. */
+typedef struct header {
+    elem e[MAX_ELEMS];
+    int ne, format;
+    const unsigned char *body;
+} header;
+
+/* One header line's words w[0..k) into hd. Strict, as assimp's reader
+ * needs: "ply", one format line, then only comment, obj_info, element and
+ * property lines, "end_header" last (at_end: it is the header's last
+ * line); no blank lines, no words beyond a line's own. */
+static dsp_result header_line(header *hd, char w[6][64], int k, int lineno, int at_end, int *formats)
 {
-    /* lines end in LF or CRLF */
+    int is_end = !strcmp(w[0], "end_header");
+    if ((lineno == 0) != !strcmp(w[0], "ply") || (lineno == 0 && k != 1) || (is_end && (k != 1 || !at_end)))
+        return DSP_ERR_FORMAT;
+    if (lineno == 0 || is_end || !strcmp(w[0], "comment") || !strcmp(w[0], "obj_info")) return DSP_OK;
+    if (lineno == 1 && strcmp(w[0], "format")) return DSP_ERR_FORMAT;
+    elem *e = hd->e;
+    if (!strcmp(w[0], "format") && k >= 3) {
+        if ((*formats)++ || hd->ne) return DSP_ERR_FORMAT;   /* once, before the elements */
+        hd->format = !strcmp(w[1], "ascii") ? 0 : !strcmp(w[1], "binary_little_endian") ? 1
+                   : !strcmp(w[1], "binary_big_endian") ? 2 : -1;
+        return hd->format < 0 || strcmp(w[2], "1.0") ? DSP_ERR_UNSUPPORTED : DSP_OK;
+    }
+    /* An element's name starts with a letter: assimp reads a leading run of
+     * digits as the count ("element 888..8face 6" took it 22 GB). */
+    int named = isalpha((unsigned char)w[1][0]) || w[1][0] == '_';
+    if (!strcmp(w[0], "element") && k == 3 && hd->ne < MAX_ELEMS && named) {
+        char *end;
+        unsigned long long c = strtoull(w[2], &end, 10);
+        elem *el = &e[hd->ne++];
+        el->count = c;
+        el->is_vertex = !strcmp(w[1], "vertex");
+        el->is_face = !strcmp(w[1], "face");
+        el->nprops = 0;
+        return *end || w[2][0] == '-' || c > DSP_MAX_MESH_TRIANGLES * 4ull ? DSP_ERR_FORMAT : DSP_OK;
+    }
+    if (!strcmp(w[0], "property") && hd->ne > 0 && e[hd->ne - 1].nprops < MAX_PROPS) {
+        elem *el = &e[hd->ne - 1];
+        int list = !strcmp(w[1], "list");
+        snprintf(el->names[el->nprops], sizeof el->names[0], "%s", list ? (k >= 5 ? w[4] : "") : w[2]);
+        prop *p = &el->props[el->nprops++];
+        if (k == 3 && !list && type_size(w[1])) {
+            p->size = type_size(w[1]);
+            p->list_count_size = 0;
+            p->is_float = !strncmp(w[1], "float", 5) || !strcmp(w[1], "double");
+            return DSP_OK;
+        }
+        if (k == 5 && list && type_size(w[2]) && type_size(w[3]) && type_size(w[2]) <= 4) {
+            p->list_count_size = type_size(w[2]);
+            p->size = type_size(w[3]);
+            p->is_signed = type_signed(w[3]);
+            return DSP_OK;
+        }
+    }
+    return DSP_ERR_FORMAT;
+}
+
+/* The header of data (lines end in LF or CRLF), or one line why not. */
+static dsp_result parse_header(const unsigned char *data, size_t size, header *hd, const char *name, char *err,
+                               size_t n)
+{
     const unsigned char *hdr_end = NULL;
     for (size_t i = 0; i + 11 <= size && i < 65536; i++) {
         if (memcmp(data + i, "end_header", 10) || (i > 0 && data[i - 1] != '\n')) continue;
@@ -112,137 +174,119 @@ dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *na
     if (!h) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name);
     memcpy(h, data, hlen);
     h[hlen] = 0;
-    elem e[MAX_ELEMS];
-    int ne = 0, format = -1, formats = 0;   /* format: 0 ascii, 1 little, 2 big */
+    hd->ne = 0;
+    hd->format = -1;
+    hd->body = hdr_end;
     dsp_result r = DSP_OK;
-    /* Strict, as assimp's reader needs: "ply", one format line, then only
-     * comment, obj_info, element and property lines, "end_header" last; no
-     * blank lines, no words beyond a line's own. */
-    int lineno = 0;
+    int lineno = 0, formats = 0;
     for (char *line = h, *nl; r == DSP_OK && (nl = strchr(line, '\n')); line = nl + 1, lineno++) {
         *nl = 0;
         if (nl > line && nl[-1] == '\r') nl[-1] = 0;
-        char w[6][64];
+        char w[6][64] = {{0}};   /* words past k stay empty strings */
         int k = sscanf(line, "%63s %63s %63s %63s %63s %63s", w[0], w[1], w[2], w[3], w[4], w[5]);
-        if (k < 1) { r = DSP_ERR_FORMAT; break; }
-        int is_end = !strcmp(w[0], "end_header");
-        if ((lineno == 0) != !strcmp(w[0], "ply") || (lineno == 0 && k != 1) || (is_end && (k != 1 || nl + 1 != h + hlen))) {
-            r = DSP_ERR_FORMAT;
-            break;
-        }
-        if (lineno == 0 || is_end || !strcmp(w[0], "comment") || !strcmp(w[0], "obj_info")) continue;
-        if (lineno == 1 && strcmp(w[0], "format")) { r = DSP_ERR_FORMAT; break; }
-        if (!strcmp(w[0], "format") && k >= 3) {
-            if (formats++ || ne) { r = DSP_ERR_FORMAT; break; }   /* once, before the elements */
-            format = !strcmp(w[1], "ascii") ? 0 : !strcmp(w[1], "binary_little_endian") ? 1
-                   : !strcmp(w[1], "binary_big_endian") ? 2 : -1;
-            if (format < 0 || strcmp(w[2], "1.0")) r = DSP_ERR_UNSUPPORTED;
-        } else if (!strcmp(w[0], "element") && k == 3 && ne < MAX_ELEMS) {
-            char *end;
-            unsigned long long c = strtoull(w[2], &end, 10);
-            if (*end || w[2][0] == '-' || c > DSP_MAX_MESH_TRIANGLES * 4ull) r = DSP_ERR_FORMAT;
-            e[ne].count = c;
-            e[ne].is_vertex = !strcmp(w[1], "vertex");
-            e[ne].is_face = !strcmp(w[1], "face");
-            e[ne++].nprops = 0;
-        } else if (!strcmp(w[0], "property") && ne > 0 && e[ne - 1].nprops < MAX_PROPS) {
-            elem *el = &e[ne - 1];
-            int list = !strcmp(w[1], "list");
-            snprintf(el->names[el->nprops], sizeof el->names[0], "%s", list ? (k >= 5 ? w[4] : "") : w[2]);
-            prop *p = &el->props[el->nprops++];
-            if (k == 3 && !list && type_size(w[1])) {
-                p->size = type_size(w[1]);
-                p->list_count_size = 0;
-                p->is_float = !strncmp(w[1], "float", 5) || !strcmp(w[1], "double");
-            }
-            else if (k == 5 && list && type_size(w[2]) && type_size(w[3]) && type_size(w[2]) <= 4) {
-                p->list_count_size = type_size(w[2]);
-                p->size = type_size(w[3]);
-                p->is_signed = type_signed(w[3]);
-            } else r = DSP_ERR_FORMAT;
-        } else {
-            r = DSP_ERR_FORMAT;
-        }
+        r = k < 1 ? DSP_ERR_FORMAT : header_line(hd, w, k, lineno, nl + 1 == h + hlen, &formats);
     }
     free(h);
-    if (r == DSP_OK && format < 0) r = DSP_ERR_FORMAT;
-    for (int i = 0; r == DSP_OK && i < ne; i++)
-        if (e[i].is_vertex && !vertex_sets_ok(&e[i])) r = DSP_ERR_FORMAT;
+    if (r == DSP_OK && hd->format < 0) r = DSP_ERR_FORMAT;
+    for (int i = 0; r == DSP_OK && i < hd->ne; i++)
+        if (hd->e[i].is_vertex && !vertex_sets_ok(&hd->e[i])) r = DSP_ERR_FORMAT;
     if (r != DSP_OK)
         return dsp__fail(err, n, r, "%s: %s PLY header", name, r == DSP_ERR_UNSUPPORTED ? "unsupported" : "malformed");
-    /* Faces index vertices: every index must name one. */
-    unsigned long long nverts = 0;
-    for (int i = 0; i < ne; i++) if (e[i].is_vertex) nverts = e[i].count;
-    if (format == 0) {
-        /* ASCII: the body as a stream of numbers, as the reader takes it:
-         * every property of every record must be there, lists included. */
-        const char *q = (const char *)hdr_end, *qend = (const char *)data + size;
-        for (int i = 0; i < ne; i++)
-            for (unsigned long long c = 0; c < e[i].count; c++)
-                for (int pi = 0; pi < e[i].nprops; pi++) {
-                    const prop *pr = &e[i].props[pi];
-                    long long len = 1;
-                    if (pr->list_count_size) {
-                        double v;
-                        int got = ascii_number(&q, qend, &v);
-                        if (got == 0) goto short_body;
-                        if (got < 0 || v != floor(v) || v < 0 || v > 64) goto bad_value;
-                        len = (long long)v;
-                        if (e[i].is_face && len < 3) goto bad_index;
-                    }
-                    for (long long k = 0; k < len; k++) {
-                        double v;
-                        int got = ascii_number(&q, qend, &v);
-                        if (got == 0) goto short_body;
-                        if (got < 0) goto bad_value;
-                        if (pr->list_count_size && e[i].is_face && !(v >= 0 && v < (double)nverts && v == floor(v)))
-                            goto bad_index;
-                    }
-                }
-        return DSP_OK;
-    }
-    /* Binary: walk the body, list lengths included; it must hold it all. */
-    const unsigned char *p = hdr_end, *end = data + size;
-    for (int i = 0; i < ne; i++)
-        for (unsigned long long c = 0; c < e[i].count; c++)
-            for (int q = 0; q < e[i].nprops; q++) {
-                const prop *pr = &e[i].props[q];
-                size_t need = (size_t)(pr->list_count_size ? pr->list_count_size : pr->size);
-                if ((size_t)(end - p) < need) goto short_body;
+    return DSP_OK;
+}
+
+/* What is wrong with a body, if anything. */
+typedef enum body { BODY_OK, BODY_SHORT, BODY_VALUE, BODY_INDEX, BODY_NOT_FINITE } body;
+
+/* ASCII: the body as a stream of numbers, as the reader takes it: every
+ * property of every record must be there, lists included. */
+static body check_ascii(const header *hd, const unsigned char *end, unsigned long long nverts)
+{
+    const char *q = (const char *)hd->body, *qend = (const char *)end;
+    for (int i = 0; i < hd->ne; i++) {
+        const elem *e = &hd->e[i];
+        for (unsigned long long c = 0; c < e->count; c++)
+            for (int pi = 0; pi < e->nprops; pi++) {
+                const prop *pr = &e->props[pi];
+                long long len = 1;
+                double v;
                 if (pr->list_count_size) {
-                    unsigned long long len = read_count(p, pr->list_count_size, format == 2);
+                    int got = ascii_number(&q, qend, &v);
+                    if (got == 0) return BODY_SHORT;
+                    if (got < 0 || v != floor(v) || v < 0 || v > 64) return BODY_VALUE;
+                    len = (long long)v;
+                    if (e->is_face && len < 3) return BODY_INDEX;
+                }
+                for (long long k = 0; k < len; k++) {
+                    int got = ascii_number(&q, qend, &v);
+                    if (got == 0) return BODY_SHORT;
+                    if (got < 0) return BODY_VALUE;
+                    if (pr->list_count_size && e->is_face && !(v >= 0 && v < (double)nverts && v == floor(v)))
+                        return BODY_INDEX;
+                }
+            }
+    }
+    return BODY_OK;
+}
+
+/* A float or double of a binary body, in its byte order. */
+static double read_real(const unsigned char *p, int size, int big)
+{
+    unsigned char b[8];
+    for (int k = 0; k < size; k++) b[k] = p[big ? size - 1 - k : k];
+    float f;
+    double d;
+    if (size == 4) { memcpy(&f, b, 4); return f; }
+    memcpy(&d, b, 8);
+    return d;
+}
+
+/* Binary: walk the body, list lengths included; it must hold it all. */
+static body check_binary(const header *hd, const unsigned char *end, unsigned long long nverts)
+{
+    const unsigned char *p = hd->body;
+    const int big = hd->format == 2;
+    for (int i = 0; i < hd->ne; i++) {
+        const elem *e = &hd->e[i];
+        for (unsigned long long c = 0; c < e->count; c++)
+            for (int q = 0; q < e->nprops; q++) {
+                const prop *pr = &e->props[q];
+                size_t need = (size_t)(pr->list_count_size ? pr->list_count_size : pr->size);
+                if ((size_t)(end - p) < need) return BODY_SHORT;
+                if (pr->list_count_size) {
+                    unsigned long long len = read_count(p, pr->list_count_size, big);
                     p += pr->list_count_size;
-                    if (len > 64 || (size_t)(end - p) < len * (size_t)pr->size) goto short_body;
-                    if (e[i].is_face && len < 3) goto bad_index;   /* points and lines: not polygons */
-                    for (unsigned long long k = 0; e[i].is_face && k < len; k++)
-                        if (read_index(p + k * (size_t)pr->size, pr->size, pr->is_signed, format == 2) >= nverts)
-                            goto bad_index;
+                    if (len > 64 || (size_t)(end - p) < len * (size_t)pr->size) return BODY_SHORT;
+                    if (e->is_face && len < 3) return BODY_INDEX;   /* points and lines: not polygons */
+                    for (unsigned long long k = 0; e->is_face && k < len; k++)
+                        if (read_index(p + k * (size_t)pr->size, pr->size, pr->is_signed, big) >= nverts)
+                            return BODY_INDEX;
                     p += len * (size_t)pr->size;
                 } else {
-                    if (e[i].is_vertex && pr->is_float) {   /* finite coordinates only */
-                        double d;
-                        if (pr->size == 4) {
-                            float f;
-                            unsigned char b[4];
-                            for (int k = 0; k < 4; k++) b[k] = p[format == 2 ? 3 - k : k];
-                            memcpy(&f, b, 4);
-                            d = f;
-                        } else {
-                            unsigned char b[8];
-                            for (int k = 0; k < 8; k++) b[k] = p[format == 2 ? 7 - k : k];
-                            memcpy(&d, b, 8);
-                        }
-                        if (!(d == d && d > -1e30 && d < 1e30))
-                            return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY vertex value is not finite", name);
+                    if (e->is_vertex && pr->is_float) {   /* finite coordinates only */
+                        double d = read_real(p, pr->size, big);
+                        if (!(d == d && d > -1e30 && d < 1e30)) return BODY_NOT_FINITE;
                     }
                     p += pr->size;
                 }
             }
-    return DSP_OK;
-short_body:
-    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: PLY body shorter than its header says (truncated?)", name);
-bad_value:
-    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY value is not a number within +-1e30", name);
-bad_index:
-    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a PLY face names a missing vertex or has under 3", name);
+    }
+    return BODY_OK;
+}
+
+dsp_result dsp__ply_check(const unsigned char *data, size_t size, const char *name, char *err, size_t n)
+{
+    header hd;
+    dsp_result r = parse_header(data, size, &hd, name, err, n);
+    if (r != DSP_OK) return r;
+    /* Faces index vertices: every index must name one. */
+    unsigned long long nverts = 0;
+    for (int i = 0; i < hd.ne; i++) if (hd.e[i].is_vertex) nverts = hd.e[i].count;
+    static const char *const why[] = {
+        [BODY_SHORT] = "PLY body shorter than its header says (truncated?)",
+        [BODY_VALUE] = "a PLY value is not a number within +-1e30",
+        [BODY_INDEX] = "a PLY face names a missing vertex or has under 3",
+        [BODY_NOT_FINITE] = "a PLY vertex value is not finite"};
+    body b = hd.format == 0 ? check_ascii(&hd, data + size, nverts) : check_binary(&hd, data + size, nverts);
+    return b == BODY_OK ? DSP_OK : dsp__fail(err, n, DSP_ERR_FORMAT, "%s: %s", name, why[b]);
 }
