@@ -324,15 +324,6 @@ PARSER(p_time)
     return 0;
 }
 
-PARSER(p_material)
-{
-    float f[3];
-    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.zero_is_value |= DSP_ZERO_MATERIAL;
-    o->scene.material = vec3_of(f);
-    return 0;
-}
-
 PARSER(p_fresnel)
 {
     float f[3];
@@ -346,31 +337,6 @@ PARSER(p_fresnel)
     return 0;
 }
 
-PARSER(p_eye)
-{
-    float f[3];
-    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.zero_is_value |= DSP_ZERO_EYE;
-    o->scene.eye = vec3_of(f);
-    return 0;
-}
-
-PARSER(p_target)
-{
-    float f[3];
-    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.target = vec3_of(f);
-    return 0;
-}
-
-PARSER(p_up)
-{
-    float f[3];
-    if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;
-    if (f[0] == 0 && f[1] == 0 && f[2] == 0) return bad(cmd, flag, "must not be zero", val);
-    o->scene.up = vec3_of(f);
-    return 0;
-}
 
 /* A finite number x into target (a float or a double) when cond holds;
  * `why` names the range when it does not. */
@@ -395,6 +361,23 @@ NUMBER(p_pulse, x > 0.0f && x <= 1000.0f, o->anim.pulse_bpm, "must be in (0, 100
 NUMBER(p_start, fabsf(x) <= 1e6f, o->anim.start, "must be within +-1e6 seconds")
 NUMBER(p_duration, x > 0.0f && x <= 86400.0f, o->anim.duration, "must be in (0, 86400] seconds")
 NUMBER(p_fps, x >= 1.0f && x <= 240.0f, o->anim.fps, "must be in [1, 240]")
+
+/* Three finite numbers A,B,C (f) into the vector target when cond holds,
+ * and the scene's zero_is_value bit `zero` (a 0 given is a value). */
+#define VECTOR(fn, cond, target, zero, why)                                 \
+    PARSER(fn)                                                              \
+    {                                                                       \
+        float f[3];                                                         \
+        if (numbers3(cmd, flag, val, f)) return EXIT_USAGE;                 \
+        if (!(cond)) return bad(cmd, flag, (why), val);                     \
+        (target) = vec3_of(f);                                              \
+        o->scene.zero_is_value |= (zero);                                   \
+        return 0;                                                           \
+    }
+VECTOR(p_material, 1, o->scene.material, DSP_ZERO_MATERIAL, "")
+VECTOR(p_eye, 1, o->scene.eye, DSP_ZERO_EYE, "")
+VECTOR(p_target, 1, o->scene.target, 0, "")
+VECTOR(p_up, f[0] != 0 || f[1] != 0 || f[2] != 0, o->scene.up, 0, "must not be zero")
 
 /* ---- the one table of flags --------------------------------------------
  * Every flag a command takes, with its help: parsing looks flags up here,
