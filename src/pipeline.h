@@ -1,7 +1,7 @@
 /* pipeline.h - the plain data passed between the pipeline stages:
  *
- *   displace/grid.c   height map -> displaced grid (positions, normals, uv)
- *   vertex/           grid -> per-vertex window position, R, F, outcode + tile
+ *   displace/         height map -> displaced surface (positions, normals, uv)
+ *   vertex/           surface -> per-vertex window position, R, F, outcode + tile
  *   bin/bin.c         triangles -> near/far/guard-band clipping -> tile bins
  *   raster/raster.c   one tile: coverage, depth, mask -> visibility buffer
  *   shade/shade.c     visibility buffer -> pixel stage -> RGBA8

@@ -3,7 +3,7 @@
  * display) with functions loaded by libepoxy; the scene drawn into an
  * RGBA8 (or, for SPEC 10's samples, RGBA32F) + 32-bit float depth
  * framebuffer object and read back. The surface is the CPU's displacement
- * stage (displace/grid.c, the same dsp__surface and cache rule): its positions
+ * stage (displace/, the same dsp__surface and cache rule): its positions
  * and normals are uploaded when they change, so an animated frame costs one
  * 1.5 MB upload, and the vertex shader does SPEC 5 only. The mask is
  * order-independent: a discarded fragment never writes depth, and the
