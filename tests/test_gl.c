@@ -58,6 +58,8 @@ int main(void)
                                               .env_yaw = 30});
     compare("cube strip, rotated", (dsp_scene){.env = &strip, .background = DSP_BACKGROUND_ENV,
                                                .rotate_deg = {40, 20, 0}});
+    /* every pixel-shader variant (background kind x environment layout) */
+    compare("cube cross, colour bg", (dsp_scene){.env = &cross, .time = 1.1f});
     compare("near clipping", (dsp_scene){.eye = {0.25f, -0.3f, 0.22f}, .target = {0, 0.2f, 0},
                                          .fov_deg = 100, .near_plane = 0.2f, .strength = 0.2f});
     compare("cutoff 0.5, odd size", (dsp_scene){.alpha_cutoff = 0.5f, .width = 203, .height = 117});
@@ -69,9 +71,13 @@ int main(void)
         compare("bricks, ferris, cutoff", (dsp_scene){.height_map = &bricks, .logo = &ferris, .grid_x = 200,
                                                       .grid_y = 100, .alpha_cutoff = 0.5f, .strength = 0.08f,
                                                       .rotate_deg = {-20, 0, 0}});
-    if (load_shared("env-daysky046a-ambientcg-1k.jpg", &sky))
+    load_shared("env-daysky046a-ambientcg-1k.jpg", &sky);
+    if (sky.rgba) {
         compare("background image", (dsp_scene){.background = DSP_BACKGROUND_IMAGE, .background_image = &sky,
                                                 .width = 300, .height = 200, .time = 3.0f});
+        compare("cube strip, background image", (dsp_scene){.env = &strip, .background = DSP_BACKGROUND_IMAGE,
+                                                            .background_image = &sky, .time = 0.5f});
+    }
     /* a mesh: the shared cube of the mesh tests, subdivided */
     dsp_mesh tri;
     memset(&tri, 0, sizeof tri);
