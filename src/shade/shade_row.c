@@ -69,24 +69,18 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
         for (int i = 0; i < 4; i++) dst[4 * k + i] = dsp__unorm8(i == 3 ? 1.0f : c[k][i]);
 }
 
-/* The running sums of SPEC 10's mean, sum_k columns a pixel (n a multiple
- * of it): column c's colour is e[c] on the covered span [k0, k1], the
- * background elsewhere (bg[c], or *bg for a colour: step 0). The first row
- * of a pixel starts its sums (0 + x is x). Alpha is not read. */
-static void to_sums(const dsp__v4 *e, int k0, int k1, const dsp__v4 *bg, int step, int n, int k, int first,
-                    float *sums)
+/* The running sums of SPEC 10's mean, k columns a pixel (n a multiple of
+ * it), of the n colours c: the first row of a pixel starts its sums (0 + x
+ * is x), the others add to them, in dsp__resolve's order. Alpha is not
+ * read. */
+static void to_sums(const dsp__v4 *c, int n, int k, int first, float *sums)
 {
+    const dsp__v4 zero = {0, 0, 0, 0};
     for (int x = 0; x < n / k; x++) {
-        dsp__v4 s;
-        if (first) s = (dsp__v4){0, 0, 0, 0};
-        else memcpy(&s, sums + 4 * x, sizeof s);
-        const int c0 = x * k, c1 = c0 + k - 1;
-        if (c0 >= k0 && c1 <= k1)   /* inside the span, outside it, or across its end */
-            for (int c = c0; c <= c1; c++) s += e[c];
-        else if (c1 < k0 || c0 > k1)
-            for (int c = c0; c <= c1; c++) s += bg[c * step];
-        else
-            for (int c = c0; c <= c1; c++) s += c >= k0 && c <= k1 ? e[c] : bg[c * step];
+        dsp__v4 s = zero;
+        if (!first) memcpy(&s, sums + 4 * x, sizeof s);
+        if (k == 2) s = s + c[2 * x] + c[2 * x + 1];   /* 4 samples: unrolled */
+        else for (int i = 0; i < k; i++) s += c[x * k + i];
         memcpy(sums + 4 * x, &s, sizeof s);
     }
 }
@@ -160,9 +154,11 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         }
         if (!fdst) to_rgba8(e + k0, m, dst + 4 * k0);
     }
-    if (fdst && sum_k > 1) {
+    if (fdst && sum_k > 1) {   /* the row's colours in e, the background outside the span */
         const dsp__v4 cbg = {f->background_color.x, f->background_color.y, f->background_color.z, 1};
-        to_sums(e, k0, k1, colour ? &cbg : bg, !colour, n, sum_k, py % sum_k == 0, fdst);
+        for (int k = 0; k < n; k++)
+            if (k < k0 || k > k1) e[k] = colour ? cbg : bg[k];
+        to_sums(e, n, sum_k, py % sum_k == 0, fdst);
         return;
     }
     if (fdst) {   /* floats: the span, and the background outside it */
