@@ -53,6 +53,17 @@ status 2
 status 2 frobnicate
 status 2 render --size 64x48
 status 2 bench --frames 0
+# bench: a row a mode; on GL also the plain draw of the same triangles and
+# the effect's time over it (no numbers checked: a benchmark, not a test)
+"$BIN" bench --size 64x48 --frames 2 --threads 1 > "$T/bench" 2>&1 &&
+    grep -q "^64x48 .* static" "$T/bench" && grep -q "^64x48 .* animated" "$T/bench" && ok ||
+    bad "bench: $(cat "$T/bench")"
+if "$BIN" bench --backend gl --size 64x48 --frames 2 > "$T/bench" 2>&1; then
+    grep -q "^64x48 .* plain" "$T/bench" && grep -q "effect over the plain draw: 64x48 animated / plain [0-9]" "$T/bench" &&
+        ok || bad "bench --backend gl: $(cat "$T/bench")"
+elif [ -n "${DSP_REQUIRE_GL:-}" ]; then
+    bad "bench --backend gl: $(cat "$T/bench")"
+fi
 
 # Usage errors: flags and values.
 expect 2 --bogus
