@@ -58,7 +58,10 @@ status 2 bench --frames 0
 "$BIN" bench --size 64x48 --frames 2 --threads 1 > "$T/bench" 2>&1 &&
     grep -q "^64x48 .* static" "$T/bench" && grep -q "^64x48 .* animated" "$T/bench" && ok ||
     bad "bench: $(cat "$T/bench")"
-if "$BIN" bench --backend gl --size 64x48 --frames 2 > "$T/bench" 2>&1; then
+# (Mesa's driver leaks at exit, unloaded before LeakSanitizer looks: as for
+# test_gl and test_view, only memory errors are checked on this run)
+if ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 "$BIN" bench --backend gl --size 64x48 --frames 2 > "$T/bench" 2>&1
+then
     grep -q "^64x48 .* plain" "$T/bench" && grep -q "effect over the plain draw: 64x48 animated / plain [0-9]" "$T/bench" &&
         ok || bad "bench --backend gl: $(cat "$T/bench")"
 elif [ -n "${DSP_REQUIRE_GL:-}" ]; then
