@@ -137,10 +137,19 @@ static inline void dsp__env_n(const dsp__env *env, const float *dx, const float 
      * as atan2(|d.xz|, y): no normalisation, no cancellation at the poles. */
     float s[DSP__SAMPLE_MAX], t[DSP__SAMPLE_MAX];
     const float W = (float)env->img->width, H = (float)env->img->height;
+    /* No yaw (the default): the turn is the identity, skipped (1 x + 0 y +
+     * 0 z is x exactly for the finite directions the callers pass). */
+    float tx[DSP__SAMPLE_MAX], ty[DSP__SAMPLE_MAX], tz[DSP__SAMPLE_MAX];
+    if (m->m[0][0] != 1.0f || m->m[2][2] != 1.0f) {
+        for (int k = 0; k < n; k++) {
+            tx[k] = m->m[0][0] * dx[k] + m->m[1][0] * dy[k] + m->m[2][0] * dz[k];
+            ty[k] = m->m[0][1] * dx[k] + m->m[1][1] * dy[k] + m->m[2][1] * dz[k];
+            tz[k] = m->m[0][2] * dx[k] + m->m[1][2] * dy[k] + m->m[2][2] * dz[k];
+        }
+        dx = tx; dy = ty; dz = tz;
+    }
     for (int k = 0; k < n; k++) {
-        float x = m->m[0][0] * dx[k] + m->m[1][0] * dy[k] + m->m[2][0] * dz[k];
-        float y = m->m[0][1] * dx[k] + m->m[1][1] * dy[k] + m->m[2][1] * dz[k];
-        float z = m->m[0][2] * dx[k] + m->m[1][2] * dy[k] + m->m[2][2] * dz[k];
+        float x = dx[k], y = dy[k], z = dz[k];
         float h = sqrtf(x * x + z * z);
         float u = 0.5f + dsp__atan2(x, -z) * (0.5f / DSP_PI);
         float v = ((h == 0.0f) & (y == 0.0f)) ? 0.5f : dsp__atan2(h, y) * (1.0f / DSP_PI);

@@ -11,30 +11,46 @@
 #include "shade/store_row.h"
 
 #if defined(__SSE2__)
-/* A pixel's bytes from the sum of its samples: the mean rounded as
+/* The mean of a pixel's samples (sum times inv = 1 / k^2), rounded as
  * dsp__unorm8 does (max, min, multiply, add, truncate: the same operations,
- * so the same bits; max(NaN, 0) is 0 in both), alpha 255. */
-static inline uint32_t mean_rgba8(__m128 sum, __m128 inv)
+ * so the same bits; max(NaN, 0) is 0 in both), as four int32 lanes. */
+static inline __m128i mean_q(__m128 sum, __m128 inv)
 {
     const __m128 c = _mm_min_ps(_mm_max_ps(_mm_mul_ps(sum, inv), _mm_setzero_ps()), _mm_set1_ps(1.0f));
-    __m128i q = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(c, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)));
+    return _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(c, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f)));
+}
+
+/* A pixel's bytes, alpha 255 (RGBA in memory order). */
+static inline uint32_t mean_rgba8(__m128 sum, __m128 inv)
+{
+    __m128i q = mean_q(sum, inv);
     q = _mm_packus_epi16(_mm_packs_epi32(q, q), q);
-    return (uint32_t)_mm_cvtsi128_si32(q) | 0xff000000u;   /* RGBA in memory order */
+    return (uint32_t)_mm_cvtsi128_si32(q) | 0xff000000u;
 }
 #endif
 
 /* n pixels' bytes from their sums (shade_row's sum_k), times inv = 1 / k^2. */
 static void resolve_sums(const float *sums, int n, float inv, uint8_t *dst)
 {
-    for (int x = 0; x < n; x++) {
+    int x = 0;
 #if defined(__SSE2__)
-        uint32_t px = mean_rgba8(_mm_loadu_ps(sums + 4 * x), _mm_set1_ps(inv));
+    const __m128 vinv = _mm_set1_ps(inv);
+    for (; x + 4 <= n; x += 4) {   /* four pixels packed at once, as the row shader's to_rgba8 */
+        __m128i q[4];
+        for (int i = 0; i < 4; i++) q[i] = mean_q(_mm_loadu_ps(sums + 4 * (x + i)), vinv);
+        __m128i b = _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));
+        _mm_storeu_si128((__m128i *)(void *)(dst + 4 * x), _mm_or_si128(b, _mm_set1_epi32((int)0xff000000u)));
+    }
+    for (; x < n; x++) {
+        const uint32_t px = mean_rgba8(_mm_loadu_ps(sums + 4 * x), vinv);
         memcpy(dst + 4 * x, &px, 4);
+    }
 #else
+    for (; x < n; x++) {
         for (int c = 0; c < 3; c++) dst[4 * x + c] = dsp__unorm8(sums[4 * x + c] * inv);
         dst[4 * x + 3] = 255;
-#endif
     }
+#endif
 }
 
 /* Bit x: column x < n of a visibility row has a surface (a tile row is 64
@@ -83,16 +99,17 @@ void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t
                 s0 = m ? __builtin_ctzll(m) / k * k : n;
                 s1 = m ? (63 - __builtin_clzll(m)) / k * k + k : n;
             }
-            uint8_t line[4 * DSP__TILE];   /* the output row's pixels, then streamed out */
-            for (int x = 0; x < n / k; x++)
-                if (x < s0 / k || x >= s1 / k) memcpy(line + 4 * x, f->background_rgba8, 4);
+            uint32_t line[DSP__TILE];   /* the output row's pixels (the colour, the span over it) */
+            uint32_t bg;
+            memcpy(&bg, f->background_rgba8, 4);
+            for (int x = 0; x < n / k; x++) line[x] = bg;
             if (s0 < s1) {
                 for (int j = 0; j < k; j++)
                     f->kernels->shade_row(f, v, (py + j - ty0) * DSP__TILE + s0, tx0 + s0, py + j, s1 - s0, NULL,
                                           sums, k);
-                resolve_sums(sums, (s1 - s0) / k, 1.0f / (float)(k * k), line + 4 * (s0 / k));
+                resolve_sums(sums, (s1 - s0) / k, 1.0f / (float)(k * k), (uint8_t *)(line + s0 / k));
             }
-            dsp__store_row(rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4, line, n / k);
+            dsp__store_row(rgba + ((size_t)(py / k) * out_w + tx0 / k) * 4, (const uint8_t *)line, n / k);
         }
 #if defined(__SSE2__)
         _mm_sfence();
