@@ -157,10 +157,14 @@ int cmd_bench(int argc, char **argv)
                    mode_name[r->mode], r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0],
                    r->stage_ms[1], r->stage_ms[2], r->stage_ms[3]);
         }
+        /* each plain row follows the animated one of its size */
+        const char *sep = "\neffect over the plain draw: ";
         for (int i = 0; i < n; i++)
-            if (results[i].mode == PLAIN)
-                printf("%s%dx%d animated / plain %.2f", i == 2 ? "\neffect over the plain draw: " : ", ", results[i].w,
-                       results[i].h, results[i - 1].median_ms / results[i].median_ms);
+            if (results[i].mode == PLAIN) {
+                printf("%s%dx%d animated / plain %.2f", sep, results[i].w, results[i].h,
+                       results[i - 1].median_ms / results[i].median_ms);
+                sep = ", ";
+            }
         if (o.backend == DSP_BACKEND_GL) printf("\n");
     }
     cli_options_free(&o);

@@ -30,6 +30,7 @@ struct dsp__gl {
     GLuint prog[2][3][2];          /* [background pass][background kind - COLOR][cube env] */
     GLuint prog_plain, vao, vbo_pos, vbo_uv, ibo, fbo, rb_color, rb_depth;
     int fb_w, fb_h, fb_float;
+    GLint max_texture, max_renderbuffer;   /* the driver's limits, asked once */
     dsp__surface surface;          /* the displaced surface, as the CPU backend keeps it */
     unsigned pos_version, uv_version;   /* the grid's, when the buffers were last filled */
     int uploaded;
@@ -127,6 +128,8 @@ dsp_result dsp__gl_create(dsp__gl **out)
     glGenBuffers(3, b);
     g->vbo_pos = b[0]; g->vbo_uv = b[1]; g->ibo = b[2];
     glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);     /* SPEC 7: clamped per face */
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &g->max_texture);
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &g->max_renderbuffer);
     *out = g;
     return DSP_OK;
 }
@@ -291,9 +294,7 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *r
                           dsp__gl_mode mode)
 {
     if (!eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) return DSP_ERR_UNSUPPORTED;
-    GLint max_tex = 0, max_rb = 0;
-    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
-    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
+    const GLint max_tex = g->max_texture, max_rb = g->max_renderbuffer;
     const dsp_image *imgs[3] = {rs->logo, rs->env, s->background_image};
     for (int k = 0; k < 3; k++)
         if (imgs[k] && (imgs[k]->width > max_tex || imgs[k]->height > max_tex)) return DSP_ERR_TOO_LARGE;

@@ -31,6 +31,9 @@ void dsp__env_init(dsp__env *env, const dsp_image *img, float yaw_deg)
     env->img = img;
     env->layout = dsp__env_layout_of(img->width, img->height);
     env->turn = dsp__env_rotation(yaw_deg);
+    env->turned = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) env->turned |= env->turn.m[i][j] != (i == j ? 1.0f : 0.0f);
     if (env->layout == DSP__ENV_STRIP) {
         env->face = img->width;
         for (int f = 0; f < 6; f++) { env->origin[f][0] = 0; env->origin[f][1] = f * env->face; }

@@ -116,6 +116,7 @@ typedef struct dsp__env {
     int face;            /* cube face side S */
     int origin[6][2];    /* top-left texel of each face, order +X -X +Y -Y +Z -Z */
     mat3 turn;           /* Ry(-yaw) */
+    int turned;          /* turn is not exactly the identity (a yaw, however small) */
 } dsp__env;
 
 dsp__env_layout dsp__env_layout_of(int width, int height);
@@ -137,10 +138,10 @@ static inline void dsp__env_n(const dsp__env *env, const float *dx, const float 
      * as atan2(|d.xz|, y): no normalisation, no cancellation at the poles. */
     float s[DSP__SAMPLE_MAX], t[DSP__SAMPLE_MAX];
     const float W = (float)env->img->width, H = (float)env->img->height;
-    /* No yaw (the default): the turn is the identity, skipped (1 x + 0 y +
-     * 0 z is x exactly for the finite directions the callers pass). */
+    /* No yaw (the default): the identity turn is skipped (1 x + 0 y + 0 z
+     * is x exactly for the finite directions the callers pass). */
     float tx[DSP__SAMPLE_MAX], ty[DSP__SAMPLE_MAX], tz[DSP__SAMPLE_MAX];
-    if (m->m[0][0] != 1.0f || m->m[2][2] != 1.0f) {
+    if (env->turned) {
         for (int k = 0; k < n; k++) {
             tx[k] = m->m[0][0] * dx[k] + m->m[1][0] * dy[k] + m->m[2][0] * dz[k];
             ty[k] = m->m[0][1] * dx[k] + m->m[1][1] * dy[k] + m->m[2][1] * dz[k];
