@@ -332,6 +332,8 @@ int dsp__mask_build(dsp__mask *m, const dsp_image *logo);
 void dsp__mask_free(dsp__mask *m);
 /* How the mask treats a triangle with these vertex texture coordinates. */
 dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float u[3], const float v[3]);
+/* The same for triangle t of g. */
+dsp__mask_class dsp__mask_classify_tri(const dsp__mask *m, float cutoff, const dsp__surface *g, uint32_t t);
 
 /* shade/shade.c: shades tile t from vis into the RGBA8 image. */
 void dsp__shade_tile(const dsp__frame *f, int tile, const dsp__vis *vis, uint8_t *rgba);

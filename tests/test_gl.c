@@ -1,7 +1,8 @@
 /* test_gl.c - the OpenGL backend against the CPU backend, to the SPEC
  * section 8 tolerances, on scenes like the reference test's: rotations,
  * strengths, 16-bit and non-square maps, a grid unlike the map, cube maps
- * (cross and strip), every background, near clipping, a mesh. Without a GL
+ * (cross and strip), every background, near clipping, a mesh, and one
+ * renderer through them all, so what it keeps between frames is checked. Without a GL
  * 3.3 context it skips (exit 77), unless DSP_REQUIRE_GL is set (CI). */
 #include <stdlib.h>
 #include <string.h>
@@ -63,11 +64,23 @@ int main(void)
     compare("near clipping", (dsp_scene){.eye = {0.25f, -0.3f, 0.22f}, .target = {0, 0.2f, 0},
                                          .fov_deg = 100, .near_plane = 0.2f, .strength = 0.2f});
     compare("cutoff 0.5, odd size", (dsp_scene){.alpha_cutoff = 0.5f, .width = 203, .height = 117});
+    /* the triangles the mask leaves, made again for what changed alone:
+     * the cutoff lowered (a high one leaves fewer), then the logo */
+    float ramp_px[64 * 64 * 4];
+    for (int p = 0; p < 64 * 64; p++) {
+        ramp_px[4 * p] = ramp_px[4 * p + 1] = ramp_px[4 * p + 2] = 0.3f;
+        ramp_px[4 * p + 3] = (float)(p % 64) / 63.0f;   /* alpha rises left to right */
+    }
+    dsp_image ramp = {.width = 64, .height = 64, .rgba = ramp_px};
+    compare("alpha ramp, cutoff 0.7", (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.7f, .time = 0.6f});
+    compare("alpha ramp, cutoff 0.1", (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.1f, .time = 0.6f});
+    if (load_shared("decal-ferris.png", &ferris))
+        compare("ferris logo, same grid", (dsp_scene){.logo = &ferris, .time = 0.6f});
     if (load_shared("height-earth-gebco-16bit.png", &earth) && load_shared("env-dresden-square-1k.hdr", &dresden))
         compare("16-bit earth, HDR env", (dsp_scene){.height_map = &earth, .env = &dresden, .grid_x = 180,
                                                      .grid_y = 120, .strength = 0.6f,
                                                      .midlevel = 0.45f, .background = DSP_BACKGROUND_ENV});
-    if (load_shared("disp-bricks102-ambientcg.jpg", &bricks) && load_shared("decal-ferris.png", &ferris))
+    if (load_shared("disp-bricks102-ambientcg.jpg", &bricks) && ferris.rgba)
         compare("bricks, ferris, cutoff", (dsp_scene){.height_map = &bricks, .logo = &ferris, .grid_x = 200,
                                                       .grid_y = 100, .alpha_cutoff = 0.5f, .strength = 0.08f,
                                                       .rotate_deg = {-20, 0, 0}});

@@ -111,12 +111,8 @@ static void task_classify(void *p, int task, int worker)
     (void)worker;
     const dsp__surface *g = &c->r->surface;
     uint32_t t0 = (uint32_t)task * 4096, t1 = t0 + 4096 < g->ntris ? t0 + 4096 : g->ntris;
-    for (uint32_t t = t0; t < t1; t++) {
-        const uint32_t *tri = g->idx + 3 * (size_t)t;
-        float u[3], v[3];
-        for (int k = 0; k < 3; k++) { u[k] = g->uv[2 * (size_t)tri[k]]; v[k] = g->uv[2 * (size_t)tri[k] + 1]; }
-        c->r->tri_class[t] = (uint8_t)dsp__mask_classify(&c->r->mask, c->f->cutoff, u, v);
-    }
+    for (uint32_t t = t0; t < t1; t++)
+        c->r->tri_class[t] = (uint8_t)dsp__mask_classify_tri(&c->r->mask, c->f->cutoff, g, t);
 }
 
 static void task_vertex(void *p, int task, int worker)

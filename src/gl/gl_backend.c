@@ -8,7 +8,10 @@
  * 1.5 MB upload, and the vertex shader does SPEC 5 only. The mask is
  * order-independent: a discarded fragment never writes depth, and the
  * nearest survivor blends itself over the background computed in the same
- * shader. The projection is flipped in y so that framebuffer row 0 is the
+ * shader. Triangles the logo masks whole (raster/mask.c, as the CPU's
+ * binning skips them) are left out of the effect's index buffer: on
+ * llvmpipe every triangle costs its 4x4 pixel blocks' shader runs even when
+ * all of them discard. The projection is flipped in y so that framebuffer row 0 is the
  * image's top row. DSP__GL_PLAIN draws the same triangles with no effect,
  * the baseline `displace bench` measures the backend against. */
 #include <epoxy/egl.h>
@@ -28,12 +31,18 @@ struct dsp__gl {
     EGLDisplay dpy;
     EGLContext ctx;
     GLuint prog[2][3][2];          /* [background pass][background kind - COLOR][cube env] */
-    GLuint prog_plain, vao, vbo_pos, vbo_uv, ibo, fbo, rb_color, rb_depth;
+    GLuint prog_plain, vao, vbo_pos, vbo_uv, fbo, rb_color, rb_depth;
+    GLuint ibo_all, ibo_shown;     /* every triangle (the plain draw); those the mask leaves (the effect) */
+    GLsizei nshown;                /* indices in ibo_shown */
     int fb_w, fb_h, fb_float;
     GLint max_texture, max_renderbuffer;   /* the driver's limits, asked once */
     dsp__surface surface;          /* the displaced surface, as the CPU backend keeps it */
     unsigned pos_version, uv_version;   /* the grid's, when the buffers were last filled */
     int uploaded;
+    dsp__mask mask;                /* of the last logo */
+    unsigned shown_uv_version;     /* what ibo_shown was made for */
+    const dsp_image *shown_logo;
+    float shown_cutoff;
     tex logo, env, background;
 };
 
@@ -124,9 +133,9 @@ dsp_result dsp__gl_create(dsp__gl **out)
         return DSP_ERR_UNSUPPORTED;
     }
     glGenVertexArrays(1, &g->vao);
-    GLuint b[3];
-    glGenBuffers(3, b);
-    g->vbo_pos = b[0]; g->vbo_uv = b[1]; g->ibo = b[2];
+    GLuint b[4];
+    glGenBuffers(4, b);
+    g->vbo_pos = b[0]; g->vbo_uv = b[1]; g->ibo_all = b[2]; g->ibo_shown = b[3];
     glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);     /* SPEC 7: clamped per face */
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &g->max_texture);
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &g->max_renderbuffer);
@@ -139,9 +148,10 @@ void dsp__gl_destroy(dsp__gl *g)
     if (!g) return;
     if (g->ctx) {
         eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx);
-        GLuint t[3] = {g->logo.id, g->env.id, g->background.id}, b[3] = {g->vbo_pos, g->vbo_uv, g->ibo};
+        GLuint t[3] = {g->logo.id, g->env.id, g->background.id};
+        GLuint b[4] = {g->vbo_pos, g->vbo_uv, g->ibo_all, g->ibo_shown};
         glDeleteTextures(3, t);
-        glDeleteBuffers(3, b);
+        glDeleteBuffers(4, b);
         glDeleteVertexArrays(1, &g->vao);
         glDeleteFramebuffers(1, &g->fbo);
         glDeleteRenderbuffers(1, &g->rb_color);
@@ -153,6 +163,7 @@ void dsp__gl_destroy(dsp__gl *g)
     }
     if (g->dpy != EGL_NO_DISPLAY) eglTerminate(g->dpy);
     dsp__surface_free(&g->surface);
+    dsp__mask_free(&g->mask);
     free(g);
 }
 
@@ -208,7 +219,7 @@ static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *
     if (!g->uploaded || g->uv_version != m->uv_version) {
         glBindBuffer(GL_ARRAY_BUFFER, g->vbo_uv);
         glBufferData(GL_ARRAY_BUFFER, 2 * n, m->uv, GL_STATIC_DRAW);
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->ibo);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->ibo_all);
         glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)m->ntris * 3 * (GLsizeiptr)sizeof(uint32_t), m->idx,
                      GL_STATIC_DRAW);
         glEnableVertexAttribArray(6);
@@ -226,6 +237,32 @@ static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *
     g->uv_version = m->uv_version;
     g->pos_version = m->pos_version;
     g->uploaded = 1;
+    return DSP_OK;
+}
+
+/* The effect's triangles: those the logo does not mask whole at this
+ * cutoff, in SPEC 3 order (a depth tie between two of them is decided as
+ * before), made again when the triangles, the logo or the cutoff change. */
+static dsp_result shown_triangles(dsp__gl *g, const dsp__resolved *rs, float cutoff)
+{
+    const dsp__surface *m = &g->surface;
+    if (g->shown_uv_version == m->uv_version && g->shown_logo == rs->logo && g->shown_cutoff == cutoff)
+        return DSP_OK;
+    if (g->mask.logo != rs->logo && !dsp__mask_build(&g->mask, rs->logo)) return DSP_ERR_NOMEM;
+    uint32_t *idx = malloc((size_t)m->ntris * 3 * sizeof *idx), n = 0;
+    if (!idx) return DSP_ERR_NOMEM;
+    for (uint32_t t = 0; t < m->ntris; t++)
+        if (dsp__mask_classify_tri(&g->mask, cutoff, m, t) != DSP__MASK_DISCARD) {
+            memcpy(idx + n, m->idx + 3 * (size_t)t, 3 * sizeof *idx);
+            n += 3;
+        }
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->ibo_shown);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)n * (GLsizeiptr)sizeof *idx, idx, GL_STATIC_DRAW);
+    free(idx);
+    g->nshown = (GLsizei)n;
+    g->shown_uv_version = m->uv_version;
+    g->shown_logo = rs->logo;
+    g->shown_cutoff = cutoff;
     return DSP_OK;
 }
 
@@ -312,8 +349,12 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *r
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     int cube = f->env.layout != DSP__ENV_EQUIRECT;
-    GLuint p = g->prog_plain;
+    GLuint p = g->prog_plain, ibo = g->ibo_all;
+    GLsizei count = (GLsizei)(3 * g->surface.ntris);
     if (mode == DSP__GL_EFFECT) {
+        if ((r = shown_triangles(g, rs, f->cutoff)) != DSP_OK) return r;
+        ibo = g->ibo_shown;
+        count = g->nshown;
         textures(g, s, rs, cube);
         if (f->background != DSP_BACKGROUND_COLOR) {
             GLuint pb = effect_program(g, 1, f->background, cube);
@@ -327,7 +368,8 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *r
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     uniforms(p, f);
-    glDrawElements(GL_TRIANGLES, (GLsizei)(3 * g->surface.ntris), GL_UNSIGNED_INT, NULL);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);   /* the VAO's */
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, NULL);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     if (f->samples) glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_FLOAT, f->samples);
     else glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);

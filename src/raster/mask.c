@@ -70,3 +70,11 @@ dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float
     if (hi <= cutoff) return DSP__MASK_DISCARD;
     return DSP__MASK_TEST;
 }
+
+dsp__mask_class dsp__mask_classify_tri(const dsp__mask *m, float cutoff, const dsp__surface *g, uint32_t t)
+{
+    const uint32_t *tri = g->idx + 3 * (size_t)t;
+    float u[3], v[3];
+    for (int k = 0; k < 3; k++) { u[k] = g->uv[2 * (size_t)tri[k]]; v[k] = g->uv[2 * (size_t)tri[k] + 1]; }
+    return dsp__mask_classify(m, cutoff, u, v);
+}
