@@ -125,6 +125,41 @@ check 'echo "$out" | grep -q "^select time" && echo "$out" | grep -q "^time 0.95
 check 'echo "$out" | grep -q "^page shaders" && echo "$out" | grep -q "^page keys" && echo "$out" | grep -q "^page parameters"' \
       "G, F2: $out"
 
+# Every row of the panel, on both backends: Right (Left for material b,
+# where 0.53 + 0.02 is not the float 0.55) then Tab, from the first row to
+# the last; the viewer prints each new value, and the window then equals a
+# render given every one of them as flags, bit for bit (the values are
+# chosen so that the viewer's float sums are the floats the flags parse to).
+cat > "$T/rows.sh" <<ROWS
+T="$T" BIN="$BIN"
+. "$T/viewer.sh"
+start_view rows-\$1 --size 320x240 --pause --time 0.9 --backend \$1
+sleep 0.5
+for row in \$(seq 0 16); do
+    [ \$row -eq 7 ] && key=Left || key=Right
+    xdotool key --window "\$win" \$key; sleep 0.15
+    xdotool key --window "\$win" Tab; sleep 0.15
+done
+xdotool key --window "\$win" h; sleep 0.3
+xdotool key --window "\$win" s; sleep 0.5
+mv displace-view-0.png rows-\$1.png
+xdotool key --window "\$win" q
+stop_view
+ROWS
+ROW_VALUES="strength 0.055|midlevel 0.02|fresnel bias 0.02|fresnel scale 1.05|fresnel power 2.25|material r 1.02|material g 1|material b 0.51|cutoff 0.02|env yaw 5|pitch 5|yaw 5|roll 5|fov 61|time 0.95|pulse bpm 5|background env"
+for backend in cpu gl; do
+    (cd "$T" && timeout 120 sh "$T/rows.sh" $backend)
+    out=$(cat "$T/rows-$backend.out")
+    missing=$(echo "$ROW_VALUES" | tr '|' '\n' | while read -r want; do
+        echo "$out" | grep -qx "$want" || printf '"%s" ' "$want"; done)
+    check '[ -z "$missing" ]' "$backend: the viewer did not print $missing: $out $(cat "$T/rows-$backend.err")"
+    "$BIN" render --size 320x240 --backend $backend --strength 0.055 --midlevel 0.02 --fresnel 0.02,1.05,2.25 \
+        --material 1.02,1,0.51 --cutoff 0.02 --env-yaw 5 --rotate 5,5,5 --fov 61 --time 0.95 --pulse 5 \
+        --background env -o "$T/rows-render-$backend.png"
+    check 'cmp -s "$T/rows-$backend.png" "$T/rows-render-$backend.png"' \
+          "$backend: every row changed, the window is not the render: $("$CMP" "$T/rows-$backend.png" "$T/rows-render-$backend.png")"
+done
+
 # Once again if the viewer found no display: one CI run under load saw SDL
 # fail to reach the Xvfb that had served the two views above a moment before.
 for try in 1 2; do
