@@ -91,7 +91,8 @@ check 'cmp -s "$T/shot.png" "$T/frame.png"' "the printed command line differs fr
 # The on-screen display: on at start (the window differs from render), off
 # with H (equal to render, bit for bit); Tab and Right change the selected
 # parameter and the panel shows it; a click selects a row, the wheel
-# changes it; G and F2 turn pages. Each shot is S of the window, paused.
+# changes it, so does a drag along it; off the panel a drag orbits and the
+# wheel zooms; G and F2 turn pages. Each shot is S of the window, paused.
 cat > "$T/osd.sh" <<OSD
 T="$T" BIN="$BIN"
 . "$T/viewer.sh"
@@ -108,6 +109,19 @@ xdotool key --window "\$win" h; sleep 0.3
 # line 15 of the panel (row 14, time): 16-pixel lines of DejaVu Sans Mono at 13 points from y = 8
 xdotool mousemove --window "\$win" 40 \$((8 + 16 * 15 + 6)); sleep 0.2
 xdotool click --window "\$win" 1; sleep 0.2; xdotool click --window "\$win" 4; sleep 0.3
+# a drag along line 14 (row 13, fov): 40 pixels right are 10 steps
+xdotool mousemove --window "\$win" 40 \$((8 + 16 * 14 + 6)); sleep 0.2
+xdotool mousedown 1; sleep 0.1
+for dx in 10 10 10 10; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
+xdotool mouseup 1; sleep 0.3
+# off the panel (display off, as the shots): a drag orbits, the wheel zooms
+xdotool key --window "\$win" h; sleep 0.3; shot 4 pre-orbit
+xdotool mousemove --window "\$win" 420 350; sleep 0.2
+xdotool mousedown 1; sleep 0.1
+for dx in 10 10 10; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
+xdotool mouseup 1; sleep 0.3; shot 5 orbited
+xdotool click --window "\$win" 5; sleep 0.3; shot 6 zoomed
+xdotool key --window "\$win" h; sleep 0.3
 for k in g F2 F2; do xdotool key --window "\$win" \$k; sleep 0.3; done
 xdotool key --window "\$win" q
 stop_view
@@ -122,6 +136,13 @@ check 'echo "$out" | grep -q "^select fresnel bias" && echo "$out" | grep -q "^f
 check 'cmp -s "$T/osd-changed-off.png" "$T/osd-render2.png"' "the changed fresnel bias is not the render's: $("$CMP" "$T/osd-changed-off.png" "$T/osd-render2.png")"
 check '"$CMP" "$T/osd-on.png" "$T/osd-changed.png" | grep -qv "PSNR inf"' "the panel does not show the change"
 check 'echo "$out" | grep -q "^select time" && echo "$out" | grep -q "^time 0.95"' "click and wheel on the panel: $out"
+check 'echo "$out" | grep -q "^select fov" && echo "$out" | grep "^fov " | tail -1 | grep -qx "fov 70"' \
+      "a drag on the panel: $out"
+# (each a change well past SPEC 8's tolerance, not a rounding of the eye)
+check '[ -f "$T/osd-orbited.png" ] && ! "$CMP" "$T/osd-pre-orbit.png" "$T/osd-orbited.png" > /dev/null' \
+      "a drag off the panel did not orbit"
+check '[ -f "$T/osd-zoomed.png" ] && ! "$CMP" "$T/osd-orbited.png" "$T/osd-zoomed.png" > /dev/null' \
+      "the wheel off the panel did not zoom"
 check 'echo "$out" | grep -q "^page shaders" && echo "$out" | grep -q "^page keys" && echo "$out" | grep -q "^page parameters"' \
       "G, F2: $out"
 
