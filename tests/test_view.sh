@@ -1,9 +1,10 @@
 #!/bin/sh
 # test_view.sh DISPLACE COMPARE_PNG - `displace view` under Xvfb: the
-# window's pixels after N frames at a fixed time match `displace render` of
-# the same time and options (SPEC 8), for both backends; keys sent through
-# xdotool change the state (the viewer prints each change); no display gives
-# one clear error. Skips (77) without xvfb-run/xdotool unless DSP_REQUIRE_GL.
+# window's pixels after N frames at a fixed time are `displace render`'s of
+# the same time and options, bit for bit, for both backends, with 1 and 4
+# samples; keys sent through xdotool change the state (the viewer prints
+# each change); no display gives one clear error. Skips (77) without
+# xvfb-run/xdotool unless DSP_REQUIRE_GL.
 set -u
 BIN=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 CMP=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
@@ -20,16 +21,20 @@ if [ -z "${DSP_UNDER_XVFB:-}" ]; then
 fi
 . "$(dirname "$0")/lib.sh"
 
-OPTS="--size 240x160 --time 1.3 --strength 0.1 --background env"
 : > "$T/cmp"
-for backend in cpu gl; do
-    timeout 120 "$BIN" view $OPTS --backend $backend --pause \
-        --screenshot-after 3 -o "$T/view-$backend.png" > "$T/out" 2> "$T/err"
-    check '[ $? -eq 0 ] && [ -f "$T/view-$backend.png" ]' "view --backend $backend: $(cat "$T/err")"
-    "$BIN" render $OPTS --backend $backend -o "$T/render-$backend.png"
-    check '"$CMP" "$T/view-$backend.png" "$T/render-$backend.png" > "$T/cmp"' \
-          "view and render differ ($backend): $(cat "$T/cmp")"
-    echo "view vs render, $backend: $(cat "$T/cmp")"
+for samples in 1 4; do
+    OPTS="--size 240x160 --time 1.3 --strength 0.1 --background env --samples $samples"
+    for backend in cpu gl; do
+        name=$backend-$samples
+        timeout 120 "$BIN" view $OPTS --backend $backend --pause \
+            --screenshot-after 3 -o "$T/view-$name.png" > "$T/out" 2> "$T/err"
+        check '[ $? -eq 0 ] && [ -f "$T/view-$name.png" ]' "view --backend $backend --samples $samples: $(cat "$T/err")"
+        "$BIN" render $OPTS --backend $backend -o "$T/render-$name.png"
+        "$CMP" "$T/view-$name.png" "$T/render-$name.png" > "$T/cmp"
+        check 'cmp -s "$T/view-$name.png" "$T/render-$name.png"' \
+              "view and render differ ($backend, $samples samples): $(cat "$T/cmp")"
+        echo "view vs render, $backend, $samples samples: $(cat "$T/cmp")"
+    done
 done
 
 # The key runs below share these: start_view NAME ARGS... starts the viewer
