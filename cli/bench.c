@@ -90,12 +90,11 @@ int cmd_bench(int argc, char **argv)
         printf("Usage: displace bench [options]\n\n"
                "Times the renderer (--backend cpu or gl) on the scene the options describe\n"
                "(default: the built-in one, 256x256 grid) at 640x480, 1280x720 and 1920x1080,\n"
-               "with 1 thread and all,\n"
-               "for static and animated geometry, after a warm-up; prints median ms/frame,\n"
-               "frames/s and the median time of each stage (--size and --threads: only that\n"
-               "size and thread count). On GL it also times a plain draw of the same\n"
-               "triangles (per-frame vertex buffer, depth test, one varying, no effect) and\n"
-               "prints the effect's time over it.\n\n");
+               "with 1 thread and all, for static and animated geometry, after a warm-up;\n"
+               "prints median ms/frame, frames/s and the median time of each stage (--size\n"
+               "and --threads: only that size and thread count). On GL it also times a plain\n"
+               "draw of the same triangles, all of them (per-frame vertex buffer, depth test,\n"
+               "one varying, no effect), and prints the effect's time over it.\n\n");
         cli_print_options(CLI_BENCH);
         return 0;
     }
