@@ -11,9 +11,9 @@
  * shader. Triangles the logo masks whole (raster/mask.c, as the CPU's
  * binning skips them) are left out of the effect's index buffer: on
  * llvmpipe every triangle costs its 4x4 pixel blocks' shader runs even when
- * all of them discard. The projection is flipped in y so that framebuffer row 0 is the
- * image's top row. DSP__GL_PLAIN draws the same triangles with no effect,
- * the baseline `displace bench` measures the backend against. */
+ * all of them discard. The projection is flipped in y so that framebuffer
+ * row 0 is the image's top row. DSP__GL_PLAIN draws every triangle with no
+ * effect, the baseline `displace bench` measures the backend against. */
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 #include <stdio.h>
