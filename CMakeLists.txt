@@ -141,6 +141,19 @@ else()
   target_sources(displace PRIVATE cli/view_none.c)
   message(STATUS "SDL2 or SDL2_ttf not found: displace view is left out")
 endif()
+# The stubs this build does not link are compiled all the same (an object
+# library nothing uses), so that they keep up with what they stand in for.
+set(DSP_STUBS)
+if(EPOXY_FOUND)
+  list(APPEND DSP_STUBS src/gl/gl_none.c)
+endif()
+if(SDL2_FOUND AND SDL2_TTF_FOUND)
+  list(APPEND DSP_STUBS cli/view_none.c)
+endif()
+if(DSP_STUBS)
+  add_library(displace_stubs OBJECT ${DSP_STUBS})
+  target_include_directories(displace_stubs PRIVATE include src cli)
+endif()
 
 # Install: the program, both libraries, the header, a pkg-config file (its
 # private part lets `pkg-config --static` link libdisplace.a) and a CMake

@@ -113,12 +113,16 @@ int cmd_bench(int argc, char **argv)
 
     result results[3 * 3 * 2];
     int n = 0;
+    char device[128] = "cpu";
     for (int ti = 0; ti < nthreads && !rc; ti++) {
         dsp_renderer *r = cli_renderer(&o, thread_list[ti], "bench");
         if (!r) {
             rc = EXIT_FAIL;
             break;
         }
+        snprintf(device, sizeof device, "%s", dsp__renderer_device(r));
+        for (char *c = device; *c; c++)   /* it goes into JSON as it is */
+            if (*c == '"' || *c == '\\' || (unsigned char)*c < 32) *c = '?';
         for (int si = 0; si < 3 && !rc; si++) {
             int w = o.size_given ? o.scene.width : sizes[si][0], h = o.size_given ? o.scene.height : sizes[si][1];
             for (int mode = STATIC; mode <= (o.backend == DSP_BACKEND_GL ? PLAIN : ANIMATED) && !rc; mode++) {
@@ -135,17 +139,18 @@ int cmd_bench(int argc, char **argv)
         printf("[");
         for (int i = 0; i < n; i++) {
             const result *r = &results[i];
-            printf("%s\n  {\"backend\": \"%s\", \"size\": \"%dx%d\", \"grid\": \"%dx%d\", \"threads\": %d, \"mode\": \"%s\", "
+            printf("%s\n  {\"backend\": \"%s\", \"device\": \"%s\", \"size\": \"%dx%d\", \"grid\": \"%dx%d\", \"threads\": %d, \"mode\": \"%s\", "
                    "\"frames\": %d, \"median_ms\": %.4f, \"fps\": %.2f, \"stages_ms\": {\"displace\": %.4f, "
                    "\"vertex\": %.4f, \"bin\": %.4f, \"raster\": %.4f}}",
-                   i ? "," : "", o.backend == DSP_BACKEND_GL ? "gl" : "cpu", r->w, r->h, gx, gy, r->threads, mode_name[r->mode], r->frames,
+                   i ? "," : "", o.backend == DSP_BACKEND_GL ? "gl" : "cpu", device, r->w, r->h, gx, gy, r->threads, mode_name[r->mode], r->frames,
                    r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0], r->stage_ms[1], r->stage_ms[2],
                    r->stage_ms[3]);
         }
         printf("\n]\n");
     } else if (!rc) {
-        printf("displace bench: %s backend, grid %dx%d, %d frames per case after 3 warm-up, median\n\n",
-               o.backend == DSP_BACKEND_GL ? "gl" : "cpu", gx, gy, frames);
+        printf("displace bench: %s backend", o.backend == DSP_BACKEND_GL ? "gl" : "cpu");
+        if (o.backend == DSP_BACKEND_GL) printf(" (%s)", device);
+        printf(", grid %dx%d, %d frames per case after 3 warm-up, median\n\n", gx, gy, frames);
         printf("%-10s %7s %-8s %10s %9s | %9s %8s %8s %8s\n", "size", "threads", "mode", "ms/frame", "frames/s",
                "displace", "vertex", "bin", "raster");
         for (int i = 0; i < n; i++) {

@@ -755,7 +755,10 @@ dsp_renderer *cli_renderer(const cli_options *o, int threads, const char *cmd)
     dsp_renderer *r = NULL;
     dsp_result e = dsp_renderer_create(&(dsp_renderer_desc){.threads = threads, .backend = o->backend}, &r);
     if (e == DSP_OK) return r;
-    if (o->backend == DSP_BACKEND_GL)
+    if (o->backend == DSP_BACKEND_GL && !strstr(dsp_build_info(), ", gl "))
+        fprintf(stderr, "displace %s: --backend gl: this build has no OpenGL backend (libepoxy was not found "
+                        "when it was built: install libepoxy-dev and rebuild); use --backend cpu\n", cmd);
+    else if (o->backend == DSP_BACKEND_GL)
         fprintf(stderr, "displace %s: --backend gl: no OpenGL 3.3 context through EGL (%s); "
                         "install Mesa (libegl-mesa0 libgl1-mesa-dri) or use --backend cpu\n", cmd, dsp_result_str(e));
     else

@@ -56,6 +56,7 @@ void dsp_renderer_destroy(dsp_renderer *r)
 
 int dsp_renderer_threads(const dsp_renderer *r) { return r->cpu ? dsp__cpu_threads(r->cpu) : 1; }
 dsp_backend dsp_renderer_backend(const dsp_renderer *r) { return r->gl ? DSP_BACKEND_GL : DSP_BACKEND_CPU; }
+const char *dsp__renderer_device(const dsp_renderer *r) { return r->gl ? dsp__gl_device(r->gl) : "cpu"; }
 
 void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out) { *out = r->times; }
 const char *dsp_renderer_error(const dsp_renderer *r) { return r->err; }

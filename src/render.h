@@ -1,6 +1,6 @@
 /* render.h - what the front end (render.c) offers the command line beyond
  * the public API: the GL backend's plain draw, the baseline `displace bench
- * --backend gl` times the effect against. */
+ * --backend gl` times the effect against, and the name of its device. */
 #ifndef DSP_RENDER_H
 #define DSP_RENDER_H
 
@@ -10,5 +10,9 @@
  * (depth-tested, coloured by its normal) into rgba, as dsp_render() would
  * draw the effect. DSP_ERR_UNSUPPORTED on the CPU backend. */
 dsp_result dsp__render_plain(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba);
+
+/* What draws the frames: "cpu", or the GL driver's renderer string (as
+ * "llvmpipe (LLVM 15.0.6, 256 bits)"), which `displace bench` prints. */
+const char *dsp__renderer_device(const dsp_renderer *r);
 
 #endif

@@ -53,8 +53,9 @@ status 2
 status 2 frobnicate
 status 2 render --size 64x48
 status 2 bench --frames 0
-# bench: a row a mode; on GL also the plain draw of the same triangles and
-# the effect's time over it (no numbers checked: a benchmark, not a test)
+# bench: a row a mode; on GL also the plain draw of the same triangles, the
+# effect's time over it and the driver's name for the device (no numbers
+# checked: a benchmark, not a test)
 "$BIN" bench --size 64x48 --frames 2 --threads 1 > "$T/bench" 2>&1 &&
     grep -q "^64x48 .* static" "$T/bench" && grep -q "^64x48 .* animated" "$T/bench" && ok ||
     bad "bench: $(cat "$T/bench")"
@@ -64,6 +65,11 @@ if ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 "$BIN" bench --backend gl --size
 then
     grep -q "^64x48 .* plain" "$T/bench" && grep -q "effect over the plain draw: 64x48 animated / plain [0-9]" "$T/bench" &&
         ok || bad "bench --backend gl: $(cat "$T/bench")"
+    # the device it ran on, named by the driver, in the table and the JSON
+    grep -q "^displace bench: gl backend ([^)]..*), grid" "$T/bench" && ok || bad "bench --backend gl, no device: $(head -1 "$T/bench")"
+    ASAN_OPTIONS=detect_leaks=0 "$BIN" bench --backend gl --size 64x48 --frames 2 --json > "$T/bench.json" 2>&1 &&
+        grep -q '"backend": "gl", "device": "[^"][^"]*", "size": "64x48"' "$T/bench.json" && ok ||
+        bad "bench --backend gl --json, no device: $(head -2 "$T/bench.json")"
 elif [ -n "${DSP_REQUIRE_GL:-}" ]; then
     bad "bench --backend gl: $(cat "$T/bench")"
 fi

@@ -1,6 +1,7 @@
-/* gl_backend.c - the OpenGL 3.3 core backend: a headless EGL context
- * (surfaceless platform, else the first EGL device, else the default
- * display) with functions loaded by libepoxy; the scene drawn into an
+/* gl_backend.c - the OpenGL 3.3 core backend: a headless EGL context (on
+ * a GPU's EGL device, else Mesa's surfaceless platform, else any EGL
+ * device, else the default display: the first that gives a 3.3 core
+ * context) with functions loaded by libepoxy; the scene drawn into an
  * RGBA8 (or, for SPEC 10's samples, RGBA32F) + 32-bit float depth
  * framebuffer object and read back. The surface is the CPU's displacement
  * stage (displace/, the same dsp__surface and cache rule): its positions
@@ -36,6 +37,7 @@ struct dsp__gl {
     GLsizei nshown;                /* indices in ibo_shown */
     int fb_w, fb_h, fb_float;
     GLint max_texture, max_renderbuffer;   /* the driver's limits, asked once */
+    char device[128];              /* GL_RENDERER */
     dsp__surface surface;          /* the displaced surface, as the CPU backend keeps it */
     unsigned pos_version, uv_version;   /* the grid's, when the buffers were last filled */
     int uploaded;
@@ -46,22 +48,37 @@ struct dsp__gl {
     tex logo, env, background;
 };
 
-static EGLDisplay open_display(void)
+/* The EGL display of candidate k (EGL_NO_DISPLAY: none there): 0 the first
+ * hardware EGL device (Mesa lists its software rasterizer as a device too,
+ * marked EGL_MESA_device_software), 1 Mesa's surfaceless platform (a GPU's
+ * render node where Mesa drives one, else llvmpipe), 2 any EGL device, 3
+ * the default display. */
+enum { CANDIDATES = 4 };
+static EGLDisplay open_display(int k)
 {
-    if (epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless")) {
+    if (k == 1) {
+        if (!epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless")) return EGL_NO_DISPLAY;
         EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, NULL);
+        return d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL) ? d : EGL_NO_DISPLAY;
+    }
+    if (k == 3) {
+        EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+        return d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL) ? d : EGL_NO_DISPLAY;
+    }
+    if (!epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_device_enumeration") ||
+        !epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_platform_device"))
+        return EGL_NO_DISPLAY;
+    EGLDeviceEXT dev[16];
+    EGLint n = 0;
+    if (!eglQueryDevicesEXT(16, dev, &n)) return EGL_NO_DISPLAY;
+    int query = epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_device_query");
+    for (EGLint i = 0; i < n; i++) {
+        const char *ext = query ? eglQueryDeviceStringEXT(dev[i], EGL_EXTENSIONS) : NULL;
+        if (k == 0 && (!ext || strstr(ext, "EGL_MESA_device_software"))) continue;
+        EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, dev[i], NULL);
         if (d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL)) return d;
     }
-    if (epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_device_enumeration")) {
-        EGLDeviceEXT dev[8];
-        EGLint n = 0;
-        if (eglQueryDevicesEXT(8, dev, &n) && n > 0) {
-            EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, dev[0], NULL);
-            if (d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL)) return d;
-        }
-    }
-    EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-    return d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL) ? d : EGL_NO_DISPLAY;
+    return EGL_NO_DISPLAY;
 }
 
 static GLuint compile(GLenum kind, const char *defines, const char *src)
@@ -118,15 +135,28 @@ dsp_result dsp__gl_create(dsp__gl **out)
     *out = NULL;
     dsp__gl *g = calloc(1, sizeof *g);
     if (!g) return DSP_ERR_NOMEM;
-    g->dpy = open_display();
     static const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
                                    EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-    if (g->dpy == EGL_NO_DISPLAY || !eglBindAPI(EGL_OPENGL_API) ||
-        !(g->ctx = eglCreateContext(g->dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs)) ||
-        !eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) {
+    g->dpy = EGL_NO_DISPLAY;
+    for (int k = 0; k < CANDIDATES && !g->ctx; k++) {
+        if ((g->dpy = open_display(k)) == EGL_NO_DISPLAY) continue;
+        if (eglBindAPI(EGL_OPENGL_API) &&
+            (g->ctx = eglCreateContext(g->dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs)) != EGL_NO_CONTEXT &&
+            !eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) {
+            eglDestroyContext(g->dpy, g->ctx);
+            g->ctx = EGL_NO_CONTEXT;
+        }
+        if (!g->ctx) {
+            eglTerminate(g->dpy);
+            g->dpy = EGL_NO_DISPLAY;
+        }
+    }
+    if (!g->ctx) {
         dsp__gl_destroy(g);
         return DSP_ERR_UNSUPPORTED;
     }
+    const GLubyte *name = glGetString(GL_RENDERER);
+    snprintf(g->device, sizeof g->device, "%s", name ? (const char *)name : "unknown");
     g->prog_plain = link(dsp__gl_vs_plain, dsp__gl_fs_plain, "");
     if (!g->prog_plain || !effect_program(g, 0, DSP_BACKGROUND_COLOR, 0)) {
         dsp__gl_destroy(g);
@@ -375,3 +405,5 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *r
     else glReadPixels(0, 0, f->width, f->height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
     return glGetError() == GL_NO_ERROR ? DSP_OK : DSP_ERR_UNSUPPORTED;
 }
+
+const char *dsp__gl_device(const dsp__gl *g) { return g->device; }

@@ -11,6 +11,7 @@ typedef struct dsp__gl dsp__gl;
 
 dsp_result dsp__gl_create(dsp__gl **out);   /* DSP_ERR_UNSUPPORTED: no GL 3.3 context */
 void dsp__gl_destroy(dsp__gl *g);
+const char *dsp__gl_device(const dsp__gl *g);   /* the driver's GL_RENDERER */
 /* EFFECT: the frame of the SPEC. PLAIN: all the triangles, depth-tested,
  * coloured by their normal and nothing else: the plain draw that `displace
  * bench` times the effect against on the same driver. */
