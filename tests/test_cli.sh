@@ -285,6 +285,12 @@ for name in model.txt noext x.ply.bak x.ase x.off; do
     check '[ "$rc" -eq 1 ] && [ "$(wc -l < "$T/stderr")" -eq 1 ] && grep -q "not a mesh displace reads" "$T/stderr"' \
         "mesh named $name -> exit $rc: $(cat "$T/stderr")"
 done
+# A TIFF tile far larger than its image is refused before it is allocated
+# (the fuzzers' 576-byte file asked for 3 GB; it was refused only later, as
+# corrupt data).
+expect 1 --height "$REG/tiff/tiff-oom-4277d98ad54a5ccbc4c56fa0006cbd7291a89352"
+grep -q "corrupt TIFF: a tile of 3221224832 bytes for an image of" "$T/stderr" && ok ||
+    bad "a TIFF tile of 3 GB: $(cat "$T/stderr")"
 # glTF numbers are integers: a fractional accessor count is refused (it read
 # past the buffer); so is a buffer that is not a regular file.
 CORPUS=$(dirname "$0")/../fuzz/corpus/gltf/tri.gltf

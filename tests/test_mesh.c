@@ -389,6 +389,21 @@ static void test_float_maps(void)
     TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, 4);
     for (int y = 0; y < H; y++) TIFFWriteScanline(t, data + y * W, (uint32_t)y, 0);
     TIFFClose(t);
+    /* the same floats in 16x16 tiles, the last column and row of tiles
+     * partly outside the 37x23 image */
+    t = TIFFOpen(tmp("tiled.tif"), "w");
+    TIFFSetField(t, TIFFTAG_IMAGEWIDTH, W); TIFFSetField(t, TIFFTAG_IMAGELENGTH, H);
+    TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, 32); TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, 1);
+    TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_IEEEFP); TIFFSetField(t, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+    TIFFSetField(t, TIFFTAG_TILEWIDTH, 16); TIFFSetField(t, TIFFTAG_TILELENGTH, 16);
+    for (int ty = 0; ty < H; ty += 16)
+        for (int tx = 0; tx < W; tx += 16) {
+            float tile[16 * 16] = {0};
+            for (int y = 0; y < 16 && ty + y < H; y++)
+                for (int x = 0; x < 16 && tx + x < W; x++) tile[y * 16 + x] = data[(ty + y) * W + tx + x];
+            TIFFWriteTile(t, tile, (uint32_t)tx, (uint32_t)ty, 0, 0);
+        }
+    TIFFClose(t);
     /* the same as 16-bit PNG, mapped min..max to 0..65535 */
     FILE *f = fopen(tmp("h.png"), "wb");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
@@ -427,6 +442,15 @@ static void test_float_maps(void)
     int bad = 0;
     for (int i = 0; i < W * H; i++) bad += fabsf(tif.rgba[i * 4] - ref.rgba[i * 4]) > 1.0f / 65535 + 1e-6f;
     CHECK(bad == 0, "%d TIFF samples differ from the 16-bit PNG", bad);
+    dsp_image tiled;
+    CHECK(dsp_image_load(tmp("tiled.tif"), &tiled, err, sizeof err) == DSP_OK, "tiled float tiff: %s", err);
+    if (tiled.rgba) {
+        bad = 0;
+        for (int i = 0; i < W * H; i++) bad += tiled.rgba[i * 4] != data[i];
+        CHECK(bad == 0 && tiled.width == W && tiled.height == H, "%d tiled TIFF samples differ from the floats written",
+              bad);
+    }
+    dsp_image_free(&tiled);
     if (have_exr) {
         CHECK(dsp_image_load(tmp("h.exr"), &exr, err, sizeof err) == DSP_OK, "exr: %s", err);
         if (exr.rgba) {

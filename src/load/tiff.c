@@ -85,11 +85,22 @@ dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *
     if (tiled) { tiff.TIFFGetField(t, TIFFTAG_TILEWIDTH, &tw); tiff.TIFFGetField(t, TIFFTAG_TILELENGTH, &th); }
     tmsize_t bufsize = tiled ? tiff.TIFFTileSize(t) : tiff.TIFFScanlineSize(t);
     size_t bps = bits / 8;
-    if (bufsize > 0 && !dsp__fits_memory((uint64_t)bufsize)) {   /* a tile far larger than the image, say */
+    if (bufsize > 0 && !dsp__fits_memory((uint64_t)bufsize)) {
         tiff.TIFFClose(t);
         dsp_image_free(out);
         return dsp__fail(err, n, DSP_ERR_TOO_LARGE, "%s: a TIFF %s of %lld bytes is over the memory limit", name,
                          tiled ? "tile" : "strip", (long long)bufsize);
+    }
+    /* A tile covers at most the image rounded up to the next tile in each
+     * direction, so one of many times the image's own bytes is made up (a
+     * 576-byte file asked for a 3 GB tile); small images keep some room, a
+     * 16x16 image in 256x256 tiles being valid. */
+    uint64_t image_bytes = (uint64_t)w * h * spp * (bits / 8);
+    if (tiled && bufsize > 0 && (uint64_t)bufsize > 4 * image_bytes + ((uint64_t)4 << 20)) {
+        tiff.TIFFClose(t);
+        dsp_image_free(out);
+        return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: corrupt TIFF: a tile of %lld bytes for an image of %llu",
+                         name, (long long)bufsize, (unsigned long long)image_bytes);
     }
     unsigned char *buf = bufsize > 0 ? malloc((size_t)bufsize) : NULL;
     int ok = buf != NULL && tw > 0 && th > 0;
