@@ -86,9 +86,6 @@ else()
   message(STATUS "libepoxy not found: the OpenGL backend is left out")
 endif()
 add_library(displace_objects OBJECT ${DSP_SOURCES})
-if(EPOXY_FOUND)
-  target_compile_definitions(displace_objects PRIVATE DSP_HAVE_GL)
-endif()
 # The kernels again, for AVX2 + FMA; chosen at run time (src/kernels.c).
 add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/raster/raster.c src/shade/shade_row.c
             src/terrain/tin.c)

@@ -113,6 +113,7 @@ int cmd_bench(int argc, char **argv)
 
     result results[3 * 3 * 2];
     int n = 0;
+    const char *backend = o.backend == DSP_BACKEND_GL ? "gl" : "cpu";
     char device[128] = "cpu";
     for (int ti = 0; ti < nthreads && !rc; ti++) {
         dsp_renderer *r = cli_renderer(&o, thread_list[ti], "bench");
@@ -142,13 +143,13 @@ int cmd_bench(int argc, char **argv)
             printf("%s\n  {\"backend\": \"%s\", \"device\": \"%s\", \"size\": \"%dx%d\", \"grid\": \"%dx%d\", \"threads\": %d, \"mode\": \"%s\", "
                    "\"frames\": %d, \"median_ms\": %.4f, \"fps\": %.2f, \"stages_ms\": {\"displace\": %.4f, "
                    "\"vertex\": %.4f, \"bin\": %.4f, \"raster\": %.4f}}",
-                   i ? "," : "", o.backend == DSP_BACKEND_GL ? "gl" : "cpu", device, r->w, r->h, gx, gy, r->threads, mode_name[r->mode], r->frames,
+                   i ? "," : "", backend, device, r->w, r->h, gx, gy, r->threads, mode_name[r->mode], r->frames,
                    r->median_ms, 1000.0 / r->median_ms, r->stage_ms[0], r->stage_ms[1], r->stage_ms[2],
                    r->stage_ms[3]);
         }
         printf("\n]\n");
     } else if (!rc) {
-        printf("displace bench: %s backend", o.backend == DSP_BACKEND_GL ? "gl" : "cpu");
+        printf("displace bench: %s backend", backend);
         if (o.backend == DSP_BACKEND_GL) printf(" (%s)", device);
         printf(", grid %dx%d, %d frames per case after 3 warm-up, median\n\n", gx, gy, frames);
         printf("%-10s %7s %-8s %10s %9s | %9s %8s %8s %8s\n", "size", "threads", "mode", "ms/frame", "frames/s",

@@ -13,6 +13,7 @@
 
 #include "anim.h"
 #include "options.h"
+#include "render.h"
 
 /* The scene file whose keys are being parsed, for the messages (NULL: the
  * command line). */
@@ -755,7 +756,7 @@ dsp_renderer *cli_renderer(const cli_options *o, int threads, const char *cmd)
     dsp_renderer *r = NULL;
     dsp_result e = dsp_renderer_create(&(dsp_renderer_desc){.threads = threads, .backend = o->backend}, &r);
     if (e == DSP_OK) return r;
-    if (o->backend == DSP_BACKEND_GL && !strstr(dsp_build_info(), ", gl "))
+    if (o->backend == DSP_BACKEND_GL && !dsp__gl_built())
         fprintf(stderr, "displace %s: --backend gl: this build has no OpenGL backend (libepoxy was not found "
                         "when it was built: install libepoxy-dev and rebuild); use --backend cpu\n", cmd);
     else if (o->backend == DSP_BACKEND_GL)

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "pipeline.h"
+#include "render.h"
 
 static const dsp__kernels generic = {"generic", dsp__vertex_stage_generic, dsp__raster_tile_generic,
                                      dsp__shade_row_generic, dsp__terrain_tin_generic};
@@ -15,13 +16,7 @@ const char *dsp_build_info(void)
     static char line[128];
     const char *chosen = dsp__kernels_select()->name;
     snprintf(line, sizeof line, "kernels: %s (this CPU), %s; backends: cpu%s", chosen,
-             strcmp(chosen, "avx2") ? "avx2" : "generic",
-#ifdef DSP_HAVE_GL
-             ", gl (OpenGL 3.3, EGL)"
-#else
-             ""
-#endif
-    );
+             strcmp(chosen, "avx2") ? "avx2" : "generic", dsp__gl_built() ? ", gl (OpenGL 3.3, EGL)" : "");
     return line;
 }
 

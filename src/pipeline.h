@@ -124,6 +124,19 @@ typedef struct dsp__mask {
     float *min, *max;              /* per block */
 } dsp__mask;
 typedef enum dsp__mask_class { DSP__MASK_TEST = 0, DSP__MASK_OPAQUE, DSP__MASK_DISCARD } dsp__mask_class;
+/* What a backend's triangle classes were made for (the CPU keeps them per
+ * triangle for its binning, GL as the index buffer of those not discarded):
+ * they change with the triangles, the logo and the cutoff, not with the
+ * animation. A NULL logo matches nothing (a resolved scene always has one). */
+typedef struct dsp__mask_key { unsigned uv_version; const dsp_image *logo; float cutoff; } dsp__mask_key;
+static inline dsp__mask_key dsp__mask_key_of(const dsp__surface *g, const dsp_image *logo, float cutoff)
+{
+    return (dsp__mask_key){g->uv_version, logo, cutoff};
+}
+static inline int dsp__mask_key_same(dsp__mask_key a, dsp__mask_key b)
+{
+    return a.logo && a.uv_version == b.uv_version && a.logo == b.logo && a.cutoff == b.cutoff;
+}
 
 typedef struct dsp__frame dsp__frame;
 typedef struct dsp__vis dsp__vis;
@@ -328,7 +341,8 @@ void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *i
                         const dsp__frame *f);
 
 /* raster/mask.c */
-int dsp__mask_build(dsp__mask *m, const dsp_image *logo);
+/* Makes m the summary of logo unless it is already; 0: out of memory. */
+int dsp__mask_update(dsp__mask *m, const dsp_image *logo);
 void dsp__mask_free(dsp__mask *m);
 /* How the mask treats a triangle with these vertex texture coordinates. */
 dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float u[3], const float v[3]);

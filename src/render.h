@@ -11,6 +11,10 @@
  * draw the effect. DSP_ERR_UNSUPPORTED on the CPU backend. */
 dsp_result dsp__render_plain(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba);
 
+/* 1 when this build has the GL backend (libepoxy was found), 0 when
+ * gl_none.c stands in for it. */
+int dsp__gl_built(void);
+
 /* What draws the frames: "cpu", or the GL driver's renderer string (as
  * "llvmpipe (LLVM 15.0.6, 256 bits)"), which `displace bench` prints. */
 const char *dsp__renderer_device(const dsp_renderer *r);

@@ -36,6 +36,15 @@ dsp_image make_cube(int s, int cross)
     return img;
 }
 
+static void alpha_ramp(int x, int y, int w, int h, float *rgba)
+{
+    (void)y; (void)h;
+    rgba[0] = rgba[1] = rgba[2] = 0.3f;
+    rgba[3] = (float)x / (float)(w - 1);
+}
+
+dsp_image make_alpha_ramp(int s) { return make_image(s, s, alpha_ramp); }
+
 int load_shared(const char *name, dsp_image *img)
 {
     char path[1024], err[512];

@@ -66,12 +66,7 @@ int main(void)
     compare("cutoff 0.5, odd size", (dsp_scene){.alpha_cutoff = 0.5f, .width = 203, .height = 117});
     /* the triangles the mask leaves, made again for what changed alone:
      * the cutoff lowered (a high one leaves fewer), then the logo */
-    float ramp_px[64 * 64 * 4];
-    for (int p = 0; p < 64 * 64; p++) {
-        ramp_px[4 * p] = ramp_px[4 * p + 1] = ramp_px[4 * p + 2] = 0.3f;
-        ramp_px[4 * p + 3] = (float)(p % 64) / 63.0f;   /* alpha rises left to right */
-    }
-    dsp_image ramp = {.width = 64, .height = 64, .rgba = ramp_px};
+    dsp_image ramp = make_alpha_ramp(64);
     compare("alpha ramp, cutoff 0.7", (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.7f, .time = 0.6f});
     compare("alpha ramp, cutoff 0.1", (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.1f, .time = 0.6f});
     if (load_shared("decal-ferris.png", &ferris))
@@ -107,7 +102,7 @@ int main(void)
                                                    .width = 160, .height = 100, .grid_x = 180, .grid_y = 120,
                                                    .strength = 0.6f, .midlevel = 0.45f,
                                                    .background = DSP_BACKGROUND_ENV});
-    dsp_image *all[] = {&cross, &strip, &earth, &bricks, &ferris, &sky, &dresden};
+    dsp_image *all[] = {&ramp, &cross, &strip, &earth, &bricks, &ferris, &sky, &dresden};
     for (size_t i = 0; i < sizeof all / sizeof *all; i++) dsp_image_free(all[i]);
     dsp_renderer_destroy(gl);
     dsp_renderer_destroy(cpu);

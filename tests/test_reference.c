@@ -92,6 +92,13 @@ int main(void)
     compare("zeros as values", 75, (dsp_scene){.zero_is_value = DSP_ZERO_STRENGTH | DSP_ZERO_FRESNEL_SCALE,
                                                .fresnel_bias = 0.4f, .time = 0.9f, .width = 160, .height = 120});
     compare("zeros as defaults", 75, (dsp_scene){.fresnel_bias = 0.4f, .time = 0.9f, .width = 160, .height = 120});
+    /* what the renderer keeps between frames (the mask's triangle classes)
+     * made again for what changed alone: a lower cutoff, then a new logo */
+    dsp_image ramp = make_alpha_ramp(64);
+    compare("alpha ramp, cutoff 0.7", 45, (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.7f, .time = 0.6f});
+    compare("alpha ramp, cutoff 0.1", 45, (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.1f, .time = 0.6f});
+    compare("builtin logo, same grid", 60, (dsp_scene){.alpha_cutoff = 0.1f, .time = 0.6f});
+    dsp_image_free(&ramp);
     /* SPEC 10: the mean of k x k samples before clamping (the HDR scene's
      * highlights are over 1: clamping first gives another image). */
     compare("4 samples", 64, (dsp_scene){.samples = 4, .time = 2.1f, .strength = 0.25f});

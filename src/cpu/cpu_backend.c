@@ -23,11 +23,9 @@ struct dsp__cpu {
     int *tile_order, *tile_first;  /* tiles by owning worker (see dsp__cpu_render), and where each worker's start */
     int tile_cap;
     dsp__mask mask;                /* of the last logo */
-    uint8_t *tri_class;            /* per triangle, for the grid, logo and cutoff: */
+    uint8_t *tri_class;            /* per triangle, */
     uint32_t class_cap;
-    unsigned class_uv_version;
-    float class_cutoff;
-    const dsp_image *class_logo;
+    dsp__mask_key classes_for;     /* made for these */
     const dsp__kernels *kernels;
 };
 
@@ -200,7 +198,7 @@ dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved 
     f->mask = &r->mask;
     f->kernels = r->kernels;
     /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
-    if (r->mask.logo != rs->logo && !dsp__mask_build(&r->mask, rs->logo)) return DSP_ERR_NOMEM;
+    if (!dsp__mask_update(&r->mask, rs->logo)) return DSP_ERR_NOMEM;
     int threads = dsp__pool_threads(r->pool);
     frame_ctx c = {r, f, NULL, rgba, out_f, 0, 0, out_w};
 
@@ -217,19 +215,17 @@ dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved 
         dsp__pool_run_owned(r->pool, task_displace, &c, ntasks, rows);
         dsp__pool_run_owned(r->pool, task_normals, &c, ntasks, rows);
     }
-    /* Mask classes change with the texture coordinates, logo and cutoff,
-     * not with the animation. */
-    if (r->class_uv_version != g->uv_version || r->class_logo != rs->logo || r->class_cutoff != s->alpha_cutoff) {
+    dsp__mask_key key = dsp__mask_key_of(g, rs->logo, f->cutoff);
+    if (!dsp__mask_key_same(r->classes_for, key)) {
         if (r->class_cap < g->ntris) {
             free(r->tri_class);
             r->class_cap = 0;
-            r->class_uv_version = 0;
+            r->classes_for.logo = NULL;
             if (!(r->tri_class = malloc(g->ntris))) return DSP_ERR_NOMEM;
             r->class_cap = g->ntris;
         }
         dsp__pool_run(r->pool, task_classify, &c, (int)((g->ntris + 4095) / 4096));
-        r->class_uv_version = g->uv_version;
-        r->class_logo = rs->logo; r->class_cutoff = s->alpha_cutoff;
+        r->classes_for = key;
     }
     f->tri_class = r->tri_class;
     double t1 = now_ms();

@@ -24,6 +24,7 @@
 #include "gl/gl_backend.h"
 #include "gl/shaders.h"
 #include "pipeline.h"
+#include "render.h"
 #include "scene.h"
 
 typedef struct tex { GLuint id; const dsp_image *src; int w, h, kind; } tex;
@@ -42,9 +43,7 @@ struct dsp__gl {
     unsigned pos_version, uv_version;   /* the grid's, when the buffers were last filled */
     int uploaded;
     dsp__mask mask;                /* of the last logo */
-    unsigned shown_uv_version;     /* what ibo_shown was made for */
-    const dsp_image *shown_logo;
-    float shown_cutoff;
+    dsp__mask_key shown_for;       /* what ibo_shown was made for */
     tex logo, env, background;
 };
 
@@ -276,9 +275,9 @@ static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *
 static dsp_result shown_triangles(dsp__gl *g, const dsp__resolved *rs, float cutoff)
 {
     const dsp__surface *m = &g->surface;
-    if (g->shown_uv_version == m->uv_version && g->shown_logo == rs->logo && g->shown_cutoff == cutoff)
-        return DSP_OK;
-    if (g->mask.logo != rs->logo && !dsp__mask_build(&g->mask, rs->logo)) return DSP_ERR_NOMEM;
+    dsp__mask_key key = dsp__mask_key_of(m, rs->logo, cutoff);
+    if (dsp__mask_key_same(g->shown_for, key)) return DSP_OK;
+    if (!dsp__mask_update(&g->mask, rs->logo)) return DSP_ERR_NOMEM;
     uint32_t *idx = malloc((size_t)m->ntris * 3 * sizeof *idx), n = 0;
     if (!idx) return DSP_ERR_NOMEM;
     for (uint32_t t = 0; t < m->ntris; t++)
@@ -290,9 +289,7 @@ static dsp_result shown_triangles(dsp__gl *g, const dsp__resolved *rs, float cut
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)n * (GLsizeiptr)sizeof *idx, idx, GL_STATIC_DRAW);
     free(idx);
     g->nshown = (GLsizei)n;
-    g->shown_uv_version = m->uv_version;
-    g->shown_logo = rs->logo;
-    g->shown_cutoff = cutoff;
+    g->shown_for = key;
     return DSP_OK;
 }
 
@@ -407,3 +404,4 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *r
 }
 
 const char *dsp__gl_device(const dsp__gl *g) { return g->device; }
+int dsp__gl_built(void) { return 1; }

@@ -1,9 +1,11 @@
 /* gl_none.c - the OpenGL backend when libepoxy was not found at build time. */
 #include "gl/gl_backend.h"
+#include "render.h"
 
 dsp_result dsp__gl_create(dsp__gl **out) { *out = NULL; return DSP_ERR_UNSUPPORTED; }
 void dsp__gl_destroy(dsp__gl *g) { (void)g; }
 const char *dsp__gl_device(const dsp__gl *g) { (void)g; return "none"; }
+int dsp__gl_built(void) { return 0; }
 dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
                           dsp__gl_mode mode)
 {

@@ -95,7 +95,7 @@ dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *
      * direction, so one of many times the image's own bytes is made up (a
      * 576-byte file asked for a 3 GB tile); small images keep some room, a
      * 16x16 image in 256x256 tiles being valid. */
-    uint64_t image_bytes = (uint64_t)w * h * spp * (bits / 8);
+    uint64_t image_bytes = (uint64_t)w * h * spp * bps;
     if (tiled && bufsize > 0 && (uint64_t)bufsize > 4 * image_bytes + ((uint64_t)4 << 20)) {
         tiff.TIFFClose(t);
         dsp_image_free(out);

@@ -9,8 +9,9 @@
 
 #include "pipeline.h"
 
-int dsp__mask_build(dsp__mask *m, const dsp_image *logo)
+int dsp__mask_update(dsp__mask *m, const dsp_image *logo)
 {
+    if (m->logo == logo) return 1;
     int bw = (logo->width + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
     int bh = (logo->height + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
     float *lo = malloc(sizeof(float) * 2 * (size_t)bw * bh);
