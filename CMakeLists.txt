@@ -66,7 +66,7 @@ set(DSP_FONT /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf CACHE FILEPATH 
 # The library, folder by pipeline stage: load -> displace -> vertex -> bin ->
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
 set(DSP_SOURCES
-  src/core/dynlib.c src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
+  src/core/content_key.c src/core/dynlib.c src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
   src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/exr.c
   src/assets/builtin.c
   src/displace/grid.c src/displace/surface.c
@@ -75,7 +75,7 @@ set(DSP_SOURCES
   src/raster/raster.c src/raster/mask.c
   src/sample/sample.c src/shade/shade.c src/shade/shade_row.c
   src/output/atomic.c src/output/png_write.c src/output/jpeg_write.c src/output/exr_write.c src/output/image_write.c src/output/mesh_write.c
-  src/mesh/mesh_load.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/terrain/terrain.c src/terrain/tin.c src/bake/bake.c
+  src/mesh/mesh_load.c src/mesh/mesh_io.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/terrain/terrain.c src/terrain/tin.c src/bake/bake.c
   src/scene.c src/kernels.c src/frame.c src/render.c src/cpu/cpu_backend.c src/anim/animation.c)
 
 # The OpenGL backend needs libepoxy (EGL + GL loading); without it a stub refuses.

@@ -15,38 +15,45 @@
 #define SNDFILE_FUNCS(X) X(sf_open_fd) X(sf_strerror) X(sf_close) X(sf_readf_float)
 DSP__DYNLIB(sndfile, DSP_SONAME_SNDFILE, SNDFILE_FUNCS)
 
-/* Opens the audio: a regular file only (opened non-blocking and checked on
- * the descriptor: a FIFO is refused at once, not waited on). */
-static SNDFILE *open_audio(const char *path, const char *cmd, SF_INFO *info)
+/* Opens the audio once: a regular file only (opened non-blocking and
+ * checked on the descriptor: a FIFO is refused at once, not waited on). The
+ * descriptor stays in *fd, rewound for each later use, so the length, the
+ * envelope and the soundtrack ffmpeg muxes all come from the same file
+ * whatever happens to its name meanwhile. */
+static SNDFILE *open_audio(const char *path, const char *cmd, int *fd, SF_INFO *info)
 {
     memset(info, 0, sizeof *info);
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        const char *what = fd < 0                    ? strerror(errno)
-                           : S_ISFIFO(st.st_mode) ? "cannot read a FIFO: only regular files are read"
-                           : S_ISDIR(st.st_mode)  ? "cannot read a directory: only regular files are read"
-                                                  : "not a regular file";
-        fprintf(stderr, "displace %s: %s: %s\n", cmd, path, what);
-        if (fd >= 0) close(fd);
-        return NULL;
+    if (*fd < 0) {
+        int f = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+        struct stat st;
+        if (f < 0 || fstat(f, &st) != 0 || !S_ISREG(st.st_mode)) {
+            const char *what = f < 0                    ? strerror(errno)
+                               : S_ISFIFO(st.st_mode) ? "cannot read a FIFO: only regular files are read"
+                               : S_ISDIR(st.st_mode)  ? "cannot read a directory: only regular files are read"
+                                                      : "not a regular file";
+            fprintf(stderr, "displace %s: %s: %s\n", cmd, path, what);
+            if (f >= 0) close(f);
+            return NULL;
+        }
+        fcntl(f, F_SETFL, fcntl(f, F_GETFL) & ~O_NONBLOCK);
+        *fd = f;
+        dsp_guard_add(path);
     }
-    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
     char err[256];
     if (!dsp__dynlib_open(&sndfile_lib, path, "reading audio", err, sizeof err)) {
         fprintf(stderr, "displace %s: %s\n", cmd, err);
-        close(fd);
         return NULL;
     }
-    SNDFILE *f = sndfile.sf_open_fd(fd, SFM_READ, info, 1);
+    lseek(*fd, 0, SEEK_SET);
+    SNDFILE *f = sndfile.sf_open_fd(*fd, SFM_READ, info, 0);
     if (!f) fprintf(stderr, "displace %s: %s: cannot read as audio: %s\n", cmd, path, sndfile.sf_strerror(NULL));
     return f;
 }
 
-int cli_anim_audio_seconds(const char *path, const char *cmd, double *seconds)
+int cli_anim_audio_seconds(const char *path, const char *cmd, int *fd, double *seconds)
 {
     SF_INFO info;
-    SNDFILE *f = open_audio(path, cmd, &info);
+    SNDFILE *f = open_audio(path, cmd, fd, &info);
     if (!f) return EXIT_FAIL;
     sndfile.sf_close(f);
     if (info.samplerate < 1 || info.frames < 1) {
@@ -57,10 +64,10 @@ int cli_anim_audio_seconds(const char *path, const char *cmd, double *seconds)
     return 0;
 }
 
-int cli_anim_load_audio(cli_anim *a, const char *path, const char *cmd)
+int cli_anim_load_audio(cli_anim *a, const char *path, const char *cmd, int *fd)
 {
     SF_INFO info;
-    SNDFILE *f = open_audio(path, cmd, &info);
+    SNDFILE *f = open_audio(path, cmd, fd, &info);
     if (!f) return EXIT_FAIL;
     if (info.channels < 1 || info.samplerate < 1 || info.frames < 1 ||
         info.frames > (sf_count_t)48000 * 3600 * 4 || info.channels > 64) {

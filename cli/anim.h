@@ -8,9 +8,12 @@
 
 #include "options.h"
 
-/* Loads --pulse-audio through libsndfile; prints one line on failure. */
-int cli_anim_load_audio(cli_anim *a, const char *path, const char *cmd);
-/* The length of an audio file in seconds (0, or EXIT_FAIL with a message). */
-int cli_anim_audio_seconds(const char *path, const char *cmd, double *seconds);
+/* Loads --pulse-audio through libsndfile; prints one line on failure. *fd
+ * is the audio's descriptor: -1 opens path (and keeps it there), else that
+ * file is read again from its start. */
+int cli_anim_load_audio(cli_anim *a, const char *path, const char *cmd, int *fd);
+/* The length of an audio file in seconds (0, or EXIT_FAIL with a message);
+ * *fd as above. */
+int cli_anim_audio_seconds(const char *path, const char *cmd, int *fd, double *seconds);
 
 #endif

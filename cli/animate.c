@@ -9,6 +9,8 @@
  * failure it is removed. ffmpeg runs in its own process group, so a Ctrl-C
  * at the terminal reaches only us and cannot leave it half-written. */
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -31,7 +33,8 @@ static void on_signal(int sig) { stop_signal = sig; }
 
 typedef enum out_kind { OUT_PNG, OUT_MP4, OUT_WEBM, OUT_GIF } out_kind;
 
-/* A frame pattern has exactly one %d conversion (flags and width allowed). */
+/* A frame pattern has exactly one %d conversion: flags 0 and -, a width of
+ * at most two digits (a frame number has at most 8), nothing else. */
 static int valid_pattern(const char *p)
 {
     int conversions = 0;
@@ -40,8 +43,9 @@ static int valid_pattern(const char *p)
         if (c[1] == '%') { c++; continue; }
         c++;
         while (*c == '0' || *c == '-') c++;
+        const char *digits = c;
         while (*c >= '0' && *c <= '9') c++;
-        if (*c != 'd') return 0;
+        if (*c != 'd' || c - digits > 2) return 0;
         conversions++;
     }
     return conversions == 1;
@@ -106,33 +110,60 @@ static void ffmpeg_reason(const encoder *e, char *out, size_t n)
     snprintf(out, n, " (%.200s)", cause);
 }
 
-/* audio: muxed into mp4 / webm from offset seconds on, cut to the video */
-static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h, double fps, const char *audio,
+/* The temporary file ffmpeg writes, beside the output: NAME.tmp.XXXXXX, or
+ * a short name where NAME is too long to take a suffix. */
+static int make_temp(const char *out, char tmp[4096])
+{
+    const char *slash = strrchr(out, '/'), *base = slash ? slash + 1 : out;
+    int dir = (int)(base - out);
+    int len = strlen(base) + 11 <= NAME_MAX ? snprintf(tmp, 4096, "%.*s%s.tmp.XXXXXX", dir, out, base)
+                                            : snprintf(tmp, 4096, "%.*s.displace.tmp.XXXXXX", dir, out);
+    if (len >= 4096) { errno = ENAMETOOLONG; return -1; }
+    return mkstemp(tmp);
+}
+
+/* The name ffmpeg is given for a file of ours: "file:" and the absolute
+ * path, so no name can be read as a protocol (tcp://, pipe:1, concat:),
+ * an option (-y.gif) or an image sequence. */
+static int file_url(const char *path, char *url, size_t n)
+{
+    char cwd[4096];
+    if (path[0] == '/') return snprintf(url, n, "file:%s", path) < (int)n ? 0 : -1;
+    if (!getcwd(cwd, sizeof cwd)) return -1;
+    return snprintf(url, n, "file:%s/%s", cwd, path) < (int)n ? 0 : -1;
+}
+
+/* audio_fd: muxed into mp4 / webm from offset seconds on, cut to the
+ * video: the descriptor the envelope was read from, as ffmpeg's fd 3 */
+static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h, double fps, int audio_fd,
                         double offset)
 {
-    char size[32], rate[32], seek[32];
+    char size[32], rate[32], seek[32], url[8192];
     snprintf(seek, sizeof seek, "%.6f", offset);
     snprintf(size, sizeof size, "%dx%d", w, h);
     snprintf(rate, sizeof rate, "%g", fps);
     /* made here, exclusively and at a name nobody can guess (a link planted
      * at a predictable one would have ffmpeg's -y overwrite its target);
      * ffmpeg then writes into this file of ours */
-    snprintf(e->tmp, sizeof e->tmp, "%s.tmp.XXXXXX", out);
-    int tfd = mkstemp(e->tmp);
+    int tfd = make_temp(out, e->tmp);
     if (tfd < 0) { e->tmp[0] = 0; return -1; }
     struct stat st;                      /* the mode of the output it replaces, or fopen's */
     mode_t mask = umask(0);
     umask(mask);
     fchmod(tfd, stat(out, &st) == 0 ? st.st_mode & 07777 : 0666 & ~mask);
     close(tfd);
-    const char *argv[48];
+    if (file_url(e->tmp, url, sizeof url) != 0) { unlink(e->tmp); errno = ENAMETOOLONG; return -1; }
+    const char *argv[56];
     int n = 0;
-    const char *head[] = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
-                          "rgba", "-s", size, "-framerate", rate, "-i", "pipe:0"};
+    /* only our pipe and our files: ffmpeg opens no other protocol */
+    const char *head[] = {"ffmpeg", "-hide_banner", "-nostdin", "-loglevel", "error", "-y",
+                          "-protocol_whitelist", "pipe", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", size,
+                          "-framerate", rate, "-i", "pipe:0"};
     for (size_t i = 0; i < sizeof head / sizeof *head; i++) argv[n++] = head[i];
-    if (audio && kind != OUT_GIF) {
-        const char *a[] = {"-ss", seek, "-i", audio, "-map", "0:v", "-map", "1:a", "-shortest",
-                           "-c:a", kind == OUT_MP4 ? "aac" : "libopus", "-b:a", "160k"};
+    if (audio_fd >= 0 && kind != OUT_GIF) {
+        /* /dev/fd/3 opens the very file behind our descriptor (seekable, for -ss) */
+        const char *a[] = {"-protocol_whitelist", "file", "-ss", seek, "-i", "file:/dev/fd/3", "-map", "0:v",
+                           "-map", "1:a", "-shortest", "-c:a", kind == OUT_MP4 ? "aac" : "libopus", "-b:a", "160k"};
         for (size_t i = 0; i < sizeof a / sizeof *a; i++) argv[n++] = a[i];
     }
     if (kind == OUT_MP4) {
@@ -147,7 +178,9 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
         const char *a[] = {"-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse", "-loop", "0", "-f", "gif"};
         for (size_t i = 0; i < sizeof a / sizeof *a; i++) argv[n++] = a[i];
     }
-    argv[n++] = e->tmp;
+    argv[n++] = "-protocol_whitelist";
+    argv[n++] = "file";
+    argv[n++] = url;
     argv[n] = NULL;
 
     int fds[2];
@@ -161,6 +194,9 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
     posix_spawn_file_actions_addclose(&fa, fds[1]);
     if (e->log >= 0) posix_spawn_file_actions_adddup2(&fa, e->log, 2);
+    /* a copy above 3 (dup2 onto itself would keep close-on-exec) */
+    int afd = audio_fd >= 0 && kind != OUT_GIF ? fcntl(audio_fd, F_DUPFD_CLOEXEC, 10) : -1;
+    if (afd >= 0) posix_spawn_file_actions_adddup2(&fa, afd, 3);
     posix_spawnattr_init(&attr);
     posix_spawnattr_setpgroup(&attr, 0);          /* own process group: no terminal SIGINT */
     sigset_t none;
@@ -176,6 +212,7 @@ static int start_ffmpeg(encoder *e, out_kind kind, const char *out, int w, int h
     if (limited) setrlimit(RLIMIT_DATA, &lim);
     posix_spawn_file_actions_destroy(&fa);
     posix_spawnattr_destroy(&attr);
+    if (afd >= 0) close(afd);
     close(fds[0]);
     if (err) {
         close(fds[1]);
@@ -238,13 +275,13 @@ static int check_animation(cli_options *o, out_kind *kind, long *first, long *la
         return EXIT_USAGE;
     }
     if (!output_kind(o->output, kind)) {
-        fprintf(stderr, "displace animate: -o %s: expected a frame pattern with one %%d ending in .png, "
-                        "or a .mp4, .webm or .gif file\n", o->output);
+        fprintf(stderr, "displace animate: -o %s: expected a frame pattern with one %%d (width at most 99) "
+                        "ending in .png, or a .mp4, .webm or .gif file\n", o->output);
         return EXIT_USAGE;
     }
     if (o->anim.duration == 0 && o->pulse_audio) {   /* the audio's length, from --start on */
         double secs;
-        int rc = cli_anim_audio_seconds(o->pulse_audio, "animate", &secs);
+        int rc = cli_anim_audio_seconds(o->pulse_audio, "animate", &o->audio_fd, &secs);
         if (rc) return rc;
         o->anim.duration = secs - o->anim.start;
         if (!(o->anim.duration * o->anim.fps >= 1)) {
@@ -308,8 +345,10 @@ static int render_frames(const cli_options *o, dsp_renderer *r, out_kind kind, e
         dsp_animation_fade(&o->anim, t, rgba, (size_t)w * h);
         if (kind == OUT_PNG) {
             char path[4096];
-            snprintf(path, sizeof path, o->output, (int)k);
-            if (dsp_write_png(path, rgba, w, h, err, sizeof err) != DSP_OK) {
+            if (snprintf(path, sizeof path, o->output, (int)k) >= (int)sizeof path) {
+                fprintf(stderr, "%sdisplace animate: frame %ld: %s\n", bar ? "\n" : "", k, strerror(ENAMETOOLONG));
+                rc = EXIT_FAIL;
+            } else if (dsp_write_png(path, rgba, w, h, err, sizeof err) != DSP_OK) {
                 fprintf(stderr, "%sdisplace animate: %s\n", bar ? "\n" : "", err);
                 rc = EXIT_FAIL;
             }
@@ -383,7 +422,7 @@ int cmd_animate(int argc, char **argv)
     if (kind == OUT_PNG && make_parents(o.output) != 0) {
         fprintf(stderr, "displace animate: %s: cannot create its folder: %s\n", o.output, strerror(errno));
         rc = EXIT_FAIL;
-    } else if (kind != OUT_PNG && start_ffmpeg(&enc, kind, o.output, w, h, o.anim.fps, o.pulse_audio,
+    } else if (kind != OUT_PNG && start_ffmpeg(&enc, kind, o.output, w, h, o.anim.fps, o.audio_fd,
                                                o.anim.start + (double)first / o.anim.fps) != 0) {
         fprintf(stderr, "displace animate: cannot run ffmpeg (%s): install it (apt-get install ffmpeg), "
                         "or write PNG frames with -o frames/%%04d.png\n", strerror(errno));

@@ -58,6 +58,12 @@ static void catch_signals(void)
 int main(int argc, char **argv)
 {
     catch_signals();
+    /* Past the file size limit (ulimit -f) a write fails with EFBIG and the
+     * output's temporary file is removed with one line, instead of the
+     * default SIGXFSZ killing the process and leaving it behind. */
+    signal(SIGXFSZ, SIG_IGN);
+    /* no output of ours replaces a file it read, by any name */
+    dsp_guard_inputs(true);
     /* Blocks of a megabyte and more get a mapping of their own, always:
      * glibc would otherwise raise this threshold after the first big free
      * and serve later big buffers from the heap, where every realloc of a

@@ -2,6 +2,8 @@
  * argument and finite, lists have exactly their count of items, and every
  * error is one line naming the flag. Range checks belong to
  * dsp_scene_check(), so the library and the CLI refuse the same scenes. */
+#include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -26,12 +28,17 @@ static int bad(const char *cmd, const char *flag, const char *what, const char *
     return EXIT_USAGE;
 }
 
+/* strtod and strtol skip leading blanks; a value is the whole argument, so
+ * a blank at its start (or an item's) is refused like one at its end. */
+static int blank(const char *s) { return isspace((unsigned char)*s); }
+
 /* Parses exactly n comma-separated finite numbers. */
 static int parse_floats(const char *s, float *out, int n)
 {
     const char *p = s;
     for (int i = 0; i < n; i++) {
         char *end;
+        if (blank(p)) return 0;
         errno = 0;
         double d = strtod(p, &end);
         if (end == p || errno == ERANGE || !isfinite(d) || fabs(d) > 3.0e38) return 0;
@@ -51,10 +58,10 @@ static int parse_dims(const char *s, int *a, int *b, long max)
     char *end;
     errno = 0;
     long x = strtol(s, &end, 10);
-    if (end == s || (*end != 'x' && *end != 'X') || errno) return 0;
+    if (end == s || (*end != 'x' && *end != 'X') || errno || blank(s)) return 0;
     const char *q = end + 1;
     long y = strtol(q, &end, 10);
-    if (end == q || *end || errno || x < 1 || y < 1 || x > max || y > max) return 0;
+    if (end == q || *end || errno || x < 1 || y < 1 || x > max || y > max || blank(q)) return 0;
     if (s[0] == '+' || s[0] == '-' || q[0] == '+' || q[0] == '-') return 0;
     *a = (int)x;
     *b = (int)y;
@@ -66,7 +73,7 @@ static int parse_int(const char *s, int *out, long lo, long hi)
     char *end;
     errno = 0;
     long v = strtol(s, &end, 10);
-    if (end == s || *end || errno || v < lo || v > hi) return 0;
+    if (end == s || *end || errno || v < lo || v > hi || blank(s)) return 0;
     *out = (int)v;
     return 1;
 }
@@ -105,11 +112,11 @@ static int parse_frame_range(const char *s, int *first, int *last)
     char *end;
     errno = 0;
     long a = strtol(s, &end, 10);
-    if (end == s || errno || a < 0 || a > 10000000 || *end != '-' || s[0] == '-' || s[0] == '+') return 0;
+    if (end == s || errno || a < 0 || a > 10000000 || *end != '-' || s[0] == '-' || s[0] == '+' || blank(s)) return 0;
     const char *q = end + 1;
     if (!*q) { *first = (int)a; *last = -1; return 1; }
     long b = strtol(q, &end, 10);
-    if (end == q || *end || errno || b < a || b > 10000000 || q[0] == '+' || q[0] == '-') return 0;
+    if (end == q || *end || errno || b < a || b > 10000000 || q[0] == '+' || q[0] == '-' || blank(q)) return 0;
     *first = (int)a;
     *last = (int)b;
     return 1;
@@ -563,6 +570,7 @@ int cli_parse(int argc, char **argv, int first, cli_mode mode, const char *cmd, 
     o->mode = mode;
     o->anim.fps = 30;
     o->last = -1;
+    o->audio_fd = -1;
     parse_origin = NULL;
     int rc = parse_args(argc, argv, first, mode, cmd, o);
     if (rc == 0) rc = check_options(mode, cmd, o);
@@ -657,22 +665,69 @@ static int load(const char *path, dsp_image *img, const dsp_image **slot, const 
     return 0;
 }
 
-/* An output that is one of the inputs (the same file, by any name) would
- * replace it: refused. */
-static int output_is_input(const cli_options *o, const char *cmd)
+/* Whether the file at path is an input: every file read so far (named
+ * inputs, scene files, the audio, each file a mesh named) is in the
+ * library's input guard, by device and inode. One line names it. */
+static int replaces_input(const cli_options *o, const char *path, const char *cmd)
 {
-    struct stat out, in;
-    if (!o->output || strchr(o->output, '%') || stat(o->output, &out) != 0 || !S_ISREG(out.st_mode)) return 0;
-    const struct { const char *flag, *path; } inputs[] = {
+    const char *input = dsp_guard_check(path);
+    if (!input) return 0;
+    const struct { const char *flag, *path; } named[] = {
         {"--height", o->height_path}, {"--logo", o->logo_path}, {"--env", o->env_path},
         {"--background", o->background_path}, {"--mesh", o->mesh_path}, {"--pulse-audio", o->pulse_audio}};
-    for (size_t k = 0; k < sizeof inputs / sizeof *inputs; k++)
-        if (inputs[k].path && stat(inputs[k].path, &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino) {
-            fprintf(stderr, "displace %s: -o %s is the %s input: refusing to replace it\n", cmd, o->output,
-                    inputs[k].flag);
+    for (size_t k = 0; k < sizeof named / sizeof *named; k++)
+        if (named[k].path && !strcmp(named[k].path, input)) {
+            fprintf(stderr, "displace %s: -o %s is the %s input: refusing to replace it\n", cmd, path, named[k].flag);
             return 1;
         }
-    return 0;
+    fprintf(stderr, "displace %s: -o %s is the input %s: refusing to replace it\n", cmd, path, input);
+    return 1;
+}
+
+/* An output that is one of the inputs (the same file, by any name) would
+ * replace it: refused before anything is written. A frame pattern is every
+ * name its frames take (animate's range: cli_options first..last, the
+ * animation's length when last is -1); any other name, '%' or not, is the
+ * file itself. The library's writes check the guard again, as a last line. */
+static int output_is_input(const cli_options *o, const char *cmd)
+{
+    if (!o->output || !strcmp(o->output, "-")) return 0;
+    if (o->mode != CLI_ANIMATE || !strchr(o->output, '%')) return replaces_input(o, o->output, cmd);
+    long last = o->last >= 0 ? o->last : dsp_animation_frames(&o->anim) - 1;
+    const char *slash = strrchr(o->output, '/'), *base = slash ? slash + 1 : o->output;
+    char path[4096];
+    if (memchr(o->output, '%', (size_t)(base - o->output))) {   /* a pattern of folders: every frame */
+        for (long k = o->first; k <= last; k++)
+            if (snprintf(path, sizeof path, o->output, (int)k) < (int)sizeof path && replaces_input(o, path, cmd))
+                return 1;
+        return 0;
+    }
+    /* The frames' folder holds the files a frame could replace: each entry
+     * that is frame k's name for some number k written in it (a digit run,
+     * up to 9 digits, at any place) and k in the range. */
+    int dir = (int)(base - o->output);
+    snprintf(path, sizeof path, "%.*s", dir ? dir : 1, dir ? o->output : ".");
+    DIR *d = opendir(path);
+    if (!d) return 0;                        /* no folder yet: no file to replace */
+    int hit = 0;
+    for (struct dirent *e; !hit && (e = readdir(d));) {
+        const char *nm = e->d_name;
+        for (size_t i = 0; !hit && nm[i]; i++)
+            for (size_t len = 1; !hit && len <= 9 && isdigit((unsigned char)nm[i + len - 1]); len++) {
+                char digits[16];
+                memcpy(digits, nm + i, len);
+                digits[len] = 0;
+                long k = strtol(digits, NULL, 10);
+                char name[512];
+                if (k < o->first || k > last || snprintf(name, sizeof name, base, (int)k) >= (int)sizeof name ||
+                    strcmp(name, nm))
+                    continue;
+                snprintf(path, sizeof path, "%.*s%s", dir, o->output, nm);
+                hit = replaces_input(o, path, cmd);
+            }
+    }
+    closedir(d);
+    return hit;
 }
 
 /* --max-memory as the process's total: the kernel refuses private memory
@@ -706,8 +761,7 @@ int cli_prepare(cli_options *o, const char *cmd)
 {
     int rc;
     if (o->max_memory_mb) limit_total_memory(o);
-    if (output_is_input(o, cmd)) return EXIT_USAGE;
-    if (o->pulse_audio && (rc = cli_anim_load_audio(&o->anim, o->pulse_audio, cmd))) return rc;
+    if (o->pulse_audio && (rc = cli_anim_load_audio(&o->anim, o->pulse_audio, cmd, &o->audio_fd))) return rc;
     if ((rc = load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
         (rc = load(o->logo_path, &o->logo, &o->scene.logo, cmd)) ||
         (rc = load(o->env_path, &o->env, &o->scene.env, cmd)) ||
@@ -726,6 +780,7 @@ int cli_prepare(cli_options *o, const char *cmd)
         }
         o->scene.mesh = &o->mesh;
     }
+    if (output_is_input(o, cmd)) return EXIT_USAGE;
     if (o->scene.height_map) dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
     if (o->scene.height_map && !o->mesh_path && !o->scene.grid_x && (o->height.width < 2 || o->height.height < 2)) {
         fprintf(stderr, "displace %s: %s: a %dx%d height map makes a grid under 2x2 (give --grid NXxNY)\n", cmd,
@@ -744,6 +799,8 @@ void cli_options_free(cli_options *o)
 {
     free_owned(o);
     free((void *)o->anim.envelope);   /* the envelope cli_anim_load_audio() made */
+    if (o->audio_fd >= 0) close(o->audio_fd);
+    o->audio_fd = -1;
     dsp_mesh_free(&o->mesh);
     dsp_image_free(&o->height);
     dsp_image_free(&o->logo);

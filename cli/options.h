@@ -21,6 +21,7 @@ typedef struct cli_options {
     cli_anim anim;
     const char *height_path, *logo_path, *env_path, *background_path, *output, *mesh_path;
     const char *pulse_audio;  /* --pulse-audio WAV: its envelope is anim.envelope */
+    int audio_fd;             /* the audio, opened once (-1: not yet): analysed and muxed alike */
     dsp_image height, logo, env, background;
     dsp_mesh mesh;
     int has_height_range;

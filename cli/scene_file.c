@@ -50,6 +50,7 @@ static char *read_text(const char *path, const char *cmd)
         return NULL;
     }
     text[st.st_size] = 0;
+    dsp_guard_add(path);   /* an input: no output may replace it */
     return text;
 }
 

@@ -73,6 +73,22 @@ uint64_t dsp_memory_limit(void);
  * that then exits (the displace command does so). */
 void dsp_remove_temporaries(void);
 
+/* ---- inputs an output must not replace -------------------------------------
+ * With the guard on (it is off until asked for), every file the library
+ * opens for reading - images, meshes and each file a mesh names (glTF
+ * buffers and images, OBJ material libraries) - is remembered by device and
+ * inode, and so is each file given to dsp_guard_add(); every later write of
+ * the library (dsp_write_png, dsp_write_image, dsp_mesh_write,
+ * dsp_bake_grid) whose target is one of them, by any name, fails with
+ * DSP_ERR_INVALID_ARG and writes nothing. Process-wide; any thread. */
+void dsp_guard_inputs(bool on);
+/* Remembers one more input (a file the program read itself: a scene file,
+ * an audio track), when the guard is on. */
+void dsp_guard_add(const char *path);
+/* The name a remembered input was read by when path is that file, by any
+ * name; NULL when it is none (valid for the process's life). */
+const char *dsp_guard_check(const char *path);
+
 /* ---- images ------------------------------------------------------------ */
 
 /* Limits on loaded images (SPEC 1 inputs). A file declaring more is refused

@@ -52,10 +52,10 @@ typedef struct dsp__surface {
     float *uv;                     /* u, v interleaved: the rasterizer reads a vertex's pair at once */
     float *h;                      /* height samples h(u, v), before strength and midlevel */
     uint32_t *idx;                 /* 3 per triangle, in SPEC 3 order */
-    /* what the displaced positions were computed from */
-    const dsp_image *height_map;
+    /* what the displaced positions were computed from: content keys
+     * (core/content_key.h), never the caller's addresses */
+    uint64_t height_key, mesh_key; /* mesh_key 0: the quad's grid */
     float quad_aspect, strength, midlevel;
-    const dsp_mesh *mesh;          /* SPEC 9 instead of the quad, subdivided `subdiv` times */
     int subdiv;
     unsigned uv_version;           /* changes whenever uv or triangles change */
     unsigned pos_version;          /* changes whenever positions or normals change */
@@ -119,7 +119,8 @@ typedef struct dsp__binjob {
 /* The logo's alpha in blocks: see raster/mask.c. */
 #define DSP__MASK_BLOCK 2
 typedef struct dsp__mask {
-    const dsp_image *logo;         /* what it was built from */
+    const dsp_image *logo;         /* what it was built from, at this call */
+    uint64_t logo_key;             /* its content key (0: none yet) */
     int bw, bh;
     float *min, *max;              /* per block */
 } dsp__mask;
@@ -128,14 +129,14 @@ typedef enum dsp__mask_class { DSP__MASK_TEST = 0, DSP__MASK_OPAQUE, DSP__MASK_D
  * triangle for its binning, GL as the index buffer of those not discarded):
  * they change with the triangles, the logo and the cutoff, not with the
  * animation. A NULL logo matches nothing (a resolved scene always has one). */
-typedef struct dsp__mask_key { unsigned uv_version; const dsp_image *logo; float cutoff; } dsp__mask_key;
-static inline dsp__mask_key dsp__mask_key_of(const dsp__surface *g, const dsp_image *logo, float cutoff)
+typedef struct dsp__mask_key { unsigned uv_version; uint64_t logo_key; float cutoff; } dsp__mask_key;
+static inline dsp__mask_key dsp__mask_key_of(const dsp__surface *g, uint64_t logo_key, float cutoff)
 {
-    return (dsp__mask_key){g->uv_version, logo, cutoff};
+    return (dsp__mask_key){g->uv_version, logo_key, cutoff};
 }
 static inline int dsp__mask_key_same(dsp__mask_key a, dsp__mask_key b)
 {
-    return a.logo && a.uv_version == b.uv_version && a.logo == b.logo && a.cutoff == b.cutoff;
+    return a.logo_key && a.uv_version == b.uv_version && a.logo_key == b.logo_key && a.cutoff == b.cutoff;
 }
 
 typedef struct dsp__frame dsp__frame;
@@ -171,11 +172,10 @@ struct dsp__frame {
 };
 
 struct dsp__resolved;
-struct dsp_scene;
-/* The frame of scene s resolved as v (frame.c): everything above but the
+/* The frame of the resolved scene rs (frame.c): everything above but the
  * CPU backend's own fields (mask, tri_class, kernels) and SPEC 10's k and
  * samples, which the front end sets. */
-void dsp__frame_setup(const dsp_scene *s, const struct dsp__resolved *rs, dsp__frame *f);
+void dsp__frame_setup(const struct dsp__resolved *rs, dsp__frame *f);
 
 /* SPEC 6 rounding of one channel: clamp to [0, 1] (NaN to 0), then
  * (int)(255 x + 0.5). */
@@ -313,7 +313,7 @@ void dsp__surface_free(dsp__surface *g);
  * sampling the heights from *sample first, or with the samples kept when it
  * is NULL. */
 struct dsp__resolved;
-dsp_result dsp__surface_update(dsp__surface *g, const dsp_scene *s, const struct dsp__resolved *rs,
+dsp_result dsp__surface_update(dsp__surface *g, const struct dsp__resolved *rs,
                                const dsp_image **sample, int *displace);
 
 /* displace/grid.c: the quad's grid */
@@ -341,8 +341,9 @@ void dsp__bin_triangles(dsp__binjob *job, const dsp__verts *v, const uint32_t *i
                         const dsp__frame *f);
 
 /* raster/mask.c */
-/* Makes m the summary of logo unless it is already; 0: out of memory. */
-int dsp__mask_update(dsp__mask *m, const dsp_image *logo);
+/* Makes m the summary of logo (whose content key is key) unless it is
+ * already; 0: out of memory. */
+int dsp__mask_update(dsp__mask *m, const dsp_image *logo, uint64_t key);
 void dsp__mask_free(dsp__mask *m);
 /* How the mask treats a triangle with these vertex texture coordinates. */
 dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float u[3], const float v[3]);

@@ -83,7 +83,7 @@ static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, floa
     rs.width *= k;
     rs.height *= k;
     dsp__frame f;
-    dsp__frame_setup(s, &rs, &f);
+    dsp__frame_setup(&rs, &f);
     f.k = k;
     if (k == 1 && out_f) {
         f.samples = out_f;
@@ -102,9 +102,9 @@ static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, floa
         f.samples = r->samples;
     }
     if (r->cpu && mode == DSP__GL_PLAIN) return DSP_ERR_UNSUPPORTED;
-    if (r->cpu) return dsp__cpu_render(r->cpu, s, &rs, &f, rgba, out_f, out_w, out_h, &r->times);
+    if (r->cpu) return dsp__cpu_render(r->cpu, &rs, &f, rgba, out_f, out_w, out_h, &r->times);
     double g0 = now_ms();
-    dsp_result e = dsp__gl_render(r->gl, s, &rs, &f, rgba, mode);
+    dsp_result e = dsp__gl_render(r->gl, &rs, &f, rgba, mode);
     if (e == DSP_OK && k > 1)
         dsp__resolve(f.samples, (size_t)f.width * 4, k, out_w, out_h, rgba, out_f, (size_t)out_w * 4);
     memset(&r->times, 0, sizeof r->times);

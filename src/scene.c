@@ -3,6 +3,7 @@
  * line naming the field. */
 #include <math.h>
 
+#include "core/content_key.h"
 #include "core/error.h"
 #include "scene.h"
 
@@ -40,6 +41,16 @@ static void resolve_numbers(const dsp_scene *s, dsp__resolved *r)
     r->background = s->background ? s->background : DSP_BACKGROUND_COLOR;
     r->background_color = s->background == DSP_BACKGROUND_DEFAULT ? v3(0.06f, 0.06f, 0.08f)
                                                                    : s->background_color;
+    r->midlevel = s->midlevel;
+    r->fresnel_bias = s->fresnel_bias;
+    r->alpha_cutoff = s->alpha_cutoff;
+    r->env_yaw = s->env_yaw;
+    r->target = s->target;
+    r->rotate_deg = s->rotate_deg;
+    r->mesh = s->mesh;
+    r->subdiv = s->subdiv;
+    r->background_image = s->background_image;
+    r->height_key = r->logo_key = r->mesh_key = 0;
 }
 
 void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r)
@@ -57,6 +68,9 @@ void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r)
     static const dsp_image plain = {.width = 1, .height = 1, .rgba = plain_texel};
     r->logo = s->logo ? s->logo : s->mesh ? &plain : dsp_builtin_logo();
     r->env = s->env ? s->env : dsp_builtin_env();
+    r->height_key = dsp__asset_key(r->height_map);
+    r->logo_key = dsp__asset_key(r->logo);
+    r->mesh_key = dsp__mesh_key(r->mesh);
 }
 
 void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out)

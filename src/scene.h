@@ -4,16 +4,24 @@
 
 #include "core/mathx.h"
 
-/* Passed to the backends as `rs` (the scene as resolved), beside the
- * scene `s` itself. */
+/* The scene as every stage reads it (`rs`): each field of dsp_scene with
+ * its default made explicit, and the content keys of what the caller lent.
+ * Once a call has resolved its scene, nothing inside the library reads the
+ * caller's dsp_scene again. */
 typedef struct dsp__resolved {
-    const dsp_image *height_map, *logo, *env;
+    const dsp_image *height_map, *logo, *env, *background_image;
+    const dsp_mesh *mesh;        /* SPEC 9 in place of the quad, subdivided `subdiv` times */
+    int subdiv;
     int width, height, grid_x, grid_y;  /* pixels, vertices */
-    vec3 material, eye, up, background_color;
-    float strength, fresnel_scale, fresnel_power, fov, near_plane, far_plane;
+    vec3 material, eye, target, up, background_color, rotate_deg;
+    float strength, midlevel, fresnel_bias, fresnel_scale, fresnel_power, alpha_cutoff, env_yaw;
+    float fov, near_plane, far_plane;
     float quad_aspect;           /* the quad's height / width: the logo's (SPEC 3) */
     int k;                       /* SPEC 10: k x k samples a pixel */
     dsp_background background;   /* never DSP_BACKGROUND_DEFAULT */
+    /* core/content_key.h of the height map, logo and mesh at this call:
+     * what the caches compare (dsp__scene_resolve only) */
+    uint64_t height_key, logo_key, mesh_key;
 } dsp__resolved;
 
 /* The built-in height map and logo are this many texels a side. */
@@ -21,7 +29,7 @@ typedef struct dsp__resolved {
 
 void dsp__scene_resolve(const dsp_scene *s, dsp__resolved *r);
 /* Only what the surface needs (height map, grid, strength, aspect), as a
- * bake does: the rest of r is left alone, and neither the built-in logo nor
+ * bake does: the images are not hashed, and neither the built-in logo nor
  * the environment is made. */
 void dsp__scene_resolve_surface(const dsp_scene *s, dsp__resolved *r);
 /* eye(t) of SPEC 4. */

@@ -53,6 +53,9 @@ add_executable(make_wav make_wav.c)
 target_link_libraries(make_wav PRIVATE m)
 add_test(NAME test_animate COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_animate.sh $<TARGET_FILE:displace>
          $<TARGET_FILE:make_wav>)
+add_executable(listen listen.c)
+add_test(NAME test_hostile COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile.sh $<TARGET_FILE:displace>
+         $<TARGET_FILE:make_wav> $<TARGET_FILE:listen>)
 add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR}
          ${CMAKE_SOURCE_DIR} ${DSP_SHARED_DATA} "$<$<BOOL:${DSP_SANITIZE}>:-fsanitize=address,undefined>")
 add_executable(peak_rss peak_rss.c)

@@ -17,7 +17,9 @@ static void test_envelope(void)
     close(fd);
     CHECK(write_test_wav(path) == 0, "write wav");
     cli_anim a = {.fps = 30};
-    CHECK(cli_anim_load_audio(&a, path, "test") == 0, "load wav");
+    int afd = -1;
+    CHECK(cli_anim_load_audio(&a, path, "test", &afd) == 0, "load wav");
+    if (afd >= 0) close(afd);
     unlink(path);
     CHECK(a.envelope_frames == 120, "%d frames for 4 s at 30 fps", a.envelope_frames);
     if (a.envelope_frames != 120) return;

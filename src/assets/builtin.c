@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/content_key.h"
 #include "core/mathx.h"
 #include "scene.h"
 
@@ -169,3 +170,23 @@ const dsp_image *dsp_builtin_logo(void)
     return logo_img.rgba ? &logo_img : NULL;
 }
 const dsp_image *dsp_builtin_env(void) { pthread_once(&env_once, make_env); return env_img.rgba ? &env_img : NULL; }
+
+/* The built-ins never change once made: their content keys are taken once
+ * (each after its own pthread_once, so the key is of the finished image). */
+static uint64_t height_key, logo_key, env_key;
+static pthread_once_t surface_key_once = PTHREAD_ONCE_INIT, env_key_once = PTHREAD_ONCE_INIT;
+static void key_surface(void) { height_key = dsp__image_key(&height_img); logo_key = dsp__image_key(&logo_img); }
+static void key_env(void) { env_key = dsp__image_key(&env_img); }
+
+uint64_t dsp__asset_key(const dsp_image *img)
+{
+    if (img && (img == &height_img || img == &logo_img)) {
+        pthread_once(&surface_key_once, key_surface);
+        return img == &height_img ? height_key : logo_key;
+    }
+    if (img && img == &env_img) {
+        pthread_once(&env_key_once, key_env);
+        return env_key;
+    }
+    return dsp__image_key(img);
+}

@@ -266,13 +266,13 @@ static void mapped_progress(void *user, double f)
     m->fn(m->user, m->from + (m->to - m->from) * f);
 }
 
-static dsp_result check(const dsp_scene *s, const dsp__resolved *rs, const dsp_bake_desc *d, char *err, size_t n)
+static dsp_result check(const dsp__resolved *rs, const dsp_bake_desc *d, char *err, size_t n)
 {
     if (!rs->height_map) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
     if (rs->grid_x < 2 || rs->grid_y < 2 || rs->grid_x > DSP_MAX_BAKE_GRID_SIDE || rs->grid_y > DSP_MAX_BAKE_GRID_SIDE)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "grid: %dx%d is outside 2x2 .. %dx%d", rs->grid_x, rs->grid_y,
                          DSP_MAX_BAKE_GRID_SIDE, DSP_MAX_BAKE_GRID_SIDE);
-    if (!isfinite(rs->strength) || fabsf(rs->strength) > 1e4f || !isfinite(s->midlevel) || fabsf(s->midlevel) > 1e4f)
+    if (!isfinite(rs->strength) || fabsf(rs->strength) > 1e4f || !isfinite(rs->midlevel) || fabsf(rs->midlevel) > 1e4f)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "strength, midlevel: must be finite, |x| <= 10000");
     if (!(d->base >= 0.0f && d->base <= 1e6f)) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "base: must be >= 0");
     if (!(d->max_error >= 0.0f && d->max_error < 1.0f))
@@ -300,13 +300,13 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     dsp_bake_stats st = {0};
     dsp__resolved rs;
     dsp__scene_resolve_surface(s, &rs);
-    dsp_result r = check(s, &rs, &d, err, n);
+    dsp_result r = check(&rs, &d, err, n);
     if (r != DSP_OK) return r;
     if (!dsp__mesh_format(path))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
 
     grid_src g = {rs.height_map, rs.grid_x, rs.grid_y, 0, 0, rs.grid_x, rs.grid_y,
-                  rs.quad_aspect, rs.strength, s->midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
+                  rs.quad_aspect, rs.strength, rs.midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
     int tiled = d.tiles_x > 0;
     if (tiled) {               /* tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI */
         int64_t cx = g.nx - 1, cy = g.ny - 1;

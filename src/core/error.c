@@ -1,6 +1,7 @@
 /* error.c - dsp_result_str(), dsp_version() and the message helper. */
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "core/error.h"
 
@@ -21,13 +22,28 @@ const char *dsp_result_str(dsp_result r)
     return "unknown result";
 }
 
+/* A message longer than the caller's buffer loses its middle, not its end:
+ * messages are "PATH: what: cause", and a long path would otherwise push
+ * the cause out. The head keeps the start of the path, "..." marks the cut
+ * and the tail keeps the cause. */
 dsp_result dsp__fail(char *err, size_t err_size, dsp_result code, const char *fmt, ...)
 {
-    if (err && err_size) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, err_size, fmt, ap);
-        va_end(ap);
+    if (!err || !err_size) return code;
+    char full[8192];
+    va_list ap;
+    va_start(ap, fmt);
+    int len = vsnprintf(full, sizeof full, fmt, ap);
+    va_end(ap);
+    if (len < 0) len = 0;
+    if ((size_t)len >= sizeof full) len = (int)sizeof full - 1;
+    if ((size_t)len < err_size || err_size < 16) {
+        snprintf(err, err_size, "%s", full);
+        return code;
     }
+    size_t keep = err_size - 4, head = keep / 3, tail = keep - head;   /* the cause is at the end */
+    memcpy(err, full, head);
+    memcpy(err + head, "...", 3);
+    memcpy(err + head + 3, full + (size_t)len - tail, tail);
+    err[err_size - 1] = 0;
     return code;
 }

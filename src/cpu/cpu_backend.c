@@ -192,20 +192,20 @@ static int order_tiles(dsp__cpu *r, int ntiles)
     return 1;
 }
 
-dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved *rs, dsp__frame *f, uint8_t *rgba,
+dsp_result dsp__cpu_render(dsp__cpu *r, const dsp__resolved *rs, dsp__frame *f, uint8_t *rgba,
                            float *out_f, int out_w, int out_h, dsp_stage_times *times)
 {
     f->mask = &r->mask;
     f->kernels = r->kernels;
     /* The CPU rasterizer's logo summary (raster/mask.c), per logo. */
-    if (!dsp__mask_update(&r->mask, rs->logo)) return DSP_ERR_NOMEM;
+    if (!dsp__mask_update(&r->mask, rs->logo, rs->logo_key)) return DSP_ERR_NOMEM;
     int threads = dsp__pool_threads(r->pool);
     frame_ctx c = {r, f, NULL, rgba, out_f, 0, 0, out_w};
 
     double t0 = now_ms();
     dsp__surface *g = &r->surface;
     int displace;
-    dsp_result e = dsp__surface_update(g, s, rs, &c.height, &displace);
+    dsp_result e = dsp__surface_update(g, rs, &c.height, &displace);
     if (e != DSP_OK) return e;
     if (!dsp__verts_reserve(&r->verts, g->nverts)) return DSP_ERR_NOMEM;
     if (displace) {
@@ -215,12 +215,12 @@ dsp_result dsp__cpu_render(dsp__cpu *r, const dsp_scene *s, const dsp__resolved 
         dsp__pool_run_owned(r->pool, task_displace, &c, ntasks, rows);
         dsp__pool_run_owned(r->pool, task_normals, &c, ntasks, rows);
     }
-    dsp__mask_key key = dsp__mask_key_of(g, rs->logo, f->cutoff);
+    dsp__mask_key key = dsp__mask_key_of(g, rs->logo_key, f->cutoff);
     if (!dsp__mask_key_same(r->classes_for, key)) {
         if (r->class_cap < g->ntris) {
             free(r->tri_class);
             r->class_cap = 0;
-            r->classes_for.logo = NULL;
+            r->classes_for.logo_key = 0;
             if (!(r->tri_class = malloc(g->ntris))) return DSP_ERR_NOMEM;
             r->class_cap = g->ntris;
         }

@@ -16,7 +16,7 @@ int dsp__cpu_threads(const dsp__cpu *c);
  * resolved as v: to the out_w x out_h rgba, or to the floats out_f (then
  * f->samples is given: out_f itself for one sample); with k > 1 and
  * f->samples the samples are resolved after the tiles, else in them. */
-dsp_result dsp__cpu_render(dsp__cpu *c, const dsp_scene *s, const dsp__resolved *rs, dsp__frame *f, uint8_t *rgba,
+dsp_result dsp__cpu_render(dsp__cpu *c, const dsp__resolved *rs, dsp__frame *f, uint8_t *rgba,
                            float *out_f, int out_w, int out_h, dsp_stage_times *times);
 
 #endif

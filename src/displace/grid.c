@@ -37,8 +37,8 @@ int dsp__grid_reserve(dsp__surface *g, int nx, int ny)
             t[3] = a + 1; t[4] = b; t[5] = b + 1;
             t += 6;
         }
-    g->height_map = NULL;
-    g->mesh = NULL;
+    g->height_key = 0;
+    g->mesh_key = 0;
     g->uv_version++;
     return 1;
 }

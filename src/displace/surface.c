@@ -58,39 +58,42 @@ static dsp_result set_mesh(dsp__surface *g, const dsp_mesh *m, int subdiv, const
     memcpy(g->idx, d.idx, (size_t)d.ntris * 3 * sizeof(uint32_t));
     g->nverts = (int)n;
     g->ntris = d.ntris;
-    g->mesh = m;
     g->subdiv = subdiv;
-    g->height_map = height;
     g->strength = strength;
     g->midlevel = midlevel;
     dsp_mesh_free(&d);
     return DSP_OK;
 }
 
-dsp_result dsp__surface_update(dsp__surface *g, const dsp_scene *s, const dsp__resolved *rs,
-                               const dsp_image **sample, int *displace)
+/* The rule: the surface is made again when what it was computed from
+ * changed, compared by content (the keys of rs), whatever the addresses. */
+dsp_result dsp__surface_update(dsp__surface *g, const dsp__resolved *rs, const dsp_image **sample, int *displace)
 {
     *sample = NULL;
     *displace = 0;
-    if (s->mesh) {
-        if (g->mesh == s->mesh && g->subdiv == s->subdiv && g->height_map == rs->height_map &&
-            g->strength == rs->strength && g->midlevel == s->midlevel)
+    if (rs->mesh) {
+        if (g->mesh_key == rs->mesh_key && g->subdiv == rs->subdiv && g->height_key == rs->height_key &&
+            g->strength == rs->strength && g->midlevel == rs->midlevel)
             return DSP_OK;
-        dsp_result e = set_mesh(g, s->mesh, s->subdiv, rs->height_map, rs->strength, s->midlevel);
-        if (e == DSP_OK) g->pos_version++;
+        dsp_result e = set_mesh(g, rs->mesh, rs->subdiv, rs->height_map, rs->strength, rs->midlevel);
+        if (e == DSP_OK) {
+            g->mesh_key = rs->mesh_key;
+            g->height_key = rs->height_key;
+            g->pos_version++;
+        }
         return e;
     }
-    if (!g->mesh && g->nx == rs->grid_x && g->ny == rs->grid_y && g->height_map == rs->height_map &&
-        g->quad_aspect == rs->quad_aspect && g->strength == rs->strength && g->midlevel == s->midlevel)
+    if (!g->mesh_key && g->nx == rs->grid_x && g->ny == rs->grid_y && g->height_key == rs->height_key &&
+        g->quad_aspect == rs->quad_aspect && g->strength == rs->strength && g->midlevel == rs->midlevel)
         return DSP_OK;
     if (!dsp__grid_reserve(g, rs->grid_x, rs->grid_y)) return DSP_ERR_NOMEM;
     /* The height samples stay while the map and grid do: an animated
      * strength or midlevel recomputes positions and normals only. */
-    *sample = g->height_map != rs->height_map || g->quad_aspect != rs->quad_aspect ? rs->height_map : NULL;
-    g->height_map = rs->height_map;
+    *sample = g->height_key != rs->height_key || g->quad_aspect != rs->quad_aspect ? rs->height_map : NULL;
+    g->height_key = rs->height_key;
     g->quad_aspect = rs->quad_aspect;
     g->strength = rs->strength;
-    g->midlevel = s->midlevel;
+    g->midlevel = rs->midlevel;
     g->pos_version++;
     *displace = 1;
     return DSP_OK;

@@ -22,12 +22,13 @@
 #include <string.h>
 
 #include "gl/gl_backend.h"
+#include "core/content_key.h"
 #include "gl/shaders.h"
 #include "pipeline.h"
 #include "render.h"
 #include "scene.h"
 
-typedef struct tex { GLuint id; const dsp_image *src; int w, h, kind; } tex;
+typedef struct tex { GLuint id; uint64_t key; int w, h, kind; } tex;   /* key: the content's (content_key.h) */
 
 struct dsp__gl {
     EGLDisplay dpy;
@@ -196,12 +197,12 @@ void dsp__gl_destroy(dsp__gl *g)
     free(g);
 }
 
-/* Uploads img unless it is the one already there, filtered bilinearly and
- * clamped at the edges: 0 RGBA, 1 RGBA repeating in s (equirectangular), 2 a
- * cube map of SPEC 7's layouts. */
-static void upload(tex *t, const dsp_image *img, int kind)
+/* Uploads img (of content key `key`) unless the same content is already
+ * there, filtered bilinearly and clamped at the edges: 0 RGBA, 1 RGBA
+ * repeating in s (equirectangular), 2 a cube map of SPEC 7's layouts. */
+static void upload(tex *t, const dsp_image *img, uint64_t key, int kind)
 {
-    if (t->id && t->src == img && t->w == img->width && t->h == img->height && t->kind == kind) return;
+    if (t->id && t->key == key && t->w == img->width && t->h == img->height && t->kind == kind) return;
     if (t->id) glDeleteTextures(1, &t->id);
     glGenTextures(1, &t->id);
     GLenum target = kind == 2 ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D;
@@ -223,7 +224,7 @@ static void upload(tex *t, const dsp_image *img, int kind)
     } else {
         glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img->width, img->height, 0, GL_RGBA, GL_FLOAT, img->rgba);
     }
-    t->src = img;
+    t->key = key;
     t->w = img->width;
     t->h = img->height;
     t->kind = kind;
@@ -232,12 +233,12 @@ static void upload(tex *t, const dsp_image *img, int kind)
 /* The displaced surface (the CPU's stage, one thread), uploaded where it
  * changed: positions and normals as six arrays of floats (the grid's own
  * layout, no copy), texture coordinates and triangles with the grid. */
-static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs)
+static dsp_result geometry(dsp__gl *g, const dsp__resolved *rs)
 {
     dsp__surface *m = &g->surface;
     const dsp_image *sample;
     int displace;
-    dsp_result e = dsp__surface_update(m, s, rs, &sample, &displace);
+    dsp_result e = dsp__surface_update(m, rs, &sample, &displace);
     if (e != DSP_OK) return e;
     if (displace) {
         dsp__grid_displace_rows(m, sample, 0, m->ny);
@@ -275,9 +276,9 @@ static dsp_result geometry(dsp__gl *g, const dsp_scene *s, const dsp__resolved *
 static dsp_result shown_triangles(dsp__gl *g, const dsp__resolved *rs, float cutoff)
 {
     const dsp__surface *m = &g->surface;
-    dsp__mask_key key = dsp__mask_key_of(m, rs->logo, cutoff);
+    dsp__mask_key key = dsp__mask_key_of(m, rs->logo_key, cutoff);
     if (dsp__mask_key_same(g->shown_for, key)) return DSP_OK;
-    if (!dsp__mask_update(&g->mask, rs->logo)) return DSP_ERR_NOMEM;
+    if (!dsp__mask_update(&g->mask, rs->logo, rs->logo_key)) return DSP_ERR_NOMEM;
     uint32_t *idx = malloc((size_t)m->ntris * 3 * sizeof *idx), n = 0;
     if (!idx) return DSP_ERR_NOMEM;
     for (uint32_t t = 0; t < m->ntris; t++)
@@ -342,28 +343,28 @@ static void uniforms(GLuint p, const dsp__frame *f)
 }
 
 /* The frame's textures on their units. */
-static void textures(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs, int cube)
+static void textures(dsp__gl *g, const dsp__resolved *rs, int cube)
 {
     glActiveTexture(GL_TEXTURE1);
-    upload(&g->logo, rs->logo, 0);
+    upload(&g->logo, rs->logo, rs->logo_key, 0);
     glActiveTexture(GL_TEXTURE2);
-    upload(&g->env, rs->env, cube ? 2 : 1);
-    if (s->background_image) {
+    upload(&g->env, rs->env, dsp__asset_key(rs->env), cube ? 2 : 1);
+    if (rs->background_image) {
         glActiveTexture(GL_TEXTURE3);
-        upload(&g->background, s->background_image, 0);
+        upload(&g->background, rs->background_image, dsp__image_key(rs->background_image), 0);
     }
 }
 
-dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
+dsp_result dsp__gl_render(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
                           dsp__gl_mode mode)
 {
     if (!eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) return DSP_ERR_UNSUPPORTED;
     const GLint max_tex = g->max_texture, max_rb = g->max_renderbuffer;
-    const dsp_image *imgs[3] = {rs->logo, rs->env, s->background_image};
+    const dsp_image *imgs[3] = {rs->logo, rs->env, rs->background_image};
     for (int k = 0; k < 3; k++)
         if (imgs[k] && (imgs[k]->width > max_tex || imgs[k]->height > max_tex)) return DSP_ERR_TOO_LARGE;
     if (f->width > max_rb || f->height > max_rb) return DSP_ERR_TOO_LARGE;
-    dsp_result r = geometry(g, s, rs);
+    dsp_result r = geometry(g, rs);
     if (r != DSP_OK) return r;
     framebuffer(g, f->width, f->height, f->samples != NULL);
     glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
@@ -382,7 +383,7 @@ dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *r
         if ((r = shown_triangles(g, rs, f->cutoff)) != DSP_OK) return r;
         ibo = g->ibo_shown;
         count = g->nshown;
-        textures(g, s, rs, cube);
+        textures(g, rs, cube);
         if (f->background != DSP_BACKGROUND_COLOR) {
             GLuint pb = effect_program(g, 1, f->background, cube);
             if (!pb) return DSP_ERR_UNSUPPORTED;

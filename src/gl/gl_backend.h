@@ -16,7 +16,7 @@ const char *dsp__gl_device(const dsp__gl *g);   /* the driver's GL_RENDERER */
  * coloured by their normal and nothing else: the plain draw that `displace
  * bench` times the effect against on the same driver. */
 typedef enum dsp__gl_mode { DSP__GL_EFFECT, DSP__GL_PLAIN } dsp__gl_mode;
-dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs, const dsp__frame *f,
+dsp_result dsp__gl_render(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f,
                           uint8_t *rgba, dsp__gl_mode mode);
 
 #endif

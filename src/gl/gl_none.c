@@ -6,9 +6,9 @@ dsp_result dsp__gl_create(dsp__gl **out) { *out = NULL; return DSP_ERR_UNSUPPORT
 void dsp__gl_destroy(dsp__gl *g) { (void)g; }
 const char *dsp__gl_device(const dsp__gl *g) { (void)g; return "none"; }
 int dsp__gl_built(void) { return 0; }
-dsp_result dsp__gl_render(dsp__gl *g, const dsp_scene *s, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
+dsp_result dsp__gl_render(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
                           dsp__gl_mode mode)
 {
-    (void)g; (void)s; (void)rs; (void)f; (void)rgba; (void)mode;
+    (void)g; (void)rs; (void)f; (void)rgba; (void)mode;
     return DSP_ERR_UNSUPPORTED;
 }

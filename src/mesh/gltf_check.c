@@ -148,6 +148,7 @@ static dsp_result split_glb(gltf *g, const unsigned char *data, size_t size)
  * external file beside the document (by its size). */
 static dsp_result check_buffers(gltf *g, const char *dir)
 {
+    double total = 0;   /* assimp reads every buffer whole, whatever the accessors use */
     for (int i = 0; i < g->buffers.n; i++) {
         const cJSON *b = at(&g->buffers, i);
         buffer_bytes *bb = &g->bufs[i];
@@ -175,7 +176,12 @@ static dsp_result check_buffers(gltf *g, const char *dir)
         if ((uint64_t)len > bb->size)
             FAIL("%s: buffer %d claims %.0f bytes, has %llu", g->name, i, len, (unsigned long long)bb->size);
         bb->size = (uint64_t)len;
+        total += len;
     }
+    if (total > (double)DSP__MAX_MESH_FILE_BYTES || !dsp__fits_memory((uint64_t)total))
+        return dsp__fail(g->err, g->n, DSP_ERR_TOO_LARGE, "%s: its buffers hold %.0f MB, above the %.0f MB a mesh "
+                         "may read or the memory budget", g->name, total / 1048576.0,
+                         (double)DSP__MAX_MESH_FILE_BYTES / 1048576.0);
     return DSP_OK;
 }
 

@@ -6,7 +6,24 @@
 #include <math.h>
 #include <stdio.h>
 
+#include <assimp/cfileio.h>
+
 #include "core/error.h"
+
+/* The largest mesh file read, and the most all of a glTF's buffers may hold
+ * together. */
+#define DSP__MAX_MESH_FILE_BYTES (1ull << 30)
+
+/* The file system handed to assimp (mesh_io.c): every file it opens passes
+ * dsp__open_input and the size limits; with memory_name set, that one
+ * buffer is the only file there is. */
+typedef struct dsp__mesh_io {
+    struct aiFileIO io;
+    const void *memory;
+    size_t memory_size;
+    const char *memory_name;
+} dsp__mesh_io;
+void dsp__mesh_io_init(dsp__mesh_io *m, const void *memory, size_t size, const char *memory_name);
 
 /* Allocates nverts / ntris (uv when with_uv); 0 when too big or no memory. */
 int dsp__mesh_alloc(dsp_mesh *m, uint64_t nverts, uint64_t ntris, int with_uv);

@@ -14,7 +14,7 @@
 #include "core/limits.h"
 #include "mesh/mesh.h"
 
-#define ASSIMP_FUNCS(X) X(aiImportFile) X(aiImportFileFromMemory) X(aiGetErrorString) X(aiReleaseImport)
+#define ASSIMP_FUNCS(X) X(aiImportFileEx) X(aiGetErrorString) X(aiReleaseImport)
 DSP__DYNLIB(assimp, DSP_SONAME_ASSIMP, ASSIMP_FUNCS)
 
 void dsp_mesh_free(dsp_mesh *m)
@@ -68,6 +68,17 @@ static dsp_result precheck(const char *ext, const unsigned char *d, size_t size,
     return DSP_OK;
 }
 
+/* assimp reads file through io; name is for the messages. */
+static dsp_result import(const char *file, dsp__mesh_io *io, const char *name, dsp_mesh *out, char *err, size_t n)
+{
+    const struct aiScene *sc = assimp.aiImportFileEx(file, import_flags, &io->io);
+    if (sc) return from_scene(sc, name, out, err, n);
+    const char *why = assimp.aiGetErrorString();
+    if (strstr(why, "bad_alloc"))   /* an allocation of assimp's over the budget (C++ new) */
+        return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", name);
+    return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", name, why);
+}
+
 dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
 {
     memset(out, 0, sizeof *out);
@@ -75,7 +86,7 @@ dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
     if (!known(dot ? dot + 1 : NULL)) return precheck(NULL, NULL, 0, NULL, path, err, n);
     unsigned char *buf;
     size_t size;
-    dsp_result r = dsp__read_input(path, 1u << 30, &buf, &size, err, n);
+    dsp_result r = dsp__read_input(path, DSP__MAX_MESH_FILE_BYTES, &buf, &size, err, n);
     if (r != DSP_OK) return r;
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", path);
@@ -86,9 +97,9 @@ dsp_result dsp_mesh_load(const char *path, dsp_mesh *out, char *err, size_t n)
     if (r != DSP_OK) return r;
     /* by path: a .gltf names its buffers relative to it (checked above) */
     if (!dsp__dynlib_open(&assimp_lib, path, "reading meshes", err, n)) return DSP_ERR_UNSUPPORTED;
-    const struct aiScene *sc = assimp.aiImportFile(path, import_flags);
-    if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", path, assimp.aiGetErrorString());
-    return from_scene(sc, path, out, err, n);
+    dsp__mesh_io io;
+    dsp__mesh_io_init(&io, NULL, 0, NULL);
+    return import(path, &io, path, out, err, n);
 }
 
 dsp_result dsp_mesh_load_memory(const void *data, size_t size, const char *hint, const char *name, dsp_mesh *out,
@@ -99,9 +110,11 @@ dsp_result dsp_mesh_load_memory(const void *data, size_t size, const char *hint,
     dsp_result pr = precheck(hint, data, size, NULL, name, err, n);
     if (pr != DSP_OK) return pr;
     if (!dsp__dynlib_open(&assimp_lib, name, "reading meshes", err, n)) return DSP_ERR_UNSUPPORTED;
-    const struct aiScene *sc = assimp.aiImportFileFromMemory(data, (unsigned)size, import_flags, hint);
-    if (!sc) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a mesh: %s", name, assimp.aiGetErrorString());
-    return from_scene(sc, name, out, err, n);
+    char file[32];                 /* the one file there is, named so assimp picks the hint's reader */
+    snprintf(file, sizeof file, "$memory$.%.8s", hint);
+    dsp__mesh_io io;
+    dsp__mesh_io_init(&io, data, size, file);
+    return import(file, &io, name, out, err, n);
 }
 
 /* Merges the scene's triangle meshes into one; releases the scene. */

@@ -2,6 +2,8 @@
 #include <errno.h>
 #include <stdatomic.h>
 #include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -58,6 +60,24 @@ static dsp_result open_stream(dsp__atomic *a, const struct stat *st, char *err, 
     return DSP_OK;
 }
 
+void dsp__temp_name(const char *path, char *out)
+{
+    const char *slash = strrchr(path, '/'), *base = slash ? slash + 1 : path;
+    size_t dir = (size_t)(base - path);
+    memcpy(out, path, dir);
+    if (strlen(base) + 11 <= NAME_MAX) sprintf(out + dir, "%s.tmp.XXXXXX", base);
+    else strcpy(out + dir, ".displace.tmp.XXXXXX");   /* a name at the limit leaves no room for a suffix */
+}
+
+/* The cause of a failed write: EFBIG is the process's file size limit
+ * (ulimit -f; SIGXFSZ is ignored by the displace program, so the write
+ * fails instead of killing it). */
+static const char *write_cause(int e)
+{
+    if (e == EFBIG) return "file size limit exceeded (File too large)";
+    return e ? strerror(e) : "write failed";
+}
+
 dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t n)
 {
     memset(a, 0, sizeof *a);
@@ -71,10 +91,12 @@ dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t 
     struct stat st;
     int exists = stat(path, &st) == 0;
     if (exists && !S_ISREG(st.st_mode)) return open_stream(a, &st, err, n);
-    size_t len = strlen(path);
-    a->tmp = malloc(len + 16);
+    const char *input = exists ? dsp_guard_check(path) : NULL;
+    if (input)
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: is the input %s: refusing to replace it", path, input);
+    a->tmp = malloc(strlen(path) + 32);
     if (!a->tmp) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
-    snprintf(a->tmp, len + 16, "%s.tmp.XXXXXX", path);
+    dsp__temp_name(path, a->tmp);
     int fd = mkstemp(a->tmp);                   /* O_EXCL: never a planted link */
     if (fd < 0) {
         dsp_result r = dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
@@ -133,5 +155,5 @@ dsp_result dsp__atomic_close(dsp__atomic *a, int ok, char *err, size_t n)
     free(a->tmp);
     a->tmp = NULL;
     if (ok) return DSP_OK;
-    return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", a->path, saved ? strerror(saved) : "write failed");
+    return dsp__fail(err, n, DSP_ERR_IO, "%s: cannot write: %s", a->path, write_cause(saved));
 }

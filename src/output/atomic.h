@@ -18,6 +18,10 @@ typedef struct dsp__atomic {
     const char *path;
 } dsp__atomic;
 
+/* The mkstemp template of path's temporary file, in its folder: NAME.tmp.XXXXXX,
+ * or .displace.tmp.XXXXXX where NAME is too long to take a suffix. out
+ * holds strlen(path) + 32 bytes. */
+void dsp__temp_name(const char *path, char *out);
 /* Opens the temporary file; on failure writes the message. */
 dsp_result dsp__atomic_open(dsp__atomic *a, const char *path, char *err, size_t n);
 /* Fails early, with "No space left on device", when the file system of a

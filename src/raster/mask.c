@@ -9,9 +9,10 @@
 
 #include "pipeline.h"
 
-int dsp__mask_update(dsp__mask *m, const dsp_image *logo)
+int dsp__mask_update(dsp__mask *m, const dsp_image *logo, uint64_t key)
 {
-    if (m->logo == logo) return 1;
+    m->logo = logo;                   /* the caller's image at this call: the classifier reads its size */
+    if (m->logo_key == key && key) return 1;
     int bw = (logo->width + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
     int bh = (logo->height + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
     float *lo = malloc(sizeof(float) * 2 * (size_t)bw * bh);
@@ -21,7 +22,7 @@ int dsp__mask_update(dsp__mask *m, const dsp_image *logo)
     m->max = lo + (size_t)bw * bh;
     m->bw = bw;
     m->bh = bh;
-    m->logo = logo;
+    m->logo_key = key;
     for (int b = 0; b < bw * bh; b++) { m->min[b] = INFINITY; m->max[b] = -INFINITY; }
     for (int y = 0; y < logo->height; y++)
         for (int x = 0; x < logo->width; x++) {
@@ -38,6 +39,7 @@ void dsp__mask_free(dsp__mask *m)
     free(m->min);
     m->min = m->max = NULL;
     m->logo = NULL;
+    m->logo_key = 0;
 }
 
 /* Texel range [lo, hi] that bilinear taps at coordinates u n - 0.5 for u
