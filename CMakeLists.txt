@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(displace VERSION 0.1.0 LANGUAGES C)
+project(displace VERSION 0.2.0 LANGUAGES C)
 include(GNUInstallDirs)
 
 set(CMAKE_C_STANDARD 11)
@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(DSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DSP_FUZZ "Build the libFuzzer harnesses (clang; implies ASan + UBSan)" OFF)
+option(DSP_TSAN "Build with ThreadSanitizer (the thread tests: make test-tsan)" OFF)
 
 # -Wno-psabi: core/simd.h passes 32-byte vectors between static functions,
 # which never cross an ABI boundary, in the portable build too.
@@ -19,6 +20,10 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 if(DSP_SANITIZE OR DSP_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(DSP_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 if(DSP_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)

@@ -2,7 +2,7 @@
 # `make test` runs the whole suite (Release, ASan + UBSan, a short fuzz run).
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps build build-asan build-fuzz demo test test-release test-asan fuzz fuzz-smoke bench install clean
+.PHONY: all deps build build-asan build-tsan build-fuzz demo test test-release test-asan test-tsan fuzz fuzz-smoke bench install clean
 PREFIX ?= /usr/local
 FUZZ_SECONDS ?= 300
 FUZZ_SMOKE_RUNS ?= 3000
@@ -41,6 +41,18 @@ test-asan: build-asan
 	    LSAN_OPTIONS=suppressions=$(CURDIR)/fuzz/lsan.supp \
 	    ctest --output-on-failure -j $(JOBS)
 
+# ThreadSanitizer: the tests that call the library from several threads
+# (one renderer from two, the built-ins and build info from four, the
+# pool's renders at every thread count), on the CPU backend (Mesa is not
+# instrumented).
+build-tsan: deps
+	@cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDSP_TSAN=ON >/dev/null
+	@cmake --build build-tsan -j $(JOBS) --target test_embed test_images
+
+test-tsan: build-tsan
+	TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ./build-tsan/tests/test_embed cpu
+	TSAN_OPTIONS=halt_on_error=1 ./build-tsan/tests/test_images
+
 # libFuzzer harnesses (clang, ASan + UBSan): `make fuzz` runs each for
 # FUZZ_SECONDS; `make test` makes a deterministic run of FUZZ_SMOKE_RUNS
 # inputs each (seed 1). A crash is saved to fuzz/regressions/ and fails.
@@ -54,7 +66,7 @@ fuzz: build-fuzz
 fuzz-smoke: build-fuzz
 	sh scripts/fuzz.sh $(FUZZ_SMOKE_RUNS)runs
 
-test: test-release test-asan fuzz-smoke
+test: test-release test-asan test-tsan fuzz-smoke
 
 bench: build
 	./build/displace bench
@@ -64,4 +76,4 @@ install: build
 	cmake --install build --prefix "$(PREFIX)"
 
 clean:
-	rm -rf build build-asan build-fuzz demo.png demo.mp4
+	rm -rf build build-asan build-tsan build-fuzz demo.png demo.mp4

@@ -92,11 +92,14 @@ int cli_anim_load_audio(cli_anim *a, const char *path, const char *cmd, int *fd)
     sndfile.sf_close(f);
     free(buf);
     float *envelope = NULL;
-    int frames = mono && n > 0 ? dsp_bass_envelope(mono, n, info.samplerate, a->fps, &envelope) : 0;
+    int frames = 0;
+    char why[256] = "out of memory";
+    if (mono && n > 0) dsp_bass_envelope(mono, n, info.samplerate, a->fps, &envelope, &frames, why, sizeof why);
+    else if (mono) snprintf(why, sizeof why, "no samples decoded");
     a->envelope = envelope;
     free(mono);
-    if (!frames) {
-        fprintf(stderr, "displace %s: %s: cannot decode the audio\n", cmd, path);
+    if (!envelope) {
+        fprintf(stderr, "displace %s: %s: cannot decode the audio: %s\n", cmd, path, why);
         return EXIT_FAIL;
     }
     a->envelope_frames = frames;

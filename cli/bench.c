@@ -2,7 +2,7 @@
  * for static geometry (the displaced grid reused) and animated geometry (the
  * strength pulses, so displacement and normals are recomputed every frame),
  * with per-stage medians; on GL also the plain draw of the same animated
- * triangles (render.h), the most the driver allows, and the ratio. A
+ * triangles (dsp_render_plain), the most the driver allows, and the ratio. A
  * benchmark, not a test: it asserts nothing. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,7 +12,6 @@
 
 #include "commands.h"
 #include "options.h"
-#include "render.h"
 
 enum { STATIC, ANIMATED, PLAIN };
 static const char *const mode_name[] = {"static", "animated", "plain"};
@@ -59,7 +58,7 @@ static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
         if (res->mode != STATIC)   /* a beat-like pulse: new geometry every frame */
             s.strength = strength * (0.75f + 0.25f * (float)((k + warmup) % 8) / 7.0f);
         double t0 = now_ms();
-        dsp_result e = res->mode == PLAIN ? dsp__render_plain(r, &s, rgba) : dsp_render(r, &s, rgba);
+        dsp_result e = res->mode == PLAIN ? dsp_render_plain(r, &s, rgba) : dsp_render(r, &s, rgba);
         double t1 = now_ms();
         if (e != DSP_OK) {
             fprintf(stderr, "displace bench: %s\n", dsp_renderer_error(r));
@@ -121,7 +120,7 @@ int cmd_bench(int argc, char **argv)
             rc = EXIT_FAIL;
             break;
         }
-        snprintf(device, sizeof device, "%s", dsp__renderer_device(r));
+        snprintf(device, sizeof device, "%s", dsp_renderer_device(r));
         for (char *c = device; *c; c++)   /* it goes into JSON as it is */
             if (*c == '"' || *c == '\\' || (unsigned char)*c < 32) *c = '?';
         for (int si = 0; si < 3 && !rc; si++) {

@@ -15,7 +15,6 @@
 
 #include "anim.h"
 #include "options.h"
-#include "render.h"
 
 /* The scene file whose keys are being parsed, for the messages (NULL: the
  * command line). */
@@ -232,7 +231,7 @@ PARSER(p_max_memory)
 {
     int mb;
     if (!parse_int(val, &mb, 16, 1 << 30)) return bad(cmd, flag, "expected megabytes, 16 or more", val);
-    dsp_set_memory_limit((uint64_t)mb << 20);
+    dsp_set_allocation_limit((uint64_t)mb << 20);
     o->max_memory_mb = mb;
     return 0;
 }
@@ -811,15 +810,17 @@ void cli_options_free(cli_options *o)
 dsp_renderer *cli_renderer(const cli_options *o, int threads, const char *cmd)
 {
     dsp_renderer *r = NULL;
-    dsp_result e = dsp_renderer_create(&(dsp_renderer_desc){.threads = threads, .backend = o->backend}, &r);
+    char err[256];
+    dsp_result e = dsp_renderer_create(&(dsp_renderer_desc){.threads = threads, .backend = o->backend}, &r, err,
+                                       sizeof err);
     if (e == DSP_OK) return r;
-    if (o->backend == DSP_BACKEND_GL && !dsp__gl_built())
+    if (o->backend == DSP_BACKEND_GL && !dsp_backend_built(DSP_BACKEND_GL))
         fprintf(stderr, "displace %s: --backend gl: this build has no OpenGL backend (libepoxy was not found "
                         "when it was built: install libepoxy-dev and rebuild); use --backend cpu\n", cmd);
     else if (o->backend == DSP_BACKEND_GL)
-        fprintf(stderr, "displace %s: --backend gl: no OpenGL 3.3 context through EGL (%s); "
-                        "install Mesa (libegl-mesa0 libgl1-mesa-dri) or use --backend cpu\n", cmd, dsp_result_str(e));
+        fprintf(stderr, "displace %s: --backend gl: %s; install Mesa (libegl-mesa0 libgl1-mesa-dri) or use "
+                        "--backend cpu\n", cmd, err);
     else
-        fprintf(stderr, "displace %s: cannot create the renderer: %s\n", cmd, dsp_result_str(e));
+        fprintf(stderr, "displace %s: cannot create the renderer: %s\n", cmd, err);
     return NULL;
 }

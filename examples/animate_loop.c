@@ -18,13 +18,13 @@ int main(int argc, char **argv)
     }
     int frames = atoi(argv[2]);
     dsp_renderer *r;
-    dsp_result res = dsp_renderer_create(&(dsp_renderer_desc){0}, &r);
+    char err[256] = "", path[4096];
+    dsp_result res = dsp_renderer_create(&(dsp_renderer_desc){0}, &r, err, sizeof err);
     if (res != DSP_OK) {
-        fprintf(stderr, "renderer: %s\n", dsp_result_str(res));
+        fprintf(stderr, "renderer: %s\n", err);
         return 1;
     }
     uint8_t *rgba = malloc(320 * 240 * 4);
-    char err[256] = "", path[4096];
     const dsp_animation anim = {.fps = 30, .pulse_bpm = 120, .duration = frames / 30.0};
     const dsp_scene base = {.width = 320, .height = 240};
     for (int k = 0; k < frames && res == DSP_OK && rgba; k++) {

@@ -37,7 +37,7 @@ int main(int argc, char **argv)
     dsp_scene scene = {.height_map = &height, .width = 320, .height = 240};
     char err[256] = "";
     dsp_renderer *r = NULL;
-    dsp_result res = dsp_renderer_create(&(dsp_renderer_desc){0}, &r);
+    dsp_result res = dsp_renderer_create(&(dsp_renderer_desc){0}, &r, err, sizeof err);
     if (res == DSP_OK) res = dsp_render(r, &scene, rgba);
     if (res == DSP_OK) res = dsp_write_png(argv[1], rgba, 320, 240, err, sizeof err);
     if (res == DSP_OK) res = dsp_write_png(argv[2], grey, SIDE, SIDE, err, sizeof err);

@@ -26,9 +26,9 @@ int main(int argc, char **argv)
         scene.logo = &logo;                                            /* borrowed, not copied */
     }
     dsp_renderer *r;
-    dsp_result res = dsp_renderer_create(&(dsp_renderer_desc){.threads = 0}, &r);   /* 0: all CPUs */
+    dsp_result res = dsp_renderer_create(&(dsp_renderer_desc){.threads = 0}, &r, err, sizeof err);   /* 0: all CPUs */
     if (res != DSP_OK) {
-        fprintf(stderr, "renderer: %s\n", dsp_result_str(res));
+        fprintf(stderr, "renderer: %s\n", err);
         dsp_image_free(&logo);
         return 1;
     }

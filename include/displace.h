@@ -10,12 +10,27 @@
  * Conventions (after sokol_gfx.h):
  *   - every public name starts with dsp_, private ones with dsp__;
  *   - a zero-initialised desc struct means "the SPEC defaults"; where zero is
- *     a legal value but not the default, a has_* flag says the field is set;
+ *     a legal value but not the default, a bit of dsp_scene.zero_is_value
+ *     says the 0 is meant;
  *   - enums have 0 = default;
- *   - memory is owned by the caller: images are borrowed, the output buffer
- *     is the caller's; for the quad grid a renderer allocates only when it is
+ *   - memory is owned by the caller: images and meshes are borrowed for the
+ *     call, never kept by address (a renderer's caches compare their
+ *     content, so an image edited in place or a struct reused for new
+ *     pixels gives the frame of the new pixels), the output buffer is the
+ *     caller's; for the quad grid a renderer allocates only when it is
  *     created or the scene grows, never per frame (a mesh whose displacement
  *     changes is subdivided again, with its own buffers).
+ *
+ * Threads: every function may be called from any thread. Functions that
+ * take no dsp_renderer (loading, writing, baking, the animation helpers,
+ * dsp_build_info, the built-in assets, which are made once) may run
+ * concurrently with each other and with renderers, provided no two calls
+ * share an output. A dsp_renderer serves one call at a time: a render call
+ * made while another thread is in one on the same renderer returns
+ * DSP_ERR_BUSY at once and touches nothing (its frame, error line and
+ * stage times stay the other call's). dsp_renderer_destroy must not run
+ * concurrently with any call on the same renderer. Different renderers are
+ * independent and may render at the same time.
  *
  * Minimal use:
  *     dsp_renderer *r;
@@ -36,11 +51,14 @@
 extern "C" {
 #endif
 
-#define DSP_VERSION_STRING "0.1.0"
+#define DSP_VERSION_MAJOR 0
+#define DSP_VERSION_MINOR 2
+#define DSP_VERSION_PATCH 0
+#define DSP_VERSION_STRING "0.2.0"
 /* The version of the library linked (DSP_VERSION_STRING is the header's). */
 const char *dsp_version(void);
 /* One line on what this build can run: the CPU kernels (the one this CPU
- * takes first) and the backends compiled in. */
+ * takes first) and the backends compiled in. A constant string, made once. */
 const char *dsp_build_info(void);
 
 /* Result codes; dsp_result_str() gives a one-line English text for each. */
@@ -52,6 +70,7 @@ typedef enum dsp_result {
     DSP_ERR_UNSUPPORTED,   /* a valid file using a feature we do not read */
     DSP_ERR_TOO_LARGE,     /* an image side or pixel count above the limits */
     DSP_ERR_NOMEM,         /* an allocation failed */
+    DSP_ERR_BUSY,          /* the renderer is in a call on another thread */
     DSP_RESULT_COUNT
 } dsp_result;
 
@@ -59,13 +78,16 @@ const char *dsp_result_str(dsp_result r);
 
 /* ---- resource limits ------------------------------------------------------- */
 
-/* A budget for the largest allocations (decoded images, meshes, subdivision,
- * the displaced grid), checked before allocating: a file that declares more
- * is refused with DSP_ERR_TOO_LARGE instead of exhausting memory. Process-
- * wide; default 4 GiB; 0 restores the default. */
-#define DSP_DEFAULT_MEMORY_LIMIT (4ull << 30)
-void dsp_set_memory_limit(uint64_t bytes);
-uint64_t dsp_memory_limit(void);
+/* The largest single allocation the library makes for a big thing (a
+ * decoded image, a mesh, a subdivision, the displaced grid, a renderer's
+ * sample image), checked before allocating: a file that declares more is
+ * refused with DSP_ERR_TOO_LARGE instead of exhausting memory. It bounds
+ * each buffer, not their sum: a program that wants a total sets its own
+ * process limit as well (the displace program's --max-memory sets both).
+ * Process-wide; default 4 GiB; 0 restores the default. */
+#define DSP_DEFAULT_ALLOCATION_LIMIT (4ull << 30)
+void dsp_set_allocation_limit(uint64_t bytes);
+uint64_t dsp_allocation_limit(void);
 
 /* Outputs are written to a temporary file beside the target and renamed
  * when complete. This removes the temporary files of the writes in
@@ -311,23 +333,45 @@ typedef enum dsp_backend {
 } dsp_backend;
 
 typedef struct dsp_renderer_desc {
-    int threads;          /* CPU: 0 = all online CPUs; 1 = render on the calling thread */
-    dsp_backend backend;  /* GL: dsp_renderer_create gives DSP_ERR_UNSUPPORTED without a GL 3.3
-                             context; call dsp_render from the thread that created it */
+    int threads;          /* CPU: 0 = all online CPUs; 1 = render on the calling thread. The
+                             workers sleep between frames; when another process holds a core
+                             (a worker keeps the frame waiting), frames run on the calling
+                             thread alone for a while */
+    dsp_backend backend;  /* GL: see below */
 } dsp_renderer_desc;
 
 typedef struct dsp_renderer dsp_renderer;
 
-dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out);
+/* GL renderers share one EGL display, made by the first and never
+ * terminated; each has its own context, current only inside the library's
+ * calls: every GL call saves the calling thread's current EGL display,
+ * context, draw and read surfaces and bound API, and puts them back before
+ * it returns. So a GL renderer may be used from any thread (one call at a
+ * time), created and destroyed in any order beside others, and beside the
+ * caller's own GL or GLES contexts. Without a GL 3.3 core context
+ * dsp_renderer_create gives DSP_ERR_UNSUPPORTED, with the reason in err. */
+dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out, char *err, size_t err_size);
 void dsp_renderer_destroy(dsp_renderer *r);
 int dsp_renderer_threads(const dsp_renderer *r);
 dsp_backend dsp_renderer_backend(const dsp_renderer *r);
+/* What draws the frames: "cpu", or the GL driver's renderer string (as
+ * "llvmpipe (LLVM 15.0.6, 256 bits)"). */
+const char *dsp_renderer_device(const dsp_renderer *r);
+/* Whether this build has the backend (GL: libepoxy was found when it was
+ * built). */
+bool dsp_backend_built(dsp_backend backend);
 
 /* Renders one frame into `rgba` (width * height * 4 bytes, row 0 at the top,
  * A = 255). The displaced grid is kept between calls and recomputed only when
  * the height map, grid, strength or midlevel change. The image is identical
  * for every thread count. */
 dsp_result dsp_render(dsp_renderer *r, const dsp_scene *scene, uint8_t *rgba);
+
+/* GL only: the same triangles as dsp_render() with no effect (depth-tested,
+ * coloured by their normal), every one of them: the most the driver
+ * allows, the baseline `displace bench` times the effect against.
+ * DSP_ERR_UNSUPPORTED on the CPU backend. */
+dsp_result dsp_render_plain(dsp_renderer *r, const dsp_scene *scene, uint8_t *rgba);
 
 /* The same frame as linear float RGBA (width * height * 4 floats, A = 1):
  * each pixel's value before SPEC 6's clamping and rounding (with samples,
@@ -381,9 +425,10 @@ void dsp_animation_fade(const dsp_animation *a, float t, uint8_t *rgba, size_t p
 void dsp_animation_fade_float(const dsp_animation *a, float t, float *rgba, size_t pixels);
 /* The bass envelope of mono samples at `rate`, a value a frame at fps:
  * low-passed at 150 Hz, RMS over each frame's 1/fps window, normalised to
- * its maximum, then h = 0.8 h + 0.2 x frame by frame; *out is malloc'd.
- * Returns the frames (0 on error, with errno). */
-int dsp_bass_envelope(const float *mono, long samples, double rate, double fps, float **out);
+ * its maximum, then h = 0.8 h + 0.2 x frame by frame; *out is malloc'd
+ * (free it), *frames its length. On failure *out is NULL and err says why. */
+dsp_result dsp_bass_envelope(const float *mono, long samples, double rate, double fps, float **out, int *frames,
+                             char *err, size_t err_size);
 
 /* The built-in assets (SPEC 1: "the implementation's own choice"), generated
  * on first use and owned by the library. */

@@ -1,23 +1,32 @@
 /* kernels.c - picks the build of the hot loops for this CPU (pipeline.h). */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "pipeline.h"
-#include "render.h"
+#include "gl/gl_backend.h"
 
 static const dsp__kernels generic = {"generic", dsp__vertex_stage_generic, dsp__raster_tile_generic,
                                      dsp__shade_row_generic, dsp__terrain_tin_generic};
 static const dsp__kernels avx2 = {"avx2", dsp__vertex_stage_avx2, dsp__raster_tile_avx2, dsp__shade_row_avx2,
                                   dsp__terrain_tin_avx2};
 
+/* Written once (DISPLACE_CPU is read at the first call), then only read:
+ * any thread may ask. */
+static char build_line[128];
+static pthread_once_t build_once = PTHREAD_ONCE_INIT;
+static void make_build_line(void)
+{
+    const char *chosen = dsp__kernels_select()->name;
+    snprintf(build_line, sizeof build_line, "kernels: %s (this CPU), %s; backends: cpu%s", chosen,
+             strcmp(chosen, "avx2") ? "avx2" : "generic", dsp__gl_built() ? ", gl (OpenGL 3.3, EGL)" : "");
+}
+
 const char *dsp_build_info(void)
 {
-    static char line[128];
-    const char *chosen = dsp__kernels_select()->name;
-    snprintf(line, sizeof line, "kernels: %s (this CPU), %s; backends: cpu%s", chosen,
-             strcmp(chosen, "avx2") ? "avx2" : "generic", dsp__gl_built() ? ", gl (OpenGL 3.3, EGL)" : "");
-    return line;
+    pthread_once(&build_once, make_build_line);
+    return build_line;
 }
 
 const dsp__kernels *dsp__kernels_select(void)

@@ -2,6 +2,7 @@
  * or gl/gl_backend.c) behind one interface, and dsp_render() checks and
  * resolves the scene once, describes the frame once (frame.c), keeps the
  * float image SPEC 10 may need, and hands them to the backend. */
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,7 +14,6 @@
 #include "cpu/cpu_backend.h"
 #include "gl/gl_backend.h"
 #include "pipeline.h"
-#include "render.h"
 #include "scene.h"
 
 struct dsp_renderer {
@@ -23,24 +23,33 @@ struct dsp_renderer {
     float *samples;                /* SPEC 10: the k x k larger image, float RGBA */
     size_t samples_cap;            /* floats */
     char err[256];                 /* why the last frame failed */
+    atomic_flag busy;              /* a call is in progress (on some thread) */
 };
 
-dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out)
+dsp_result dsp_renderer_create(const dsp_renderer_desc *desc, dsp_renderer **out, char *err, size_t n)
 {
+    if (!out) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "renderer: no place for it (out is NULL)");
     *out = NULL;
     int threads = desc ? desc->threads : 0;
-    if (threads < 0 || threads > 256 || (desc && desc->backend > DSP_BACKEND_GL)) return DSP_ERR_INVALID_ARG;
+    if (threads < 0 || threads > 256)
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "threads: %d is outside 0 .. 256", threads);
+    if (desc && (desc->backend < DSP_BACKEND_DEFAULT || desc->backend > DSP_BACKEND_GL))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "backend: %d is not a dsp_backend", (int)desc->backend);
     if (threads == 0) {
-        long n = sysconf(_SC_NPROCESSORS_ONLN);
-        threads = n < 1 ? 1 : (n > 256 ? 256 : (int)n);
+        long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = cpus < 1 ? 1 : (cpus > 256 ? 256 : (int)cpus);
     }
     dsp_renderer *r = calloc(1, sizeof *r);
-    if (!r) return DSP_ERR_NOMEM;
-    dsp_result e = desc && desc->backend == DSP_BACKEND_GL ? dsp__gl_create(&r->gl) : dsp__cpu_create(threads, &r->cpu);
+    if (!r) return dsp__fail(err, n, DSP_ERR_NOMEM, "renderer: out of memory");
+    atomic_flag_clear(&r->busy);
+    int gl = desc && desc->backend == DSP_BACKEND_GL;
+    dsp_result e = gl ? dsp__gl_create(&r->gl, err, n) : dsp__cpu_create(threads, &r->cpu);
     if (e != DSP_OK) {
         free(r);
+        if (!gl) dsp__fail(err, n, e, "CPU backend: cannot start %d threads: %s", threads, dsp_result_str(e));
         return e;
     }
+    if (err && n) err[0] = 0;
     *out = r;
     return DSP_OK;
 }
@@ -56,7 +65,11 @@ void dsp_renderer_destroy(dsp_renderer *r)
 
 int dsp_renderer_threads(const dsp_renderer *r) { return r->cpu ? dsp__cpu_threads(r->cpu) : 1; }
 dsp_backend dsp_renderer_backend(const dsp_renderer *r) { return r->gl ? DSP_BACKEND_GL : DSP_BACKEND_CPU; }
-const char *dsp__renderer_device(const dsp_renderer *r) { return r->gl ? dsp__gl_device(r->gl) : "cpu"; }
+const char *dsp_renderer_device(const dsp_renderer *r) { return r->gl ? dsp__gl_device(r->gl) : "cpu"; }
+bool dsp_backend_built(dsp_backend b)
+{
+    return b == DSP_BACKEND_DEFAULT || b == DSP_BACKEND_CPU || (b == DSP_BACKEND_GL && dsp__gl_built());
+}
 
 void dsp_renderer_stage_times(const dsp_renderer *r, dsp_stage_times *out) { *out = r->times; }
 const char *dsp_renderer_error(const dsp_renderer *r) { return r->err; }
@@ -112,30 +125,31 @@ static dsp_result frame(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, floa
     return e;
 }
 
-/* The frame, and a line for a failure that did not say more. */
+/* The frame, and a line for a failure that did not say more. One call at a
+ * time: a second one, on another thread, leaves everything to the first. */
 static dsp_result render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba, float *out_f, dsp__gl_mode mode)
 {
+    if (!r || !s || (!rgba && !out_f)) return DSP_ERR_INVALID_ARG;
+    if (atomic_flag_test_and_set_explicit(&r->busy, memory_order_acquire)) return DSP_ERR_BUSY;
     r->err[0] = 0;
     dsp_result e = frame(r, s, rgba, out_f, mode);
     if (e != DSP_OK && !r->err[0])
         snprintf(r->err, sizeof r->err, "%s%s", r->gl ? "GL backend: " : "", dsp_result_str(e));
+    atomic_flag_clear_explicit(&r->busy, memory_order_release);
     return e;
 }
 
 dsp_result dsp_render(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
 {
-    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
     return render(r, s, rgba, NULL, DSP__GL_EFFECT);
 }
 
 dsp_result dsp_render_float(dsp_renderer *r, const dsp_scene *s, float *rgba)
 {
-    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
     return render(r, s, NULL, rgba, DSP__GL_EFFECT);
 }
 
-dsp_result dsp__render_plain(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
+dsp_result dsp_render_plain(dsp_renderer *r, const dsp_scene *s, uint8_t *rgba)
 {
-    if (!r || !s || !rgba) return DSP_ERR_INVALID_ARG;
     return render(r, s, rgba, NULL, DSP__GL_PLAIN);
 }

@@ -35,6 +35,11 @@ dsp_test(test_reference reference.c scenes.c)
 dsp_test(test_outputs)
 dsp_test(test_spec9)
 dsp_test(test_gl reference.c scenes.c)
+# The embedder's view: the public header only; EGL for a context of its own.
+add_executable(test_embed test_embed.c)
+target_include_directories(test_embed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_embed PRIVATE displace_static PkgConfig::EPOXY)
+add_test(NAME test_embed COMMAND test_embed)
 add_test(NAME test_diskfull COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_diskfull.sh $<TARGET_FILE:displace>)
 set_tests_properties(test_diskfull PROPERTIES SKIP_RETURN_CODE 77)
 add_executable(make_png make_png.c)
@@ -77,5 +82,5 @@ set_tests_properties(test_images_generic PROPERTIES ENVIRONMENT DISPLACE_CPU=gen
 # Mesa's driver (unloaded before LeakSanitizer looks: "unknown module") and
 # SDL's dbus leak on their own at exit; our code is leak-checked by every
 # other test, these two are checked for memory errors only.
-set_tests_properties(test_gl test_view PROPERTIES ENVIRONMENT
+set_tests_properties(test_gl test_view test_embed PROPERTIES ENVIRONMENT
                      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")

@@ -45,7 +45,7 @@ static uint8_t *render(dsp_scene *s, dsp_image *logo)
     s->background = DSP_BACKGROUND_COLOR; s->background_color = (dsp_vec3){0.1f, 0.2f, 0.3f};
     uint8_t *rgba = malloc(W * H * 4);
     dsp_renderer *r;
-    dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &r);
+    dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &r, NULL, 0);
     CHECK(dsp_render(r, s, rgba) == DSP_OK, "render");
     dsp_renderer_destroy(r);
     dsp_image_free(logo);

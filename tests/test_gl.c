@@ -40,13 +40,13 @@ static void compare(const char *name, dsp_scene s)
 
 int main(void)
 {
-    dsp_result e = dsp_renderer_create(&(dsp_renderer_desc){.backend = DSP_BACKEND_GL}, &gl);
+    dsp_result e = dsp_renderer_create(&(dsp_renderer_desc){.backend = DSP_BACKEND_GL}, &gl, NULL, 0);
     if (e != DSP_OK) {
         printf("SKIP: no OpenGL 3.3 context (%s)\n", dsp_result_str(e));
         return getenv("DSP_REQUIRE_GL") ? 1 : 77;
     }
     CHECK(dsp_renderer_backend(gl) == DSP_BACKEND_GL, "backend");
-    dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &cpu);
+    dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &cpu, NULL, 0);
     dsp_image cross = make_cube(48, 1), strip = make_cube(40, 0), earth = {0}, bricks = {0}, ferris = {0}, sky = {0};
     dsp_image dresden = {0};
     compare("builtin, t=0", (dsp_scene){0});

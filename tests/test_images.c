@@ -208,7 +208,7 @@ static void test_shared_data(void)
         {"env-spiaggia-di-mondello-1k-tonemapped.png", 1024, 512}, {"env-dresden-square-1k.hdr", 1024, 512},
         {"env-spiaggia-di-mondello-1k.hdr", 1024, 512}, {"decal-ferris.png", 460, 307}};
     dsp_renderer *r;
-    dsp_renderer_create(&(dsp_renderer_desc){0}, &r);
+    dsp_renderer_create(&(dsp_renderer_desc){0}, &r, NULL, 0);
     uint8_t *rgba = malloc(96 * 64 * 4);
     for (size_t i = 0; i < sizeof files / sizeof *files; i++) {
         dsp_image img;
@@ -247,7 +247,7 @@ static void test_determinism(void)
     const int counts[] = {1, 2, 3, 7};
     for (int k = 0; k < 4; k++) {
         dsp_renderer *r;
-        CHECK(dsp_renderer_create(&(dsp_renderer_desc){.threads = counts[k]}, &r) == DSP_OK, "create");
+        CHECK(dsp_renderer_create(&(dsp_renderer_desc){.threads = counts[k]}, &r, NULL, 0) == DSP_OK, "create");
         CHECK(dsp_renderer_threads(r) == counts[k], "thread count");
         CHECK(dsp_render(r, &s, k ? other : first) == DSP_OK, "render");
         if (k) CHECK(memcmp(first, other, 333 * 211 * 4) == 0, "%d threads differ from 1", counts[k]);

@@ -43,7 +43,7 @@ int main(void)
     CHECK(system("ffmpeg -version > /dev/null 2>&1") == 0, "ffmpeg is needed (Debian package ffmpeg)");
     if (!mkdtemp(dir)) return 1;
     dsp_renderer *r = NULL;
-    if (dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &r) != DSP_OK) return 1;
+    if (dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &r, NULL, 0) != DSP_OK) return 1;
     float *f = malloc(sizeof(float) * W * H * 4), *g = malloc(sizeof(float) * W * H * 3);
     uint8_t *b = malloc(W * H * 4), *d = malloc(W * H * 6);
     char err[512] = "";

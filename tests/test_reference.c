@@ -51,7 +51,7 @@ static void compare(const char *name, double floor, dsp_scene s)
 
 int main(void)
 {
-    if (dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &renderer) != DSP_OK) return 1;
+    if (dsp_renderer_create(&(dsp_renderer_desc){.threads = 2}, &renderer, NULL, 0) != DSP_OK) return 1;
     dsp_image earth = {0}, bricks = {0}, ferris = {0}, dresden = {0}, beach = {0}, sky = {0};
     dsp_image cross = make_cube(48, 1), strip = make_cube(40, 0);
 

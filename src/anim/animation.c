@@ -3,11 +3,10 @@
  * of the rotation and the environment yaw, the fade), each a function of
  * the frame's time alone, so any frame can be rendered on its own; and the
  * bass envelope of a sound (its samples: reading files is the caller's). */
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 
-#include "displace.h"
+#include "core/error.h"
 
 static double fps(const dsp_animation *a) { return a->fps > 0 ? a->fps : 30.0; }
 
@@ -81,13 +80,20 @@ void dsp_animation_fade_float(const dsp_animation *a, float t, float *rgba, size
         for (int c = 0; c < 3; c++) rgba[i * 4 + c] = (rgba[i * 4 + c] * in + (1.0f - in)) * out;
 }
 
-int dsp_bass_envelope(const float *mono, long samples, double rate, double fps, float **out)
+dsp_result dsp_bass_envelope(const float *mono, long samples, double rate, double fps, float **out, int *nframes,
+                             char *err, size_t err_size)
 {
+    *out = NULL;
+    *nframes = 0;
+    if (!mono || samples < 1 || !(rate >= 1 && rate <= 1e7) || !(fps >= 1 && fps <= 240))
+        return dsp__fail(err, err_size, DSP_ERR_INVALID_ARG, "bass envelope: %ld samples at %g Hz for %g frames/s: "
+                         "needs samples, a rate of 1 .. 1e7 Hz and 1 .. 240 frames/s", samples, rate, fps);
     long frames = (long)ceil((double)samples / rate * fps);
     if (frames < 1) frames = 1;
-    if (frames > 10000000) { errno = EFBIG; return 0; }
+    if (frames > 10000000)
+        return dsp__fail(err, err_size, DSP_ERR_TOO_LARGE, "bass envelope: %ld frames, above 10,000,000", frames);
     float *env = calloc((size_t)frames, sizeof *env);
-    if (!env) return 0;
+    if (!env) return dsp__fail(err, err_size, DSP_ERR_NOMEM, "bass envelope: out of memory");
     /* Two one-pole low-passes at 150 Hz: the kick and the bass line. */
     double k = 1.0 - exp(-2.0 * 3.14159265358979 * 150.0 / rate), y1 = 0, y2 = 0, peak = 0;
     long s = 0;
@@ -111,6 +117,7 @@ int dsp_bass_envelope(const float *mono, long samples, double rate, double fps, 
         env[f] = h;
     }
     *out = env;
-    return (int)frames;
+    *nframes = (int)frames;
+    return DSP_OK;
 }
 

@@ -17,6 +17,7 @@ const char *dsp_result_str(dsp_result r)
     case DSP_ERR_UNSUPPORTED: return "unsupported feature";
     case DSP_ERR_TOO_LARGE: return "too large";
     case DSP_ERR_NOMEM: return "out of memory";
+    case DSP_ERR_BUSY: return "the renderer is busy with a call on another thread";
     case DSP_RESULT_COUNT: break;
     }
     return "unknown result";

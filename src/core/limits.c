@@ -1,6 +1,6 @@
-/* limits.c - the memory budget of displace.h: one process-wide number that
- * the allocators of big things (images, meshes, subdivision, grids) compare
- * their size against before asking for memory; and the huge-page advice for
+/* limits.c - the allocation limit of displace.h: one process-wide number
+ * that the allocators of big things (images, meshes, subdivision, grids)
+ * compare each size against before asking for memory; and the huge-page advice for
  * such buffers. */
 #define _DEFAULT_SOURCE
 #include <malloc.h>
@@ -11,10 +11,10 @@
 #include "core/error.h"
 #include "core/limits.h"
 
-static _Atomic uint64_t limit = DSP_DEFAULT_MEMORY_LIMIT;
+static _Atomic uint64_t limit = DSP_DEFAULT_ALLOCATION_LIMIT;
 
-void dsp_set_memory_limit(uint64_t bytes) { atomic_store(&limit, bytes ? bytes : DSP_DEFAULT_MEMORY_LIMIT); }
-uint64_t dsp_memory_limit(void) { return atomic_load(&limit); }
+void dsp_set_allocation_limit(uint64_t bytes) { atomic_store(&limit, bytes ? bytes : DSP_DEFAULT_ALLOCATION_LIMIT); }
+uint64_t dsp_allocation_limit(void) { return atomic_load(&limit); }
 int dsp__fits_memory(uint64_t bytes) { return bytes <= atomic_load(&limit); }
 
 /* glibc serves such sizes from an mmap of their own, of the request plus

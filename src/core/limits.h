@@ -1,5 +1,5 @@
 /* limits.h - dsp__fits_memory(): whether an allocation of `bytes` stays in
- * the budget of dsp_set_memory_limit(); dsp__malloc_big() and
+ * the limit of dsp_set_allocation_limit(); dsp__malloc_big() and
  * dsp__realloc_big(): malloc and realloc for buffers of megabytes. */
 #ifndef DSP_LIMITS_H
 #define DSP_LIMITS_H

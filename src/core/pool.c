@@ -9,7 +9,16 @@
  * DSP__POOL_SPIN_NS before it sleeps, and the caller spins the same way for
  * the workers to finish; an idle pool sleeps, and costs nothing. A pool
  * with more threads than CPUs does not spin: the spinner would hold a CPU
- * that a working thread needs. */
+ * that a working thread needs; nor do more threads spin at once, over all
+ * the pools of the process, than there are CPUs (several renderers).
+ *
+ * When another process takes a core, a worker is descheduled in the middle
+ * of a task and the caller waits a time slice (milliseconds) for it: two
+ * threads then ran slower than one. So the caller measures, per batch, how
+ * long it waited for the workers after running out of tasks; a wait longer
+ * than its own work marks the machine contended, and the next SOLO_BATCHES
+ * batches run on the caller alone (a few frames), before the workers are
+ * tried again. The results do not depend on it. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -30,12 +39,29 @@ struct dsp__pool {
     atomic_int busy;            /* workers still in the current batch */
     int quit;
     int spin;                   /* threads <= CPUs */
+    int solo;                   /* batches left to run on the caller alone (contended) */
     dsp__task_fn fn;
     void *ctx;
     struct segment { _Alignas(64) atomic_int next; int end; } *seg;   /* one per worker */
 };
 
 #define DSP__POOL_SPIN_NS 300000L
+/* A frame is some 6 batches: 8 frames alone, then the workers again. */
+#define SOLO_BATCHES 48
+/* A wait for the workers under this is never contention (a wake-up). */
+#define CONTENDED_NS 150000LL
+
+/* Threads spinning now, in every pool of the process, and the most there may be. */
+static atomic_int spinners;
+static int max_spinners(void)
+{
+    static atomic_int cpus;
+    if (!atomic_load(&cpus)) {
+        long n = sysconf(_SC_NPROCESSORS_ONLN);
+        atomic_store(&cpus, n < 1 ? 1 : (int)n);
+    }
+    return atomic_load(&cpus);
+}
 
 static long long now_ns(void)
 {
@@ -55,12 +81,19 @@ static inline void cpu_relax(void)
 static int spin_until(const dsp__pool *p, int (*done)(const dsp__pool *, unsigned long), unsigned long arg)
 {
     if (!p->spin) return done(p, arg);
-    long long t0 = now_ns();
-    for (int i = 1;; i++) {
-        if (done(p, arg)) return 1;
-        cpu_relax();
-        if (i % 256 == 0 && now_ns() - t0 > DSP__POOL_SPIN_NS) return done(p, arg);
+    if (atomic_fetch_add(&spinners, 1) >= max_spinners()) {   /* enough CPUs spin already */
+        atomic_fetch_sub(&spinners, 1);
+        return done(p, arg);
     }
+    long long t0 = now_ns();
+    int ok;
+    for (int i = 1;; i++) {
+        if ((ok = done(p, arg))) break;
+        cpu_relax();
+        if (i % 256 == 0 && now_ns() - t0 > DSP__POOL_SPIN_NS) { ok = done(p, arg); break; }
+    }
+    atomic_fetch_sub(&spinners, 1);
+    return ok;
 }
 
 static int new_batch(const dsp__pool *p, unsigned long seen) { return atomic_load(&p->batch) != seen; }
@@ -153,10 +186,12 @@ int dsp__pool_threads(const dsp__pool *p) { return p->threads; }
 
 void dsp__pool_run_owned(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks, const int *first)
 {
-    if (p->threads == 1 || ntasks <= 1) {
+    if (p->threads == 1 || ntasks <= 1 || p->solo > 0) {
+        if (p->solo > 0) p->solo--;
         for (int t = 0; t < ntasks; t++) fn(ctx, t, 0);
         return;
     }
+    long long t0 = now_ns();
     pthread_mutex_lock(&p->lock);
     p->fn = fn;
     p->ctx = ctx;
@@ -169,10 +204,14 @@ void dsp__pool_run_owned(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks, c
     pthread_cond_broadcast(&p->wake);
     pthread_mutex_unlock(&p->lock);
     drain(p, 0);
-    if (spin_until(p, workers_done, 0)) return;
-    pthread_mutex_lock(&p->lock);
-    while (atomic_load(&p->busy) > 0) pthread_cond_wait(&p->done, &p->lock);
-    pthread_mutex_unlock(&p->lock);
+    long long t1 = now_ns();
+    if (!spin_until(p, workers_done, 0)) {
+        pthread_mutex_lock(&p->lock);
+        while (atomic_load(&p->busy) > 0) pthread_cond_wait(&p->done, &p->lock);
+        pthread_mutex_unlock(&p->lock);
+    }
+    long long waited = now_ns() - t1;
+    if (waited > CONTENDED_NS && waited > t1 - t0) p->solo = SOLO_BATCHES;
 }
 
 void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks)

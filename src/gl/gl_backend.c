@@ -17,15 +17,16 @@
  * effect, the baseline `displace bench` measures the backend against. */
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "gl/gl_backend.h"
 #include "core/content_key.h"
+#include "core/error.h"
 #include "gl/shaders.h"
 #include "pipeline.h"
-#include "render.h"
 #include "scene.h"
 
 typedef struct tex { GLuint id; uint64_t key; int w, h, kind; } tex;   /* key: the content's (content_key.h) */
@@ -47,6 +48,45 @@ struct dsp__gl {
     dsp__mask_key shown_for;       /* what ibo_shown was made for */
     tex logo, env, background;
 };
+
+/* ---- the EGL display and the caller's context ------------------------------
+ * One display serves every renderer of the process: chosen by the first
+ * create that gets a 3.3 core context on it, and never terminated (EGL
+ * hands every caller of a device or platform the same display, so a
+ * terminate would end the contexts of every other renderer, and of the
+ * embedder's own, on it). Each context is current only inside our calls:
+ * every entry saves the thread's current display, context, surfaces and
+ * bound API, and every exit puts them back, so a renderer can be used
+ * from any thread, one call at a time, beside the caller's own GL. */
+static pthread_mutex_t display_lock = PTHREAD_MUTEX_INITIALIZER;
+static EGLDisplay shared_display = EGL_NO_DISPLAY;
+
+typedef struct egl_saved { EGLDisplay dpy; EGLContext ctx; EGLSurface draw, read; EGLenum api; } egl_saved;
+
+static egl_saved save_current(void)
+{
+    egl_saved c = {eglGetCurrentDisplay(), eglGetCurrentContext(), eglGetCurrentSurface(EGL_DRAW),
+                   eglGetCurrentSurface(EGL_READ), eglQueryAPI()};
+    return c;
+}
+
+/* Makes ctx current on this thread (OpenGL API bound); 0 when it cannot be. */
+static int enter(EGLDisplay dpy, EGLContext ctx)
+{
+    return eglBindAPI(EGL_OPENGL_API) && eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx);
+}
+
+/* The caller's context back, or none where there was none. */
+static void leave(const egl_saved *c, EGLDisplay ours)
+{
+    if (c->ctx != EGL_NO_CONTEXT) {
+        eglBindAPI(c->api);   /* the context's own API: MakeCurrent binds by the bound one */
+        eglMakeCurrent(c->dpy, c->draw, c->read, c->ctx);
+    } else {
+        eglMakeCurrent(ours, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    }
+    eglBindAPI(c->api);
+}
 
 /* The EGL display of candidate k (EGL_NO_DISPLAY: none there): 0 the first
  * hardware EGL device (Mesa lists its software rasterizer as a device too,
@@ -130,35 +170,64 @@ static GLuint effect_program(dsp__gl *g, int background_pass, dsp_background bg,
     return *p;
 }
 
-dsp_result dsp__gl_create(dsp__gl **out)
+/* A 3.3 core context on dpy, current; EGL_NO_CONTEXT when there is none. */
+static EGLContext new_context(EGLDisplay dpy)
+{
+    static const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
+                                   EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    if (!eglBindAPI(EGL_OPENGL_API)) return EGL_NO_CONTEXT;
+    EGLContext ctx = eglCreateContext(dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs);
+    if (ctx != EGL_NO_CONTEXT && !enter(dpy, ctx)) {
+        eglDestroyContext(dpy, ctx);
+        ctx = EGL_NO_CONTEXT;
+    }
+    return ctx;
+}
+
+/* The shared display and a new context on it (current): the first call
+ * tries the candidates in order, later ones take the display found. */
+static const char *open_context(EGLDisplay *dpy, EGLContext *ctx)
+{
+    const char *why = NULL;
+    pthread_mutex_lock(&display_lock);
+    if (shared_display != EGL_NO_DISPLAY) {
+        *dpy = shared_display;
+        if ((*ctx = new_context(*dpy)) == EGL_NO_CONTEXT) why = "the display in use gives no 3.3 core context now";
+    } else {
+        int displays = 0;
+        for (int k = 0; k < CANDIDATES && *ctx == EGL_NO_CONTEXT; k++) {
+            if ((*dpy = open_display(k)) == EGL_NO_DISPLAY) continue;
+            displays++;
+            if ((*ctx = new_context(*dpy)) != EGL_NO_CONTEXT) shared_display = *dpy;
+        }
+        if (*ctx == EGL_NO_CONTEXT)
+            why = displays ? "no EGL display gives an OpenGL 3.3 core context"
+                           : "no EGL display (no GPU device, no Mesa surfaceless platform, no default display)";
+    }
+    pthread_mutex_unlock(&display_lock);
+    return why;
+}
+
+dsp_result dsp__gl_create(dsp__gl **out, char *err, size_t n)
 {
     *out = NULL;
     dsp__gl *g = calloc(1, sizeof *g);
-    if (!g) return DSP_ERR_NOMEM;
-    static const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                   EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    if (!g) return dsp__fail(err, n, DSP_ERR_NOMEM, "GL backend: out of memory");
+    egl_saved caller = save_current();
     g->dpy = EGL_NO_DISPLAY;
-    for (int k = 0; k < CANDIDATES && !g->ctx; k++) {
-        if ((g->dpy = open_display(k)) == EGL_NO_DISPLAY) continue;
-        if (eglBindAPI(EGL_OPENGL_API) &&
-            (g->ctx = eglCreateContext(g->dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs)) != EGL_NO_CONTEXT &&
-            !eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) {
-            eglDestroyContext(g->dpy, g->ctx);
-            g->ctx = EGL_NO_CONTEXT;
-        }
-        if (!g->ctx) {
-            eglTerminate(g->dpy);
-            g->dpy = EGL_NO_DISPLAY;
-        }
-    }
-    if (!g->ctx) {
-        dsp__gl_destroy(g);
-        return DSP_ERR_UNSUPPORTED;
+    g->ctx = EGL_NO_CONTEXT;
+    const char *why = open_context(&g->dpy, &g->ctx);
+    if (why) {
+        leave(&caller, g->dpy);
+        free(g);
+        return dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "GL backend: %s", why);
     }
     const GLubyte *name = glGetString(GL_RENDERER);
     snprintf(g->device, sizeof g->device, "%s", name ? (const char *)name : "unknown");
     g->prog_plain = link(dsp__gl_vs_plain, dsp__gl_fs_plain, "");
     if (!g->prog_plain || !effect_program(g, 0, DSP_BACKGROUND_COLOR, 0)) {
+        leave(&caller, g->dpy);
+        dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "GL backend: the shaders do not compile on %s", g->device);
         dsp__gl_destroy(g);
         return DSP_ERR_UNSUPPORTED;
     }
@@ -169,6 +238,7 @@ dsp_result dsp__gl_create(dsp__gl **out)
     glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);     /* SPEC 7: clamped per face */
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &g->max_texture);
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &g->max_renderbuffer);
+    leave(&caller, g->dpy);
     *out = g;
     return DSP_OK;
 }
@@ -177,7 +247,8 @@ void dsp__gl_destroy(dsp__gl *g)
 {
     if (!g) return;
     if (g->ctx) {
-        eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx);
+        egl_saved caller = save_current();
+        enter(g->dpy, g->ctx);
         GLuint t[3] = {g->logo.id, g->env.id, g->background.id};
         GLuint b[4] = {g->vbo_pos, g->vbo_uv, g->ibo_all, g->ibo_shown};
         glDeleteTextures(3, t);
@@ -190,8 +261,8 @@ void dsp__gl_destroy(dsp__gl *g)
         glDeleteProgram(g->prog_plain);
         eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(g->dpy, g->ctx);
+        leave(&caller, g->dpy);
     }
-    if (g->dpy != EGL_NO_DISPLAY) eglTerminate(g->dpy);
     dsp__surface_free(&g->surface);
     dsp__mask_free(&g->mask);
     free(g);
@@ -355,10 +426,19 @@ static void textures(dsp__gl *g, const dsp__resolved *rs, int cube)
     }
 }
 
+static dsp_result draw(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba, dsp__gl_mode mode);
+
 dsp_result dsp__gl_render(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
                           dsp__gl_mode mode)
 {
-    if (!eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) return DSP_ERR_UNSUPPORTED;
+    egl_saved caller = save_current();
+    dsp_result r = enter(g->dpy, g->ctx) ? draw(g, rs, f, rgba, mode) : DSP_ERR_UNSUPPORTED;
+    leave(&caller, g->dpy);
+    return r;
+}
+
+static dsp_result draw(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba, dsp__gl_mode mode)
+{
     const GLint max_tex = g->max_texture, max_rb = g->max_renderbuffer;
     const dsp_image *imgs[3] = {rs->logo, rs->env, rs->background_image};
     for (int k = 0; k < 3; k++)

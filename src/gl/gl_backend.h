@@ -9,7 +9,11 @@
 
 typedef struct dsp__gl dsp__gl;
 
-dsp_result dsp__gl_create(dsp__gl **out);   /* DSP_ERR_UNSUPPORTED: no GL 3.3 context */
+/* DSP_ERR_UNSUPPORTED, with the reason in err: no GL 3.3 core context. */
+dsp_result dsp__gl_create(dsp__gl **out, char *err, size_t n);
+/* 1 when this build has the GL backend (libepoxy was found), 0 when
+ * gl_none.c stands in for it. */
+int dsp__gl_built(void);
 void dsp__gl_destroy(dsp__gl *g);
 const char *dsp__gl_device(const dsp__gl *g);   /* the driver's GL_RENDERER */
 /* EFFECT: the frame of the SPEC. PLAIN: all the triangles, depth-tested,
