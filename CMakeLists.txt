@@ -130,10 +130,12 @@ set_target_properties(displace_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVE
                       LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
 target_link_options(displace_shared PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/displace.map)
 
-add_executable(displace cli/main.c cli/options.c cli/scene_file.c cli/anim.c cli/render.c cli/animate.c cli/bake.c cli/bench.c)
-target_link_libraries(displace PRIVATE displace_static)
-# The program's one internal header: src/core/dynlib.h, for libsndfile and SDL2.
-target_include_directories(displace PRIVATE src ${SNDFILE_INCLUDE_DIRS})
+add_executable(displace cli/main.c cli/options.c cli/scene_file.c cli/anim.c cli/render.c cli/animate.c cli/bake.c
+               cli/bench.c cli/lazy_lib.c)
+# The program is built on the public API alone: no include path into src/
+# (test_install.sh builds it against the installed library too).
+target_link_libraries(displace PRIVATE displace_static PkgConfig::CJSON)
+target_include_directories(displace PRIVATE ${SNDFILE_INCLUDE_DIRS})
 target_compile_definitions(displace PRIVATE ${DSP_SONAMES})
 if(SDL2_FOUND AND SDL2_TTF_FOUND)
   target_sources(displace PRIVATE cli/view.c cli/view_panel.c cli/overlay.c)
@@ -157,15 +159,21 @@ if(DSP_STUBS)
   target_include_directories(displace_stubs PRIVATE include src cli)
 endif()
 
-# Install: the program, both libraries, the header, a pkg-config file (its
-# private part lets `pkg-config --static` link libdisplace.a) and a CMake
-# package (find_package(displace CONFIG) gives displace::displace).
+# Install: the program, both libraries, the header, pkg-config files
+# (displace: the shared library, with an rpath to it so a program runs from
+# any prefix; displace-static: libdisplace.a and what it needs) and a CMake
+# package (find_package(displace CONFIG) gives displace::displace and
+# displace::displace_static).
 set(DSP_PC_REQUIRES "libpng libjpeg OpenEXR libcjson zlib")
+set(DSP_PC_EPOXY_NOTE "")
 if(EPOXY_FOUND)
   string(APPEND DSP_PC_REQUIRES " epoxy")
+  set(DSP_PC_EPOXY_NOTE ", epoxy")
 endif()
 file(RELATIVE_PATH DSP_PC_UP "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+file(RELATIVE_PATH DSP_LIB_TO_INCLUDE "${CMAKE_INSTALL_FULL_LIBDIR}" "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
 configure_file(cmake/displace.pc.in displace.pc @ONLY)
+configure_file(cmake/displace-static.pc.in displace-static.pc @ONLY)
 configure_file(cmake/displaceConfig.cmake.in displaceConfig.cmake @ONLY)
 include(CMakePackageConfigHelpers)
 write_basic_package_version_file(displaceConfigVersion.cmake COMPATIBILITY SameMinorVersion)
@@ -173,7 +181,8 @@ install(TARGETS displace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS displace_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS displace_shared EXPORT displaceTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/displace.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/displace.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/displace.pc ${CMAKE_CURRENT_BINARY_DIR}/displace-static.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT displaceTargets NAMESPACE displace:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/displace)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/displaceConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/displaceConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/displace)

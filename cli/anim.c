@@ -10,10 +10,10 @@
 #include <string.h>
 
 #include "anim.h"
-#include "core/dynlib.h"
+#include "lazy_lib.h"
 
 #define SNDFILE_FUNCS(X) X(sf_open_fd) X(sf_strerror) X(sf_close) X(sf_readf_float)
-DSP__DYNLIB(sndfile, DSP_SONAME_SNDFILE, SNDFILE_FUNCS)
+CLI_LAZY_LIB(sndfile, DSP_SONAME_SNDFILE, SNDFILE_FUNCS)
 
 /* Opens the audio once: a regular file only (opened non-blocking and
  * checked on the descriptor: a FIFO is refused at once, not waited on). The
@@ -40,8 +40,8 @@ static SNDFILE *open_audio(const char *path, const char *cmd, int *fd, SF_INFO *
         dsp_guard_add(path);
     }
     char err[256];
-    if (!dsp__dynlib_open(&sndfile_lib, path, "reading audio", err, sizeof err)) {
-        fprintf(stderr, "displace %s: %s\n", cmd, err);
+    if (!cli_lazy_open(&sndfile_lib, err, sizeof err)) {
+        fprintf(stderr, "displace %s: %s: reading audio %s\n", cmd, path, err);
         return NULL;
     }
     lseek(*fd, 0, SEEK_SET);

@@ -5,13 +5,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/dynlib.h"
+#include "lazy_lib.h"
 #include "overlay.h"
 
 #define TTF_FUNCS(X) X(TTF_Init) X(TTF_OpenFont) X(TTF_CloseFont) X(TTF_RenderUTF8_Blended) X(TTF_FontLineSkip)
-DSP__DYNLIB(ttf, DSP_SONAME_SDL2_TTF, TTF_FUNCS)
+CLI_LAZY_LIB(ttf, DSP_SONAME_SDL2_TTF, TTF_FUNCS)
 #define SURFACE_FUNCS(X) X(SDL_FreeSurface) X(SDL_ConvertSurfaceFormat)
-DSP__DYNLIB(surf, DSP_SONAME_SDL2, SURFACE_FUNCS)
+CLI_LAZY_LIB(surf, DSP_SONAME_SDL2, SURFACE_FUNCS)
 
 enum { CACHE = 48, TEXT = 160 };
 
@@ -23,9 +23,11 @@ struct cli_overlay {
 
 cli_overlay *cli_overlay_open(int point_size, char *err, size_t n)
 {
-    if (!dsp__dynlib_open(&ttf_lib, "displace view", "the on-screen display", err, n) ||
-        !dsp__dynlib_open(&surf_lib, "displace view", "the on-screen display", err, n))
+    char why[200];
+    if (!cli_lazy_open(&ttf_lib, why, sizeof why) || !cli_lazy_open(&surf_lib, why, sizeof why)) {
+        snprintf(err, n, "displace view: the on-screen display %s", why);
         return NULL;
+    }
     const char *path = getenv("DISPLACE_FONT");
     if (!path || !*path) path = DSP_FONT;
     cli_overlay *ov = calloc(1, sizeof *ov);

@@ -12,7 +12,7 @@
 
 #include "anim.h"
 #include "commands.h"
-#include "core/dynlib.h"
+#include "lazy_lib.h"
 #include "overlay.h"
 #include "view_panel.h"
 
@@ -22,7 +22,7 @@
     X(SDL_GetPerformanceCounter) X(SDL_GetPerformanceFrequency) X(SDL_Init) X(SDL_PollEvent) X(SDL_Quit) \
     X(SDL_RenderClear) X(SDL_RenderCopy) X(SDL_RenderPresent) X(SDL_RenderReadPixels) X(SDL_SetHint) \
     X(SDL_SetWindowTitle) X(SDL_UpdateTexture) X(SDL_WasInit) X(SDL_GetMouseState)
-DSP__DYNLIB(sdl, DSP_SONAME_SDL2, SDL_FUNCS)
+CLI_LAZY_LIB(sdl, DSP_SONAME_SDL2, SDL_FUNCS)
 
 static const char keys_help[] =
     "Keys: H, F1 display | F2 keys | G shaders | Tab, Left, Right parameters | Space pause | R reset |\n"
@@ -227,8 +227,8 @@ static int frame(viewer *vw)
 static int open_window(viewer *vw)
 {
     char err[256];
-    if (!dsp__dynlib_open(&sdl_lib, "displace view", "a window", err, sizeof err)) {
-        fprintf(stderr, "%s\n", err);
+    if (!cli_lazy_open(&sdl_lib, err, sizeof err)) {
+        fprintf(stderr, "displace view: a window %s\n", err);
         return EXIT_FAIL;
     }
     sdl.SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");   /* no GLX behind the window surface */
@@ -254,7 +254,7 @@ static void close_window(viewer *vw)
     if (vw->tex) sdl.SDL_DestroyTexture(vw->tex);
     if (vw->sr) sdl.SDL_DestroyRenderer(vw->sr);
     if (vw->win) sdl.SDL_DestroyWindow(vw->win);
-    if (sdl_lib.state == 1) sdl.SDL_Quit();
+    if (sdl_lib.ok) sdl.SDL_Quit();
 }
 
 int cmd_view(int argc, char **argv)

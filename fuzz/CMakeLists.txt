@@ -36,6 +36,6 @@ endforeach()
 dsp_harness(path fuzz_path.c)
 dsp_harness(cli fuzz_cli.c)
 target_sources(fuzz_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/options.c ${CMAKE_SOURCE_DIR}/cli/scene_file.c
-               ${CMAKE_SOURCE_DIR}/cli/anim.c)
+               ${CMAKE_SOURCE_DIR}/cli/anim.c ${CMAKE_SOURCE_DIR}/cli/lazy_lib.c)
 target_include_directories(fuzz_cli PRIVATE ${SNDFILE_INCLUDE_DIRS})
 target_compile_definitions(fuzz_cli PRIVATE ${DSP_SONAMES})

@@ -48,7 +48,7 @@ add_test(NAME test_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARG
          $<TARGET_FILE:make_png> $<TARGET_FILE:peak_rss> "$<BOOL:${DSP_SANITIZE}>")
 
 # The audio loading lives in the CLI (cli/anim.c), the animation in the library.
-add_executable(test_anim test_anim.c ${CMAKE_SOURCE_DIR}/cli/anim.c)
+add_executable(test_anim test_anim.c ${CMAKE_SOURCE_DIR}/cli/anim.c ${CMAKE_SOURCE_DIR}/cli/lazy_lib.c)
 target_include_directories(test_anim PRIVATE ${CMAKE_SOURCE_DIR}/cli ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
                            ${SNDFILE_INCLUDE_DIRS})
 target_compile_definitions(test_anim PRIVATE ${DSP_SONAMES})
