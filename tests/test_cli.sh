@@ -154,6 +154,21 @@ for case in '{"strenght": 1}|unknown key "strenght"' '{"strength": "x"}|strength
 done
 mkfifo "$T/sc/fifo.json"
 expect 1 --scene "$T/sc/fifo.json"
+# Every render key on its own: {"KEY": V} renders what --KEY V renders, and
+# V changes the frame (a loader that skipped a key would give the default).
+"$BIN" render --size 48x32 -o "$T/sc/default.png"
+for kv in "strength 0.3" "midlevel 0.5" "material 0.2,0.5,1" "fresnel 0.3,0.5,1" "cutoff 0.6" "eye 1,1,2" \
+          "target 0.2,0,0" "up 1,1,0" "fov 40" "near 1.7" "far 1.9" "time 2" "rotate 10,20,30" "env-yaw 90" \
+          "samples 4" "size 40x30" "grid 9x9" "background 1,0,0" "env-yaw 45" "pulse 90" "start 0.5" \
+          "height $T/sc/h.png" "logo $T/sc/h.png" "env $T/sc/h.png"; do
+    set -- $kv
+    case $2 in *,*) json="[$2]" ;; *[!0-9.]*) json="\"$2\"" ;; *) json=$2 ;; esac
+    printf '{"size": "48x32", "%s": %s}\n' "$1" "$json" > "$T/sc/one.json"
+    "$BIN" render --scene "$T/sc/one.json" -o "$T/sc/key.png" 2> "$T/stderr" &&
+        "$BIN" render --size 48x32 --"$1" "$2" -o "$T/sc/flag.png" 2>> "$T/stderr"
+    check 'cmp -s "$T/sc/key.png" "$T/sc/flag.png" && ! cmp -s "$T/sc/key.png" "$T/sc/default.png"' \
+          "scene key $1 = $json: not the flag's frame, or the default's: $(cat "$T/stderr")"
+done
 
 # A signal during a long render (12000x8000, its PNG encoding takes
 # seconds): the temporary file removed, one line, 128 + the signal.
@@ -204,6 +219,15 @@ else
         ok || bad "four 1 GB inputs under --max-memory 1100: $(cat "$T/stderr")"
     [ "${1:-0}" -gt 0 ] && [ "$1" -le $(((1100 + 48 + 8 * 4) * 1024)) ] && ok ||
         bad "four 1 GB inputs under --max-memory 1100: peak RSS ${1:-?} KiB"
+    # The process's data limit is exactly the budget plus the slack the
+    # README states: 48 MB, and 8 MB for each of the threads (2 workers,
+    # the main thread, the bake's helper: 4 here).
+    "$BIN" animate --size 64x48 --fps 30 --duration 60 --threads 2 --max-memory 300 -o "$T/lim/%04d.png" 2>/dev/null &
+    pid=$!
+    n=0; while [ ! -e "$T/lim/0002.png" ] && [ $n -lt 100 ]; do sleep 0.05; n=$((n + 1)); done
+    limit=$(awk '/Max data size/ { print $4 }' /proc/$pid/limits)
+    kill $pid; wait $pid 2>/dev/null
+    check '[ "$limit" = $(((300 + 48 + 8 * 4) * 1024 * 1024)) ]' "--max-memory 300: data limit $limit bytes"
     # Each class of big allocation under a small total: exit CODE, one line
     # when it fails, peak RSS within the budget and its slack.
     budget() {

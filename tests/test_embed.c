@@ -15,6 +15,7 @@
  * build: Mesa is not instrumented). Without a GL 3.3 context the GL part
  * fails when DSP_REQUIRE_GL is set (CI), else it is skipped. */
 #include <epoxy/egl.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -249,6 +250,29 @@ static void test_gl_coexists(void)
     free(truth_gl);
 }
 
+/* dsp_scene_check refuses each bad field, naming it; its neighbours pass. */
+static void test_scene_check(void)
+{
+    const struct { dsp_scene s; const char *field; } bad[] = {
+        {{.fov_deg = 180}, "fov"},          {{.fov_deg = 179.999999f}, "fov"},   /* the float 180 */
+        {{.fov_deg = 0.0009f}, "fov"},      {{.fov_deg = -60}, "fov"},
+        {{.near_plane = -1}, "near"},       {{.near_plane = 2, .far_plane = 2}, "far"},
+        {{.strength = NAN}, "strength"},    {{.alpha_cutoff = 1.5f}, "cutoff"},
+        {{.samples = 3}, "samples"},        {{.width = 20000, .height = 10}, "size"},
+        {{.grid_x = 1, .grid_y = 9}, "grid"},
+    };
+    const dsp_scene good[] = {{.fov_deg = 179.9f}, {.fov_deg = 0.001f}, {.alpha_cutoff = 1}, {.samples = 16}};
+    char err[256];
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+        err[0] = 0;
+        dsp_result e = dsp_scene_check(&bad[k].s, err, sizeof err);
+        CHECK(e == DSP_ERR_INVALID_ARG && strstr(err, bad[k].field), "bad %s accepted or unnamed: %s (%s)",
+              bad[k].field, dsp_result_str(e), err);
+    }
+    for (size_t k = 0; k < sizeof good / sizeof *good; k++)
+        CHECK(dsp_scene_check(&good[k], err, sizeof err) == DSP_OK, "good scene %zu refused: %s", k, err);
+}
+
 static void test_errors(void)
 {
     dsp_renderer *r = NULL;
@@ -273,6 +297,7 @@ int main(int argc, char **argv)
 {
     int cpu_only = argc > 1 && !strcmp(argv[1], "cpu");
     test_errors();
+    test_scene_check();
     test_fresh(DSP_BACKEND_CPU, "cpu");
     test_threads();
     if (!cpu_only) {

@@ -107,17 +107,25 @@ sleep 0.5
 shot 0 on
 xdotool key --window "\$win" h; sleep 0.3; shot 1 off
 xdotool key --window "\$win" h; sleep 0.3
-for k in Tab Tab Right Right; do xdotool key --window "\$win" \$k; sleep 0.2; done
+for k in Tab Tab shift+Right shift+Left Right Right; do xdotool key --window "\$win" \$k; sleep 0.2; done
 shot 2 changed
 xdotool key --window "\$win" h; sleep 0.3; shot 3 changed-off
 xdotool key --window "\$win" h; sleep 0.3
 # line 15 of the panel (row 14, time): 16-pixel lines of DejaVu Sans Mono at 13 points from y = 8
 xdotool mousemove --window "\$win" 40 \$((8 + 16 * 15 + 6)); sleep 0.2
 xdotool click --window "\$win" 1; sleep 0.2; xdotool click --window "\$win" 4; sleep 0.3
+xdotool click --window "\$win" 5; sleep 0.3; xdotool click --window "\$win" 4; sleep 0.3
 # a drag along line 14 (row 13, fov): 40 pixels right are 10 steps
 xdotool mousemove --window "\$win" 40 \$((8 + 16 * 14 + 6)); sleep 0.2
 xdotool mousedown 1; sleep 0.1
 for dx in 10 10 10 10; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
+xdotool mouseup 1; sleep 0.3
+# and back: 20 pixels left are 5 steps down, then 20 right 5 up again
+xdotool mousedown 1; sleep 0.1
+for dx in -10 -10; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
+xdotool mouseup 1; sleep 0.3
+xdotool mousedown 1; sleep 0.1
+for dx in 10 10; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
 xdotool mouseup 1; sleep 0.3
 # off the panel (display off, as the shots): a drag orbits, the wheel zooms
 xdotool key --window "\$win" h; sleep 0.3; shot 4 pre-orbit
@@ -138,6 +146,15 @@ out=$(cat "$T/osd.out")
 check '[ -f "$T/osd-on.png" ] && ! cmp -s "$T/osd-on.png" "$T/osd-render.png"' "the display is not on at start: $out $(cat "$T/osd.err")"
 check 'cmp -s "$T/osd-off.png" "$T/osd-render.png"' "with H the window is not the render: $("$CMP" "$T/osd-off.png" "$T/osd-render.png")"
 check 'echo "$out" | grep -q "^select fresnel bias" && echo "$out" | grep -q "^fresnel bias 0.04"' "Tab, Right: $out"
+# each step both ways: Shift+Right then Shift+Left (10 steps), the wheel
+# down then up, a drag left then right (the order of the lines printed)
+bias=$(echo "$out" | grep "^fresnel bias" | tr '\n' '|')
+check '[ "$bias" = "fresnel bias 0.2|fresnel bias 0|fresnel bias 0.02|fresnel bias 0.04|" ]' "Shift+Right, Shift+Left, Right, Right: $bias"
+times=$(echo "$out" | grep "^time " | tr '\n' '|')
+check '[ "$times" = "time 0.95|time 0.9|time 0.95|" ]' "the wheel up, down, up on the time row: $times"
+fovs=$(echo "$out" | grep "^fov " | tr '\n' '|')   # 10 pixels a move, 4 pixels a step
+check '[ "$fovs" = "fov 62.5|fov 65|fov 67.5|fov 70|fov 67.5|fov 65|fov 67.5|fov 70|" ]' \
+      "a drag right 40, left 20, right 20 on the fov row: $fovs"
 check 'cmp -s "$T/osd-changed-off.png" "$T/osd-render2.png"' "the changed fresnel bias is not the render's: $("$CMP" "$T/osd-changed-off.png" "$T/osd-render2.png")"
 check '"$CMP" "$T/osd-on.png" "$T/osd-changed.png" | grep -qv "PSNR inf"' "the panel does not show the change"
 check 'echo "$out" | grep -q "^select time" && echo "$out" | grep -q "^time 0.95"' "click and wheel on the panel: $out"
