@@ -15,10 +15,11 @@
  * When another process takes a core, a worker is descheduled in the middle
  * of a task and the caller waits a time slice (milliseconds) for it: two
  * threads then ran slower than one. So the caller measures, per batch, how
- * long it waited for the workers after running out of tasks; a wait longer
- * than its own work marks the machine contended, and the next SOLO_BATCHES
- * batches run on the caller alone (a few frames), before the workers are
- * tried again. The results do not depend on it. */
+ * long it waited for the workers after running out of tasks. A wait longer
+ * than its own work and than a wake-up (CONTENDED_NS) is a strike, a batch
+ * without one takes a strike back; at STRIKES the machine is contended, and
+ * the next SOLO_BATCHES batches run on the caller alone (a few frames),
+ * before the workers are tried again. The results do not depend on it. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -40,6 +41,7 @@ struct dsp__pool {
     int quit;
     int spin;                   /* threads <= CPUs */
     int solo;                   /* batches left to run on the caller alone (contended) */
+    int strikes;                /* recent batches that waited for a worker */
     dsp__task_fn fn;
     void *ctx;
     struct segment { _Alignas(64) atomic_int next; int end; } *seg;   /* one per worker */
@@ -48,8 +50,10 @@ struct dsp__pool {
 #define DSP__POOL_SPIN_NS 300000L
 /* A frame is some 6 batches: 8 frames alone, then the workers again. */
 #define SOLO_BATCHES 48
-/* A wait for the workers under this is never contention (a wake-up). */
-#define CONTENDED_NS 150000LL
+/* A wait for the workers under this is never contention (a late wake-up:
+ * tens of microseconds to 0.1 ms here; a descheduled worker: milliseconds). */
+#define CONTENDED_NS 400000LL
+#define STRIKES 3
 
 /* Threads spinning now, in every pool of the process, and the most there may be. */
 static atomic_int spinners;
@@ -211,7 +215,12 @@ void dsp__pool_run_owned(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks, c
         pthread_mutex_unlock(&p->lock);
     }
     long long waited = now_ns() - t1;
-    if (waited > CONTENDED_NS && waited > t1 - t0) p->solo = SOLO_BATCHES;
+    if (waited > CONTENDED_NS && waited > t1 - t0) p->strikes++;
+    else if (p->strikes > 0) p->strikes--;
+    if (p->strikes >= STRIKES) {
+        p->strikes = 0;
+        p->solo = SOLO_BATCHES;
+    }
 }
 
 void dsp__pool_run(dsp__pool *p, dsp__task_fn fn, void *ctx, int ntasks)
