@@ -193,6 +193,14 @@ PARSER(p_tiles)
     return 0;
 }
 
+PARSER(p_xy)
+{
+    if (!strcmp(val, "spec")) o->bake.xy = DSP_BAKE_XY_DEFAULT;
+    else if (!strcmp(val, "pixels")) o->bake.xy = DSP_BAKE_XY_PIXELS;
+    else return bad(cmd, flag, "expected spec or pixels", val);
+    return 0;
+}
+
 PARSER(p_backend)
 {
     if (!strcmp(val, "cpu")) o->backend = DSP_BACKEND_CPU;
@@ -460,6 +468,7 @@ static const cli_flag flags[] = {
     {"--max-vertices", NULL, M_K, 1, "N", "at most N vertices (N >= 4)", S_LEAN, p_max_vertices},
     {"--tile", NULL, M_K, 1, "I,J", "bake tile I,J (from 0,0) of the --tiles split only: tiles share\ntheir border vertices and join without cracks (with --max-error\nthe borders are simplified on their own; no budgets)", S_LEAN, p_tile},
     {"--tiles", NULL, M_K, 1, "NI,NJ", "the split of --tile: NI x NJ tiles", S_LEAN, p_tiles},
+    {"--xy", NULL, M_K, 1, "spec|pixels", "positions' x, y: SPEC 3's quad (default: x in [-1, 1]), or pixels\n(hmm's: x = column, y = rows from the bottom; z as always)", S_LEAN, p_xy},
     {"--base", NULL, M_K, 1, "H", "close the grid into a solid for printing: walls and a flat\nbottom H below the lowest point (watertight)", S_SOLID, p_base},
     {"--pause", NULL, M_V, 0, NULL, "start paused (at --time)", S_VIEW, p_pause},
     {"--screenshot-after", NULL, M_V, 1, "N", "show N frames, write the window's pixels (no display) to -o,\nexit", S_VIEW, p_screenshot_after},

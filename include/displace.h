@@ -289,6 +289,13 @@ dsp_result dsp_scene_check(const dsp_scene *scene, char *err, size_t err_size);
 
 #define DSP_MAX_BAKE_GRID_SIDE 16384
 
+typedef enum dsp_bake_xy {
+    DSP_BAKE_XY_DEFAULT = 0,   /* SPEC 3: x in [-1, 1], y in [-aspect, aspect] (y up), uv as SPEC 3 */
+    DSP_BAKE_XY_PIXELS         /* hmm's convention: x = column i, y = (NY - 1) - row j (pixels, y up),
+                                  z unchanged (strength x (h - midlevel)); integers, exact in every
+                                  format */
+} dsp_bake_xy;
+
 typedef struct dsp_bake_desc {
     float base;              /* > 0: a solid: walls and a flat bottom this far below the lowest point */
     /* Simplification (any of the three): a height-field triangulation of
@@ -303,6 +310,7 @@ typedef struct dsp_bake_desc {
      * max_error the borders are simplified on their own, so tiles baked
      * apart join without cracks. Simplified tiles need max_error only. */
     int tile_x, tile_y, tiles_x, tiles_y;
+    dsp_bake_xy xy;          /* the positions' x and y */
     void (*progress)(void *user, double fraction);   /* optional */
     void *user;
 } dsp_bake_desc;

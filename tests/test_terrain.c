@@ -9,6 +9,7 @@
  * the code that decided the triangulation. Needs ../shared/data. */
 #include <assimp/cimport.h>
 #include <assimp/scene.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -40,6 +41,8 @@ typedef struct lean {          /* a read-back mesh in grid coordinates */
     unsigned *idx;
 } lean;
 
+/* aspect 0: positions in pixels (--xy pixels), x = i, y = ny - 1 - j, on
+ * the grid exactly (else the vertex is off the grid) */
 static int read_lean(const char *path, int nx, int ny, double aspect, double strength, lean *m)
 {
     memset(m, 0, sizeof *m);
@@ -54,8 +57,13 @@ static int read_lean(const char *path, int nx, int ny, double aspect, double str
     m->idx = malloc(sizeof(unsigned) * 3 * m->nf);
     for (unsigned v = 0; v < m->nv; v++) {
         const struct aiVector3D *p = &a->mVertices[v];
-        m->gi[v] = (int)lround((p->x + 1.0) / 2.0 * (nx - 1));
-        m->gj[v] = (int)lround((aspect - p->y) / (2.0 * aspect) * (ny - 1));
+        if (aspect == 0) {
+            m->gi[v] = p->x == floor(p->x) ? (int)p->x : -1;
+            m->gj[v] = p->y == floor(p->y) ? ny - 1 - (int)p->y : -1;
+        } else {
+            m->gi[v] = (int)lround((p->x + 1.0) / 2.0 * (nx - 1));
+            m->gj[v] = (int)lround((aspect - p->y) / (2.0 * aspect) * (ny - 1));
+        }
         m->z[v] = p->z / strength;
         memcpy(m->pos + 3 * v, p, sizeof(float) * 3);
         if (a->mNormals) memcpy(m->nrm + 3 * v, &a->mNormals[v], sizeof(float) * 3);
@@ -262,6 +270,51 @@ static void test_plane(void)
     dsp_image_free(&img);
 }
 
+/* Maps of awkward sizes (primes, SRTM's 1201, strips, a 10000-wide one):
+ * white noise, where a vertex that blends two pixels is off by far more
+ * than the tolerance. Every vertex must be at its pixel's height and the
+ * bound hold against the map itself, in SPEC 3 coordinates and in pixels. */
+static unsigned noise_seed;
+static void noise_pixel(int x, int y, int w, int h, float *p)
+{
+    (void)x; (void)y; (void)w; (void)h;
+    noise_seed = noise_seed * 1664525u + 1013904223u;
+    p[0] = p[1] = p[2] = (float)(noise_seed >> 8) / 16777216.0f;
+    p[3] = 1;
+}
+
+static void test_awkward(void)
+{
+    const struct { int w, h; float e; } maps[] = {
+        {97, 61, 0.01f}, {1201, 23, 0.01f}, {10000, 40, 0.001f}, {777, 13, 0.03f}, {13, 913, 0.01f}, {3601, 7, 0.01f}};
+    for (size_t k = 0; k < sizeof maps / sizeof *maps; k++) {
+        noise_seed = (unsigned)k + 1;
+        dsp_image img = make_image(maps[k].w, maps[k].h, noise_pixel);
+        float *hm = luma(&img);
+        dsp_scene s = {.height_map = &img, .logo = &square_logo, .strength = 0.5f};
+        for (int pixels = 0; pixels < 2; pixels++) {
+            dsp_bake_desc b = {.max_error = maps[k].e, .xy = pixels ? DSP_BAKE_XY_PIXELS : DSP_BAKE_XY_DEFAULT};
+            const char *name = tmp(pixels ? "awk.stl" : "awk.ply");
+            char err[256];
+            dsp_bake_stats st;
+            CHECK(dsp_bake_grid(&s, &b, name, &st, err, sizeof err) == DSP_OK, "%dx%d: %s", maps[k].w, maps[k].h, err);
+            lean m;
+            if (!read_lean(name, img.width, img.height, pixels ? 0 : 1.0, 0.5, &m)) {
+                CHECK(0, "%dx%d: assimp cannot read it", maps[k].w, maps[k].h);
+                continue;
+            }
+            verdict r = judge(&m, hm, img.width, 0, 0, img.width, img.height);
+            CHECK(r.error <= maps[k].e && r.off_grid == 0 && r.uncovered == 0 && r.clockwise == 0,
+                  "%dx%d %s, E %g: error %.7g, %ld vertices off their pixel's height, %ld uncovered, %ld clockwise",
+                  maps[k].w, maps[k].h, pixels ? "pixels" : "spec", maps[k].e, r.error, r.off_grid, r.uncovered,
+                  r.clockwise);
+            free_lean(&m);
+        }
+        free(hm);
+        dsp_image_free(&img);
+    }
+}
+
 int main(void)
 {
     if (!mkdtemp(tmpdir)) return 1;
@@ -274,6 +327,7 @@ int main(void)
     float *hm = luma(&img);
     square_logo = make_image(4, 4, plane_pixel);
     test_plane();
+    test_awkward();
     test_bounds(&img, hm);
     test_tiles(&img, hm);
     free(hm);

@@ -32,6 +32,7 @@ typedef struct grid_src {
     int nx, ny;                /* the whole grid */
     int i0, j0, w, h;          /* the tile baked: w x h vertices from (i0, j0) */
     float quad_aspect, strength, mid;
+    int pixels;                /* DSP_BAKE_XY_PIXELS: x = i, y = ny - 1 - j */
     float *z[ZROWS];           /* displaced z of cached rows */
     int zrow[ZROWS];
     unsigned long zuse[ZROWS], clock;
@@ -56,19 +57,52 @@ static const float *grid_z(grid_src *g, int j)
     return g->z[victim];
 }
 
+/* x, y of grid point (i, j): SPEC 3's quad, or pixels (integers: exact in
+ * every format up to 2^24). */
+static void grid_xy(const grid_src *g, int i, int j, float pos[2])
+{
+    if (g->pixels) {
+        pos[0] = (float)i;
+        pos[1] = (float)(g->ny - 1 - j);
+        return;
+    }
+    float u = (float)i / (float)(g->nx - 1), v = (float)j / (float)(g->ny - 1);
+    pos[0] = 2.0f * u - 1.0f;
+    pos[1] = g->quad_aspect - 2.0f * g->quad_aspect * v;
+}
+
+/* The normal of SPEC 3 (central differences, one-sided at the border) from
+ * the heights at the four neighbours: T = P(i+1, j) - P(i-1, j), B =
+ * P(i, j-1) - P(i, j+1); dx, dy are T's x and B's y (2 cells, or 1 at the
+ * border), tz, bz their z. */
+static void central_normal(const grid_src *g, int cells_x, int cells_y, float tz, float bz, float n[3])
+{
+    float tx = g->pixels ? (float)cells_x : 2.0f * (float)cells_x / (float)(g->nx - 1);
+    float by = g->pixels ? (float)cells_y : 2.0f * g->quad_aspect * (float)cells_y / (float)(g->ny - 1);
+    n[0] = -tz * by; n[1] = -tx * bz; n[2] = tx * by;
+}
+
 static void grid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
 {
     grid_src *g = ctx;
     uint32_t kk = (uint32_t)k, i = (uint32_t)g->i0 + kk % (uint32_t)g->w;   /* < 2^32 vertices */
     uint32_t j = (uint32_t)g->j0 + kk / (uint32_t)g->w;
-    float u = (float)i / (float)(g->nx - 1), v = (float)j / (float)(g->ny - 1);
-    pos[0] = 2.0f * u - 1.0f;
-    pos[1] = g->quad_aspect - 2.0f * g->quad_aspect * v;
+    grid_xy(g, (int)i, (int)j, pos);
     pos[2] = grid_z(g, (int)j)[i];
-    if (uv) { uv[0] = u; uv[1] = v; }
+    if (uv) { uv[0] = (float)i / (float)(g->nx - 1); uv[1] = (float)j / (float)(g->ny - 1); }
     if (!nrm) return;
-    if (g->nrm_row != (int)j) {
-        int jj = (int)j;
+    int jj = (int)j;
+    if (g->pixels) {
+        int il = i > 0, ir = (int)i < g->nx - 1, ju = jj > 0, jd = jj < g->ny - 1;
+        const float *z = grid_z(g, jj);
+        float tz = z[i + (uint32_t)ir] - z[i - (uint32_t)il];
+        float bz = grid_z(g, jj - ju)[i] - grid_z(g, jj + jd)[i];
+        central_normal(g, il + ir, ju + jd, tz, bz, nrm);
+        float len = sqrtf(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+        for (int c = 0; c < 3; c++) nrm[c] /= len;
+        return;
+    }
+    if (g->nrm_row != jj) {
         const float *up = grid_z(g, jj > 0 ? jj - 1 : jj), *mid = grid_z(g, jj);
         const float *dn = grid_z(g, jj + 1 < g->ny ? jj + 1 : jj);
         dsp__grid_normal_row(g->nx, g->ny, g->quad_aspect, jj, up, mid, dn, g->nrm, g->nrm + 1, g->nrm + 2, 3);
@@ -178,11 +212,9 @@ static void lean_position(const lean_src *l, uint32_t k, float pos[3], float uv[
 {
     const grid_src *g = l->g;
     uint32_t x = l->t->xy[2 * k], y = l->t->xy[2 * k + 1];
-    float u = (float)(g->i0 + (int)x) / (float)(g->nx - 1), v = (float)(g->j0 + (int)y) / (float)(g->ny - 1);
-    pos[0] = 2.0f * u - 1.0f;
-    pos[1] = g->quad_aspect - 2.0f * g->quad_aspect * v;
+    grid_xy(g, g->i0 + (int)x, g->j0 + (int)y, pos);
     pos[2] = g->strength * (l->h[(size_t)y * l->stride + x] - g->mid);
-    if (uv) { uv[0] = u; uv[1] = v; }
+    if (uv) { uv[0] = (float)(g->i0 + (int)x) / (float)(g->nx - 1); uv[1] = (float)(g->j0 + (int)y) / (float)(g->ny - 1); }
 }
 
 static void lean_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float uv[2])
@@ -224,11 +256,9 @@ static void lean_normals(lean_src *l, int tiled)
             int i = g->i0 + x, j = g->j0 + y;
             int il = i > 0, ir = i < g->nx - 1, ju = j > 0, jd = j < g->ny - 1;
             const float *hp = l->h + (ptrdiff_t)y * (ptrdiff_t)l->stride + x;
-            float tx = 2.0f * (float)(il + ir) / (float)(g->nx - 1);
             float tz = g->strength * (hp[ir] - hp[-il]);
-            float by = 2.0f * g->quad_aspect * (float)(ju + jd) / (float)(g->ny - 1);
             float bz = g->strength * (hp[-(ptrdiff_t)ju * (ptrdiff_t)l->stride] - hp[(ptrdiff_t)jd * (ptrdiff_t)l->stride]);
-            n[0] = -tz * by; n[1] = -tx * bz; n[2] = tx * by;
+            central_normal(g, il + ir, ju + jd, tz, bz, n);
         }
         float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         if (len > 0) { n[0] /= len; n[1] /= len; n[2] /= len; }
@@ -275,6 +305,8 @@ static dsp_result check(const dsp__resolved *rs, const dsp_bake_desc *d, char *e
     if (!isfinite(rs->strength) || fabsf(rs->strength) > 1e4f || !isfinite(rs->midlevel) || fabsf(rs->midlevel) > 1e4f)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "strength, midlevel: must be finite, |x| <= 10000");
     if (!(d->base >= 0.0f && d->base <= 1e6f)) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "base: must be >= 0");
+    if (d->xy != DSP_BAKE_XY_DEFAULT && d->xy != DSP_BAKE_XY_PIXELS)
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "xy: %d is not a dsp_bake_xy", (int)d->xy);
     if (!(d->max_error >= 0.0f && d->max_error < 1.0f))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "max-error: must be in (0, 1)");
     if (d->max_triangles == 1 || (d->max_vertices && d->max_vertices < 4))
@@ -306,7 +338,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
 
     grid_src g = {rs.height_map, rs.grid_x, rs.grid_y, 0, 0, rs.grid_x, rs.grid_y,
-                  rs.quad_aspect, rs.strength, rs.midlevel, {0}, {0}, {0}, 0, 0, NULL, -1};
+                  rs.quad_aspect, rs.strength, rs.midlevel, d.xy == DSP_BAKE_XY_PIXELS, {0}, {0}, {0}, 0, 0, NULL, -1};
     int tiled = d.tiles_x > 0;
     if (tiled) {               /* tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI */
         int64_t cx = g.nx - 1, cy = g.ny - 1;
@@ -362,7 +394,9 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         if (!ring) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
         float cu = ((float)g.i0 + 0.5f * (float)(g.w - 1)) / (float)(g.nx - 1);
         float cv = ((float)g.j0 + 0.5f * (float)(g.h - 1)) / (float)(g.ny - 1);
-        solid = (solid_src){&top, ring, nring, zmin - d.base, {2.0f * cu - 1.0f, g.quad_aspect - 2.0f * g.quad_aspect * cv}, {cu, cv}};
+        float cxy[2] = {2.0f * cu - 1.0f, g.quad_aspect - 2.0f * g.quad_aspect * cv};
+        if (g.pixels) { cxy[0] = (float)g.i0 + 0.5f * (float)(g.w - 1); cxy[1] = (float)(g.ny - 1 - g.j0) - 0.5f * (float)(g.h - 1); }
+        solid = (solid_src){&top, ring, nring, zmin - d.base, {cxy[0], cxy[1]}, {cu, cv}};
         out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle,
                               NULL, NULL, 0};
     }

@@ -3,6 +3,7 @@
  * along +z, normals by central differences of the displaced grid. Runs by
  * rows so the renderer can split it over threads; it does not project or
  * shade anything (and a mesh instead of the quad is surface.c's). */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,25 +46,30 @@ int dsp__grid_reserve(dsp__surface *g, int nx, int ny)
 
 static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
 
-/* The two texels and the weight of the second along one axis of n texels at
- * coordinate t in [0, 1]: texel t (n - 1), corner-aligned. */
-static inline void texel_pair(float t, int n, int *i0, int *i1, float *f)
+/* Vertex k of `steps` + 1 along one axis of n texels: texel coordinate
+ * x = k (n - 1) / steps (SPEC 3), as the two texels either side and the
+ * weight of the second. The division is done on integers, exactly: a vertex
+ * that falls on a texel (every one when the grid is the map's size, and
+ * wherever k (n - 1) is a multiple of steps) gets weight 0 and so that
+ * texel's height bit for bit (h0 + (h1 - h0) 0 = h0), whatever n is; a float
+ * k / steps * (n - 1) is off by an ulp for most sizes (777, 1201, 3601,
+ * 10000 ...) and blended two texels. Only the weight is rounded. */
+static inline void texel_pair(int k, int steps, int n, int *i0, int *i1, float *f)
 {
-    float x = t * (float)(n - 1);
-    int a = (int)x;
-    if (a > n - 2) a = n > 1 ? n - 2 : 0;
+    int64_t num = (int64_t)k * (n - 1);
+    int a = (int)(num / steps);
     *i0 = a;
-    *i1 = a + (n > 1);
-    *f = x - (float)a;
+    *i1 = a + 1 < n ? a + 1 : a;
+    *f = (float)(num - (int64_t)a * steps) / (float)steps;
 }
 
-/* h(u, v): bilinear on the luma at texel (u (W-1), v (H-1)). */
-static float height_at(const dsp_image *img, float u, float v)
+/* h(i, j): bilinear on the luma at texel (i (W-1) / (nx-1), j (H-1) / (ny-1)). */
+static float height_at(const dsp_image *img, int i, int nx, int j, int ny)
 {
     int x0, x1, y0, y1;
     float fx, fy;
-    texel_pair(u, img->width, &x0, &x1, &fx);
-    texel_pair(v, img->height, &y0, &y1, &fy);
+    texel_pair(i, nx - 1, img->width, &x0, &x1, &fx);
+    texel_pair(j, ny - 1, img->height, &y0, &y1, &fy);
     const float *r0 = img->rgba + (size_t)y0 * img->width * 4;
     const float *r1 = img->rgba + (size_t)y1 * img->width * 4;
     float top = luma(r0 + x0 * 4) + (luma(r0 + x1 * 4) - luma(r0 + x0 * 4)) * fx;
@@ -73,10 +79,9 @@ static float height_at(const dsp_image *img, float u, float v)
 
 void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0, int i1, float *h)
 {
-    float v = (float)j / (float)(ny - 1);
     enum { CHUNK = 256, SPAN = 2 * CHUNK + 8 };
     if (height->width - 1 > 2 * (nx - 1)) {    /* a map over twice as fine: each point on its own */
-        for (int i = i0; i < i1; i++) h[i - i0] = height_at(height, (float)i / (float)(nx - 1), v);
+        for (int i = i0; i < i1; i++) h[i - i0] = height_at(height, i, nx, j, ny);
         return;
     }
     /* Otherwise neighbouring points share texels: the luma of both rows is
@@ -85,15 +90,15 @@ void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0
      * height_at(), to the same bits. */
     int y0, y1;
     float fy;
-    texel_pair(v, height->height, &y0, &y1, &fy);
+    texel_pair(j, ny - 1, height->height, &y0, &y1, &fy);
     const float *r0 = height->rgba + (size_t)y0 * height->width * 4;
     const float *r1 = height->rgba + (size_t)y1 * height->width * 4;
     for (int c0 = i0; c0 < i1; c0 += CHUNK) {
         const int c1 = i1 - c0 < CHUNK ? i1 : c0 + CHUNK;
         int xa, xb, other;
         float f;
-        texel_pair((float)c0 / (float)(nx - 1), height->width, &xa, &other, &f);
-        texel_pair((float)(c1 - 1) / (float)(nx - 1), height->width, &other, &xb, &f);
+        texel_pair(c0, nx - 1, height->width, &xa, &other, &f);
+        texel_pair(c1 - 1, nx - 1, height->width, &other, &xb, &f);
         float top[SPAN], bot[SPAN];
         for (int x = xa; x <= xb; x++) {
             top[x - xa] = luma(r0 + x * 4);
@@ -102,7 +107,7 @@ void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0
         for (int i = c0; i < c1; i++) {
             int x0, x1;
             float fx;
-            texel_pair((float)i / (float)(nx - 1), height->width, &x0, &x1, &fx);
+            texel_pair(i, nx - 1, height->width, &x0, &x1, &fx);
             float t = top[x0 - xa] + (top[x1 - xa] - top[x0 - xa]) * fx;
             float b = bot[x0 - xa] + (bot[x1 - xa] - bot[x0 - xa]) * fx;
             h[i - i0] = t + (b - t) * fy;
