@@ -37,7 +37,7 @@ typedef struct lean {          /* a read-back mesh in grid coordinates */
     unsigned nv, nf;
     int *gi, *gj;              /* grid point of each vertex */
     double *z;                 /* position z / strength + midlevel: the height */
-    float *pos, *nrm;
+    float *pos, *nrm, *uv;
     unsigned *idx;
 } lean;
 
@@ -53,7 +53,8 @@ static int read_lean(const char *path, int nx, int ny, double aspect, double str
     m->nf = a->mNumFaces;
     m->gi = malloc(sizeof(int) * m->nv); m->gj = malloc(sizeof(int) * m->nv);
     m->z = malloc(sizeof(double) * m->nv);
-    m->pos = malloc(sizeof(float) * 3 * m->nv); m->nrm = malloc(sizeof(float) * 3 * m->nv);
+    m->pos = malloc(sizeof(float) * 3 * m->nv); m->nrm = calloc(3 * (size_t)m->nv, sizeof(float));
+    m->uv = calloc(2 * (size_t)m->nv, sizeof(float));
     m->idx = malloc(sizeof(unsigned) * 3 * m->nf);
     for (unsigned v = 0; v < m->nv; v++) {
         const struct aiVector3D *p = &a->mVertices[v];
@@ -67,6 +68,10 @@ static int read_lean(const char *path, int nx, int ny, double aspect, double str
         m->z[v] = p->z / strength;
         memcpy(m->pos + 3 * v, p, sizeof(float) * 3);
         if (a->mNormals) memcpy(m->nrm + 3 * v, &a->mNormals[v], sizeof(float) * 3);
+        if (a->mTextureCoords[0]) {   /* as written: no aiProcess_FlipUVs here */
+            m->uv[2 * v] = a->mTextureCoords[0][v].x;
+            m->uv[2 * v + 1] = a->mTextureCoords[0][v].y;
+        }
     }
     for (unsigned f = 0; f < m->nf; f++)
         for (int c = 0; c < 3; c++) m->idx[3 * f + c] = a->mFaces[f].mIndices[c];
@@ -76,7 +81,7 @@ static int read_lean(const char *path, int nx, int ny, double aspect, double str
 
 static void free_lean(lean *m)
 {
-    free(m->gi); free(m->gj); free(m->z); free(m->pos); free(m->nrm); free(m->idx);
+    free(m->gi); free(m->gj); free(m->z); free(m->pos); free(m->nrm); free(m->uv); free(m->idx);
 }
 
 typedef struct verdict { double error; long uncovered, twice, off_grid, clockwise; long long area2; } verdict;
@@ -158,12 +163,19 @@ static float *luma(const dsp_image *img)
 #define HMM_TRIS_0_01 73087
 #define HMM_TRIS_0_003 341738
 #define HMM_ERR_50K 0.0157
+/* ours, as measured (2026-12-22): a change of more than 1% either way
+ * fails, so a better triangulator updates these and a worse one is seen */
+#define OURS_TRIS_0_01 35362
+#define OURS_TRIS_0_003 188552
+#define OURS_ERR_50K 0.0106763
+#define OURS_TILES_TRIS 35307
 
 
 static void test_bounds(const dsp_image *img, const float *hm)
 {
-    const struct { float e; uint32_t n; long most; } cases[] = {
-        {0.01f, 0, HMM_TRIS_0_01 * 6 / 10}, {0.003f, 0, HMM_TRIS_0_003 * 7 / 10}, {0, 50000, 50000}};
+    const struct { float e; uint32_t n; long most, pinned; } cases[] = {
+        {0.01f, 0, HMM_TRIS_0_01 * 6 / 10, OURS_TRIS_0_01}, {0.003f, 0, HMM_TRIS_0_003 * 7 / 10, OURS_TRIS_0_003},
+        {0, 50000, 50000, 0}};
     const char *names[] = {"e.ply", "e.glb", "n.obj"};
     dsp_scene s = {.height_map = img, .logo = &square_logo, .strength = 0.2f};
     for (int k = 0; k < 3; k++) {
@@ -185,6 +197,10 @@ static void test_bounds(const dsp_image *img, const float *hm)
               names[k], r.uncovered, r.clockwise, r.off_grid);
         CHECK(r.area2 == 2LL * (img->width - 1) * (img->height - 1), "%s: faces overlap (2 area %lld)", names[k], r.area2);
         CHECK((long)m.nf <= cases[k].most, "%s: %u triangles, want at most %ld", names[k], m.nf, cases[k].most);
+        if (cases[k].pinned) CHECK(fabs((double)m.nf / cases[k].pinned - 1) <= 0.01, "%s: %u triangles, %+.2f%% from the pinned %ld",
+                                   names[k], m.nf, 100.0 * ((double)m.nf / cases[k].pinned - 1), cases[k].pinned);
+        else CHECK(fabs(r.error / OURS_ERR_50K - 1) <= 0.01, "%s: error %.7g, %+.2f%% from the pinned %g", names[k], r.error,
+                   100.0 * (r.error / OURS_ERR_50K - 1), OURS_ERR_50K);
         if (!strstr(names[k], ".obj")) CHECK(bad_normals(&m) == 0, "%s: normals are not the faces' area-weighted sums", names[k]);
         printf("%s: %u triangles, error %.6g\n", names[k], m.nf, r.error);
         free_lean(&m);
@@ -193,13 +209,13 @@ static void test_bounds(const dsp_image *img, const float *hm)
 
 /* 2 x 2 tiles baked apart: their union is one surface, open only at the
  * outer border, and each is within the bound. */
-static void test_tiles(const dsp_image *img, const float *hm)
+static void test_tiles(const dsp_image *img, const float *hm, float bound, long pinned)
 {
     dsp_scene s = {.height_map = img, .logo = &square_logo, .strength = 0.2f};
     lean t[4];
     unsigned nv = 0, nf = 0;
     for (int k = 0; k < 4; k++) {
-        dsp_bake_desc b = {.max_error = 0.01f, .tile_x = k % 2, .tile_y = k / 2, .tiles_x = 2, .tiles_y = 2};
+        dsp_bake_desc b = {.max_error = bound, .tile_x = k % 2, .tile_y = k / 2, .tiles_x = 2, .tiles_y = 2};
         char name[32], err[256];
         snprintf(name, sizeof name, "tile%d.ply", k);
         CHECK(dsp_bake_grid(&s, &b, tmp(name), NULL, err, sizeof err) == DSP_OK, "%s: %s", name, err);
@@ -207,7 +223,7 @@ static void test_tiles(const dsp_image *img, const float *hm)
         int W = img->width - 1, H = img->height - 1;
         int i0 = (k % 2) * W / 2, j0 = (k / 2) * H / 2;
         verdict r = judge(&t[k], hm, img->width, i0, j0, ((k % 2) + 1) * W / 2 - i0 + 1, ((k / 2) + 1) * H / 2 - j0 + 1);
-        CHECK(r.error <= 0.01 && r.uncovered == 0 && r.clockwise == 0 && r.off_grid == 0,
+        CHECK(r.error <= bound && r.uncovered == 0 && r.clockwise == 0 && r.off_grid == 0,
               "%s: error %g, %ld uncovered, %ld clockwise, %ld off-grid", name, r.error, r.uncovered, r.clockwise,
               r.off_grid);
         nv += t[k].nv;
@@ -240,7 +256,28 @@ static void test_tiles(const dsp_image *img, const float *hm)
     }
     CHECK(open_inside == 0, "joined tiles: %ld open edges inside (cracks)", open_inside);
     CHECK(over == 0, "joined tiles: %ld edges with more than two faces", over);
+    if (pinned) CHECK(fabs((double)nf / pinned - 1) <= 0.01, "tiles: %u triangles, pinned %ld", nf, pinned);
     printf("tiles: %u vertices, %u triangles in 4 tiles\n", nv, nf);
+    /* a grid point in two or more tiles (their shared border) has the same
+     * position, normal and uv in each, bit for bit */
+    uint64_t *at = malloc(sizeof *at * nv);
+    n = 0;
+    for (int k = 0; k < 4; k++)
+        for (unsigned v = 0; v < t[k].nv; v++)
+            at[n++] = ((uint64_t)t[k].gj[v] * (uint64_t)img->width + (uint64_t)t[k].gi[v]) << 24 | (uint64_t)k << 20 | v;
+    qsort(at, n, sizeof *at, cmp);
+    long shared = 0, differ = 0;
+    for (uint64_t i = 1; i < n; i++) {
+        if (at[i] >> 24 != at[i - 1] >> 24) continue;
+        const lean *a = &t[(at[i - 1] >> 20) & 15], *b = &t[(at[i] >> 20) & 15];
+        unsigned va = (unsigned)(at[i - 1] & 0xfffff), vb = (unsigned)(at[i] & 0xfffff);
+        shared++;
+        differ += memcmp(a->pos + 3 * va, b->pos + 3 * vb, 12) || memcmp(a->nrm + 3 * va, b->nrm + 3 * vb, 12) ||
+                  memcmp(a->uv + 2 * va, b->uv + 2 * vb, 8);
+    }
+    CHECK(shared > 20 && differ == 0, "tile borders: %ld of %ld shared vertices differ in position, normal or uv",
+          differ, shared);
+    free(at);
     free(edges);
     for (int k = 0; k < 4; k++) free_lean(&t[k]);
 }
@@ -329,7 +366,15 @@ int main(void)
     test_plane();
     test_awkward();
     test_bounds(&img, hm);
-    test_tiles(&img, hm);
+    test_tiles(&img, hm, 0.01f, OURS_TILES_TRIS);
+    /* white noise: the borders' own simplification (locked) and what the
+     * interior's refinement would put there differ */
+    noise_seed = 99;
+    dsp_image noisy = make_image(97, 61, noise_pixel);
+    float *nh = luma(&noisy);
+    test_tiles(&noisy, nh, 0.3f, 0);
+    free(nh);
+    dsp_image_free(&noisy);
     free(hm);
     dsp_image_free(&img);
     dsp_image_free(&square_logo);
