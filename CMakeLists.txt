@@ -58,6 +58,8 @@ endfunction()
 dsp_soname(DSP_SONAME_ASSIMP ASSIMP)
 dsp_soname(DSP_SONAME_TIFF TIFF)
 dsp_soname(DSP_SONAME_SNDFILE SNDFILE)
+pkg_check_modules(GDAL REQUIRED IMPORTED_TARGET gdal)
+dsp_soname(DSP_SONAME_GDAL GDAL)
 pkg_check_modules(SDL2_TTF IMPORTED_TARGET SDL2_ttf)
 if(SDL2_FOUND)
   dsp_soname(DSP_SONAME_SDL2 SDL2)
@@ -72,7 +74,7 @@ set(DSP_FONT /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf CACHE FILEPATH 
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
 set(DSP_SOURCES
   src/core/content_key.c src/core/dynlib.c src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
-  src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/exr.c
+  src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/gdal.c src/load/exr.c
   src/assets/builtin.c
   src/displace/grid.c src/displace/surface.c
   src/vertex/vertex.c src/vertex/vertex_stage.c
@@ -106,7 +108,8 @@ foreach(obj displace_objects displace_avx2)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_definitions(${obj} PRIVATE ${DSP_SONAMES})
   target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS}
-                             ${ASSIMP_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS} ${OPENEXR_INCLUDE_DIRS} ${EPOXY_INCLUDE_DIRS})
+                             ${ASSIMP_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS} ${OPENEXR_INCLUDE_DIRS} ${EPOXY_INCLUDE_DIRS}
+                             ${GDAL_INCLUDE_DIRS})
 endforeach()
 
 set(DSP_OBJECTS $<TARGET_OBJECTS:displace_objects> $<TARGET_OBJECTS:displace_avx2>)

@@ -77,8 +77,11 @@ int cmd_bake(int argc, char **argv)
     } else {
         printf("%s: %llu vertices, %llu triangles", o.output, (unsigned long long)st.vertices,
                (unsigned long long)st.triangles);
-        if (st.simplified) printf(", max error %.6g of the height scale%s", st.max_error,
-                                  o.scene.mesh ? " (meshoptimizer's estimate)" : " (measured)");
+        if (st.simplified && o.bake.xy == DSP_BAKE_XY_CRS)
+            printf(", max error %.6g m (measured)", st.max_error * o.height_unit_m);
+        else if (st.simplified)
+            printf(", max error %.6g of the height scale%s", st.max_error,
+                   o.scene.mesh ? " (meshoptimizer's estimate)" : " (measured)");
         printf("\n");
     }
     cli_options_free(&o);

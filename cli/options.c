@@ -197,7 +197,9 @@ PARSER(p_xy)
 {
     if (!strcmp(val, "spec")) o->bake.xy = DSP_BAKE_XY_DEFAULT;
     else if (!strcmp(val, "pixels")) o->bake.xy = DSP_BAKE_XY_PIXELS;
-    else return bad(cmd, flag, "expected spec or pixels", val);
+    else if (!strcmp(val, "crs")) o->bake.xy = DSP_BAKE_XY_CRS;
+    else return bad(cmd, flag, "expected spec, pixels or crs", val);
+    o->xy_given = 1;
     return 0;
 }
 
@@ -365,13 +367,40 @@ PARSER(p_fresnel)
         (target) = x;                                                       \
         return 0;                                                           \
     }
-NUMBER(p_midlevel, 1, o->scene.midlevel, "")
+PARSER(p_midlevel)
+{
+    float f[3];
+    if (number(cmd, flag, val, f)) return EXIT_USAGE;
+    o->scene.midlevel = f[0];
+    o->midlevel_given = 1;
+    return 0;
+}
 NUMBER(p_cutoff, 1, o->scene.alpha_cutoff, "")
 NUMBER(p_fov, x >= DSP_MIN_FOV && x < 180.0f, o->scene.fov_deg, "must be in [0.001, 180) degrees")
 NUMBER(p_near, x > 0.0f, o->scene.near_plane, "must be > 0")
 NUMBER(p_far, x > 0.0f, o->scene.far_plane, "must be > 0 and above --near")
 NUMBER(p_base, x > 0.0f && x <= 1e6f, o->bake.base, "must be in (0, 1e6]")
-NUMBER(p_max_error, x > 0.0f && x < 1.0f, o->bake.max_error, "must be in (0, 1)")
+NUMBER(p_z_scale, x > 0.0f && x <= 1e6f, o->z_scale, "must be in (0, 1e6]")
+
+/* E, a fraction of the height range, or Em: metres (a georeferenced DEM) */
+PARSER(p_max_error)
+{
+    size_t len = strlen(val);
+    char num[64];
+    float f[3];
+    if (len > 1 && len < sizeof num && val[len - 1] == 'm') {
+        memcpy(num, val, len - 1);
+        num[len - 1] = 0;
+        if (!parse_floats(num, f, 1) || !(f[0] > 0)) return bad(cmd, flag, "expected metres > 0 (2m)", val);
+        o->max_error_m = f[0];
+        return 0;
+    }
+    if (!parse_floats(val, f, 1) || !(f[0] > 0.0f && f[0] < 1.0f))
+        return bad(cmd, flag, "expected E in (0, 1), or metres (2m)", val);
+    o->bake.max_error = f[0];
+    o->max_error_m = 0;
+    return 0;
+}
 NUMBER(p_pulse, x > 0.0f && x <= 1000.0f, o->anim.pulse_bpm, "must be in (0, 1000] beats per minute")
 NUMBER(p_start, fabsf(x) <= 1e6f, o->anim.start, "must be within +-1e6 seconds")
 NUMBER(p_duration, x > 0.0f && x <= 86400.0f, o->anim.duration, "must be in (0, 86400] seconds")
@@ -463,12 +492,13 @@ static const cli_flag flags[] = {
     {"--pulse", NULL, M_R | M_A | M_V, 1, "BPM", "the strength pulses on a beat: S (1 + e^(-5 phase))", S_ANIM, p_pulse},
     {"--pulse-audio", NULL, M_R | M_A | M_V, 1, "FILE.wav", "the strength follows the bass of the WAV: S (1 + h),\nh = 0.8 h + 0.2 bass each frame", S_ANIM, p_pulse_audio},
     {"--fade", NULL, M_R | M_A, 0, NULL, "fade in from white over the first second, out to black over the\nlast", S_ANIM, p_fade},
-    {"--max-error", NULL, M_K, 1, "E", "at most E vertical error at every grid vertex, 0 < E < 1, a\nfraction of the 0..1 height scale before strength (hmm's unit)", S_LEAN, p_max_error},
+    {"--max-error", NULL, M_K, 1, "E|Em", "at most E vertical error at every grid vertex, 0 < E < 1, a\nfraction of the 0..1 height scale before strength (hmm's unit);\nEm (2m): metres, of a georeferenced DEM", S_LEAN, p_max_error},
     {"--max-triangles", NULL, M_K, 1, "N", "at most N triangles (N >= 2), the least error found for them", S_LEAN, p_max_triangles},
     {"--max-vertices", NULL, M_K, 1, "N", "at most N vertices (N >= 4)", S_LEAN, p_max_vertices},
     {"--tile", NULL, M_K, 1, "I,J", "bake tile I,J (from 0,0) of the --tiles split only: tiles share\ntheir border vertices and join without cracks (with --max-error\nthe borders are simplified on their own; no budgets)", S_LEAN, p_tile},
     {"--tiles", NULL, M_K, 1, "NI,NJ", "the split of --tile: NI x NJ tiles", S_LEAN, p_tiles},
-    {"--xy", NULL, M_K, 1, "spec|pixels", "positions' x, y: SPEC 3's quad (default: x in [-1, 1]), or pixels\n(hmm's: x = column, y = rows from the bottom; z as always)", S_LEAN, p_xy},
+    {"--xy", NULL, M_K, 1, "spec|pixels|crs", "positions' x, y: SPEC 3's quad (x in [-1, 1]), pixels (hmm's: x =\ncolumn, y = rows from the bottom), or crs: a georeferenced DEM's\nown coordinates (pixel centres, metres; z the height in metres\nx --z-scale; NAME.prj beside). Default: crs for a georeferenced\nDEM, else spec", S_LEAN, p_xy},
+    {"--z-scale", NULL, M_K, 1, "K", "with --xy crs: z = height x K (default 1)", S_LEAN, p_z_scale},
     {"--base", NULL, M_K, 1, "H", "close the grid into a solid for printing: walls and a flat\nbottom H below the lowest point (watertight)", S_SOLID, p_base},
     {"--pause", NULL, M_V, 0, NULL, "start paused (at --time)", S_VIEW, p_pause},
     {"--screenshot-after", NULL, M_V, 1, "N", "show N frames, write the window's pixels (no display) to -o,\nexit", S_VIEW, p_screenshot_after},
@@ -673,6 +703,63 @@ static int load(const char *path, dsp_image *img, const dsp_image **slot, const 
     return 0;
 }
 
+/* bake's height map as a DEM (dsp_dem_load: with its georeference, if any) */
+static int load_dem(cli_options *o, const char *cmd)
+{
+    if (!o->height_path) return 0;
+    char err[512];
+    if (dsp_dem_load(o->height_path, &o->height, &o->geo, err, sizeof err) != DSP_OK) {
+        fprintf(stderr, "displace %s: %s\n", cmd, err);
+        return EXIT_FAIL;
+    }
+    o->scene.height_map = &o->height;
+    return 0;
+}
+
+/* A georeferenced bake (--xy crs, the default for a georeferenced DEM): z
+ * is the height in metres x --z-scale, as strength and midlevel of the
+ * normalised map (lo .. hi to 0 .. 1); a bound in metres becomes a
+ * fraction of hi - lo. Called before the map is normalised. */
+static int crs_units(cli_options *o, const char *cmd)
+{
+    if (!o->xy_given && o->geo.valid && !o->mesh_path) o->bake.xy = DSP_BAKE_XY_CRS;
+    int crs = o->bake.xy == DSP_BAKE_XY_CRS;
+    if (crs && (!o->geo.valid || o->mesh_path)) {
+        fprintf(stderr, "displace %s: --xy crs: %s\n", cmd, o->mesh_path ? "a grid bake's, not --mesh"
+                        : "the height map has no georeference (a GeoTIFF, .hgt, .asc ... with one)");
+        return EXIT_USAGE;
+    }
+    if (o->max_error_m > 0 && !crs) {
+        fprintf(stderr, "displace %s: --max-error %gm: metres need a georeferenced DEM (--xy crs)\n", cmd,
+                o->max_error_m);
+        return EXIT_USAGE;
+    }
+    if (o->z_scale > 0 && !crs) {
+        fprintf(stderr, "displace %s: --z-scale is for --xy crs (else --strength)\n", cmd);
+        return EXIT_USAGE;
+    }
+    if (!crs) return 0;
+    if ((o->scene.zero_is_value & DSP_ZERO_STRENGTH) || o->midlevel_given || o->has_height_range) {
+        fprintf(stderr, "displace %s: with --xy crs z is the height in metres (times --z-scale): --strength, "
+                        "--midlevel and --height-range do not apply\n", cmd);
+        return EXIT_USAGE;
+    }
+    float lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < (size_t)o->height.width * o->height.height; k++) {
+        float v = o->height.rgba[4 * k];
+        lo = v < lo ? v : lo;
+        hi = v > hi ? v : hi;
+    }
+    double zs = o->z_scale > 0 ? o->z_scale : 1.0, range = hi > lo ? (double)hi - lo : 1.0;
+    o->scene.strength = (float)(range * zs);
+    o->scene.midlevel = (float)(-lo / range);
+    o->scene.zero_is_value |= DSP_ZERO_STRENGTH;
+    o->height_unit_m = range;
+    if (o->max_error_m > 0) o->bake.max_error = (float)fmin(o->max_error_m / range, 0.9999999);
+    o->bake.georef = &o->geo;
+    return 0;
+}
+
 /* Whether the file at path is an input: every file read so far (named
  * inputs, scene files, the audio, each file a mesh named) is in the
  * library's input guard, by device and inode. One line names it. */
@@ -770,7 +857,7 @@ int cli_prepare(cli_options *o, const char *cmd)
     int rc;
     if (o->max_memory_mb) limit_total_memory(o);
     if (o->pulse_audio && (rc = cli_anim_load_audio(&o->anim, o->pulse_audio, cmd, &o->audio_fd))) return rc;
-    if ((rc = load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
+    if ((rc = o->mode == CLI_BAKE ? load_dem(o, cmd) : load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
         (rc = load(o->logo_path, &o->logo, &o->scene.logo, cmd)) ||
         (rc = load(o->env_path, &o->env, &o->scene.env, cmd)) ||
         (rc = load(o->background_path, &o->background, &o->scene.background_image, cmd)))
@@ -789,6 +876,7 @@ int cli_prepare(cli_options *o, const char *cmd)
         o->scene.mesh = &o->mesh;
     }
     if (output_is_input(o, cmd)) return EXIT_USAGE;
+    if (o->mode == CLI_BAKE && (rc = crs_units(o, cmd))) return rc;
     if (o->scene.height_map) dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
     if (o->scene.height_map && !o->mesh_path && !o->scene.grid_x && (o->height.width < 2 || o->height.height < 2)) {
         fprintf(stderr, "displace %s: %s: a %dx%d height map makes a grid under 2x2 (give --grid NXxNY)\n", cmd,
@@ -814,6 +902,7 @@ void cli_options_free(cli_options *o)
     dsp_image_free(&o->logo);
     dsp_image_free(&o->env);
     dsp_image_free(&o->background);
+    dsp_georef_free(&o->geo);
 }
 
 dsp_renderer *cli_renderer(const cli_options *o, int threads, const char *cmd)

@@ -26,8 +26,12 @@ typedef struct cli_options {
     dsp_mesh mesh;
     int has_height_range;
     float height_range[2];   /* --height-range LO,HI */
-    dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles, --max-vertices, --tile(s) */
-    int tile_given;
+    dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles, --max-vertices, --tile(s), --xy */
+    int tile_given, xy_given, midlevel_given;
+    dsp_georef geo;          /* bake: the height map's georeference (dsp_dem_load) */
+    float z_scale;           /* bake --z-scale (0: 1), CRS positions */
+    float max_error_m;       /* bake --max-error 2m: metres (0: not given so) */
+    double height_unit_m;    /* with --xy crs: metres of the normalised height scale's 1 */
     int threads;             /* 0 = all online CPUs */
     int max_memory_mb;       /* --max-memory, 0: not given */
     dsp_backend backend;     /* --backend cpu|gl */

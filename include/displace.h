@@ -138,6 +138,31 @@ void dsp_image_free(dsp_image *img);
  * image is mapped from its own min .. max (others are left alone). */
 void dsp_image_normalize(dsp_image *img, const float range[2]);
 
+/* ---- DEMs: georeferenced rasters ---------------------------------------------
+ * Height rasters as GIS tools write them, read through GDAL (opened on first
+ * use): GeoTIFF of any sample type (Int16, UInt16, Int32, Float32, Float64),
+ * SRTM .hgt, ESRI ASCII grids (.asc), USGS .dem, ESRI .bil; band 1, as float
+ * heights (R = G = B, float_samples). dsp_image_load() reads them too (a
+ * signed TIFF, or any of those names its own decoders do not take), without
+ * the georeference. nodata and NaN samples take the height of the nearest
+ * valid pixel (4-neighbour steps); no valid sample is DSP_ERR_FORMAT. Never
+ * a network or virtual path (/vsi..., scheme://): DSP_ERR_IO. */
+typedef struct dsp_georef {
+    bool valid;            /* a north-up geotransform (pixel centre (i, j) at X = t0 + (i + 0.5) t1,
+                              Y = t3 + (j + 0.5) t5) */
+    double transform[6];   /* GDAL's geotransform, t2 = t4 = 0 */
+    char *crs_wkt;         /* the projected CRS in metres as WKT (malloc'd), NULL when none is named */
+    long nodata_filled;    /* pixels that were nodata or NaN */
+} dsp_georef;
+
+/* Heights and georeference of a DEM; a name GDAL is not asked for (.png,
+ * .exr, ...) is dsp_image_load() with no georeference, and so is a TIFF
+ * without one. A geographic CRS (degrees), a linear unit other than the
+ * metre, or a rotated transform is refused (DSP_ERR_UNSUPPORTED) with the
+ * gdalwarp call that makes the raster readable. */
+dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, char *err, size_t err_size);
+void dsp_georef_free(dsp_georef *geo);
+
 /* Writes an RGBA8 buffer as an opaque 8-bit RGB PNG, atomically: a temporary
  * file in the same folder is renamed over `path` only once complete. */
 dsp_result dsp_write_png(const char *path, const uint8_t *rgba, int width, int height,
@@ -291,9 +316,14 @@ dsp_result dsp_scene_check(const dsp_scene *scene, char *err, size_t err_size);
 
 typedef enum dsp_bake_xy {
     DSP_BAKE_XY_DEFAULT = 0,   /* SPEC 3: x in [-1, 1], y in [-aspect, aspect] (y up), uv as SPEC 3 */
-    DSP_BAKE_XY_PIXELS         /* hmm's convention: x = column i, y = (NY - 1) - row j (pixels, y up),
+    DSP_BAKE_XY_PIXELS,        /* hmm's convention: x = column i, y = (NY - 1) - row j (pixels, y up),
                                   z unchanged (strength x (h - midlevel)); integers, exact in every
                                   format */
+    DSP_BAKE_XY_CRS            /* a DEM's own coordinates (desc.georef): the centre of pixel (i, j) at
+                                  X = t0 + (i + 0.5) t1, Y = t3 + (j + 0.5) t5, in double in OBJ and
+                                  PLY, as the node's translation in .glb (STL: float32); z as always
+                                  (the displace program makes it the height in metres x --z-scale).
+                                  The CRS is written beside the mesh as NAME.prj */
 } dsp_bake_xy;
 
 typedef struct dsp_bake_desc {
@@ -311,6 +341,7 @@ typedef struct dsp_bake_desc {
      * apart join without cracks. Simplified tiles need max_error only. */
     int tile_x, tile_y, tiles_x, tiles_y;
     dsp_bake_xy xy;          /* the positions' x and y */
+    const dsp_georef *georef;   /* DSP_BAKE_XY_CRS: the DEM's */
     void (*progress)(void *user, double fraction);   /* optional */
     void *user;
 } dsp_bake_desc;

@@ -109,4 +109,36 @@ check '[ $? -eq 1 ] && grep -q "memory" "$T/err" && [ ! -e "$T/x.ply" ]' "subdiv
 "$BIN" bake --grid 64x64 -o /nonexistent/x.stl 2> "$T/err"
 check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ]' "unwritable bake output: $(cat "$T/err")"
 
+# DEMs through the command line (files made by gdal_translate, gdal-bin):
+# a georeferenced GeoTIFF bakes in its own coordinates by default, z in
+# metres, a bound in metres, NAME.prj beside; and the refusals, one line each.
+command -v gdal_translate > /dev/null || bad "gdal_translate not found (apt-get install gdal-bin)"
+{ printf 'ncols 6\nnrows 4\nxllcorner 500000\nyllcorner 5000000\ncellsize 30\nNODATA_value -9999\n'
+  printf '100 101 102 103 104 105\n110 -9999 112 113 114 140\n120 121 122 123 124 125\n130 131 132 133 250 135\n'; } > "$T/d.asc"
+gdal_translate -q -ot Int16 -a_srs EPSG:32632 "$T/d.asc" "$T/d.tif" || bad "gdal_translate"
+out=$("$BIN" bake --height "$T/d.tif" --max-error 2m -o "$T/d.obj" 2> "$T/err")
+check '[ $? -eq 0 ] && echo "$out" | grep -q "max error .* m (measured)" && grep -q "UTM zone 32N" "$T/d.prj"' \
+      "bake of a GeoTIFF --max-error 2m: $out $(cat "$T/err")"
+check 'grep -q "^v 500015 5000105 100$" "$T/d.obj"' "the first pixel centre is not at (500015, 5000105, 100): $(grep -m1 "^v " "$T/d.obj")"
+"$BIN" bake --height "$T/d.tif" --z-scale 2 -o "$T/dz.obj" > /dev/null 2> "$T/err"
+check 'grep -q "^v 500015 5000105 200$" "$T/dz.obj"' "--z-scale 2: $(grep -m1 "^v " "$T/dz.obj") $(cat "$T/err")"
+"$BIN" bake --height "$T/d.tif" --xy spec -o "$T/ds.obj" > /dev/null 2> "$T/err"
+check 'grep -q "^v -1 1 " "$T/ds.obj" && [ ! -e "$T/ds.prj" ]' "--xy spec on a DEM: $(grep -m1 "^v " "$T/ds.obj")"
+"$BIN" render --height "$T/d.tif" --size 32x24 -o "$T/d.png" 2> "$T/err"
+check '[ $? -eq 0 ]' "render of a GeoTIFF: $(cat "$T/err")"
+"$BIN" render --size 32x24 -o "$T/p.png" 2> /dev/null
+gdal_translate -q -a_srs EPSG:4326 -a_ullr 6 46 7 45 "$T/d.asc" "$T/geo.tif"
+gdal_translate -q -a_srs EPSG:2227 "$T/d.asc" "$T/feet.tif"
+for case in "1 gdalwarp --height $T/geo.tif" "1 metres --height $T/feet.tif" "1 local --height /vsicurl/http://127.0.0.1:9/x.tif" \
+            "1 local --height http://127.0.0.1:9/x.tif" "2 georeference --height $T/p.png --xy crs" \
+            "2 metres --height $T/p.png --max-error 2m" "2 z-scale --height $T/p.png --z-scale 2" \
+            "2 strength --height $T/d.tif --strength 0.3"; do
+    set -- $case
+    code=$1 why=$2; shift 2
+    "$BIN" bake "$@" -o "$T/bad.obj" > /dev/null 2> "$T/err"
+    rc=$?
+    check '[ $rc -eq $code ] && [ "$(wc -l < "$T/err")" -eq 1 ] && grep -q "$why" "$T/err" && [ ! -e "$T/bad.obj" ]' \
+          "bake $*: exit $rc, want $code and \"$why\": $(cat "$T/err")"
+done
+
 finish test_bake

@@ -8,7 +8,11 @@
  * surface whose only open edges are the outer border. None of this calls
  * the code that decided the triangulation. Needs ../shared/data. */
 #include <assimp/cimport.h>
+#include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <gdal/cpl_conv.h>
+#include <gdal/gdal.h>
+#include <gdal/ogr_srs_api.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,11 +46,14 @@ typedef struct lean {          /* a read-back mesh in grid coordinates */
 } lean;
 
 /* aspect 0: positions in pixels (--xy pixels), x = i, y = ny - 1 - j, on
- * the grid exactly (else the vertex is off the grid) */
+ * the grid exactly (else the vertex is off the grid); crs_t (not NULL): a
+ * DEM's coordinates, pixel centres of that geotransform (a .glb's node
+ * translation applied) */
+static const double *crs_t;
 static int read_lean(const char *path, int nx, int ny, double aspect, double strength, lean *m)
 {
     memset(m, 0, sizeof *m);
-    const struct aiScene *s = aiImportFile(path, 0);
+    const struct aiScene *s = aiImportFile(path, crs_t ? aiProcess_PreTransformVertices : 0);
     if (!s || s->mNumMeshes != 1) { if (s) aiReleaseImport(s); return 0; }
     const struct aiMesh *a = s->mMeshes[0];
     m->nv = a->mNumVertices;
@@ -58,7 +65,11 @@ static int read_lean(const char *path, int nx, int ny, double aspect, double str
     m->idx = malloc(sizeof(unsigned) * 3 * m->nf);
     for (unsigned v = 0; v < m->nv; v++) {
         const struct aiVector3D *p = &a->mVertices[v];
-        if (aspect == 0) {
+        if (crs_t) {
+            double fi = (p->x - (crs_t[0] + 0.5 * crs_t[1])) / crs_t[1], fj = (p->y - (crs_t[3] + 0.5 * crs_t[5])) / crs_t[5];
+            m->gi[v] = fabs(fi - lround(fi)) < 1e-3 ? (int)lround(fi) : -1;
+            m->gj[v] = fabs(fj - lround(fj)) < 1e-3 ? (int)lround(fj) : -1;
+        } else if (aspect == 0) {
             m->gi[v] = p->x == floor(p->x) ? (int)p->x : -1;
             m->gj[v] = p->y == floor(p->y) ? ny - 1 - (int)p->y : -1;
         } else {
@@ -95,7 +106,9 @@ static verdict judge(const lean *m, const float *hm, int W, int i0, int j0, int 
     uint8_t *cover = calloc((size_t)w * h, 1);
     for (unsigned v = 0; v < m->nv; v++) {
         int i = m->gi[v], j = m->gj[v];
-        if (i < i0 || j < j0 || i >= i0 + w || j >= j0 + h || fabs(m->z[v] - hm[(size_t)j * W + i]) > 1e-6) r.off_grid++;
+        if (i < i0 || j < j0 || i >= i0 + w || j >= j0 + h ||
+            fabs(m->z[v] - hm[(size_t)j * W + i]) > 1e-6 * fmax(1.0, fabs(hm[(size_t)j * W + i])))   /* float32 z */
+            r.off_grid++;
     }
     for (unsigned f = 0; f < m->nf; f++) {
         const unsigned *t = m->idx + 3 * f;
@@ -352,6 +365,163 @@ static void test_awkward(void)
     }
 }
 
+/* ---- DEMs (GDAL) ------------------------------------------------------------
+ * Rasters written here through GDAL's own API, read by dsp_dem_load: sample
+ * types, the georeference, nodata and NaN filled from the nearest valid
+ * pixel, the refusals; then a bake in the DEM's coordinates within 2 m,
+ * judged against the heights in metres. */
+static int write_dem(const char *path, int w, int h, GDALDataType type, const double *vals, const double *t,
+                     int epsg, int has_nodata, double nodata)
+{
+    GDALAllRegister();
+    GDALDatasetH ds = GDALCreate(GDALGetDriverByName("GTiff"), path, w, h, 1, type, NULL);
+    if (!ds) return 0;
+    if (t) GDALSetGeoTransform(ds, (double *)t);
+    if (epsg) {
+        OGRSpatialReferenceH srs = OSRNewSpatialReference(NULL);
+        char *wkt = NULL;
+        if (OSRImportFromEPSG(srs, epsg) == OGRERR_NONE && OSRExportToWkt(srs, &wkt) == OGRERR_NONE)
+            GDALSetProjection(ds, wkt);
+        CPLFree(wkt);
+        OSRDestroySpatialReference(srs);
+    }
+    GDALRasterBandH b = GDALGetRasterBand(ds, 1);
+    if (has_nodata) GDALSetRasterNoDataValue(b, nodata);
+    int ok = GDALRasterIO(b, GF_Write, 0, 0, w, h, (void *)vals, w, h, GDT_Float64, 0, 0) == CE_None;
+    GDALClose(ds);
+    return ok;
+}
+
+/* Every filled pixel holds the height of a valid pixel at the least
+ * 4-neighbour distance; valid pixels are as written. */
+static long bad_fill(const dsp_image *img, const double *src, const uint8_t *valid)
+{
+    long bad = 0;
+    int w = img->width, h = img->height;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            float got = img->rgba[4 * ((size_t)y * w + x)];
+            if (valid[y * w + x]) { bad += got != (float)src[y * w + x]; continue; }
+            int best = 1 << 30, match = 0;
+            for (int v = 0; v < h; v++)
+                for (int u = 0; u < w; u++) {
+                    if (!valid[v * w + u]) continue;
+                    int d = abs(u - x) + abs(v - y);
+                    if (d < best) { best = d; match = 0; }
+                    if (d == best && (float)src[v * w + u] == got) match = 1;
+                }
+            bad += !match;
+        }
+    return bad;
+}
+
+static void test_dem(void)
+{
+    enum { W = 97, H = 61 };
+    static double src[W * H];
+    static uint8_t valid[W * H];
+    const double utm[6] = {500000, 30, 0, 5000000, 0, -30};
+    long holes = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            double v = floor(500 + 300 * sin(x / 9.0) * cos(y / 7.0) + 40 * sin(x * y / 50.0));
+            int hole = (x > 40 && x < 46 && y > 20 && y < 24) || (x == 0 && y == 0);
+            src[y * W + x] = hole ? -32768 : v;
+            valid[y * W + x] = !hole;
+            holes += hole;
+        }
+    const char *tif = tmp("dem.tif");
+    CHECK(write_dem(tif, W, H, GDT_Int16, src, utm, 32632, 1, -32768), "cannot write an Int16 GeoTIFF with GDAL");
+    dsp_image img;
+    dsp_georef geo;
+    char err[512];
+    dsp_result r = dsp_dem_load(tif, &img, &geo, err, sizeof err);
+    CHECK(r == DSP_OK, "Int16 GeoTIFF: %s", err);
+    if (r != DSP_OK) return;
+    CHECK(img.width == W && img.height == H && geo.valid && !memcmp(geo.transform, utm, sizeof utm) && geo.crs_wkt &&
+              strstr(geo.crs_wkt, "UTM zone 32N") && geo.nodata_filled == holes,
+          "Int16 GeoTIFF: %dx%d, georef %d, CRS %s, %ld filled of %ld", img.width, img.height, geo.valid,
+          geo.crs_wkt ? "named" : "none", geo.nodata_filled, holes);
+    CHECK(bad_fill(&img, src, valid) == 0, "nodata: %ld pixels not the nearest valid height", bad_fill(&img, src, valid));
+    /* the bake as `displace bake --max-error 2m` makes it: z = metres */
+    float *hm = malloc(sizeof(float) * W * H), lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < W * H; k++) {
+        hm[k] = img.rgba[4 * k];
+        lo = fminf(lo, hm[k]);
+        hi = fmaxf(hi, hm[k]);
+    }
+    dsp_image_normalize(&img, NULL);
+    dsp_scene s = {.height_map = &img, .strength = hi - lo, .midlevel = -lo / (hi - lo)};
+    const char *names[] = {"dem.obj", "dem.ply", "dem.glb"};
+    crs_t = utm;
+    for (int k = 0; k < 3; k++) {
+        dsp_bake_desc b = {.max_error = 2.0f / (hi - lo), .xy = DSP_BAKE_XY_CRS, .georef = &geo};
+        dsp_bake_stats st;
+        CHECK(dsp_bake_grid(&s, &b, tmp(names[k]), &st, err, sizeof err) == DSP_OK, "%s: %s", names[k], err);
+        lean m;
+        if (!read_lean(tmp(names[k]), W, H, 1.0, 1.0, &m)) {
+            CHECK(0, "%s: assimp cannot read it", names[k]);
+            continue;
+        }
+        verdict v = judge(&m, hm, W, 0, 0, W, H);
+        CHECK(v.error <= 2.0 + 1e-3 && v.off_grid == 0 && v.uncovered == 0 && v.clockwise == 0 && m.nf < 2 * (W - 1) * (H - 1),
+              "%s: %u triangles, error %.4f m, %ld off their pixel centre or height, %ld uncovered, %ld clockwise",
+              names[k], m.nf, v.error, v.off_grid, v.uncovered, v.clockwise);
+        free_lean(&m);
+    }
+    crs_t = NULL;
+    FILE *prj = fopen(tmp("dem.prj"), "r");
+    char line[256] = "";
+    CHECK(prj && fgets(line, sizeof line, prj) && strstr(line, "UTM zone 32N"), "no dem.prj beside the mesh: %s", line);
+    if (prj) fclose(prj);
+    free(hm);
+    dsp_image_free(&img);
+    dsp_georef_free(&geo);
+
+    /* sample types; NaN samples (no nodata) filled like nodata */
+    const GDALDataType types[] = {GDT_UInt16, GDT_Int32, GDT_Float32, GDT_Float64};
+    for (int k = 0; k < 4; k++) {
+        for (int i = 0; i < W * H; i++) { src[i] = 100 + (i % 17) * 3 + (i / W); valid[i] = 1; }
+        if (types[k] == GDT_Float32) { src[5] = NAN; src[W + 5] = NAN; valid[5] = valid[W + 5] = 0; }
+        const char *name = tmp("type.tif");
+        CHECK(write_dem(name, W, H, types[k], src, utm, 32632, 0, 0), "write type %d", (int)types[k]);
+        r = dsp_dem_load(name, &img, &geo, err, sizeof err);
+        CHECK(r == DSP_OK && bad_fill(&img, src, valid) == 0 && geo.nodata_filled == (types[k] == GDT_Float32 ? 2 : 0),
+              "sample type %s: %s", GDALGetDataTypeName(types[k]), r == DSP_OK ? "wrong heights" : err);
+        dsp_image_free(&img);
+        dsp_georef_free(&geo);
+    }
+    /* refused: degrees, feet, a rotation, no valid sample; each says why */
+    const struct { int epsg; double t[6]; int allnodata; const char *why; } bad[] = {
+        {4326, {6, 0.001, 0, 46, 0, -0.001}, 0, "gdalwarp"}, {2227, {6e6, 100, 0, 2e6, 0, -100}, 0, "metres"},
+        {32632, {500000, 30, 0.5, 5000000, 0, -30}, 0, "rotated"}, {32632, {500000, 30, 0, 5000000, 0, -30}, 1, "nodata"}};
+    for (int k = 0; k < 4; k++) {
+        for (int i = 0; i < W * H; i++) src[i] = bad[k].allnodata ? -1 : 100 + i % 7;
+        const char *name = tmp("bad.tif");
+        CHECK(write_dem(name, W, H, GDT_Int16, src, bad[k].t, bad[k].epsg, bad[k].allnodata, -1), "write bad %d", k);
+        err[0] = 0;
+        r = dsp_dem_load(name, &img, &geo, err, sizeof err);
+        CHECK(r != DSP_OK && strstr(err, bad[k].why) && !img.rgba && !geo.crs_wkt, "bad DEM %d accepted or unexplained: %s",
+              k, err);
+    }
+    /* SRTM .hgt (1201 x 1201, big-endian Int16, geographic): an image for
+     * render, refused as a DEM for the bake (degrees) */
+    const char *hgt = tmp("N45E006.hgt");
+    FILE *f = fopen(hgt, "wb");
+    for (int i = 0; f && i < 1201 * 1201; i++) {
+        int v = 200 + (i % 1201) / 10 + (i / 1201) / 5;
+        fputc(v >> 8, f);
+        fputc(v & 255, f);
+    }
+    if (f) fclose(f);
+    r = dsp_image_load(hgt, &img, err, sizeof err);
+    CHECK(r == DSP_OK && img.width == 1201 && img.height == 1201 && img.rgba[4 * (1201 * 600 + 700)] == 200 + 70 + 120,
+          "SRTM .hgt as an image: %s", r == DSP_OK ? "wrong heights" : err);
+    dsp_image_free(&img);
+    CHECK(dsp_dem_load(hgt, &img, &geo, err, sizeof err) == DSP_ERR_UNSUPPORTED && strstr(err, "gdalwarp"),
+          "SRTM .hgt as a DEM: %s", err);
+}
+
 int main(void)
 {
     if (!mkdtemp(tmpdir)) return 1;
@@ -365,6 +535,7 @@ int main(void)
     square_logo = make_image(4, 4, plane_pixel);
     test_plane();
     test_awkward();
+    test_dem();
     test_bounds(&img, hm);
     test_tiles(&img, hm, 0.01f, OURS_TILES_TRIS);
     /* white noise: the borders' own simplification (locked) and what the

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "core/limits.h"
+#include "output/atomic.h"
 #include "output/mesh_write.h"
 #include "pipeline.h"
 #include "scene.h"
@@ -32,7 +33,9 @@ typedef struct grid_src {
     int nx, ny;                /* the whole grid */
     int i0, j0, w, h;          /* the tile baked: w x h vertices from (i0, j0) */
     float quad_aspect, strength, mid;
-    int pixels;                /* DSP_BAKE_XY_PIXELS: x = i, y = ny - 1 - j */
+    dsp_bake_xy xy;            /* PIXELS: x = i, y = ny - 1 - j; CRS: x = i step[0], y = j step[1] (from the
+                                  origin the writer is given: pixel (0, 0)'s centre) */
+    double step[2];
     float *z[ZROWS];           /* displaced z of cached rows */
     int zrow[ZROWS];
     unsigned long zuse[ZROWS], clock;
@@ -61,9 +64,14 @@ static const float *grid_z(grid_src *g, int j)
  * every format up to 2^24). */
 static void grid_xy(const grid_src *g, int i, int j, float pos[2])
 {
-    if (g->pixels) {
+    if (g->xy == DSP_BAKE_XY_PIXELS) {
         pos[0] = (float)i;
         pos[1] = (float)(g->ny - 1 - j);
+        return;
+    }
+    if (g->xy == DSP_BAKE_XY_CRS) {
+        pos[0] = (float)(g->step[0] * i);
+        pos[1] = (float)(g->step[1] * j);
         return;
     }
     float u = (float)i / (float)(g->nx - 1), v = (float)j / (float)(g->ny - 1);
@@ -77,8 +85,10 @@ static void grid_xy(const grid_src *g, int i, int j, float pos[2])
  * border), tz, bz their z. */
 static void central_normal(const grid_src *g, int cells_x, int cells_y, float tz, float bz, float n[3])
 {
-    float tx = g->pixels ? (float)cells_x : 2.0f * (float)cells_x / (float)(g->nx - 1);
-    float by = g->pixels ? (float)cells_y : 2.0f * g->quad_aspect * (float)cells_y / (float)(g->ny - 1);
+    float tx = 2.0f * (float)cells_x / (float)(g->nx - 1);
+    float by = 2.0f * g->quad_aspect * (float)cells_y / (float)(g->ny - 1);
+    if (g->xy == DSP_BAKE_XY_PIXELS) { tx = (float)cells_x; by = (float)cells_y; }
+    if (g->xy == DSP_BAKE_XY_CRS) { tx = (float)(g->step[0] * cells_x); by = (float)(-g->step[1] * cells_y); }
     n[0] = -tz * by; n[1] = -tx * bz; n[2] = tx * by;
 }
 
@@ -92,7 +102,7 @@ static void grid_vertex(void *ctx, uint64_t k, float pos[3], float nrm[3], float
     if (uv) { uv[0] = (float)i / (float)(g->nx - 1); uv[1] = (float)j / (float)(g->ny - 1); }
     if (!nrm) return;
     int jj = (int)j;
-    if (g->pixels) {
+    if (g->xy != DSP_BAKE_XY_DEFAULT) {
         int il = i > 0, ir = (int)i < g->nx - 1, ju = jj > 0, jd = jj < g->ny - 1;
         const float *z = grid_z(g, jj);
         float tz = z[i + (uint32_t)ir] - z[i - (uint32_t)il];
@@ -286,6 +296,27 @@ static float *tile_heights(const grid_src *g, size_t *stride)
     return h;
 }
 
+/* The CRS beside the mesh: NAME.prj (the mesh's name, its extension
+ * replaced), the WKT as GIS tools read it; atomic like the mesh. */
+static dsp_result write_prj(const char *mesh_path, const char *wkt, char *err, size_t n)
+{
+    size_t len = strlen(mesh_path);
+    const char *dot = strrchr(mesh_path, '.');
+    char *prj = malloc(len + 8);
+    if (!prj) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory");
+    size_t stem = dot && !strchr(dot, '/') ? (size_t)(dot - mesh_path) : len;
+    memcpy(prj, mesh_path, stem);
+    strcpy(prj + stem, ".prj");
+    dsp__atomic a;
+    dsp_result r = dsp__atomic_open(&a, prj, err, n);
+    if (r == DSP_OK) {
+        int ok = fputs(wkt, a.f) >= 0 && fputc('\n', a.f) != EOF;
+        r = dsp__atomic_close(&a, ok, err, n);
+    }
+    free(prj);
+    return r;
+}
+
 /* ---- the front end ---- */
 
 typedef struct progress_map { void (*fn)(void *, double); void *user; double from, to; } progress_map;
@@ -305,8 +336,10 @@ static dsp_result check(const dsp__resolved *rs, const dsp_bake_desc *d, char *e
     if (!isfinite(rs->strength) || fabsf(rs->strength) > 1e4f || !isfinite(rs->midlevel) || fabsf(rs->midlevel) > 1e4f)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "strength, midlevel: must be finite, |x| <= 10000");
     if (!(d->base >= 0.0f && d->base <= 1e6f)) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "base: must be >= 0");
-    if (d->xy != DSP_BAKE_XY_DEFAULT && d->xy != DSP_BAKE_XY_PIXELS)
+    if (d->xy != DSP_BAKE_XY_DEFAULT && d->xy != DSP_BAKE_XY_PIXELS && d->xy != DSP_BAKE_XY_CRS)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "xy: %d is not a dsp_bake_xy", (int)d->xy);
+    if (d->xy == DSP_BAKE_XY_CRS && (!d->georef || !d->georef->valid))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "xy: CRS positions need a georeferenced DEM (dsp_dem_load)");
     if (!(d->max_error >= 0.0f && d->max_error < 1.0f))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "max-error: must be in (0, 1)");
     if (d->max_triangles == 1 || (d->max_vertices && d->max_vertices < 4))
@@ -338,7 +371,15 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
 
     grid_src g = {rs.height_map, rs.grid_x, rs.grid_y, 0, 0, rs.grid_x, rs.grid_y,
-                  rs.quad_aspect, rs.strength, rs.midlevel, d.xy == DSP_BAKE_XY_PIXELS, {0}, {0}, {0}, 0, 0, NULL, -1};
+                  rs.quad_aspect, rs.strength, rs.midlevel, d.xy, {0, 0}, {0}, {0}, {0}, 0, 0, NULL, -1};
+    double origin[3] = {0, 0, 0};
+    if (d.xy == DSP_BAKE_XY_CRS) {
+        const double *t = d.georef->transform;
+        g.step[0] = t[1];
+        g.step[1] = t[5];
+        origin[0] = t[0] + 0.5 * t[1];
+        origin[1] = t[3] + 0.5 * t[5];
+    }
     int tiled = d.tiles_x > 0;
     if (tiled) {               /* tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI */
         int64_t cx = g.nx - 1, cy = g.ny - 1;
@@ -350,7 +391,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     int ok = (g.nrm = malloc(sizeof(float) * 3 * (size_t)g.nx)) != NULL;
     for (int k = 0; k < ZROWS; k++) { g.zrow[k] = -1; ok &= (g.z[k] = malloc(sizeof(float) * (size_t)g.nx)) != NULL; }
     uint64_t nv = (uint64_t)g.w * (uint64_t)g.h, nt = 2ull * (uint64_t)(g.w - 1) * (uint64_t)(g.h - 1);
-    dsp__mesh_src top = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL, 0};
+    dsp__mesh_src top = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL, 0, {0}};
     float *hts = NULL;
     size_t hstride = 0;
     uint32_t *ring = NULL;
@@ -378,7 +419,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
             goto done;
         }
         lean_normals(&ls, tiled);
-        top = (dsp__mesh_src){lean.nverts, lean.ntris, 1, &ls, lean_vertex, lean_triangle, NULL, NULL, 0};
+        top = (dsp__mesh_src){lean.nverts, lean.ntris, 1, &ls, lean_vertex, lean_triangle, NULL, NULL, 0, {0}};
         st.simplified = 1;
     }
     solid_src solid;
@@ -395,15 +436,21 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         float cu = ((float)g.i0 + 0.5f * (float)(g.w - 1)) / (float)(g.nx - 1);
         float cv = ((float)g.j0 + 0.5f * (float)(g.h - 1)) / (float)(g.ny - 1);
         float cxy[2] = {2.0f * cu - 1.0f, g.quad_aspect - 2.0f * g.quad_aspect * cv};
-        if (g.pixels) { cxy[0] = (float)g.i0 + 0.5f * (float)(g.w - 1); cxy[1] = (float)(g.ny - 1 - g.j0) - 0.5f * (float)(g.h - 1); }
+        if (g.xy == DSP_BAKE_XY_PIXELS) { cxy[0] = (float)g.i0 + 0.5f * (float)(g.w - 1); cxy[1] = (float)(g.ny - 1 - g.j0) - 0.5f * (float)(g.h - 1); }
+        if (g.xy == DSP_BAKE_XY_CRS) {
+            cxy[0] = (float)(g.step[0] * ((double)g.i0 + 0.5 * (g.w - 1)));
+            cxy[1] = (float)(g.step[1] * ((double)g.j0 + 0.5 * (g.h - 1)));
+        }
         solid = (solid_src){&top, ring, nring, zmin - d.base, {cxy[0], cxy[1]}, {cu, cv}};
         out = (dsp__mesh_src){top.nverts + nring + 1, top.ntris + 3 * nring, 1, &solid, solid_vertex, solid_triangle,
-                              NULL, NULL, 0};
+                              NULL, NULL, 0, {0}};
     }
     /* The write is all of the progress, or its last 20% after simplifying. */
     progress_map pw = {d.progress, d.user, st.simplified ? 0.8 : 0.0, 1.0};
     if (d.progress) { out.progress = mapped_progress; out.user = &pw; }
+    memcpy(out.origin, origin, sizeof origin);
     r = dsp__write_mesh_src(path, &out, err, n);
+    if (r == DSP_OK && d.xy == DSP_BAKE_XY_CRS && d.georef->crs_wkt) r = write_prj(path, d.georef->crs_wkt, err, n);
     st.vertices = out.nverts;
     st.triangles = out.ntris;
     if (d.progress && r == DSP_OK) d.progress(d.user, 1.0);

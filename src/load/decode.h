@@ -18,6 +18,13 @@ dsp_result dsp__decode_exr(const unsigned char *data, size_t size, const char *n
 dsp_result dsp__decode_hdr(const unsigned char *data, size_t size, const char *name,
                            dsp_image *out, char *err, size_t err_size);
 
+/* gdal.c: whether a name is one GDAL is asked for (.tif .tiff .hgt .asc
+ * .dem .bil), and the loader: band 1 as R = G = B, float samples, nodata
+ * filled; with geo, the georeference too (or the refusal of one we do not
+ * read). */
+int dsp__gdal_name(const char *path);
+dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, char *err, size_t n);
+
 /* Checks w x h against the limits, before anything is allocated. */
 dsp_result dsp__check_size(long w, long h, const char *name, char *err, size_t err_size);
 /* dsp__check_size, then allocates the image. */

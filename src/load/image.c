@@ -1,5 +1,7 @@
 /* image.c - dsp_image_load(): reads a file whole and hands it to the decoder
- * its signature names. Knows no format's internals. */
+ * its signature names; a DEM our decoders do not read (a signed or 64-bit
+ * TIFF, .hgt, .asc, .dem, .bil) goes to GDAL (gdal.c). dsp_dem_load(): the
+ * same with the georeference. Knows no format's internals. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -100,5 +102,32 @@ dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t er
     dsp_result r = dsp__read_input(path, DSP__MAX_FILE_BYTES, &buf, &size, err, err_size);
     if (r == DSP_OK) r = dsp_image_load_memory(buf, size, path, out, err, err_size);
     free(buf);
+    /* not ours to read (no signature of ours, or a TIFF of samples we do not
+     * take), under a DEM's name: GDAL's */
+    if ((r == DSP_ERR_FORMAT || r == DSP_ERR_UNSUPPORTED) && dsp__gdal_name(path) && size > 0) {
+        char why[512];
+        dsp_result g = dsp__gdal_load(path, out, NULL, why, sizeof why);
+        if (g == DSP_OK || r == DSP_ERR_FORMAT) {
+            if (g != DSP_OK) snprintf(err, err_size, "%s", why);
+            return g;
+        }
+    }
     return r;
+}
+
+dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, char *err, size_t err_size)
+{
+    memset(geo, 0, sizeof *geo);
+    if (!dsp__gdal_name(path)) return dsp_image_load(path, heights, err, err_size);
+    dsp_result r = dsp__gdal_load(path, heights, geo, err, err_size);
+    if (r != DSP_OK || geo->valid) return r;
+    /* no georeference: an image, read as dsp_image_load reads it (a TIFF's
+     * luma, not its first band), where our decoders take it */
+    dsp_image own;
+    char why[8];
+    if (dsp_image_load(path, &own, why, sizeof why) == DSP_OK) {
+        dsp_image_free(heights);
+        *heights = own;
+    }
+    return DSP_OK;
 }

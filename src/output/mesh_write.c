@@ -91,6 +91,16 @@ static uint32_t distinct(const float *v, int dim, uint32_t n, uint32_t *id, floa
     return count;
 }
 
+static int has_origin(const dsp__mesh_src *s) { return s->origin[0] != 0 || s->origin[1] != 0 || s->origin[2] != 0; }
+
+/* A position line: float as it is, or in double from the origin (15
+ * significant digits: a micrometre at a UTM northing). */
+static void obj_position(FILE *f, const dsp__mesh_src *s, const float p[3])
+{
+    if (!has_origin(s)) fprintf(f, "v %.9g %.9g %.9g\n", p[0], p[1], p[2]);
+    else fprintf(f, "v %.15g %.15g %.15g\n", s->origin[0] + p[0], s->origin[1] + p[1], s->origin[2] + p[2]);
+}
+
 /* OBJ of a mesh in memory: positions, normals and uv each written once. */
 static int write_obj_shared(FILE *f, const dsp__mesh_src *s)
 {
@@ -107,7 +117,7 @@ static int write_obj_shared(FILE *f, const dsp__mesh_src *s)
             (unsigned long long)s->ntris);
     uint32_t c;
     if (ok && (c = distinct(pos, 3, n, ip, val)) > 0)
-        for (uint32_t i = 0; i < c; i++) fprintf(f, "v %.9g %.9g %.9g\n", val[3 * i], val[3 * i + 1], val[3 * i + 2]);
+        for (uint32_t i = 0; i < c; i++) obj_position(f, s, val + 3 * i);
     else ok = 0;
     if (ok && (c = distinct(nrm, 3, n, in, val)) > 0)
         for (uint32_t i = 0; i < c; i++) fprintf(f, "vn %.9g %.9g %.9g\n", val[3 * i], val[3 * i + 1], val[3 * i + 2]);
@@ -137,7 +147,8 @@ static void write_obj(FILE *f, const dsp__mesh_src *s)
         float p[3], q[3], uv[2] = {0, 0};
         dsp__mesh_progress(s, k, s->nverts, 0, 2);
         s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
-        fprintf(f, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\n", p[0], p[1], p[2], q[0], q[1], q[2]);
+        obj_position(f, s, p);
+        fprintf(f, "vn %.9g %.9g %.9g\n", q[0], q[1], q[2]);
         if (s->has_uv) fprintf(f, "vt %.9g %.9g\n", uv[0], 1.0f - uv[1]);
     }
     for (uint64_t t = 0; t < s->ntris; t++) {
@@ -155,18 +166,23 @@ static void write_obj(FILE *f, const dsp__mesh_src *s)
 static void write_ply(outbuf *o, const dsp__mesh_src *s)
 {
     FILE *f = o->f;
+    const int dbl = has_origin(s);   /* positions in double: from the origin, exactly */
     fprintf(f, "ply\nformat binary_little_endian 1.0\ncomment displace\nelement vertex %llu\n"
-               "property float x\nproperty float y\nproperty float z\n"
+               "property %s x\nproperty %s y\nproperty %s z\n"
                "property float nx\nproperty float ny\nproperty float nz\n%s"
                "element face %llu\nproperty list uchar uint vertex_indices\nend_header\n",
-            (unsigned long long)s->nverts, s->has_uv ? "property float s\nproperty float t\n" : "",
-            (unsigned long long)s->ntris);
+            (unsigned long long)s->nverts, dbl ? "double" : "float", dbl ? "double" : "float", dbl ? "double" : "float",
+            s->has_uv ? "property float s\nproperty float t\n" : "", (unsigned long long)s->ntris);
     for (uint64_t k = 0; k < s->nverts; k++) {
         float p[3], q[3], uv[2];
         dsp__mesh_progress(s, k, s->nverts, 0, 2);
         s->vertex(s->ctx, k, p, q, s->has_uv ? uv : NULL);
+        for (int c = 0; c < 3 && dbl; c++) {
+            double d = s->origin[c] + p[c];
+            put_bytes(o, &d, 8);   /* little-endian, as put32 assumes */
+        }
         float rec[8] = {p[0], p[1], p[2], q[0], q[1], q[2], uv[0], 1.0f - uv[1]};
-        for (int c = 0; c < (s->has_uv ? 8 : 6); c++) putf(o, rec[c]);
+        for (int c = dbl ? 3 : 0; c < (s->has_uv ? 8 : 6); c++) putf(o, rec[c]);
     }
     for (uint64_t t = 0; t < s->ntris; t++) {
         uint32_t i[3];
@@ -190,7 +206,10 @@ static void write_stl(outbuf *o, const dsp__mesh_src *s)
         float p[3][3];
         dsp__mesh_progress(s, t, s->ntris, 0, 1);
         s->triangle(s->ctx, t, i);
-        for (int k = 0; k < 3; k++) s->vertex(s->ctx, i[k], p[k], NULL, NULL);
+        for (int k = 0; k < 3; k++) {
+            s->vertex(s->ctx, i[k], p[k], NULL, NULL);
+            for (int c = 0; c < 3; c++) p[k][c] = (float)(s->origin[c] + p[k][c]);
+        }
         float e1[3], e2[3], rec[12];
         for (int c = 0; c < 3; c++) { e1[c] = p[1][c] - p[0][c]; e2[c] = p[2][c] - p[0][c]; }
         float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
@@ -216,14 +235,17 @@ static int write_glb(outbuf *o, const dsp__mesh_src *s)
     }
     uint64_t stride = s->has_uv ? 32 : 24, vbytes = s->nverts * stride, ibytes = s->ntris * 12;
     uint64_t bin = vbytes + ibytes;
-    char json[4096], uv_accessor[160] = "";
+    char json[4096], uv_accessor[160] = "", node[160] = "{\"mesh\":0}";
+    if (has_origin(s))
+        snprintf(node, sizeof node, "{\"mesh\":0,\"translation\":[%.17g,%.17g,%.17g]}", s->origin[0], s->origin[1],
+                 s->origin[2]);
     if (s->has_uv)
         snprintf(uv_accessor, sizeof uv_accessor,
                  "{\"bufferView\":0,\"byteOffset\":24,\"componentType\":5126,\"count\":%llu,\"type\":\"VEC2\"},",
                  (unsigned long long)s->nverts);
     int len = snprintf(json, sizeof json,
         "{\"asset\":{\"version\":\"2.0\",\"generator\":\"displace\"},\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
-        "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"NORMAL\":1%s},"
+        "\"nodes\":[%s],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0,\"NORMAL\":1%s},"
         "\"indices\":%d,\"mode\":4}]}],\"buffers\":[{\"byteLength\":%llu}],\"bufferViews\":["
         "{\"buffer\":0,\"byteOffset\":0,\"byteLength\":%llu,\"byteStride\":%llu,\"target\":34962},"
         "{\"buffer\":0,\"byteOffset\":%llu,\"byteLength\":%llu,\"target\":34963}],\"accessors\":["
@@ -231,7 +253,7 @@ static int write_glb(outbuf *o, const dsp__mesh_src *s)
         "\"min\":[%.9g,%.9g,%.9g],\"max\":[%.9g,%.9g,%.9g]},"
         "{\"bufferView\":0,\"byteOffset\":12,\"componentType\":5126,\"count\":%llu,\"type\":\"VEC3\"},"
         "%s{\"bufferView\":1,\"byteOffset\":0,\"componentType\":5125,\"count\":%llu,\"type\":\"SCALAR\"}]}",
-        s->has_uv ? ",\"TEXCOORD_0\":2" : "", s->has_uv ? 3 : 2, (unsigned long long)bin,
+        node, s->has_uv ? ",\"TEXCOORD_0\":2" : "", s->has_uv ? 3 : 2, (unsigned long long)bin,
         (unsigned long long)vbytes, (unsigned long long)stride, (unsigned long long)vbytes,
         (unsigned long long)ibytes, (unsigned long long)s->nverts, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2],
         (unsigned long long)s->nverts, uv_accessor, (unsigned long long)s->ntris * 3);
@@ -297,7 +319,7 @@ dsp_result dsp__write_mesh_src(const char *path, const dsp__mesh_src *inner, cha
      * text is not): a disk too small fails now, not after gigabytes. */
     uint64_t vsize = src->has_uv ? 32 : 24;
     uint64_t need = fmt == FMT_STL ? 84 + 50 * src->ntris
-                    : fmt == FMT_PLY ? vsize * src->nverts + 13 * src->ntris
+                    : fmt == FMT_PLY ? (vsize + (has_origin(src) ? 12 : 0)) * src->nverts + 13 * src->ntris
                     : fmt == FMT_GLB ? vsize * src->nverts + 12 * src->ntris
                                      : 0;
     if ((r = dsp__atomic_room(&a, need, err, n)) != DSP_OK) {
@@ -349,6 +371,6 @@ static void mesh_triangle(void *ctx, uint64_t t, uint32_t idx[3])
 
 dsp_result dsp_mesh_write(const char *path, const dsp_mesh *m, char *err, size_t n)
 {
-    dsp__mesh_src src = {m->nverts, m->ntris, m->uv != NULL, (void *)m, mesh_vertex, mesh_triangle, NULL, NULL, 1};
+    dsp__mesh_src src = {m->nverts, m->ntris, m->uv != NULL, (void *)m, mesh_vertex, mesh_triangle, NULL, NULL, 1, {0}};
     return dsp__write_mesh_src(path, &src, err, n);
 }

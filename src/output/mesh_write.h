@@ -23,6 +23,11 @@ typedef struct dsp__mesh_src {
      * on its own (a mesh in memory, whose uv seams and hard edges repeat
      * positions); streamed grids never repeat one and leave this 0. */
     int share_obj;
+    /* Where the positions are offsets from (georeferenced bakes: a CRS's
+     * metres, too large for float32): OBJ writes origin + p in double, PLY
+     * as double properties, .glb as the node's translation, STL (float32
+     * only) adds it in float. All zero: the positions as they are. */
+    double origin[3];
 } dsp__mesh_src;
 
 /* Calls src->progress for item k of a pass that is `pass` of `passes`. */
