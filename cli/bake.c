@@ -82,6 +82,7 @@ int cmd_bake(int argc, char **argv)
         else if (st.simplified)
             printf(", max error %.6g of the height scale%s", st.max_error,
                    o.scene.mesh ? " (meshoptimizer's estimate)" : " (measured)");
+        if (st.simplified && !o.scene.mesh) printf(", %.1f%% under 5 degrees", 100.0 * st.thin_share);
         printf("\n");
     }
     cli_options_free(&o);

@@ -148,6 +148,7 @@ PARSER(p_env) { o->env_path = val; return 0; }
 PARSER(p_mesh) { o->mesh_path = val; return 0; }
 PARSER(p_pulse_audio) { o->pulse_audio = val; return 0; }
 PARSER(p_json) { return o->json = 1, 0; }
+PARSER(p_delaunay) { return o->bake.delaunay = 1, 0; }
 PARSER(p_fade) { return o->anim.fade = 1, 0; }
 PARSER(p_verbose) { return o->verbose = 1, 0; }
 PARSER(p_quiet) { return o->quiet = 1, 0; }
@@ -497,6 +498,7 @@ static const cli_flag flags[] = {
     {"--max-vertices", NULL, M_K, 1, "N", "at most N vertices (N >= 4)", S_LEAN, p_max_vertices},
     {"--tile", NULL, M_K, 1, "I,J", "bake tile I,J (from 0,0) of the --tiles split only: tiles share\ntheir border vertices and join without cracks (with --max-error\nthe borders are simplified on their own; no budgets)", S_LEAN, p_tile},
     {"--tiles", NULL, M_K, 1, "NI,NJ", "the split of --tile: NI x NJ tiles", S_LEAN, p_tiles},
+    {"--delaunay", NULL, M_K, 0, NULL, "keep the lean mesh Delaunay (greedy insertion, no decimation):\nfewer slivers, more triangles", S_LEAN, p_delaunay},
     {"--xy", NULL, M_K, 1, "spec|pixels|crs", "positions' x, y: SPEC 3's quad (x in [-1, 1]), pixels (hmm's: x =\ncolumn, y = rows from the bottom), or crs: a georeferenced DEM's\nown coordinates (pixel centres, metres; z the height in metres\nx --z-scale; NAME.prj beside). Default: crs for a georeferenced\nDEM, else spec", S_LEAN, p_xy},
     {"--z-scale", NULL, M_K, 1, "K", "with --xy crs: z = height x K (default 1)", S_LEAN, p_z_scale},
     {"--base", NULL, M_K, 1, "H", "close the grid into a solid for printing: walls and a flat\nbottom H below the lowest point (watertight)", S_SOLID, p_base},

@@ -340,6 +340,8 @@ typedef struct dsp_bake_desc {
      * max_error the borders are simplified on their own, so tiles baked
      * apart join without cracks. Simplified tiles need max_error only. */
     int tile_x, tile_y, tiles_x, tiles_y;
+    bool delaunay;           /* simplified: keep the triangulation Delaunay (greedy insertion, no
+                                decimation): better-shaped triangles, more of them */
     dsp_bake_xy xy;          /* the positions' x and y */
     const dsp_georef *georef;   /* DSP_BAKE_XY_CRS: the DEM's */
     void (*progress)(void *user, double fraction);   /* optional */
@@ -350,6 +352,8 @@ typedef struct dsp_bake_stats {
     uint64_t vertices, triangles;
     int simplified;
     double max_error;        /* measured against the dense grid, in height-scale units */
+    double thin_share;       /* simplified: the share of triangles whose smallest angle is under 5
+                                degrees, in the grid's plane (pixels) */
 } dsp_bake_stats;
 
 /* Writes the displaced grid of `scene` (height map, grid, strength,

@@ -182,6 +182,7 @@ static float *luma(const dsp_image *img)
 #define OURS_TRIS_0_003 188552
 #define OURS_ERR_50K 0.0106763
 #define OURS_TILES_TRIS 35307
+#define OURS_DELAUNAY_TRIS_0_01 56787
 
 
 static void test_bounds(const dsp_image *img, const float *hm)
@@ -365,6 +366,98 @@ static void test_awkward(void)
     }
 }
 
+/* Interior edges whose far vertex lies strictly inside the circle of the
+ * triangle on the other side (exact, integer grid coordinates): 0 for a
+ * Delaunay triangulation. */
+static long non_delaunay(const lean *m, int W)
+{
+    uint64_t n = 0;
+    /* pairs of faces over an edge, by sorting (edge, face, corner opposite) */
+    typedef struct { uint64_t edge; unsigned f; int opp; } he;
+    he *h = malloc(sizeof *h * 3 * m->nf);
+    for (unsigned f = 0; f < m->nf; f++)
+        for (int c = 0; c < 3; c++) {
+            unsigned a = m->idx[3 * f + c], b = m->idx[3 * f + (c + 1) % 3];
+            uint64_t pa = (uint64_t)m->gj[a] * (uint64_t)W + (uint64_t)m->gi[a], pb = (uint64_t)m->gj[b] * (uint64_t)W + (uint64_t)m->gi[b];
+            h[n++] = (he){pa < pb ? pa << 32 | pb : pb << 32 | pa, f, (c + 2) % 3};
+        }
+    int cmp_he(const void *x, const void *y);
+    qsort(h, n, sizeof *h, cmp_he);
+    long bad = 0;
+    for (uint64_t i = 0; i + 1 < n; i++) {
+        if (h[i].edge != h[i + 1].edge) continue;
+        const unsigned *t = m->idx + 3 * h[i].f;
+        unsigned d = m->idx[3 * h[i + 1].f + h[i + 1].opp];
+        long long ax = m->gi[t[0]] - m->gi[d], ay = m->gj[t[0]] - m->gj[d];
+        long long bx = m->gi[t[1]] - m->gi[d], by = m->gj[t[1]] - m->gj[d];
+        long long cx = m->gi[t[2]] - m->gi[d], cy = m->gj[t[2]] - m->gj[d];
+        __int128 det = (__int128)(ax * ax + ay * ay) * (bx * cy - cx * by) - (__int128)(bx * bx + by * by) * (ax * cy - cx * ay) +
+                       (__int128)(cx * cx + cy * cy) * (ax * by - bx * ay);
+        /* faces are clockwise in (i right, j down): inside is det < 0 there */
+        bad += det < 0;
+        i++;
+    }
+    free(h);
+    return bad;
+}
+
+int cmp_he(const void *x, const void *y)
+{
+    uint64_t a = *(const uint64_t *)x, b = *(const uint64_t *)y;
+    return (a > b) - (a < b);
+}
+
+/* The share of faces with an angle under 5 degrees, in the grid's plane. */
+static double thin_faces(const lean *m)
+{
+    long thin = 0;
+    for (unsigned f = 0; f < m->nf; f++) {
+        double mn = 180;
+        for (int c = 0; c < 3; c++) {
+            const unsigned *t = m->idx + 3 * f;
+            double ax = m->gi[t[(c + 1) % 3]] - m->gi[t[c]], ay = m->gj[t[(c + 1) % 3]] - m->gj[t[c]];
+            double bx = m->gi[t[(c + 2) % 3]] - m->gi[t[c]], by = m->gj[t[(c + 2) % 3]] - m->gj[t[c]];
+            double ang = fabs(atan2(ax * by - ay * bx, ax * bx + ay * by)) * 180 / 3.14159265358979323846;
+            mn = ang < mn ? ang : mn;
+        }
+        thin += mn < 5;
+    }
+    return m->nf ? (double)thin / m->nf : 0;
+}
+
+/* --delaunay: the bound, a Delaunay triangulation (checked edge by edge),
+ * fewer triangles than hmm, and the summary's share of thin ones. */
+static void test_delaunay(const dsp_image *img, const float *hm)
+{
+    dsp_scene s = {.height_map = img, .logo = &square_logo, .strength = 0.2f};
+    dsp_bake_desc b = {.max_error = 0.01f, .delaunay = true};
+    dsp_bake_stats st;
+    char err[256];
+    CHECK(dsp_bake_grid(&s, &b, tmp("d.ply"), &st, err, sizeof err) == DSP_OK, "delaunay: %s", err);
+    lean m;
+    if (!read_lean(tmp("d.ply"), img->width, img->height, 1.0, 0.2, &m)) { CHECK(0, "d.ply: unreadable"); return; }
+    verdict r = judge(&m, hm, img->width, 0, 0, img->width, img->height);
+    long nd = non_delaunay(&m, img->width);
+    double thin = thin_faces(&m);
+    printf("d.ply: %u triangles, error %.6g, %ld non-Delaunay edges, %.2f%% thin\n", m.nf, r.error, nd, 100 * thin);
+    CHECK(r.error <= 0.01 && r.uncovered == 0 && r.clockwise == 0 && r.off_grid == 0, "delaunay: error %g", r.error);
+    CHECK(nd == 0, "delaunay: %ld edges fail the empty-circle test", nd);
+    CHECK(m.nf <= HMM_TRIS_0_01 && fabs((double)m.nf / OURS_DELAUNAY_TRIS_0_01 - 1) <= 0.01,
+          "delaunay: %u triangles (hmm %d, pinned %d)", m.nf, HMM_TRIS_0_01, OURS_DELAUNAY_TRIS_0_01);
+    CHECK(fabs(thin - st.thin_share) < 1e-9 && thin < 0.01, "thin share: %.4f here, %.4f by the baker", thin, st.thin_share);
+    /* without --delaunay the decimated mesh is not Delaunay (the check can fail) */
+    b.delaunay = false;
+    CHECK(dsp_bake_grid(&s, &b, tmp("nd.ply"), &st, err, sizeof err) == DSP_OK, "%s", err);
+    lean m2;
+    if (read_lean(tmp("nd.ply"), img->width, img->height, 1.0, 0.2, &m2)) {
+        CHECK(non_delaunay(&m2, img->width) > 0 && fabs(thin_faces(&m2) - st.thin_share) < 1e-9,
+              "the decimated mesh: %ld non-Delaunay edges, thin %.4f / %.4f", non_delaunay(&m2, img->width),
+              thin_faces(&m2), st.thin_share);
+        free_lean(&m2);
+    }
+    free_lean(&m);
+}
+
 /* ---- DEMs (GDAL) ------------------------------------------------------------
  * Rasters written here through GDAL's own API, read by dsp_dem_load: sample
  * types, the georeference, nodata and NaN filled from the nearest valid
@@ -537,6 +630,7 @@ int main(void)
     test_awkward();
     test_dem();
     test_bounds(&img, hm);
+    test_delaunay(&img, hm);
     test_tiles(&img, hm, 0.01f, OURS_TILES_TRIS);
     /* white noise: the borders' own simplification (locked) and what the
      * interior's refinement would put there differ */

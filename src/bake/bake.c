@@ -296,6 +296,26 @@ static float *tile_heights(const grid_src *g, size_t *stride)
     return h;
 }
 
+/* The share of t's triangles whose smallest angle, in the grid's plane, is
+ * under 5 degrees: each corner's angle from its two sides' cross and dot
+ * products (integers, exact), tan = |cross| / dot. */
+static double thin_share(const dsp__terrain *t)
+{
+    const double tan5 = tan(5.0 * 3.14159265358979323846 / 180.0);
+    uint64_t thin = 0;
+    for (uint32_t f = 0; f < t->ntris; f++) {
+        int64_t x[3], y[3];
+        for (int c = 0; c < 3; c++) { x[c] = t->xy[2 * t->idx[3 * f + c]]; y[c] = t->xy[2 * t->idx[3 * f + c] + 1]; }
+        for (int c = 0; c < 3; c++) {   /* the angle at corner c: tan = |cross| / dot */
+            int64_t ax = x[(c + 1) % 3] - x[c], ay = y[(c + 1) % 3] - y[c];
+            int64_t bx = x[(c + 2) % 3] - x[c], by = y[(c + 2) % 3] - y[c];
+            double cross = fabs((double)(ax * by - ay * bx)), dot = (double)(ax * bx + ay * by);
+            if (dot > 0 && cross < tan5 * dot) { thin++; break; }
+        }
+    }
+    return t->ntris ? (double)thin / (double)t->ntris : 0.0;
+}
+
 /* The CRS beside the mesh: NAME.prj (the mesh's name, its extension
  * replaced), the WKT as GIS tools read it; atomic like the mesh. */
 static dsp_result write_prj(const char *mesh_path, const char *wkt, char *err, size_t n)
@@ -409,9 +429,10 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         }
         progress_map pm = {d.progress, d.user, 0.0, 0.8};
         dsp__terrain_desc td = {hts + hstride + 1, g.w, g.h, hstride, d.max_error, d.max_triangles, d.max_vertices,
-                                tiled, d.progress ? mapped_progress : NULL, &pm};
+                                tiled, d.delaunay, d.progress ? mapped_progress : NULL, &pm};
         if ((r = dsp__terrain_build(&td, &lean, err, n)) != DSP_OK) goto done;
         st.max_error = lean.max_error;
+        st.thin_share = thin_share(&lean);
         ls.h = td.h;
         ls.stride = hstride;
         if (!(ls.nrm = dsp__malloc_big(sizeof(float) * 3 * (lean.nverts ? lean.nverts : 1)))) {

@@ -99,7 +99,10 @@ dsp_result dsp__terrain_build(const dsp__terrain_desc *d, dsp__terrain *out, cha
     if (d->lock_border && !(d->max_error > 0))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "terrain: locked borders need an error bound");
     int budget = d->max_triangles || d->max_vertices;
-    if (!d->lock_border && !budget && (uint64_t)d->nx * (uint64_t)d->ny >= SPLIT_POINTS) return build_halves(d, out, err, n);
+    /* (not for --delaunay: two halves joined along a locked seam are not one
+     * Delaunay triangulation) */
+    if (!d->lock_border && !budget && !d->delaunay && (uint64_t)d->nx * (uint64_t)d->ny >= SPLIT_POINTS)
+        return build_halves(d, out, err, n);
     if (dsp__kernels_select()->terrain_tin(d, out) != DSP_OK)
         return dsp__fail(err, n, DSP_ERR_NOMEM, "terrain: out of memory (or over --max-memory)");
     return DSP_OK;

@@ -42,6 +42,9 @@ typedef struct dsp__terrain_desc {
      * own, to max_error, and kept: two tiles that share a border share its
      * vertices exactly. Needs max_error. */
     int lock_border;
+    /* Insertion only, no decimation: the result stays a Delaunay
+     * triangulation of its vertices (better-shaped, more triangles). */
+    int delaunay;
     void (*progress)(void *user, double fraction);   /* optional */
     void *user;
 } dsp__terrain_desc;

@@ -58,6 +58,7 @@ typedef struct tin {
     uint32_t ntris, nverts;  /* live */
     float qbound;            /* triangles with err <= qbound are not queued */
     int decimated;           /* the mesh is no longer Delaunay: no flips */
+    int delaunay;            /* keep it Delaunay: a hole takes only triangles whose circle is empty */
     int oom;
 } tin;
 
@@ -579,6 +580,17 @@ static int fails_probe(const tin *m, const plane *P, const probes *pr, float lim
     return v8i_any(in & (v8f_abs(z - pr->h) > lim + 1e-5f));
 }
 
+/* Whether no other vertex of the ring lies strictly inside the circle of
+ * q[i] q[s] q[j]: a hole triangulated by such triangles alone leaves the
+ * whole mesh Delaunay (the triangulation outside the ring does not change,
+ * and inside it is the ring's own Delaunay triangulation). */
+static int empty_circle(const tin *m, const hole *H, int i, int s, int j)
+{
+    for (int t = 0; t < H->k; t++)
+        if (t != i && t != s && t != j && incircle(m, H->q[i], H->q[s], H->q[j], H->q[t])) return 0;
+    return 1;
+}
+
 /* Removes interior vertex v if its hole can be triangulated within bound. */
 static int try_remove(tin *m, int v, float bound, hole *H)
 {
@@ -607,7 +619,7 @@ static int try_remove(tin *m, int v, float bound, hole *H)
                 int a = H->q[i], b = H->q[s], c3 = H->q[j];
                 if (!(sub <= lim)) continue;
                 int64_t det = orient(m, a, b, c3);
-                if (det <= 0) continue;
+                if (det <= 0 || (m->delaunay && !empty_circle(m, H, i, s, j))) continue;
                 int32_t c = -1;
                 float e = 0.0f;
                 if (det > 1) {         /* see scan() */
@@ -934,6 +946,11 @@ dsp_result DSP__KERNEL(dsp__terrain_tin)(const dsp__terrain_desc *d, dsp__terrai
      * reached allows; with a budget, spend the room freed on new points,
      * which only lowers the error (kept only if it does). */
     refine(&m, d, bound, e0);
+    if (d->delaunay && budget) {       /* as inserted: every flip kept it Delaunay */
+        if (m.oom || !export(&m, out)) goto fail;
+        goto done;
+    }
+    m.delaunay = d->delaunay;          /* then decimation keeps it so */
     float reached = heap_top(&m);
     if (budget && !m.oom && !export(&m, out)) m.oom = 1;
     uint32_t nlive = m.nverts, *order = m.oom ? NULL : reorder(&m);
