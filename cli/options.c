@@ -333,14 +333,6 @@ PARSER(p_strength)
     return 0;
 }
 
-PARSER(p_time)
-{
-    float f[3];
-    if (number(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.time = f[0];
-    o->time_given = 1;
-    return 0;
-}
 
 PARSER(p_fresnel)
 {
@@ -368,14 +360,18 @@ PARSER(p_fresnel)
         (target) = x;                                                       \
         return 0;                                                           \
     }
-PARSER(p_midlevel)
-{
-    float f[3];
-    if (number(cmd, flag, val, f)) return EXIT_USAGE;
-    o->scene.midlevel = f[0];
-    o->midlevel_given = 1;
-    return 0;
-}
+/* A finite number into target, and a note that it was given. */
+#define NUMBER_GIVEN(fn, target, given)                                     \
+    PARSER(fn)                                                              \
+    {                                                                       \
+        float f[3];                                                         \
+        if (number(cmd, flag, val, f)) return EXIT_USAGE;                   \
+        (target) = f[0];                                                    \
+        (given) = 1;                                                        \
+        return 0;                                                           \
+    }
+NUMBER_GIVEN(p_time, o->scene.time, o->time_given)
+NUMBER_GIVEN(p_midlevel, o->scene.midlevel, o->midlevel_given)
 NUMBER(p_cutoff, 1, o->scene.alpha_cutoff, "")
 NUMBER(p_fov, x >= DSP_MIN_FOV && x < 180.0f, o->scene.fov_deg, "must be in [0.001, 180) degrees")
 NUMBER(p_near, x > 0.0f, o->scene.near_plane, "must be > 0")

@@ -16,7 +16,7 @@ OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 HMM=$(command -v hmm || true)
 printf '%-34s %-10s %10s %10s %7s %7s %8s' map setting triangles error cpu_s wall_s rss_MB
-[ -n "$HMM" ] && printf ' | %12s %7s' hmm_tris hmm_cpu
+[ -n "$HMM" ] && printf ' | %12s %7s %7s' hmm_tris hmm_cpu hmm_rss
 echo
 for map in height-earth-gebco-16bit.png height-rock05-polyhaven-8bit.png; do
     for setting in "-e 0.001" "-e 0.003" "-e 0.01" "-e 0.03" "-t 10000" "-t 50000" "-t 200000"; do
@@ -29,10 +29,11 @@ for map in height-earth-gebco-16bit.png height-rock05-polyhaven-8bit.png; do
         printf '%-34s %-10s %10s %10s %7s %7s %8d' "$map" "$setting" "$tris" "$err" "$3" "$2" $(($1 / 1024))
         if [ -n "$HMM" ]; then
             set -- $setting
-            h=$("$RSS" "$HMM" "$DATA/$map" "$OUT/h.stl" "$1" "$2" -q 2>/dev/null | tail -1) || h="0 0 -"
+            rm -f "$OUT/h.stl"
+            h=$("$RSS" "$HMM" "$DATA/$map" "$OUT/h.stl" "$1" "$2" -z 1 -q 2>/dev/null | tail -1) || h="0 0 -"
             set -- $h
             htris=$((($(stat -c %s "$OUT/h.stl" 2>/dev/null || echo 84) - 84) / 50))
-            printf ' | %12s %7s' "$htris" "$3"
+            printf ' | %12s %7s %7d' "$htris" "$3" $(($1 / 1024))
         fi
         echo
     done
