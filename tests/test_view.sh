@@ -17,7 +17,7 @@ fi
 # for the number of a server that is still shutting down (the key test then
 # found no display, in two CI runs here).
 if [ -z "${DSP_UNDER_XVFB:-}" ]; then
-    DSP_UNDER_XVFB=1 exec timeout 300 xvfb-run -a -s "-screen 0 640x480x24" sh "$0" "$@"
+    DSP_UNDER_XVFB=1 exec timeout 480 xvfb-run -a -s "-screen 0 640x480x24" sh "$0" "$@"
 fi
 . "$(dirname "$0")/lib.sh"
 
@@ -58,6 +58,18 @@ stop_view() {
 }
 VIEWER
 
+# run_view NAME SCRIPT ARGS: a key run, again (up to three times) when the
+# viewer found no display: under load SDL has failed to reach the Xvfb that
+# served the run before it a moment earlier (CI, and an ASan run here).
+run_view() {
+    name=$1; shift
+    for try in 1 2 3; do
+        (cd "$T" && timeout 120 sh "$@")
+        grep -q "cannot open the display" "$T/$name.err" 2> /dev/null || break
+        echo "test_view: the $name run found no display ($(tr '\n' ' ' < "$T/$name.err")), try $try"
+    done
+}
+
 # Keys through xdotool: each changes the state, which the viewer prints.
 cat > "$T/keys.sh" <<KEYS
 T="$T" BIN="$BIN"
@@ -84,7 +96,7 @@ for k in h Up e b ctrl+s s q; do
 done
 stop_view
 SAVE
-(cd "$T" && timeout 120 sh "$T/save.sh")
+run_view save "$T/save.sh"
 check '[ -f "$T/displace-view-0.json" ] && grep -q "^scene displace-view-0.json" "$T/save.out"' \
       "Ctrl+S saved no scene: $(cat "$T/save.out" "$T/save.err")"
 (cd "$T" && "$BIN" render --scene displace-view-0.json -o "$T/from-scene.png")
@@ -139,7 +151,7 @@ for k in g F2 F2; do xdotool key --window "\$win" \$k; sleep 0.3; done
 xdotool key --window "\$win" q
 stop_view
 OSD
-(cd "$T" && timeout 120 sh "$T/osd.sh")
+run_view osd "$T/osd.sh"
 out=$(cat "$T/osd.out")
 "$BIN" render --size 480x400 --time 0.9 -o "$T/osd-render.png"
 "$BIN" render --size 480x400 --time 0.9 --fresnel 0.04,1,2 -o "$T/osd-render2.png"
@@ -191,7 +203,7 @@ stop_view
 ROWS
 ROW_VALUES="strength 0.055|midlevel 0.02|fresnel bias 0.02|fresnel scale 1.05|fresnel power 2.25|material r 1.02|material g 1|material b 0.51|cutoff 0.02|env yaw 5|pitch 5|yaw 5|roll 5|fov 61|time 0.95|pulse bpm 5|background env"
 for backend in cpu gl; do
-    (cd "$T" && timeout 120 sh "$T/rows.sh" $backend)
+    run_view rows-$backend "$T/rows.sh" $backend
     out=$(cat "$T/rows-$backend.out")
     missing=$(echo "$ROW_VALUES" | tr '|' '\n' | while read -r want; do
         echo "$out" | grep -qx "$want" || printf '"%s" ' "$want"; done)
@@ -203,13 +215,7 @@ for backend in cpu gl; do
           "$backend: every row changed, the window is not the render: $("$CMP" "$T/rows-$backend.png" "$T/rows-render-$backend.png")"
 done
 
-# Once again if the viewer found no display: one CI run under load saw SDL
-# fail to reach the Xvfb that had served the two views above a moment before.
-for try in 1 2; do
-    (cd "$T" && timeout 120 sh "$T/keys.sh")
-    grep -q "cannot open the display" "$T/keys.err" || break
-    echo "test_view: the key run found no display ($(cat "$T/keys.err" | tr '\n' ' ')), try $try"
-done
+run_view keys "$T/keys.sh"
 out=$(cat "$T/keys.out")
 check 'echo "$out" | grep -q "^strength x1.250"' "Up did not raise the strength: $out"
 check 'echo "$out" | grep -q "^strength x1.56" && echo "$out" | grep -q "^strength x1.250$"' "Up/Down: $out"
