@@ -93,18 +93,23 @@ else()
   message(STATUS "libepoxy not found: the OpenGL backend is left out")
 endif()
 add_library(displace_objects OBJECT ${DSP_SOURCES})
-# The kernels again, for AVX2 + FMA; chosen at run time (src/kernels.c).
-add_library(displace_avx2 OBJECT src/vertex/vertex_stage.c src/raster/raster.c src/shade/shade_row.c
-            src/terrain/tin.c)
+# The kernels again, for AVX2 + FMA and for AVX-512; chosen at run time
+# (src/kernels.c).
+set(DSP_KERNEL_SOURCES src/vertex/vertex_stage.c src/raster/raster.c src/shade/shade_row.c src/terrain/tin.c)
+add_library(displace_avx2 OBJECT ${DSP_KERNEL_SOURCES})
+add_library(displace_avx512 OBJECT ${DSP_KERNEL_SOURCES})
 # -ffp-contract=fast: a * b + c as one FMA, which C11 mode leaves off; the
-# portable build keeps separate roundings (both are checked to the SPEC).
+# portable build keeps separate roundings (all are checked to the SPEC).
 target_compile_options(displace_avx2 PRIVATE -mavx2 -mfma -ffp-contract=fast)
 target_compile_definitions(displace_avx2 PRIVATE DSP__BUILD_AVX2)
+set(DSP_AVX512_FLAGS -mavx2 -mfma -mavx512f -mavx512vl -mavx512bw -mavx512dq)
+target_compile_options(displace_avx512 PRIVATE ${DSP_AVX512_FLAGS} -ffp-contract=fast)
+target_compile_definitions(displace_avx512 PRIVATE DSP__BUILD_AVX512)
 # The triangulator keeps separate roundings in both builds: its candidate
 # search compares errors computed twice bit for bit, and both builds give the
 # same mesh.
 set_source_files_properties(src/terrain/tin.c PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-foreach(obj displace_objects displace_avx2)
+foreach(obj displace_objects displace_avx2 displace_avx512)
   set_target_properties(${obj} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_definitions(${obj} PRIVATE ${DSP_SONAMES})
   target_include_directories(${obj} PUBLIC include PRIVATE src ${PNG_INCLUDE_DIRS} ${JPEG_INCLUDE_DIRS}
@@ -112,7 +117,7 @@ foreach(obj displace_objects displace_avx2)
                              ${GDAL_INCLUDE_DIRS})
 endforeach()
 
-set(DSP_OBJECTS $<TARGET_OBJECTS:displace_objects> $<TARGET_OBJECTS:displace_avx2>)
+set(DSP_OBJECTS $<TARGET_OBJECTS:displace_objects> $<TARGET_OBJECTS:displace_avx2> $<TARGET_OBJECTS:displace_avx512>)
 add_library(displace_static STATIC ${DSP_OBJECTS})
 add_library(displace_shared SHARED ${DSP_OBJECTS})
 # The static library passes its dependencies on (who links it needs them);

@@ -11,6 +11,8 @@ static const dsp__kernels generic = {"generic", dsp__vertex_stage_generic, dsp__
                                      dsp__shade_row_generic, dsp__terrain_tin_generic};
 static const dsp__kernels avx2 = {"avx2", dsp__vertex_stage_avx2, dsp__raster_tile_avx2, dsp__shade_row_avx2,
                                   dsp__terrain_tin_avx2};
+static const dsp__kernels avx512 = {"avx512", dsp__vertex_stage_avx512, dsp__raster_tile_avx512,
+                                    dsp__shade_row_avx512, dsp__terrain_tin_avx512};
 
 /* Written once (DISPLACE_CPU is read at the first call), then only read:
  * any thread may ask. */
@@ -18,9 +20,11 @@ static char build_line[128];
 static pthread_once_t build_once = PTHREAD_ONCE_INIT;
 static void make_build_line(void)
 {
-    const char *chosen = dsp__kernels_select()->name;
-    snprintf(build_line, sizeof build_line, "kernels: %s (this CPU), %s; backends: cpu%s", chosen,
-             strcmp(chosen, "avx2") ? "avx2" : "generic", dsp__gl_built() ? ", gl (OpenGL 3.3, EGL)" : "");
+    const char *chosen = dsp__kernels_select()->name, *all[3] = {"avx512", "avx2", "generic"}, *others[2];
+    for (int k = 0, n = 0; k < 3; k++)
+        if (strcmp(all[k], chosen)) others[n++] = all[k];
+    snprintf(build_line, sizeof build_line, "kernels: %s (this CPU), %s, %s; backends: cpu%s", chosen, others[0],
+             others[1], dsp__gl_built() ? ", gl (OpenGL 3.3, EGL)" : "");
 }
 
 const char *dsp_build_info(void)
@@ -35,7 +39,11 @@ const dsp__kernels *dsp__kernels_select(void)
     if (force && !strcmp(force, "generic")) return &generic;
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return &avx2;
+    int has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    int has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                     __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
+    if (has_avx512 && !(force && !strcmp(force, "avx2"))) return &avx512;
+    if (has_avx2) return &avx2;
 #endif
     return &generic;
 }

@@ -207,10 +207,15 @@ struct dsp__vis {
 
 /* ---- kernels --------------------------------------------------------------
  * The hot loops (vertex/vertex_stage.c, raster/raster.c, shade/shade_row.c,
- * and terrain/tin.c for bakes) are compiled twice:
- * portable, and with AVX2 + FMA (DSP__BUILD_AVX2); DSP__KERNEL names each
- * build's copy and kernels.c picks one set at run time. */
-#ifdef DSP__BUILD_AVX2
+ * and terrain/tin.c for bakes) are compiled three times: portable, with
+ * AVX2 + FMA (DSP__BUILD_AVX2), and with AVX-512 F/VL/BW/DQ on top
+ * (DSP__BUILD_AVX512: the same 8-lane source, with 32 vector registers,
+ * masked moves and 512-bit loops where the compiler finds them);
+ * DSP__KERNEL names each build's copy and kernels.c picks one set at run
+ * time. */
+#if defined(DSP__BUILD_AVX512)
+#define DSP__KERNEL(name) name##_avx512
+#elif defined(DSP__BUILD_AVX2)
 #define DSP__KERNEL(name) name##_avx2
 #else
 #define DSP__KERNEL(name) name##_generic
@@ -229,6 +234,7 @@ struct dsp__terrain;
     dsp_result dsp__terrain_tin_##suffix(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 DSP__DECLARE_KERNELS(generic)
 DSP__DECLARE_KERNELS(avx2)
+DSP__DECLARE_KERNELS(avx512)
 
 struct dsp__kernels {
     const char *name;
@@ -249,8 +255,9 @@ struct dsp__kernels {
     dsp_result (*terrain_tin)(const struct dsp__terrain_desc *d, struct dsp__terrain *out);
 };
 
-/* The set for this CPU; DISPLACE_CPU=generic in the environment forces the
- * portable one (the tests check both against the reference renderer). */
+/* The set for this CPU (the widest it runs); DISPLACE_CPU=generic, avx2 or
+ * avx512 in the environment forces one (the tests check each the CPU has
+ * against the reference renderer; one it lacks falls back). */
 const dsp__kernels *dsp__kernels_select(void);
 
 /* Twice the signed area of a snapped triangle; > 0 when it runs clockwise on

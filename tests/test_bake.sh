@@ -97,10 +97,12 @@ for ext in obj ply stl glb; do
     rc=$?
     check '[ "$rc" -ne 0 ] && grep -q "not finite" "$T/err" && [ ! -e "$T/inf.$ext" ]' "non-finite $ext bake -> $rc: $(cat "$T/err")"
 done
-# The triangulator's two builds (portable, AVX2) give the same mesh, byte for byte.
+# The triangulator's builds (portable, AVX2, AVX-512) give the same mesh, byte for byte.
 "$BIN" bake -q --grid 700x500 --max-error 0.003 -o "$T/k1.ply" > /dev/null
 DISPLACE_CPU=generic "$BIN" bake -q --grid 700x500 --max-error 0.003 -o "$T/k2.ply" > /dev/null
-check 'cmp -s "$T/k1.ply" "$T/k2.ply"' "lean bakes differ between the AVX2 and portable builds"
+DISPLACE_CPU=avx2 "$BIN" bake -q --grid 700x500 --max-error 0.003 -o "$T/k3.ply" > /dev/null
+check 'cmp -s "$T/k1.ply" "$T/k2.ply" && cmp -s "$T/k1.ply" "$T/k3.ply"' \
+      "lean bakes differ between the kernel builds (this CPU's, portable, AVX2)"
 out=$("$BIN" bake -q --grid 300x200 --max-error 0.002 --tile 1,0 --tiles 3,2 --base 0.1 -o "$T/tile.stl")
 check '[ $? -eq 0 ] && echo "$out" | grep -q "max error"' "lean tile bake: $out"
 "$BIN" bake --grid 5x5 -o "$T/g5.obj" > /dev/null            # 32 triangles: 2 M after 8 levels

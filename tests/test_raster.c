@@ -316,7 +316,14 @@ static void test_fill_rule_owner(void)
 
 int main(void)
 {
-#ifdef DSP__BUILD_AVX2   /* this build runs the AVX2 raster loop the library ships */
+#if defined(DSP__BUILD_AVX512)   /* this build runs the AVX-512 raster loop the library ships */
+    __builtin_cpu_init();
+    if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512vl") ||
+        !__builtin_cpu_supports("avx512bw") || !__builtin_cpu_supports("avx512dq")) {
+        printf("SKIP: this CPU has no AVX-512 (the other loops are tested by test_raster, test_raster_avx2)\n");
+        return 77;
+    }
+#elif defined(DSP__BUILD_AVX2)   /* this build runs the AVX2 raster loop the library ships */
     __builtin_cpu_init();
     if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
         printf("SKIP: this CPU has no AVX2 (the portable loop is tested by test_raster)\n");
