@@ -23,6 +23,8 @@ dsp_result dsp__decode_hdr(const unsigned char *data, size_t size, const char *n
  * filled; with geo, the georeference too (or the refusal of one we do not
  * read). */
 int dsp__gdal_name(const char *path);
+/* Whether data starts as one of the formats our decoders read. */
+int dsp__own_signature(const unsigned char *data, size_t size);
 dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, char *err, size_t n);
 
 /* Checks w x h against the limits, before anything is allocated. */

@@ -73,23 +73,35 @@ void dsp_image_normalize(dsp_image *img, const float range[2])
     img->float_samples = false;
 }
 
+/* The format a file's first bytes name; 0 when none of ours. */
+enum { SIG_NONE, SIG_PNG, SIG_JPEG, SIG_HDR, SIG_TIFF, SIG_EXR };
+static int signature(const unsigned char *d, size_t size)
+{
+    static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (size >= 8 && memcmp(d, png_sig, 8) == 0) return SIG_PNG;
+    if (size >= 3 && d[0] == 0xff && d[1] == 0xd8 && d[2] == 0xff) return SIG_JPEG;
+    if (size >= 2 && d[0] == '#' && d[1] == '?') return SIG_HDR;
+    if (size >= 4 && ((d[0] == 'I' && d[1] == 'I' && d[2] == 42 && d[3] == 0) ||
+                      (d[0] == 'M' && d[1] == 'M' && d[2] == 0 && d[3] == 42)))
+        return SIG_TIFF;
+    if (size >= 4 && d[0] == 0x76 && d[1] == 0x2f && d[2] == 0x31 && d[3] == 0x01) return SIG_EXR;
+    return SIG_NONE;
+}
+
+int dsp__own_signature(const unsigned char *d, size_t size) { return signature(d, size) != SIG_NONE; }
+
 dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name,
                                  dsp_image *out, char *err, size_t err_size)
 {
-    static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     const unsigned char *d = data;
     memset(out, 0, sizeof *out);
-    if (size >= 8 && memcmp(d, png_sig, 8) == 0)
-        return dsp__decode_png(d, size, name, out, err, err_size);
-    if (size >= 3 && d[0] == 0xff && d[1] == 0xd8 && d[2] == 0xff)
-        return dsp__decode_jpeg(d, size, name, out, err, err_size);
-    if (size >= 2 && d[0] == '#' && d[1] == '?')
-        return dsp__decode_hdr(d, size, name, out, err, err_size);
-    if (size >= 4 && ((d[0] == 'I' && d[1] == 'I' && d[2] == 42 && d[3] == 0) ||
-                      (d[0] == 'M' && d[1] == 'M' && d[2] == 0 && d[3] == 42)))
-        return dsp__decode_tiff(d, size, name, out, err, err_size);
-    if (size >= 4 && d[0] == 0x76 && d[1] == 0x2f && d[2] == 0x31 && d[3] == 0x01)
-        return dsp__decode_exr(d, size, name, out, err, err_size);
+    switch (signature(d, size)) {
+    case SIG_PNG: return dsp__decode_png(d, size, name, out, err, err_size);
+    case SIG_JPEG: return dsp__decode_jpeg(d, size, name, out, err, err_size);
+    case SIG_HDR: return dsp__decode_hdr(d, size, name, out, err, err_size);
+    case SIG_TIFF: return dsp__decode_tiff(d, size, name, out, err, err_size);
+    case SIG_EXR: return dsp__decode_exr(d, size, name, out, err, err_size);
+    }
     return dsp__fail(err, err_size, DSP_ERR_FORMAT,
                      "%s: not a PNG, JPEG, Radiance HDR, TIFF or OpenEXR image", name);
 }
@@ -100,15 +112,20 @@ dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t er
     unsigned char *buf;
     size_t size;
     dsp_result r = dsp__read_input(path, DSP__MAX_FILE_BYTES, &buf, &size, err, err_size);
-    if (r == DSP_OK) r = dsp_image_load_memory(buf, size, path, out, err, err_size);
+    int foreign = 0;   /* no signature of ours: GDAL's word on it beats "not a PNG, JPEG ..." */
+    if (r == DSP_OK) {
+        r = dsp_image_load_memory(buf, size, path, out, err, err_size);
+        foreign = r == DSP_ERR_FORMAT && !dsp__own_signature(buf, size);
+    }
     free(buf);
-    /* not ours to read (no signature of ours, or a TIFF of samples we do not
-     * take), under a DEM's name: GDAL's */
-    if ((r == DSP_ERR_FORMAT || r == DSP_ERR_UNSUPPORTED) && dsp__gdal_name(path) && size > 0) {
+    /* not ours to read (a foreign file, or a TIFF of samples we do not take),
+     * under a DEM's name: GDAL's; where GDAL fails too, our cause stands
+     * unless we had none */
+    if ((foreign || r == DSP_ERR_UNSUPPORTED) && dsp__gdal_name(path)) {
         char why[512];
         dsp_result g = dsp__gdal_load(path, out, NULL, why, sizeof why);
-        if (g == DSP_OK || r == DSP_ERR_FORMAT) {
-            if (g != DSP_OK) snprintf(err, err_size, "%s", why);
+        if (g == DSP_OK || foreign) {
+            if (g != DSP_OK && err && err_size) snprintf(err, err_size, "%s", why);
             return g;
         }
     }
