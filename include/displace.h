@@ -321,7 +321,8 @@ typedef enum dsp_bake_xy {
                                   format */
     DSP_BAKE_XY_CRS            /* a DEM's own coordinates (desc.georef): the centre of pixel (i, j) at
                                   X = t0 + (i + 0.5) t1, Y = t3 + (j + 0.5) t5, in double in OBJ and
-                                  PLY, as the node's translation in .glb (STL: float32); z as always
+                                  PLY, as the node's translation in .glb (not STL: its float32 would
+                                  round a UTM northing to half metres); z as always
                                   (the displace program makes it the height in metres x --z-scale).
                                   The CRS is written beside the mesh as NAME.prj */
 } dsp_bake_xy;

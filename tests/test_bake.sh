@@ -143,4 +143,7 @@ for case in "1 gdalwarp --height $T/geo.tif" "1 metres --height $T/feet.tif" "1 
           "bake $*: exit $rc, want $code and \"$why\": $(cat "$T/err")"
 done
 
+"$BIN" bake --height "$T/d.tif" -o "$T/d.stl" > /dev/null 2> "$T/err"
+check '[ $? -eq 2 ] && grep -q "STL holds float32" "$T/err" && [ ! -e "$T/d.stl" ]' "a CRS bake to STL: $(cat "$T/err")"
+
 finish test_bake

@@ -16,6 +16,7 @@
 #include <meshoptimizer.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "core/limits.h"
 #include "output/atomic.h"
@@ -389,6 +390,10 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     if (r != DSP_OK) return r;
     if (!dsp__mesh_format(path))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: not a mesh name (.obj, .ply, .stl, .glb)", path);
+    const char *dot = strrchr(path, '.');
+    if (d.xy == DSP_BAKE_XY_CRS && !strcasecmp(dot, ".stl"))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: STL holds float32 positions, half-metre steps at a "
+                         "UTM northing: bake CRS positions to .obj, .ply or .glb (or give --xy pixels)", path);
 
     grid_src g = {rs.height_map, rs.grid_x, rs.grid_y, 0, 0, rs.grid_x, rs.grid_y,
                   rs.quad_aspect, rs.strength, rs.midlevel, d.xy, {0, 0}, {0}, {0}, {0}, 0, 0, NULL, -1};

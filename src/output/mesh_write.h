@@ -26,7 +26,8 @@ typedef struct dsp__mesh_src {
     /* Where the positions are offsets from (georeferenced bakes: a CRS's
      * metres, too large for float32): OBJ writes origin + p in double, PLY
      * as double properties, .glb as the node's translation, STL (float32
-     * only) adds it in float. All zero: the positions as they are. */
+     * only) adds it in float (the bake refuses STL for CRS positions). All
+     * zero: the positions as they are. */
     double origin[3];
 } dsp__mesh_src;
 
