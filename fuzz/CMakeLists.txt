@@ -34,6 +34,7 @@ foreach(f ${DSP_FUZZ_MESHES})
   dsp_harness(${f} fuzz_mesh.c FUZZ_HINT=${f})
 endforeach()
 dsp_harness(path fuzz_path.c)
+dsp_harness(dem fuzz_dem.c)
 dsp_harness(cli fuzz_cli.c)
 target_sources(fuzz_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/options.c ${CMAKE_SOURCE_DIR}/cli/scene_file.c
                ${CMAKE_SOURCE_DIR}/cli/anim.c ${CMAKE_SOURCE_DIR}/cli/lazy_lib.c)

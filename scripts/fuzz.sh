@@ -11,7 +11,7 @@
 set -u
 secs=${1:-60}
 shift
-list=${*:-"png jpeg hdr tiff exr obj ply glb gltf path cli"}
+list=${*:-"png jpeg hdr tiff exr obj ply glb gltf path dem cli"}
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=$root/build-fuzz/fuzz
 failed=0

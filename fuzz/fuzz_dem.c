@@ -1,0 +1,58 @@
+/* fuzz_dem.c - libFuzzer harness of DEMs read through GDAL: the first byte
+ * picks a DEM name (.asc, .tif, .hgt, .dem, .bil, with an .hdr or .prj
+ * beside for some), the rest is the file, loaded by dsp_dem_load as the
+ * bake does and by dsp_image_load as render does. A .bil or .asc gets its
+ * sidecar from the same bytes (the header GDAL looks for beside it). */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "displace.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static const char *const names[] = {"a.asc", "a.tif", "N45E006.hgt", "a.dem", "a.bil", "a.ASC", "a.tiff"};
+
+static char dir[64];
+
+static void remove_dir(void) { rmdir(dir); }
+
+static void put(const char *path, const uint8_t *d, size_t n)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f) return;
+    fwrite(d, 1, n, f);
+    fclose(f);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (!dir[0]) {
+        snprintf(dir, sizeof dir, "/tmp/dsp_fuzz_dem_%ld", (long)getpid());
+        mkdir(dir, 0700);
+        atexit(remove_dir);
+    }
+    if (size < 1) return 0;
+    int k = data[0] % (int)(sizeof names / sizeof *names);
+    char path[128], side[128] = "";
+    snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+    put(path, data + 1, size - 1);
+    if (!strcmp(names[k], "a.bil") || !strcmp(names[k], "a.asc")) {   /* a sidecar from the first half */
+        snprintf(side, sizeof side, "%s/a.%s", dir, names[k][2] == 'b' ? "hdr" : "prj");
+        put(side, data + 1, (size - 1) / 2);
+    }
+    char err[256];
+    dsp_image img;
+    dsp_georef geo;
+    if (dsp_dem_load(path, &img, &geo, err, sizeof err) == DSP_OK) {
+        dsp_image_free(&img);
+        dsp_georef_free(&geo);
+    }
+    if (dsp_image_load(path, &img, err, sizeof err) == DSP_OK) dsp_image_free(&img);
+    unlink(path);
+    if (side[0]) unlink(side);
+    return 0;
+}
