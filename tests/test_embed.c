@@ -14,7 +14,9 @@
  * With the argument "cpu" the GL part is left out (the ThreadSanitizer
  * build: Mesa is not instrumented). Without a GL 3.3 context the GL part
  * fails when DSP_REQUIRE_GL is set (CI), else it is skipped. */
+#ifdef DSP_TEST_EGL   /* the GL part: built where the library has its GL backend */
 #include <epoxy/egl.h>
+#endif
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -184,6 +186,7 @@ static void test_threads(void)
 }
 
 /* ---- GL beside others -------------------------------------------------------- */
+#ifdef DSP_TEST_EGL
 
 static int gl_available(void)
 {
@@ -250,6 +253,8 @@ static void test_gl_coexists(void)
     free(truth_gl);
 }
 
+#endif
+
 /* dsp_scene_check refuses each bad field, naming it; its neighbours pass. */
 static void test_scene_check(void)
 {
@@ -300,6 +305,7 @@ int main(int argc, char **argv)
     test_scene_check();
     test_fresh(DSP_BACKEND_CPU, "cpu");
     test_threads();
+#ifdef DSP_TEST_EGL
     if (!cpu_only) {
         if (gl_available()) {
             test_fresh(DSP_BACKEND_GL, "gl");
@@ -308,5 +314,9 @@ int main(int argc, char **argv)
             CHECK(!getenv("DSP_REQUIRE_GL"), "DSP_REQUIRE_GL is set and there is no GL context");
         }
     }
+#else
+    (void)cpu_only;
+    CHECK(!getenv("DSP_REQUIRE_GL"), "DSP_REQUIRE_GL is set and this build has no GL backend");
+#endif
     return check_report("test_embed");
 }
