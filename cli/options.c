@@ -876,6 +876,9 @@ int cli_prepare(cli_options *o, const char *cmd)
     if (output_is_input(o, cmd)) return EXIT_USAGE;
     if (o->mode == CLI_BAKE && (rc = crs_units(o, cmd))) return rc;
     if (o->scene.height_map) dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
+    /* the quad's grid reads the luma alone: a quarter of the memory (a mesh
+     * samples the RGBA image, as SPEC 9's reference does) */
+    if (o->scene.height_map && !o->mesh_path) dsp_image_to_height(&o->height);
     if (o->scene.height_map && !o->mesh_path && !o->scene.grid_x && (o->height.width < 2 || o->height.height < 2)) {
         fprintf(stderr, "displace %s: %s: a %dx%d height map makes a grid under 2x2 (give --grid NXxNY)\n", cmd,
                 o->height_path, o->height.width, o->height.height);

@@ -119,11 +119,13 @@ const char *dsp_guard_check(const char *path);
 #define DSP_MAX_IMAGE_PIXELS (64u * 1024u * 1024u)
 
 /* A linear float RGBA image, row 0 at the top, values as read (PNG/JPEG
- * normalised to [0,1]; Radiance .hdr may exceed 1). */
+ * normalised to [0,1]; Radiance .hdr may exceed 1); or, as a height map
+ * only, one float a pixel (channels 1: the luma, dsp_image_to_height). */
 typedef struct dsp_image {
     int width, height;
-    float *rgba;          /* width * height * 4 floats */
+    float *rgba;          /* width * height * 4 floats (channels 1: width * height) */
     bool float_samples;   /* decoded from float samples (TIFF float, OpenEXR): not yet in [0, 1] */
+    int channels;         /* 0 or 4: RGBA; 1: a height map's luma alone (a quarter of the memory) */
 } dsp_image;
 
 /* Loads PNG (any colour type, 8/16 bit), JPEG, Radiance .hdr, TIFF (8/16-bit
@@ -137,6 +139,12 @@ void dsp_image_free(dsp_image *img);
 /* Maps RGB values range[0] .. range[1] to 0 .. 1; with range NULL, a float
  * image is mapped from its own min .. max (others are left alone). */
 void dsp_image_normalize(dsp_image *img, const float range[2]);
+/* Keeps only what a height map is read for: each pixel's luma (SPEC 1,
+ * 0.2126 R + 0.7152 G + 0.0722 B, in float as the grid takes it), one float
+ * a pixel (channels 1), the memory given back. A quad's grid and a mesh
+ * displace by it as by the RGBA image; it cannot be a logo, environment or
+ * background. */
+dsp_result dsp_image_to_height(dsp_image *img);
 
 /* ---- DEMs: georeferenced rasters ---------------------------------------------
  * Height rasters as GIS tools write them, read through GDAL (opened on first

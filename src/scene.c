@@ -101,6 +101,10 @@ static dsp_result check_image(const dsp_image *img, const char *what, char *err,
     if (img && (!img->rgba || img->width < 1 || img->height < 1 ||
                 img->width > DSP_MAX_IMAGE_SIDE || img->height > DSP_MAX_IMAGE_SIDE))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s image is empty or too large", what);
+    int height = what[0] == 'h';
+    if (img && img->channels != 0 && img->channels != 4 && !(height && img->channels == 1))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s image: %d channels (%s)", what, img->channels,
+                         height ? "RGBA, 4, or a height's 1" : "RGBA: 4");
     return DSP_OK;
 }
 

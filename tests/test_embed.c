@@ -21,6 +21,7 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "displace.h"
@@ -51,7 +52,7 @@ static long stale_bytes(dsp_renderer *r, dsp_backend backend, const dsp_scene *s
 
 static dsp_image noise(int w, int h, unsigned seed)
 {
-    dsp_image img = {w, h, malloc(sizeof(float) * 4 * (size_t)w * h), false};
+    dsp_image img = {w, h, malloc(sizeof(float) * 4 * (size_t)w * h), false, 4};
     for (int i = 0; i < w * h; i++) {
         seed = seed * 1664525u + 1013904223u;
         float v = (float)(seed >> 8) / 16777216.0f;
@@ -255,6 +256,55 @@ static void test_gl_coexists(void)
 
 #endif
 
+/* A height map reduced to its luma (dsp_image_to_height) renders and bakes
+ * what the RGBA map does, byte for byte, and a mesh displaces alike; it is
+ * refused as a logo. */
+static void test_height_only(void)
+{
+    dsp_image rgba = noise(61, 37, 5), luma = noise(61, 37, 5);
+    for (int i = 0; i < 61 * 37; i++) { rgba.rgba[4 * i] *= 0.7f; luma.rgba[4 * i] *= 0.7f; }   /* R apart from G, B */
+    CHECK(dsp_image_to_height(&luma) == DSP_OK && luma.channels == 1, "to_height");
+    dsp_scene a = {.width = W, .height = H, .height_map = &rgba, .strength = 0.3f, .time = 0.9f}, b = a;
+    b.height_map = &luma;
+    uint8_t *fa = fresh_frame(DSP_BACKEND_CPU, &a), *fb = fresh_frame(DSP_BACKEND_CPU, &b);
+    CHECK(!memcmp(fa, fb, FRAME), "a luma-only height map renders differently");
+    free(fa);
+    free(fb);
+    char err[256];
+    dsp_bake_desc d = {.max_error = 0.01f};
+    char dir[] = "/tmp/dsp-embed-XXXXXX", pa[64], pb[64];
+    if (!mkdtemp(dir)) return;
+    snprintf(pa, sizeof pa, "%s/a.ply", dir);
+    snprintf(pb, sizeof pb, "%s/b.ply", dir);
+    CHECK(dsp_bake_grid(&a, &d, pa, NULL, err, sizeof err) == DSP_OK && dsp_bake_grid(&b, &d, pb, NULL, err, sizeof err) == DSP_OK,
+          "bake: %s", err);
+    FILE *x = fopen(pa, "rb"), *y = fopen(pb, "rb");
+    int same = x && y;
+    for (int c1 = 0, c2 = 0; same && c1 != EOF;) { c1 = fgetc(x); c2 = fgetc(y); same = c1 == c2; }
+    CHECK(same, "a luma-only height map bakes differently");
+    if (x) fclose(x);
+    if (y) fclose(y);
+    unlink(pa);
+    unlink(pb);
+    rmdir(dir);
+    float pos[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
+    uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    dsp_mesh quad = {4, 2, pos, nrm, uv, idx}, ma, mb;
+    CHECK(dsp_mesh_displace(&quad, 3, &rgba, 0.3f, 0, &ma, err, sizeof err) == DSP_OK &&
+              dsp_mesh_displace(&quad, 3, &luma, 0.3f, 0, &mb, err, sizeof err) == DSP_OK && ma.nverts == mb.nverts,
+          "mesh displace: %s", err);
+    double worst = 0;
+    for (uint32_t k = 0; k < 3 * ma.nverts && ma.nverts == mb.nverts; k++) worst = fmax(worst, fabs(ma.pos[k] - mb.pos[k]));
+    CHECK(worst < 1e-6, "a luma-only height map displaces a mesh %g apart", worst);
+    dsp_mesh_free(&ma);
+    dsp_mesh_free(&mb);
+    dsp_scene c = {.logo = &luma};
+    CHECK(dsp_scene_check(&c, err, sizeof err) == DSP_ERR_INVALID_ARG && strstr(err, "logo"), "a 1-channel logo: %s", err);
+    free(rgba.rgba);
+    free(luma.rgba);
+}
+
 /* dsp_scene_check refuses each bad field, naming it; its neighbours pass. */
 static void test_scene_check(void)
 {
@@ -303,6 +353,7 @@ int main(int argc, char **argv)
     int cpu_only = argc > 1 && !strcmp(argv[1], "cpu");
     test_errors();
     test_scene_check();
+    test_height_only();
     test_fresh(DSP_BACKEND_CPU, "cpu");
     test_threads();
 #ifdef DSP_TEST_EGL

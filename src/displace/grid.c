@@ -46,6 +46,17 @@ int dsp__grid_reserve(dsp__surface *g, int nx, int ny)
 
 static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
 
+/* A height map's rows: RGBA, whose luma is the height, or the luma alone
+ * (dsp_image_to_height: the same floats, computed once). */
+static inline const float *height_row(const dsp_image *img, int y)
+{
+    return img->rgba + (size_t)y * img->width * (img->channels == 1 ? 1 : 4);
+}
+static inline float height_texel(const dsp_image *img, const float *row, int x)
+{
+    return img->channels == 1 ? row[x] : luma(row + 4 * (size_t)x);
+}
+
 /* Vertex k of `steps` + 1 along one axis of n texels: texel coordinate
  * x = k (n - 1) / steps (SPEC 3), as the two texels either side and the
  * weight of the second. The division is done on integers, exactly: a vertex
@@ -70,10 +81,9 @@ static float height_at(const dsp_image *img, int i, int nx, int j, int ny)
     float fx, fy;
     texel_pair(i, nx - 1, img->width, &x0, &x1, &fx);
     texel_pair(j, ny - 1, img->height, &y0, &y1, &fy);
-    const float *r0 = img->rgba + (size_t)y0 * img->width * 4;
-    const float *r1 = img->rgba + (size_t)y1 * img->width * 4;
-    float top = luma(r0 + x0 * 4) + (luma(r0 + x1 * 4) - luma(r0 + x0 * 4)) * fx;
-    float bot = luma(r1 + x0 * 4) + (luma(r1 + x1 * 4) - luma(r1 + x0 * 4)) * fx;
+    const float *r0 = height_row(img, y0), *r1 = height_row(img, y1);
+    float top = height_texel(img, r0, x0) + (height_texel(img, r0, x1) - height_texel(img, r0, x0)) * fx;
+    float bot = height_texel(img, r1, x0) + (height_texel(img, r1, x1) - height_texel(img, r1, x0)) * fx;
     return top + (bot - top) * fy;
 }
 
@@ -91,8 +101,7 @@ void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0
     int y0, y1;
     float fy;
     texel_pair(j, ny - 1, height->height, &y0, &y1, &fy);
-    const float *r0 = height->rgba + (size_t)y0 * height->width * 4;
-    const float *r1 = height->rgba + (size_t)y1 * height->width * 4;
+    const float *r0 = height_row(height, y0), *r1 = height_row(height, y1);
     for (int c0 = i0; c0 < i1; c0 += CHUNK) {
         const int c1 = i1 - c0 < CHUNK ? i1 : c0 + CHUNK;
         int xa, xb, other;
@@ -101,8 +110,8 @@ void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0
         texel_pair(c1 - 1, nx - 1, height->width, &other, &xb, &f);
         float top[SPAN], bot[SPAN];
         for (int x = xa; x <= xb; x++) {
-            top[x - xa] = luma(r0 + x * 4);
-            bot[x - xa] = luma(r1 + x * 4);
+            top[x - xa] = height_texel(height, r0, x);
+            bot[x - xa] = height_texel(height, r1, x);
         }
         for (int i = c0; i < c1; i++) {
             int x0, x1;

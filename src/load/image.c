@@ -58,19 +58,34 @@ void dsp_image_normalize(dsp_image *img, const float range[2])
 {
     if (!img || !img->rgba || (!range && !img->float_samples)) return;
     size_t n = (size_t)img->width * img->height;
+    int ch = img->channels == 1 ? 1 : 4, colours = ch == 1 ? 1 : 3;
     float lo = range ? range[0] : INFINITY, hi = range ? range[1] : -INFINITY;
     for (size_t i = 0; !range && i < n; i++)
-        for (int c = 0; c < 3; c++) {
-            float v = img->rgba[i * 4 + c];
+        for (int c = 0; c < colours; c++) {
+            float v = img->rgba[i * ch + c];
             if (isfinite(v)) { lo = v < lo ? v : lo; hi = v > hi ? v : hi; }
         }
     float k = hi > lo ? 1.0f / (hi - lo) : 0.0f;
     for (size_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) {
-            float v = (img->rgba[i * 4 + c] - lo) * k;
-            img->rgba[i * 4 + c] = isfinite(v) ? v : 0.0f;
+        for (int c = 0; c < colours; c++) {
+            float v = (img->rgba[i * ch + c] - lo) * k;
+            img->rgba[i * ch + c] = isfinite(v) ? v : 0.0f;
         }
     img->float_samples = false;
+}
+
+dsp_result dsp_image_to_height(dsp_image *img)
+{
+    if (!img || !img->rgba) return DSP_ERR_INVALID_ARG;
+    if (img->channels == 1) return DSP_OK;
+    size_t n = (size_t)img->width * img->height;
+    float *p = img->rgba;
+    for (size_t i = 0; i < n; i++)   /* in place: pixel i's luma lands at or before its RGBA */
+        p[i] = 0.2126f * p[4 * i] + 0.7152f * p[4 * i + 1] + 0.0722f * p[4 * i + 2];
+    float *small = dsp__realloc_big(p, sizeof(float) * (n ? n : 1));
+    img->rgba = small ? small : p;   /* a failed shrink keeps the block: still right */
+    img->channels = 1;
+    return DSP_OK;
 }
 
 /* The format a file's first bytes name; 0 when none of ours. */

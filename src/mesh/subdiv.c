@@ -186,6 +186,19 @@ static int copy_mesh(const dsp_mesh *in, dsp_mesh *out)
     return 1;
 }
 
+/* A one-channel height map (dsp_image_to_height) bilinearly at texel
+ * coordinates (x, y), repeating: dsp__sample's taps on the one value. */
+static double luma_repeat(const dsp_image *img, float x, float y)
+{
+    int xa, xb, ya, yb;
+    float fx, fy;
+    dsp__pairs(&x, 1, img->width, 1, DSP__REPEAT, &xa, &xb, &fx);
+    dsp__pairs(&y, 1, img->height, img->width, DSP__REPEAT, &ya, &yb, &fy);
+    const float *p = img->rgba;
+    float top = p[ya + xa] + (p[ya + xb] - p[ya + xa]) * fx, bot = p[yb + xa] + (p[yb + xb] - p[yb + xa]) * fx;
+    return top + (bot - top) * fy;
+}
+
 dsp_result dsp_mesh_displace(const dsp_mesh *in, int levels, const dsp_image *height, float strength,
                              float midlevel, dsp_mesh *out, char *err, size_t n)
 {
@@ -226,11 +239,16 @@ dsp_result dsp_mesh_displace(const dsp_mesh *in, int levels, const dsp_image *he
     for (uint32_t v = 0; v < cur.nverts; v++) {
         const float *q = cur.nrm + 3 * (size_t)v;
         double l = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2]);
-        dsp__v4 c = dsp__sample(height, cur.uv[2 * (size_t)v] * (float)height->width - 0.5f,
-                                cur.uv[2 * (size_t)v + 1] * (float)height->height - 0.5f, DSP__REPEAT, DSP__REPEAT);
+        float x = cur.uv[2 * (size_t)v] * (float)height->width - 0.5f;
+        float y = cur.uv[2 * (size_t)v + 1] * (float)height->height - 0.5f;
         double *a = acc + 5 * (size_t)group[v];
         for (int k = 0; k < 3; k++) a[k] += l > 0 ? q[k] / l : 0;
-        a[3] += 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        if (height->channels == 1) {
+            a[3] += luma_repeat(height, x, y);
+        } else {
+            dsp__v4 c = dsp__sample(height, x, y, DSP__REPEAT, DSP__REPEAT);
+            a[3] += 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        }
         a[4] += 1;
     }
     for (uint32_t v = 0; v < cur.nverts; v++) {

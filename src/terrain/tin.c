@@ -705,12 +705,10 @@ static uint32_t *reorder(tin *m)
 {
     uint32_t n = 0, *order = z_order(m, &n);
     int32_t *perm = dsp__malloc_big(sizeof *perm * (m->nslot ? m->nslot : 1));
-    int32_t *nv = dsp__malloc_big(sizeof(int32_t) * 3 * m->tcap), *ntw = dsp__malloc_big(sizeof(int32_t) * 3 * m->tcap);
-    int32_t *ncand = dsp__malloc_big(sizeof(int32_t) * m->tcap);
-    float *nerr = dsp__malloc_big(sizeof(float) * m->tcap);
+    uint8_t *moved = dsp__malloc_big(m->nslot ? m->nslot : 1);
     uint32_t next = 0;
-    if (!order || !perm || !nv || !ntw || !ncand || !nerr) {
-        free(order); free(perm); free(nv); free(ntw); free(ncand); free(nerr);
+    if (!order || !perm || !moved) {
+        free(order); free(perm); free(moved);
         return NULL;
     }
     memset(perm, 0xff, sizeof *perm * m->nslot);
@@ -728,19 +726,46 @@ static uint32_t *reorder(tin *m)
             e = m->twin[e];
         }
     }
-    for (uint32_t t = 0; t < m->nslot; t++) {
-        if (m->v[3 * t] < 0 || perm[t] < 0) continue;
-        int u = perm[t];
-        for (int k = 0; k < 3; k++) {
-            nv[3 * u + k] = m->v[3 * t + k];
+    /* In place, so that the arrays are not held twice (a third of the
+     * triangulator's peak): the twins renumbered, then every live slot t
+     * moved to perm[t] along its cycle (a dead slot, or one already moved
+     * from, ends a cycle); perm is of the slots as they were. */
+    for (uint32_t t = 0; t < m->nslot; t++)
+        for (int k = 0; k < 3 && perm[t] >= 0; k++) {
             int f = m->twin[3 * t + k];
-            ntw[3 * u + k] = f < 0 ? -1 : 3 * perm[f / 3] + f % 3;
+            m->twin[3 * t + k] = f < 0 ? -1 : 3 * perm[f / 3] + f % 3;
         }
-        nerr[u] = m->err[t];
-        ncand[u] = m->cand[t];
+    memset(moved, 0, m->nslot);
+    for (uint32_t t = 0; t < m->nslot; t++) {
+        if (perm[t] < 0 || moved[t]) continue;
+        int32_t v[3], tw[3], c = m->cand[t];
+        float e = m->err[t];
+        memcpy(v, m->v + 3 * t, sizeof v);
+        memcpy(tw, m->twin + 3 * t, sizeof tw);
+        moved[t] = 1;
+        for (uint32_t u = (uint32_t)perm[t];;) {
+            int carry = perm[u] >= 0 && !moved[u];   /* u's own row still to move: pick it up */
+            int32_t v2[3], tw2[3], c2 = m->cand[u];
+            float e2 = m->err[u];
+            uint32_t to = carry ? (uint32_t)perm[u] : 0;
+            if (carry) {
+                memcpy(v2, m->v + 3 * u, sizeof v2);
+                memcpy(tw2, m->twin + 3 * u, sizeof tw2);
+                moved[u] = 1;
+            }
+            memcpy(m->v + 3 * u, v, sizeof v);
+            memcpy(m->twin + 3 * u, tw, sizeof tw);
+            m->cand[u] = c;
+            m->err[u] = e;
+            if (!carry) break;
+            memcpy(v, v2, sizeof v);
+            memcpy(tw, tw2, sizeof tw);
+            c = c2;
+            e = e2;
+            u = to;
+        }
     }
-    free(m->v); free(m->twin); free(m->err); free(m->cand);
-    m->v = nv; m->twin = ntw; m->err = nerr; m->cand = ncand;
+    free(moved);
     m->nslot = next;
     m->freel.n = 0;
     m->nheap = 0;
