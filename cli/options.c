@@ -701,12 +701,18 @@ static int load(const char *path, dsp_image *img, const dsp_image **slot, const 
     return 0;
 }
 
-/* bake's height map as a DEM (dsp_dem_load: with its georeference, if any) */
-static int load_dem(cli_options *o, const char *cmd)
+/* The height map: a DEM's heights and georeference for bake (dsp_dem_load),
+ * one float a pixel for the grid (dsp_height_load), RGBA for a mesh. */
+static int load_height(cli_options *o, const char *cmd)
 {
     if (!o->height_path) return 0;
     char err[512];
-    if (dsp_dem_load(o->height_path, &o->height, &o->geo, err, sizeof err) != DSP_OK) {
+    /* a mesh samples the RGBA image (SPEC 9 as its reference reads it); the
+     * grid, the luma alone: bake's with the georeference */
+    dsp_result r = o->mesh_path ? dsp_image_load(o->height_path, &o->height, err, sizeof err)
+                   : o->mode == CLI_BAKE ? dsp_dem_load(o->height_path, &o->height, &o->geo, err, sizeof err)
+                                         : dsp_height_load(o->height_path, &o->height, err, sizeof err);
+    if (r != DSP_OK) {
         fprintf(stderr, "displace %s: %s\n", cmd, err);
         return EXIT_FAIL;
     }
@@ -743,8 +749,9 @@ static int crs_units(cli_options *o, const char *cmd)
         return EXIT_USAGE;
     }
     float lo = INFINITY, hi = -INFINITY;
+    const size_t ch = o->height.channels == 1 ? 1 : 4;
     for (size_t k = 0; k < (size_t)o->height.width * o->height.height; k++) {
-        float v = o->height.rgba[4 * k];
+        float v = o->height.rgba[ch * k];
         lo = v < lo ? v : lo;
         hi = v > hi ? v : hi;
     }
@@ -855,7 +862,7 @@ int cli_prepare(cli_options *o, const char *cmd)
     int rc;
     if (o->max_memory_mb) limit_total_memory(o);
     if (o->pulse_audio && (rc = cli_anim_load_audio(&o->anim, o->pulse_audio, cmd, &o->audio_fd))) return rc;
-    if ((rc = o->mode == CLI_BAKE ? load_dem(o, cmd) : load(o->height_path, &o->height, &o->scene.height_map, cmd)) ||
+    if ((rc = load_height(o, cmd)) ||
         (rc = load(o->logo_path, &o->logo, &o->scene.logo, cmd)) ||
         (rc = load(o->env_path, &o->env, &o->scene.env, cmd)) ||
         (rc = load(o->background_path, &o->background, &o->scene.background_image, cmd)))
@@ -876,9 +883,6 @@ int cli_prepare(cli_options *o, const char *cmd)
     if (output_is_input(o, cmd)) return EXIT_USAGE;
     if (o->mode == CLI_BAKE && (rc = crs_units(o, cmd))) return rc;
     if (o->scene.height_map) dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
-    /* the quad's grid reads the luma alone: a quarter of the memory (a mesh
-     * samples the RGBA image, as SPEC 9's reference does) */
-    if (o->scene.height_map && !o->mesh_path) dsp_image_to_height(&o->height);
     if (o->scene.height_map && !o->mesh_path && !o->scene.grid_x && (o->height.width < 2 || o->height.height < 2)) {
         fprintf(stderr, "displace %s: %s: a %dx%d height map makes a grid under 2x2 (give --grid NXxNY)\n", cmd,
                 o->height_path, o->height.width, o->height.height);

@@ -28,7 +28,7 @@ function(dsp_harness name source)
 endfunction()
 
 foreach(f ${DSP_FUZZ_DECODERS})
-  dsp_harness(${f} fuzz_decode.c FUZZ_FORMAT=${f})
+  dsp_harness(${f} fuzz_decode.c FUZZ_FORMAT=${f} $<$<STREQUAL:${f},png>:FUZZ_PNG>)
 endforeach()
 foreach(f ${DSP_FUZZ_MESHES})
   dsp_harness(${f} fuzz_mesh.c FUZZ_HINT=${f})

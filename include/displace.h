@@ -132,6 +132,11 @@ typedef struct dsp_image {
  * or float) or OpenEXR (scanline), told by the file's signature. On failure *out is zeroed and, when err is not NULL, a
  * one-line message naming the file is written to err. */
 dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size);
+/* A height map: dsp_image_load() and then dsp_image_to_height(), except
+ * that a PNG (row by row) and a DEM (band 1, through GDAL) are decoded
+ * straight to the one float a pixel, never held as RGBA (a 16384^2 map:
+ * 1 GiB, not 4). */
+dsp_result dsp_height_load(const char *path, dsp_image *out, char *err, size_t err_size);
 /* Same, from memory; `name` is used in messages only. */
 dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name,
                                  dsp_image *out, char *err, size_t err_size);
@@ -150,7 +155,8 @@ dsp_result dsp_image_to_height(dsp_image *img);
  * Height rasters as GIS tools write them, read through GDAL (opened on first
  * use): GeoTIFF of any sample type (Int16, UInt16, Int32, Float32, Float64),
  * SRTM .hgt, ESRI ASCII grids (.asc), USGS .dem, ESRI .bil; band 1, as float
- * heights (R = G = B, float_samples). dsp_image_load() reads them too (a
+ * heights (float_samples; dsp_image_load: R = G = B). dsp_image_load() and
+ * dsp_height_load() read them too (a
  * signed TIFF, or any of those names its own decoders do not take), without
  * the georeference. nodata and NaN samples take the height of the nearest
  * valid pixel (4-neighbour steps); no valid sample is DSP_ERR_FORMAT. Never
@@ -163,9 +169,9 @@ typedef struct dsp_georef {
     long nodata_filled;    /* pixels that were nodata or NaN */
 } dsp_georef;
 
-/* Heights and georeference of a DEM; a name GDAL is not asked for (.png,
- * .exr, ...) is dsp_image_load() with no georeference, and so is a TIFF
- * without one. A geographic CRS (degrees), a linear unit other than the
+/* Heights (channels 1) and georeference of a DEM; a name GDAL is not asked
+ * for (.png, .exr, ...) is dsp_height_load() with no georeference, and so is
+ * a TIFF without one. A geographic CRS (degrees), a linear unit other than the
  * metre, or a rotated transform is refused (DSP_ERR_UNSUPPORTED) with the
  * gdalwarp call that makes the raster readable. */
 dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, char *err, size_t err_size);

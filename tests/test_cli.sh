@@ -125,7 +125,7 @@ expect 1 --height "$T/empty.png"
 expect 1 --height "$T/zero.png"
 expect 1 --height "$T/huge.png"
 printf '\211PNG\r\n\032\n\000\000\000\rIHDR\000\000\013\270\000\000\013\270\010\000\000\000\000\000\000\000\000' > "$T/3000.png"
-expect 1 --height "$T/3000.png" --max-memory 100
+expect 1 --height "$T/3000.png" --max-memory 32   # a height map: 4 bytes a pixel, 36 MB
 grep -q "memory limit" "$T/stderr" && ok || bad "--max-memory refusal does not say so: $(cat "$T/stderr")"
 expect 2 --max-memory 1
 # Scene files: the keys are the flags; later flags override them; paths are

@@ -485,6 +485,9 @@ static int write_dem(const char *path, int w, int h, GDALDataType type, const do
     return ok;
 }
 
+/* Pixel k's height: RGBA's R, or the one value of a height map. */
+static float px(const dsp_image *img, size_t k) { return img->rgba[k * (img->channels == 1 ? 1 : 4)]; }
+
 /* Every filled pixel holds the height of a valid pixel at the least
  * 4-neighbour distance; valid pixels are as written. */
 static long bad_fill(const dsp_image *img, const double *src, const uint8_t *valid)
@@ -493,7 +496,7 @@ static long bad_fill(const dsp_image *img, const double *src, const uint8_t *val
     int w = img->width, h = img->height;
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
-            float got = img->rgba[4 * ((size_t)y * w + x)];
+            float got = px(img, (size_t)y * w + x);
             if (valid[y * w + x]) { bad += got != (float)src[y * w + x]; continue; }
             int best = 1 << 30, match = 0;
             for (int v = 0; v < h; v++)
@@ -539,7 +542,7 @@ static void test_dem(void)
     /* the bake as `displace bake --max-error 2m` makes it: z = metres */
     float *hm = malloc(sizeof(float) * W * H), lo = INFINITY, hi = -INFINITY;
     for (int k = 0; k < W * H; k++) {
-        hm[k] = img.rgba[4 * k];
+        hm[k] = px(&img, (size_t)k);
         lo = fminf(lo, hm[k]);
         hi = fmaxf(hi, hm[k]);
     }

@@ -427,13 +427,22 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     if (!ok) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
 
     if (simplify) {
-        hts = tile_heights(&g, &hstride);
-        if (!hts) {
+        /* The whole grid of a height map's own size, held as its luma: the
+         * heights are the map's rows themselves (SPEC 3's texel (i, j)
+         * exactly; no copy, and no margin: only tiles' borders read one). */
+        const dsp_image *hm = g.height_map;
+        const float *heights = NULL;
+        if (!tiled && hm->channels == 1 && g.nx == hm->width && g.ny == hm->height) {
+            heights = hm->rgba;
+            hstride = (size_t)hm->width;
+        } else if ((hts = tile_heights(&g, &hstride))) {
+            heights = hts + hstride + 1;
+        } else {
             r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: the %dx%d heights do not fit in memory (or --max-memory)", g.w, g.h);
             goto done;
         }
         progress_map pm = {d.progress, d.user, 0.0, 0.8};
-        dsp__terrain_desc td = {hts + hstride + 1, g.w, g.h, hstride, d.max_error, d.max_triangles, d.max_vertices,
+        dsp__terrain_desc td = {heights, g.w, g.h, hstride, d.max_error, d.max_triangles, d.max_vertices,
                                 tiled, d.delaunay, d.progress ? mapped_progress : NULL, &pm};
         if ((r = dsp__terrain_build(&td, &lean, err, n)) != DSP_OK) goto done;
         st.max_error = lean.max_error;

@@ -7,7 +7,8 @@
 
 #include "core/error.h"
 
-dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name,
+/* height_only: the luma alone (channels 1), never the RGBA image whole */
+dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name, int height_only,
                            dsp_image *out, char *err, size_t err_size);
 dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *name,
                             dsp_image *out, char *err, size_t err_size);
@@ -25,12 +26,13 @@ dsp_result dsp__decode_hdr(const unsigned char *data, size_t size, const char *n
 int dsp__gdal_name(const char *path);
 /* Whether data starts as one of the formats our decoders read. */
 int dsp__own_signature(const unsigned char *data, size_t size);
-dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, char *err, size_t n);
+dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int height_only, char *err, size_t n);
 
-/* Checks w x h against the limits, before anything is allocated. */
-dsp_result dsp__check_size(long w, long h, const char *name, char *err, size_t err_size);
-/* dsp__check_size, then allocates the image. */
-dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
+/* Checks w x h of `channels` floats a pixel against the limits, before
+ * anything is allocated. */
+dsp_result dsp__check_size(long w, long h, int channels, const char *name, char *err, size_t err_size);
+/* dsp__check_size, then allocates the image (channels 4, or a height's 1). */
+dsp_result dsp__image_alloc(dsp_image *img, long w, long h, int channels, const char *name,
                             char *err, size_t err_size);
 
 #endif

@@ -53,7 +53,7 @@ dsp_result dsp__decode_exr(const unsigned char *data, size_t size, const char *n
         return dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: tiled or deep OpenEXR is not supported", name);
     }
     long w = (long)dw.max.x - dw.min.x + 1, h = (long)dw.max.y - dw.min.y + 1;
-    r = dsp__image_alloc(out, w, h, name, err, n);
+    r = dsp__image_alloc(out, w, h, 4, name, err, n);
     if (r != DSP_OK) { exr_finish(&ctx); return r; }
     out->float_samples = 1;
     for (long i = 0; i < w * h; i++) out->rgba[i * 4 + 3] = 1.0f;

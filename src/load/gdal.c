@@ -60,9 +60,10 @@ static void setup(void)
     gdal.GDALAllRegister();
 }
 
-/* The nearest valid height into every invalid pixel (mask 0); the count
- * filled, or -1 when none is valid (or no memory: -2). */
-static long fill_invalid(float *rgba, int w, int h, uint8_t *valid)
+/* The nearest valid height into every invalid pixel (mask 0) of an image
+ * of ch floats a pixel (the height first); the count filled, or -1 when
+ * none is valid (or no memory: -2). */
+static long fill_invalid(float *px, int ch, int w, int h, uint8_t *valid)
 {
     size_t n = (size_t)w * h, head = 0, tail = 0;
     uint32_t *queue = dsp__malloc_big(sizeof *queue * (n ? n : 1));
@@ -80,7 +81,7 @@ static long fill_invalid(float *rgba, int w, int h, uint8_t *valid)
             size_t m = (size_t)nb[d][1] * w + (size_t)nb[d][0];
             if (valid[m]) continue;
             valid[m] = 1;
-            rgba[4 * m] = rgba[4 * k];
+            px[(size_t)ch * m] = px[(size_t)ch * k];
             queue[tail++] = (uint32_t)m;
         }
     }
@@ -127,7 +128,7 @@ static dsp_result georeference(GDALDatasetH ds, const char *path, dsp_georef *ge
     return DSP_OK;
 }
 
-dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, char *err, size_t n)
+dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int height_only, char *err, size_t n)
 {
     memset(out, 0, sizeof *out);
     if (!strncmp(path, "/vsi", 4) || strstr(path, "://"))
@@ -149,23 +150,24 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, cha
     int w = gdal.GDALGetRasterXSize(ds), h = gdal.GDALGetRasterYSize(ds);
     uint8_t *valid = NULL;
     if (gdal.GDALGetRasterCount(ds) < 1) r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a raster without bands", path);
-    else r = dsp__image_alloc(out, w, h, path, err, n);
+    else r = dsp__image_alloc(out, w, h, height_only ? 1 : 4, path, err, n);
+    const int ch = height_only ? 1 : 4;
     if (r == DSP_OK && geo) r = georeference(ds, path, geo, err, n);
     if (r == DSP_OK && !(valid = dsp__malloc_big((size_t)w * h)))
         r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
     GDALRasterBandH band = r == DSP_OK ? gdal.GDALGetRasterBand(ds, 1) : NULL;
-    /* band 1 straight into R of the RGBA rows */
-    if (band && gdal.GDALRasterIO(band, GF_Read, 0, 0, w, h, out->rgba, w, h, GDT_Float32, 16, 16 * w) != CE_None)
+    /* band 1 straight into the height, or R of RGBA rows */
+    if (band && gdal.GDALRasterIO(band, GF_Read, 0, 0, w, h, out->rgba, w, h, GDT_Float32, 4 * ch, 4 * ch * w) != CE_None)
         r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read its samples: %s", path, gdal.CPLGetLastErrorMsg());
     if (r == DSP_OK) {
         int has_nodata = 0;
         double nodata = gdal.GDALGetRasterNoDataValue(band, &has_nodata);
         float nd = (float)nodata;
         for (size_t k = 0; k < (size_t)w * h; k++) {
-            float v = out->rgba[4 * k];
+            float v = out->rgba[(size_t)ch * k];
             valid[k] = isfinite(v) && !(has_nodata && v == nd) && fabsf(v) < 1e30f;
         }
-        long filled = fill_invalid(out->rgba, w, h, valid);
+        long filled = fill_invalid(out->rgba, ch, w, h, valid);
         if (filled == -1) r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: every sample is nodata or not a number", path);
         else if (filled < 0) r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
         else if (geo) geo->nodata_filled = filled;
@@ -177,7 +179,7 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, cha
         if (geo) dsp_georef_free(geo);
         return r;
     }
-    for (size_t k = 0; k < (size_t)w * h; k++) {
+    for (size_t k = 0; k < (size_t)w * h && ch == 4; k++) {
         float *p = out->rgba + 4 * k;
         p[1] = p[2] = p[0];
         p[3] = 1.0f;

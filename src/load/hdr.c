@@ -88,7 +88,7 @@ dsp_result dsp__decode_hdr(const unsigned char *d, size_t size, const char *name
                              "%s: HDR orientation \"%s\" is not supported (only -Y H +X W)", name, line);
         return dsp__fail(err, err_size, DSP_ERR_FORMAT, "%s: corrupt HDR: bad resolution line", name);
     }
-    dsp_result r = dsp__image_alloc(out, w, h, name, err, err_size);
+    dsp_result r = dsp__image_alloc(out, w, h, 4, name, err, err_size);
     if (r != DSP_OK) return r;
     unsigned char *rgbe = malloc((size_t)w * 4);
     if (!rgbe) {

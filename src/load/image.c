@@ -16,7 +16,7 @@
  * format we read (uncompressed 16-bit RGBA at the limit is 512 MiB). */
 #define DSP__MAX_FILE_BYTES (600L * 1024 * 1024)
 
-dsp_result dsp__check_size(long w, long h, const char *name, char *err, size_t err_size)
+dsp_result dsp__check_size(long w, long h, int channels, const char *name, char *err, size_t err_size)
 {
     if (w <= 0 || h <= 0)
         return dsp__fail(err, err_size, DSP_ERR_FORMAT, "%s: image has a side of 0 (%ldx%ld)",
@@ -26,19 +26,21 @@ dsp_result dsp__check_size(long w, long h, const char *name, char *err, size_t e
         return dsp__fail(err, err_size, DSP_ERR_TOO_LARGE,
                          "%s: image is %ldx%ld, above the limit (sides up to %d, %u pixels)",
                          name, w, h, DSP_MAX_IMAGE_SIDE, DSP_MAX_IMAGE_PIXELS);
-    if (!dsp__fits_memory((uint64_t)w * (uint64_t)h * 16))
+    const uint64_t bytes = (uint64_t)w * (uint64_t)h * 4 * (uint64_t)channels;
+    if (!dsp__fits_memory(bytes))
         return dsp__fail(err, err_size, DSP_ERR_TOO_LARGE, "%s: a %ldx%ld image needs %llu MiB, above the memory limit",
-                         name, w, h, (unsigned long long)((uint64_t)w * (uint64_t)h * 16 >> 20));
+                         name, w, h, (unsigned long long)(bytes >> 20));
     return DSP_OK;
 }
 
-dsp_result dsp__image_alloc(dsp_image *img, long w, long h, const char *name,
+dsp_result dsp__image_alloc(dsp_image *img, long w, long h, int channels, const char *name,
                             char *err, size_t err_size)
 {
     memset(img, 0, sizeof *img);
-    dsp_result r = dsp__check_size(w, h, name, err, err_size);
+    dsp_result r = dsp__check_size(w, h, channels, name, err, err_size);
     if (r != DSP_OK) return r;
-    img->rgba = dsp__malloc_big((size_t)w * (size_t)h * 4 * sizeof(float));
+    img->rgba = dsp__malloc_big((size_t)w * (size_t)h * (size_t)channels * sizeof(float));
+    img->channels = channels;
     if (!img->rgba)
         return dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory for a %ldx%ld image",
                          name, w, h);
@@ -111,7 +113,7 @@ dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name
     const unsigned char *d = data;
     memset(out, 0, sizeof *out);
     switch (signature(d, size)) {
-    case SIG_PNG: return dsp__decode_png(d, size, name, out, err, err_size);
+    case SIG_PNG: return dsp__decode_png(d, size, name, 0, out, err, err_size);
     case SIG_JPEG: return dsp__decode_jpeg(d, size, name, out, err, err_size);
     case SIG_HDR: return dsp__decode_hdr(d, size, name, out, err, err_size);
     case SIG_TIFF: return dsp__decode_tiff(d, size, name, out, err, err_size);
@@ -121,7 +123,9 @@ dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name
                      "%s: not a PNG, JPEG, Radiance HDR, TIFF or OpenEXR image", name);
 }
 
-dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size)
+/* A file as an image, or as a height map (the luma alone, decoded so where
+ * the format allows: a PNG row by row, a raster's band 1 by GDAL). */
+static dsp_result load_file(const char *path, int height_only, dsp_image *out, char *err, size_t err_size)
 {
     memset(out, 0, sizeof *out);
     unsigned char *buf;
@@ -129,7 +133,8 @@ dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t er
     dsp_result r = dsp__read_input(path, DSP__MAX_FILE_BYTES, &buf, &size, err, err_size);
     int foreign = 0;   /* no signature of ours: GDAL's word on it beats "not a PNG, JPEG ..." */
     if (r == DSP_OK) {
-        r = dsp_image_load_memory(buf, size, path, out, err, err_size);
+        if (height_only && signature(buf, size) == SIG_PNG) r = dsp__decode_png(buf, size, path, 1, out, err, err_size);
+        else r = dsp_image_load_memory(buf, size, path, out, err, err_size);
         foreign = r == DSP_ERR_FORMAT && !dsp__own_signature(buf, size);
     }
     free(buf);
@@ -138,26 +143,37 @@ dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t er
      * unless we had none */
     if ((foreign || r == DSP_ERR_UNSUPPORTED) && dsp__gdal_name(path)) {
         char why[512];
-        dsp_result g = dsp__gdal_load(path, out, NULL, why, sizeof why);
+        dsp_result g = dsp__gdal_load(path, out, NULL, height_only, why, sizeof why);
         if (g == DSP_OK || foreign) {
             if (g != DSP_OK && err && err_size) snprintf(err, err_size, "%s", why);
-            return g;
+            r = g;
         }
     }
+    if (r == DSP_OK && height_only) r = dsp_image_to_height(out);
     return r;
+}
+
+dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t err_size)
+{
+    return load_file(path, 0, out, err, err_size);
+}
+
+dsp_result dsp_height_load(const char *path, dsp_image *out, char *err, size_t err_size)
+{
+    return load_file(path, 1, out, err, err_size);
 }
 
 dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, char *err, size_t err_size)
 {
     memset(geo, 0, sizeof *geo);
-    if (!dsp__gdal_name(path)) return dsp_image_load(path, heights, err, err_size);
-    dsp_result r = dsp__gdal_load(path, heights, geo, err, err_size);
+    if (!dsp__gdal_name(path)) return dsp_height_load(path, heights, err, err_size);
+    dsp_result r = dsp__gdal_load(path, heights, geo, 1, err, err_size);
     if (r != DSP_OK || geo->valid) return r;
-    /* no georeference: an image, read as dsp_image_load reads it (a TIFF's
+    /* no georeference: an image, read as dsp_height_load reads it (a TIFF's
      * luma, not its first band), where our decoders take it */
     dsp_image own;
     char why[8];
-    if (dsp_image_load(path, &own, why, sizeof why) == DSP_OK) {
+    if (dsp_height_load(path, &own, why, sizeof why) == DSP_OK) {
         dsp_image_free(heights);
         *heights = own;
     }

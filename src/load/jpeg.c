@@ -82,7 +82,7 @@ dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *
         longjmp(c.jump, 1);
     }
     cinfo.out_color_space = cinfo.jpeg_color_space == JCS_GRAYSCALE ? JCS_GRAYSCALE : JCS_RGB;
-    c.code = dsp__image_alloc(out, (long)cinfo.image_width, (long)cinfo.image_height, name,
+    c.code = dsp__image_alloc(out, (long)cinfo.image_width, (long)cinfo.image_height, 4, name,
                               err, err_size);
     if (c.code != DSP_OK) longjmp(c.jump, 1);
     jpeg_start_decompress(&cinfo);

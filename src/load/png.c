@@ -17,6 +17,7 @@ typedef struct png_ctx {
     dsp_result code;
     unsigned char *pixels;   /* decoded rows, freed on every exit */
     png_bytep *rows;
+    float *line;             /* height_only: one row as RGBA, before its luma */
 } png_ctx;
 
 static void on_read(png_structp png, png_bytep out, size_t n)
@@ -73,7 +74,15 @@ static void convert_row(const unsigned char *src, float *dst, png_uint_32 w, int
     }
 }
 
-dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name,
+/* The luma of a converted RGBA row into one float a pixel (the formula of
+ * dsp_image_to_height, so either way gives the same floats). */
+static void luma_row(const float *rgba, float *dst, png_uint_32 w)
+{
+    for (png_uint_32 x = 0; x < w; x++)
+        dst[x] = 0.2126f * rgba[4 * x] + 0.7152f * rgba[4 * x + 1] + 0.0722f * rgba[4 * x + 2];
+}
+
+dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name, int height_only,
                            dsp_image *out, char *err, size_t err_size)
 {
     memset(out, 0, sizeof *out);   /* the error paths free it */
@@ -83,11 +92,11 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
         long w = (long)((unsigned long)data[16] << 24 | data[17] << 16 | data[18] << 8 | data[19]);
         long h = (long)((unsigned long)data[20] << 24 | data[21] << 16 | data[22] << 8 | data[23]);
         if (w > 0 && h > 0) {
-            dsp_result r = dsp__check_size(w, h, name, err, err_size);
+            dsp_result r = dsp__check_size(w, h, height_only ? 1 : 4, name, err, err_size);
             if (r != DSP_OK) return r;
         }
     }
-    png_ctx c = {data, size, 0, name, err, err_size, DSP_OK, NULL, NULL};
+    png_ctx c = {data, size, 0, name, err, err_size, DSP_OK, NULL, NULL, NULL};
     png_ctx *volatile cp = &c;
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &c, on_error, on_warning);
     png_infop info = png ? png_create_info_struct(png) : NULL;
@@ -99,6 +108,7 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
         png_destroy_read_struct(&png, &info, NULL);
         free(cp->pixels);
         free(cp->rows);
+        free(cp->line);
         dsp_image_free(out);
         return cp->code;
     }
@@ -114,7 +124,7 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
     int passes = png_set_interlace_handling(png);
     png_read_update_info(png, info);
 
-    c.code = dsp__image_alloc(out, (long)w, (long)h, name, err, err_size);
+    c.code = dsp__image_alloc(out, (long)w, (long)h, height_only ? 1 : 4, name, err, err_size);
     if (c.code != DSP_OK) png_longjmp(png, 1);
     int channels = png_get_channels(png, info), depth = png_get_bit_depth(png, info);
     size_t row_bytes = png_get_rowbytes(png, info);
@@ -124,22 +134,26 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
     png_uint_32 held = passes > 1 ? h : 1;
     c.pixels = malloc(row_bytes * held);
     png_bytep *rows = c.rows = c.pixels ? malloc(held * sizeof *rows) : NULL;
-    if (!rows) {
+    float *line = c.line = height_only ? malloc(sizeof(float) * 4 * (w ? w : 1)) : NULL;   /* one RGBA row */
+    if (!rows || (height_only && !line)) {
         c.code = dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory", name);
         png_longjmp(png, 1);
     }
     for (png_uint_32 y = 0; y < held; y++) rows[y] = c.pixels + y * row_bytes;
-    if (passes > 1) {
-        png_read_image(png, rows);
-        for (png_uint_32 y = 0; y < h; y++) convert_row(rows[y], out->rgba + (size_t)y * w * 4, w, channels, depth);
-    } else {
-        for (png_uint_32 y = 0; y < h; y++) {
-            png_read_row(png, rows[0], NULL);
-            convert_row(rows[0], out->rgba + (size_t)y * w * 4, w, channels, depth);
+    if (passes > 1) png_read_image(png, rows);
+    for (png_uint_32 y = 0; y < h; y++) {
+        if (passes == 1) png_read_row(png, rows[0], NULL);
+        const unsigned char *src = rows[passes > 1 ? y : 0];
+        if (!height_only) {
+            convert_row(src, out->rgba + (size_t)y * w * 4, w, channels, depth);
+        } else {
+            convert_row(src, line, w, channels, depth);
+            luma_row(line, out->rgba + (size_t)y * w, w);
         }
     }
     png_read_end(png, NULL);
     free(rows);
+    free(line);
     png_destroy_read_struct(&png, &info, NULL);
     free(c.pixels);
     return DSP_OK;

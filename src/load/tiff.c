@@ -77,7 +77,7 @@ dsp_result dsp__decode_tiff(const unsigned char *data, size_t size, const char *
         return dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: TIFF with %u-bit %s samples x %u is not supported", name,
                          bits, fmt == SAMPLEFORMAT_IEEEFP ? "float" : "integer", spp);
     }
-    dsp_result r = dsp__image_alloc(out, (long)w, (long)h, name, err, n);
+    dsp_result r = dsp__image_alloc(out, (long)w, (long)h, 4, name, err, n);
     if (r != DSP_OK) { tiff.TIFFClose(t); return r; }
     out->float_samples = fmt == SAMPLEFORMAT_IEEEFP;
     int tiled = tiff.TIFFIsTiled(t);
