@@ -452,7 +452,7 @@ static const cli_flag flags[] = {
     {"--frames", NULL, M_A, 1, "A-B", "only frames A to B (inclusive; B may be left out), identical to\nthe same frames of a whole run", S_GEN, p_frame_range},
     {"-v", "--verbose", M_A, 0, NULL, "a line per frame when stderr is not a terminal", S_GEN, p_verbose},
     {"-q", "--quiet", M_A | M_K, 0, NULL, "no progress bar", S_GEN, p_quiet},
-    {"--height", NULL, M_EVERY, 1, "FILE", "height map: PNG (any type, 8/16 bit), JPEG, .hdr, float TIFF or\nOpenEXR; luma is height", S_IN, p_height},
+    {"--height", NULL, M_EVERY, 1, "FILE", "height map: PNG (any type, 8/16 bit), JPEG, .hdr, TIFF, OpenEXR;\nluma is height; DEMs through GDAL: GeoTIFF of any sample type,\nSRTM .hgt, ESRI .asc, USGS .dem, .bil (bake: in their CRS)", S_IN, p_height},
     {"--logo", NULL, M_EVERY, 1, "FILE", "RGBA decal: RGB 0 = full colour, 1 = half; A masks the shape (its\naspect is the quad's)", S_IN, p_logo},
     {"--env", NULL, M_ALL, 1, "FILE", "environment: equirect 2:1, cube strip 1:6 or cross 4:3", S_IN, p_env},
     {"--background", NULL, M_ALL, 1, "R,G,B|env|FILE", "linear colour, the environment, or an image (default 0.06,0.06,0.08)", S_IN, p_background},
