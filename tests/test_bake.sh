@@ -143,6 +143,16 @@ for case in "1 gdalwarp --height $T/geo.tif" "1 metres --height $T/feet.tif" "1 
           "bake $*: exit $rc, want $code and \"$why\": $(cat "$T/err")"
 done
 
+# GDAL's sidecars are inputs too: an ESRI grid's .prj is not replaced by the
+# .prj a bake of the same name would write beside its mesh
+cp "$T/d.asc" "$T/s.asc"
+printf 'PROJCS["WGS 84 / UTM zone 32N",GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563]],PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433]],PROJECTION["Transverse_Mercator"],PARAMETER["latitude_of_origin",0],PARAMETER["central_meridian",9],PARAMETER["scale_factor",0.9996],PARAMETER["false_easting",500000],PARAMETER["false_northing",0],UNIT["metre",1]]' > "$T/s.prj"
+cp "$T/s.prj" "$T/s.keep"
+"$BIN" bake --height "$T/s.asc" -o "$T/s.obj" > /dev/null 2> "$T/err"
+check '[ $? -eq 2 ] && cmp -s "$T/s.prj" "$T/s.keep" && [ ! -e "$T/s.obj" ] && grep -q "is the input" "$T/err"' \
+      "a bake over its ESRI grid's own .prj: $(cat "$T/err")"
+"$BIN" bake --height "$T/s.asc" -o "$T/s2.obj" > /dev/null 2> "$T/err"
+check '[ $? -eq 0 ] && grep -q "UTM zone 32N" "$T/s2.prj"' "an ESRI grid with its .prj: $(cat "$T/err")"
 "$BIN" bake --height "$T/d.tif" -o "$T/d.stl" > /dev/null 2> "$T/err"
 check '[ $? -eq 2 ] && grep -q "STL holds float32" "$T/err" && [ ! -e "$T/d.stl" ]' "a CRS bake to STL: $(cat "$T/err")"
 

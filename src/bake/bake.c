@@ -317,17 +317,26 @@ static double thin_share(const dsp__terrain *t)
     return t->ntris ? (double)thin / (double)t->ntris : 0.0;
 }
 
-/* The CRS beside the mesh: NAME.prj (the mesh's name, its extension
- * replaced), the WKT as GIS tools read it; atomic like the mesh. */
-static dsp_result write_prj(const char *mesh_path, const char *wkt, char *err, size_t n)
+/* NAME.prj beside a mesh (its extension replaced); malloc'd, NULL when out
+ * of memory. */
+static char *prj_name(const char *mesh_path)
 {
     size_t len = strlen(mesh_path);
     const char *dot = strrchr(mesh_path, '.');
     char *prj = malloc(len + 8);
-    if (!prj) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory");
+    if (!prj) return NULL;
     size_t stem = dot && !strchr(dot, '/') ? (size_t)(dot - mesh_path) : len;
     memcpy(prj, mesh_path, stem);
     strcpy(prj + stem, ".prj");
+    return prj;
+}
+
+/* The CRS beside the mesh: NAME.prj, the WKT as GIS tools read it; atomic
+ * like the mesh. */
+static dsp_result write_prj(const char *mesh_path, const char *wkt, char *err, size_t n)
+{
+    char *prj = prj_name(mesh_path);
+    if (!prj) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory");
     dsp__atomic a;
     dsp_result r = dsp__atomic_open(&a, prj, err, n);
     if (r == DSP_OK) {
@@ -394,6 +403,13 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     if (d.xy == DSP_BAKE_XY_CRS && !strcasecmp(dot, ".stl"))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: STL holds float32 positions, half-metre steps at a "
                          "UTM northing: bake CRS positions to .obj, .ply or .glb (or give --xy pixels)", path);
+    if (d.xy == DSP_BAKE_XY_CRS && d.georef->crs_wkt) {   /* the .prj too must replace no input, before a byte */
+        char *prj = prj_name(path);
+        const char *input = prj ? dsp_guard_check(prj) : NULL;
+        if (input) r = dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: is the input %s: refusing to replace it", prj, input);
+        free(prj);
+        if (r != DSP_OK) return r;
+    }
 
     grid_src g = {rs.height_map, rs.grid_x, rs.grid_y, 0, 0, rs.grid_x, rs.grid_y,
                   rs.quad_aspect, rs.strength, rs.midlevel, d.xy, {0, 0}, {0}, {0}, {0}, 0, 0, NULL, -1};

@@ -17,6 +17,7 @@
  * the gdalwarp line that fixes them. Does not resample, reproject or read
  * more than band 1. */
 #include <gdal/cpl_conv.h>
+#include <gdal/cpl_string.h>
 #include <gdal/gdal.h>
 #include <gdal/ogr_srs_api.h>
 #include <math.h>
@@ -36,7 +37,7 @@
     X(GDALGetRasterCount) X(GDALGetRasterBand) X(GDALRasterIO) X(GDALGetGeoTransform) X(GDALGetProjectionRef)  \
     X(GDALGetRasterNoDataValue) X(CPLSetConfigOption) X(CPLGetLastErrorMsg) X(CPLErrorReset) X(CPLSetErrorHandler) \
     X(CPLQuietErrorHandler) X(OSRNewSpatialReference) X(OSRDestroySpatialReference) X(OSRIsGeographic)          \
-    X(OSRIsProjected) X(OSRGetLinearUnits)
+    X(OSRIsProjected) X(OSRGetLinearUnits) X(GDALGetFileList) X(CSLDestroy)
 DSP__DYNLIB(gdal, DSP_SONAME_GDAL, GDAL_FUNCS)
 
 static const char *const drivers[] = {"GTiff", "COG", "SRTMHGT", "AAIGrid", "USGSDEM", "EHdr", NULL};
@@ -147,6 +148,9 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int
         return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a raster%s%s", path, why && *why ? ": " : "",
                          why ? why : "");
     }
+    char **files = gdal.GDALGetFileList(ds);   /* the raster and its sidecars (.prj, .hdr): all inputs */
+    for (char **f = files; f && *f; f++) dsp_guard_add(*f);
+    gdal.CSLDestroy(files);
     int w = gdal.GDALGetRasterXSize(ds), h = gdal.GDALGetRasterYSize(ds);
     uint8_t *valid = NULL;
     if (gdal.GDALGetRasterCount(ds) < 1) r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a raster without bands", path);
