@@ -96,12 +96,12 @@ void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out)
     out->samples = rs.k * rs.k;
 }
 
-static dsp_result check_image(const dsp_image *img, const char *what, char *err, size_t n)
+/* height: the image may be a height map's luma alone (channels 1). */
+static dsp_result check_image(const dsp_image *img, const char *what, int height, char *err, size_t n)
 {
     if (img && (!img->rgba || img->width < 1 || img->height < 1 ||
                 img->width > DSP_MAX_IMAGE_SIDE || img->height > DSP_MAX_IMAGE_SIDE))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s image is empty or too large", what);
-    int height = what[0] == 'h';
     if (img && img->channels != 0 && img->channels != 4 && !(height && img->channels == 1))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s image: %d channels (%s)", what, img->channels,
                          height ? "RGBA, 4, or a height's 1" : "RGBA: 4");
@@ -113,10 +113,10 @@ static dsp_result check_image(const dsp_image *img, const char *what, char *err,
 dsp_result dsp_scene_check(const dsp_scene *s, char *err, size_t n)
 {
     dsp_result r;
-    if ((r = check_image(s->height_map, "height", err, n)) ||
-        (r = check_image(s->logo, "logo", err, n)) ||
-        (r = check_image(s->env, "environment", err, n)) ||
-        (r = check_image(s->background_image, "background", err, n)))
+    if ((r = check_image(s->height_map, "height", 1, err, n)) ||
+        (r = check_image(s->logo, "logo", 0, err, n)) ||
+        (r = check_image(s->env, "environment", 0, err, n)) ||
+        (r = check_image(s->background_image, "background", 0, err, n)))
         return r;
     dsp__resolved rs;
     dsp__scene_resolve(s, &rs);

@@ -59,4 +59,9 @@ mat4 dsp__look_at(vec3 eye, vec3 target, vec3 up);
 mat4 dsp__perspective(float fovy_deg, float aspect, float near_plane, float far_plane);
 mat4 dsp__mat4_mul(const mat4 *a, const mat4 *b);
 
+/* SPEC 1: the height of an RGBA texel is its luma, in float, the one
+ * formula every reader of a height map uses (the grid, dsp_image_to_height,
+ * the PNG decoder's height rows), so each gives the same floats. */
+static inline float dsp__luma(const float *rgba) { return 0.2126f * rgba[0] + 0.7152f * rgba[1] + 0.0722f * rgba[2]; }
+
 #endif

@@ -44,8 +44,6 @@ int dsp__grid_reserve(dsp__surface *g, int nx, int ny)
     return 1;
 }
 
-static float luma(const float *p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
-
 /* A height map's rows: RGBA, whose luma is the height, or the luma alone
  * (dsp_image_to_height: the same floats, computed once). */
 static inline const float *height_row(const dsp_image *img, int y)
@@ -54,7 +52,7 @@ static inline const float *height_row(const dsp_image *img, int y)
 }
 static inline float height_texel(const dsp_image *img, const float *row, int x)
 {
-    return img->channels == 1 ? row[x] : luma(row + 4 * (size_t)x);
+    return img->channels == 1 ? row[x] : dsp__luma(row + 4 * (size_t)x);
 }
 
 /* Vertex k of `steps` + 1 along one axis of n texels: texel coordinate

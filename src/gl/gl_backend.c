@@ -76,16 +76,13 @@ static int enter(EGLDisplay dpy, EGLContext ctx)
     return eglBindAPI(EGL_OPENGL_API) && eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx);
 }
 
-/* The caller's context back, or none where there was none. */
+/* Ours released (enter bound the OpenGL API), then the caller's API and
+ * context back, where there was one. */
 static void leave(const egl_saved *c, EGLDisplay ours)
 {
-    if (c->ctx != EGL_NO_CONTEXT) {
-        eglBindAPI(c->api);   /* the context's own API: MakeCurrent binds by the bound one */
-        eglMakeCurrent(c->dpy, c->draw, c->read, c->ctx);
-    } else {
-        eglMakeCurrent(ours, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    }
+    eglMakeCurrent(ours, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglBindAPI(c->api);
+    if (c->ctx != EGL_NO_CONTEXT) eglMakeCurrent(c->dpy, c->draw, c->read, c->ctx);
 }
 
 /* The EGL display of candidate k (EGL_NO_DISPLAY: none there): 0 the first

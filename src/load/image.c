@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "core/file.h"
+#include "core/mathx.h"
 #include "core/limits.h"
 #include "load/decode.h"
 
@@ -82,8 +83,7 @@ dsp_result dsp_image_to_height(dsp_image *img)
     if (img->channels == 1) return DSP_OK;
     size_t n = (size_t)img->width * img->height;
     float *p = img->rgba;
-    for (size_t i = 0; i < n; i++)   /* in place: pixel i's luma lands at or before its RGBA */
-        p[i] = 0.2126f * p[4 * i] + 0.7152f * p[4 * i + 1] + 0.0722f * p[4 * i + 2];
+    for (size_t i = 0; i < n; i++) p[i] = dsp__luma(p + 4 * i);   /* in place: i's luma lands at or before its RGBA */
     float *small = dsp__realloc_big(p, sizeof(float) * (n ? n : 1));
     img->rgba = small ? small : p;   /* a failed shrink keeps the block: still right */
     img->channels = 1;

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/mathx.h"
 #include "load/decode.h"
 
 typedef struct png_ctx {
@@ -74,14 +75,6 @@ static void convert_row(const unsigned char *src, float *dst, png_uint_32 w, int
     }
 }
 
-/* The luma of a converted RGBA row into one float a pixel (the formula of
- * dsp_image_to_height, so either way gives the same floats). */
-static void luma_row(const float *rgba, float *dst, png_uint_32 w)
-{
-    for (png_uint_32 x = 0; x < w; x++)
-        dst[x] = 0.2126f * rgba[4 * x] + 0.7152f * rgba[4 * x + 1] + 0.0722f * rgba[4 * x + 2];
-}
-
 dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name, int height_only,
                            dsp_image *out, char *err, size_t err_size)
 {
@@ -148,7 +141,7 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
             convert_row(src, out->rgba + (size_t)y * w * 4, w, channels, depth);
         } else {
             convert_row(src, line, w, channels, depth);
-            luma_row(line, out->rgba + (size_t)y * w, w);
+            for (png_uint_32 x = 0; x < w; x++) out->rgba[(size_t)y * w + x] = dsp__luma(line + 4 * (size_t)x);
         }
     }
     png_read_end(png, NULL);
