@@ -527,6 +527,9 @@ typedef struct hole {
     int8_t split[KMAX][KMAX];
     float terr[KMAX][KMAX];  /* error and candidate of triangle (i, split, j) */
     int32_t tcand[KMAX][KMAX];
+    uint8_t ok[KMAX][KMAX][KMAX]; /* triangle (i, s, j) passes the cheap tests */
+    uint8_t in[KMAX][KMAX];  /* q[i..j] has a triangulation of such triangles */
+    uint8_t ext[KMAX][KMAX]; /* and so has the rest of the hole, beyond chord i j */
 } hole;
 
 /* The ring around interior vertex v; 0 on the border or over KMAX. */
@@ -563,21 +566,27 @@ static void emit(tin *m, const hole *H, int i, int j, int *ns)
  * so most triangles that would fail their scan fail here first. */
 typedef struct probes { v8i x, y, used; v8f h; } probes;
 
-/* Whether the triangle of P is over a probe point with an error above lim
- * there (in float, with a margin far above its rounding: a probe only
- * spares a scan, it never decides the bound). */
-static int fails_probe(const tin *m, const plane *P, const probes *pr, float lim)
+/* Whether triangle (a, b, c), twice whose area is det > 0, is over a probe
+ * point with an error above lim there. The plane's height at a point is
+ * the blend of the corners' by the point's three edge values (integers,
+ * exact), over det; in float, with a margin far above its rounding: a probe
+ * only spares a scan, it never decides the bound. */
+static int fails_probe(const tin *m, int a, int b, int c, int64_t det, const probes *pr, float lim)
 {
-    const int idx[4] = {P->a, P->b, P->c, P->a};
-    v8i in = pr->used;
+    const int idx[4] = {a, b, c, a};
+    v8i in = pr->used, w[3];
     for (int k = 0; k < 3; k++) {     /* (qx - px)(y - py) - (qy - py)(x - px) >= 0 */
         int px = m->px[idx[k]], py = m->py[idx[k]], qx = m->px[idx[k + 1]], qy = m->py[idx[k + 1]];
-        in &= v8i_set1(qx - px) * (pr->y - py) - v8i_set1(qy - py) * (pr->x - px) >= 0;
+        w[k] = v8i_set1(qx - px) * (pr->y - py) - v8i_set1(qy - py) * (pr->x - px);
+        in &= w[k] >= 0;
     }
     if (!v8i_any(in)) return 0;
-    v8f dx = __builtin_convertvector(pr->x - P->xa, v8f), dy = __builtin_convertvector(pr->y - P->ya, v8f);
-    v8f z = v8f_set1((float)P->za) + v8f_set1((float)P->gx) * dx + v8f_set1((float)P->gy) * dy;
-    return v8i_any(in & (v8f_abs(z - pr->h) > lim + 1e-5f));
+    /* edge k runs from corner k to k + 1: its value weighs corner k + 2 */
+    v8f zd = __builtin_convertvector(w[1], v8f) * hat(m, m->px[a], m->py[a]) +
+             __builtin_convertvector(w[2], v8f) * hat(m, m->px[b], m->py[b]) +
+             __builtin_convertvector(w[0], v8f) * hat(m, m->px[c], m->py[c]);
+    float fd = (float)det;
+    return v8i_any(in & (v8f_abs(zd - pr->h * fd) > (lim + 1e-5f) * fd));
 }
 
 /* Whether no other vertex of the ring lies strictly inside the circle of
@@ -588,6 +597,47 @@ static int empty_circle(const tin *m, const hole *H, int i, int s, int j)
 {
     for (int t = 0; t < H->k; t++)
         if (t != i && t != s && t != j && incircle(m, H->q[i], H->q[s], H->q[j], H->q[t])) return 0;
+    return 1;
+}
+
+/* The cheap tests, before any scan: which triangles (i, s, j) of the hole
+ * are counter-clockwise, Delaunay when asked, and over no probe point with
+ * an error above the bound (H->ok); which sub-chains can be triangulated by
+ * them (H->in); and which sub-chains lie in a triangulation of the whole
+ * hole by them (H->ext). A triangle that fails here cannot be in a
+ * triangulation within the bound, and one outside every such triangulation
+ * of the whole cannot decide it, so only the triangles left are scanned:
+ * the same minimax as scanning every one. 0: none is left. */
+static int prune(const tin *m, hole *H, const probes *pr, float bound)
+{
+    int k = H->k;
+    for (int i = 0; i + 1 < k; i++) H->in[i][i + 1] = 1;
+    for (int len = 2; len < k; len++)
+        for (int i = 0; i + len < k; i++) {
+            int j = i + len, any = 0;
+            for (int s = i + 1; s < j; s++) {
+                int ok = 0;
+                if (H->in[i][s] && H->in[s][j]) {
+                    int a = H->q[i], b = H->q[s], c = H->q[j];
+                    int64_t det = orient(m, a, b, c);
+                    ok = det > 0 && (!m->delaunay || empty_circle(m, H, i, s, j));
+                    if (ok && det > 1) ok = !fails_probe(m, a, b, c, det, pr, bound);
+                }
+                H->ok[i][s][j] = (uint8_t)ok;
+                any |= ok;
+            }
+            H->in[i][j] = (uint8_t)any;
+            H->ext[i][j] = 0;
+        }
+    if (!H->in[0][k - 1]) return 0;
+    H->ext[0][k - 1] = 1;
+    for (int len = k - 1; len >= 2; len--)
+        for (int i = 0; i + len < k; i++) {
+            int j = i + len;
+            if (!H->ext[i][j]) continue;
+            for (int s = i + 1; s < j; s++)
+                if (H->ok[i][s][j]) H->ext[i][s] = H->ext[s][j] = 1;
+        }
     return 1;
 }
 
@@ -607,24 +657,24 @@ static int try_remove(tin *m, int v, float bound, hole *H)
         pr.h[np] = hat(m, pr.x[np], pr.y[np]);
         pr.used[np++] = -1;
     }
+    if (!prune(m, H, &pr, bound)) return 0;
     for (int i = 0; i + 1 < k; i++) H->cost[i][i + 1] = 0.0f;
     for (int len = 2; len < k; len++)
         for (int i = 0; i + len < k; i++) {
             int j = i + len, bs = -1;
             float best = FLT_MAX, be = 0;
             int32_t bc = -1;
-            for (int s = i + 1; s < j; s++) {
+            for (int s = i + 1; s < j && H->ext[i][j]; s++) {
                 float sub = H->cost[i][s] > H->cost[s][j] ? H->cost[i][s] : H->cost[s][j];
                 float lim = best < bound ? best : bound;
                 int a = H->q[i], b = H->q[s], c3 = H->q[j];
-                if (!(sub <= lim)) continue;
+                if (!H->ok[i][s][j] || !(sub <= lim)) continue;
                 int64_t det = orient(m, a, b, c3);
-                if (det <= 0 || (m->delaunay && !empty_circle(m, H, i, s, j))) continue;
                 int32_t c = -1;
                 float e = 0.0f;
                 if (det > 1) {         /* see scan() */
+                    if (fails_probe(m, a, b, c3, det, &pr, lim)) continue;
                     plane P = plane_of(m, a, b, c3, det);
-                    if (fails_probe(m, &P, &pr, lim)) continue;
                     e = scan(m, &P, lim, &c);
                 }
                 float tot = e > sub ? e : sub;
