@@ -5,9 +5,9 @@
  * Heckbert 1995: every triangle keeps its worst grid point as a candidate, a
  * heap picks the worst triangle, its candidate is inserted, and only the
  * triangles the insertion changed are scanned again), then decimation: every
- * vertex whose removal keeps the bound is removed, its hole retriangulated
- * by the triangulation of least maximum error (a data-dependent
- * triangulation, no longer Delaunay). With a triangle or vertex budget the
+ * vertex whose removal keeps the bound is removed (each tried once), its
+ * hole retriangulated by the first triangulation found within the bound (a
+ * data-dependent triangulation, no longer Delaunay). With a triangle or vertex budget the
  * two alternate: insert up to the budget, remove at the error reached, insert
  * again, so the same budget ends at a lower error. Large grids with a bound
  * are done as two halves at once (terrain.c); the algorithm is tin.c.

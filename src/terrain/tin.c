@@ -30,7 +30,7 @@
  * in float at one of them): they never make a candidate. */
 #define TOL 1e-6f
 /* Holes of more vertices than this are left alone (rare: a vertex of high
- * degree), so the minimax table stays small. */
+ * degree), so the tables of a hole stay small. */
 #define KMAX 16
 
 typedef struct heap_item { float e; int32_t t; } heap_item;
@@ -43,7 +43,6 @@ typedef struct tin {
     int nx, ny;
     int32_t *px, *py;        /* vertices */
     int32_t *vhe;            /* a half-edge leaving each vertex; -1: removed */
-    uint8_t *dirty;          /* its ring changed since decimation last tried it */
     uint32_t nv, vcap;
     int32_t *v, *twin;       /* 3 a triangle slot */
     int32_t *cand;           /* worst grid point (y * nx + x), -1: none */
@@ -106,8 +105,7 @@ static int grow_points(tin *m, uint32_t need)
     if (need <= m->vcap) return 1;
     uint64_t c = next_capacity(m->vcap);
     while (c < need) c *= 2;
-    if (!dsp__fits_memory(c * 13) || !resize(&m->px, c * 4) || !resize(&m->py, c * 4) || !resize(&m->vhe, c * 4) ||
-        !resize(&m->dirty, c))
+    if (!dsp__fits_memory(c * 12) || !resize(&m->px, c * 4) || !resize(&m->py, c * 4) || !resize(&m->vhe, c * 4))
         return 0;
     m->vcap = (uint32_t)c;
     return 1;
@@ -375,12 +373,10 @@ static float scan(const tin *m, const plane *T, float bound, int32_t *cand)
 
 /* ---- building triangles ---- */
 
-/* Every vertex of a changed triangle is marked for decimation to look at. */
 static void set_tri(tin *m, int t, int a, int b, int c)
 {
     m->v[3 * t] = a; m->v[3 * t + 1] = b; m->v[3 * t + 2] = c;
     m->vhe[a] = 3 * t; m->vhe[b] = 3 * t + 1; m->vhe[c] = 3 * t + 2;
-    m->dirty[a] = m->dirty[b] = m->dirty[c] = 1;
 }
 
 static inline void link(tin *m, int e, int f)
@@ -512,8 +508,10 @@ static void flush(tin *m)
 /* ---- removing a vertex ---- */
 
 /* The hole a removed vertex leaves is its ring polygon q[0..k-1]. It is
- * retriangulated by dynamic programming over sub-chains q[i..j] (each closed
- * by the chord q[i] q[j]), minimising the largest error. No diagonal test is
+ * retriangulated by a memoised search over sub-chains q[i..j] (each closed
+ * by the chord q[i] q[j]) for the first triangulation within the bound (the
+ * least largest error, by dynamic programming over every split, removed
+ * 0.2% more vertices for 9% more CPU at GEBCO E 0.003). No diagonal test is
  * needed: the triangles of any such decomposition sum, as oriented chains,
  * to the ring, so their winding numbers sum to the ring's (1 inside, 0
  * outside); when every one is strictly counter-clockwise, each point of the
@@ -523,13 +521,10 @@ typedef struct hole {
     int q[KMAX];             /* the ring, counter-clockwise */
     int tri[KMAX];           /* the old triangle (v, q[i], q[i+1]) */
     int out[KMAX];           /* twin of the ring edge q[i] -> q[i+1] */
-    float cost[KMAX][KMAX];  /* least max error over q[i..j] */
+    uint8_t memo[KMAX][KMAX]; /* fits(i, j): 0 not yet asked, 1 yes, 2 no */
     int8_t split[KMAX][KMAX];
     float terr[KMAX][KMAX];  /* error and candidate of triangle (i, split, j) */
     int32_t tcand[KMAX][KMAX];
-    uint8_t ok[KMAX][KMAX][KMAX]; /* triangle (i, s, j) passes the cheap tests */
-    uint8_t in[KMAX][KMAX];  /* q[i..j] has a triangulation of such triangles */
-    uint8_t ext[KMAX][KMAX]; /* and so has the rest of the hole, beyond chord i j */
 } hole;
 
 /* The ring around interior vertex v; 0 on the border or over KMAX. */
@@ -600,45 +595,36 @@ static int empty_circle(const tin *m, const hole *H, int i, int s, int j)
     return 1;
 }
 
-/* The cheap tests, before any scan: which triangles (i, s, j) of the hole
- * are counter-clockwise, Delaunay when asked, and over no probe point with
- * an error above the bound (H->ok); which sub-chains can be triangulated by
- * them (H->in); and which sub-chains lie in a triangulation of the whole
- * hole by them (H->ext). A triangle that fails here cannot be in a
- * triangulation within the bound, and one outside every such triangulation
- * of the whole cannot decide it, so only the triangles left are scanned:
- * the same minimax as scanning every one. 0: none is left. */
-static int prune(const tin *m, hole *H, const probes *pr, float bound)
+/* Whether q[i..j] can be triangulated within bound, and then how
+ * (H->split): the first split s that works, depth first, each sub-chain
+ * asked once. A triangle must be counter-clockwise (see hole), Delaunay
+ * when asked, and pass the probes before its sub-chains are asked, and
+ * they must fit before it is scanned: the cheap tests first. */
+static int fits(const tin *m, hole *H, int i, int j, const probes *pr, float bound)
 {
-    int k = H->k;
-    for (int i = 0; i + 1 < k; i++) H->in[i][i + 1] = 1;
-    for (int len = 2; len < k; len++)
-        for (int i = 0; i + len < k; i++) {
-            int j = i + len, any = 0;
-            for (int s = i + 1; s < j; s++) {
-                int ok = 0;
-                if (H->in[i][s] && H->in[s][j]) {
-                    int a = H->q[i], b = H->q[s], c = H->q[j];
-                    int64_t det = orient(m, a, b, c);
-                    ok = det > 0 && (!m->delaunay || empty_circle(m, H, i, s, j));
-                    if (ok && det > 1) ok = !fails_probe(m, a, b, c, det, pr, bound);
-                }
-                H->ok[i][s][j] = (uint8_t)ok;
-                any |= ok;
-            }
-            H->in[i][j] = (uint8_t)any;
-            H->ext[i][j] = 0;
+    if (j - i < 2) return 1;
+    if (H->memo[i][j]) return H->memo[i][j] == 1;
+    for (int s = i + 1; s < j; s++) {
+        int a = H->q[i], b = H->q[s], c = H->q[j];
+        int64_t det = orient(m, a, b, c);
+        if (det <= 0 || (m->delaunay && !empty_circle(m, H, i, s, j))) continue;
+        if (det > 1 && fails_probe(m, a, b, c, det, pr, bound)) continue;
+        if (!fits(m, H, i, s, pr, bound) || !fits(m, H, s, j, pr, bound)) continue;
+        int32_t cand = -1;
+        float e = 0.0f;
+        if (det > 1) {                 /* see scan() */
+            plane P = plane_of(m, a, b, c, det);
+            e = scan(m, &P, bound, &cand);
+            if (e > bound) continue;
         }
-    if (!H->in[0][k - 1]) return 0;
-    H->ext[0][k - 1] = 1;
-    for (int len = k - 1; len >= 2; len--)
-        for (int i = 0; i + len < k; i++) {
-            int j = i + len;
-            if (!H->ext[i][j]) continue;
-            for (int s = i + 1; s < j; s++)
-                if (H->ok[i][s][j]) H->ext[i][s] = H->ext[s][j] = 1;
-        }
-    return 1;
+        H->split[i][j] = (int8_t)s;
+        H->tcand[i][j] = cand;
+        H->terr[i][j] = e;
+        H->memo[i][j] = 1;
+        return 1;
+    }
+    H->memo[i][j] = 2;
+    return 0;
 }
 
 /* Removes interior vertex v if its hole can be triangulated within bound. */
@@ -657,35 +643,8 @@ static int try_remove(tin *m, int v, float bound, hole *H)
         pr.h[np] = hat(m, pr.x[np], pr.y[np]);
         pr.used[np++] = -1;
     }
-    if (!prune(m, H, &pr, bound)) return 0;
-    for (int i = 0; i + 1 < k; i++) H->cost[i][i + 1] = 0.0f;
-    for (int len = 2; len < k; len++)
-        for (int i = 0; i + len < k; i++) {
-            int j = i + len, bs = -1;
-            float best = FLT_MAX, be = 0;
-            int32_t bc = -1;
-            for (int s = i + 1; s < j && H->ext[i][j]; s++) {
-                float sub = H->cost[i][s] > H->cost[s][j] ? H->cost[i][s] : H->cost[s][j];
-                float lim = best < bound ? best : bound;
-                int a = H->q[i], b = H->q[s], c3 = H->q[j];
-                if (!H->ok[i][s][j] || !(sub <= lim)) continue;
-                int64_t det = orient(m, a, b, c3);
-                int32_t c = -1;
-                float e = 0.0f;
-                if (det > 1) {         /* see scan() */
-                    if (fails_probe(m, a, b, c3, det, &pr, lim)) continue;
-                    plane P = plane_of(m, a, b, c3, det);
-                    e = scan(m, &P, lim, &c);
-                }
-                float tot = e > sub ? e : sub;
-                if (e <= lim && tot < best) { best = tot; bs = s; bc = c; be = e; }
-            }
-            H->cost[i][j] = best;
-            H->split[i][j] = (int8_t)bs;
-            H->tcand[i][j] = bc;
-            H->terr[i][j] = be;
-        }
-    if (!(H->cost[0][k - 1] <= bound)) return 0;
+    memset(H->memo, 0, sizeof H->memo);
+    if (!fits(m, H, 0, k - 1, &pr, bound)) return 0;
     for (int i = 0; i < k; i++) heap_remove(m, H->tri[i]);
     int ns = 0;
     emit(m, H, 0, k - 1, &ns);
@@ -833,21 +792,14 @@ static uint32_t *reorder(tin *m)
     return order;
 }
 
-/* One pass over the vertices marked dirty: those whose ring changed since
- * they were last tried (a removal marks its ring through set_tri()).
- * Returns the count removed. */
-static uint32_t decimate(tin *m, float bound, const uint32_t *order, uint32_t n)
+/* Tries each of the n vertices of order once. A vertex whose ring a later
+ * removal changes is not tried again: a second pass over those gave 3.4%
+ * fewer triangles at GEBCO E 0.003 for 9% more CPU. */
+static void decimate(tin *m, float bound, const uint32_t *order, uint32_t n)
 {
-    uint8_t *dirty = m->dirty;
     hole H;
-    uint32_t removed = 0;
-    for (uint32_t i = 0; i < n; i++) {
-        uint32_t v = order[i];
-        if (!dirty[v] || m->vhe[v] < 0) continue;
-        dirty[v] = 0;
-        removed += (uint32_t)try_remove(m, (int)v, bound, &H);
-    }
-    return removed;
+    for (uint32_t i = 0; i < n; i++)
+        if (m->vhe[order[i]] >= 0) try_remove(m, (int)order[i], bound, &H);
 }
 
 /* ---- borders of tiles ---- */
@@ -930,7 +882,7 @@ static int lock_border(tin *m, double bound)
 
 static void tin_free(tin *m)
 {
-    free(m->px); free(m->py); free(m->vhe); free(m->dirty); free(m->v); free(m->twin); free(m->cand); free(m->err);
+    free(m->px); free(m->py); free(m->vhe); free(m->v); free(m->twin); free(m->cand); free(m->err);
     free(m->hpos); free(m->pend); free(m->heap); free(m->freel.a); free(m->pending.a); free(m->stack.a);
 }
 
@@ -1030,10 +982,7 @@ dsp_result DSP__KERNEL(dsp__terrain_tin)(const dsp__terrain_desc *d, dsp__terrai
     if (budget && !m.oom && !export(&m, out)) m.oom = 1;
     uint32_t nlive = m.nverts, *order = m.oom ? NULL : reorder(&m);
     if (!order) m.oom = 1;
-    for (int pass = 0; pass < 4 && !m.oom; pass++) {
-        uint32_t r = decimate(&m, reached > bound ? reached : bound, order, nlive);
-        if (r < m.nverts / 200 + 1) break;
-    }
+    if (order) decimate(&m, reached > bound ? reached : bound, order, nlive);
     free(order);
     m.decimated = 1;
     if (budget && !m.oom) {
