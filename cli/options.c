@@ -701,11 +701,58 @@ static int load(const char *path, dsp_image *img, const dsp_image **slot, const 
     return 0;
 }
 
+/* A simplified tile of a georeferenced DEM, at the map's size: only the
+ * tile's window (and the one pixel around it its normals read) is read, so
+ * no process holds more than a tile's share of the map. 1: read so; 0: not
+ * such a bake, or nodata too wide at the window's edge: read it whole; -1:
+ * failed, after a line. */
+static int load_dem_window(cli_options *o, const char *cmd)
+{
+    const dsp_bake_desc *b = &o->bake;
+    if (o->mode != CLI_BAKE || o->mesh_path || o->scene.grid_x || o->scene.grid_y || b->tiles_x < 1 ||
+        b->tiles_y < 1 || !(b->max_error > 0 || o->max_error_m > 0) || b->max_triangles || b->max_vertices)
+        return 0;
+    char err[512];
+    dsp_result r = dsp_dem_describe(o->height_path, &o->dem, &o->geo, err, sizeof err);
+    if (r == DSP_ERR_UNSUPPORTED) return 0;   /* an image, or no georeference: read whole */
+    const dsp_dem_info *m = &o->dem;
+    if (r == DSP_OK && (b->tile_x < 0 || b->tile_y < 0 || b->tile_x >= b->tiles_x || b->tile_y >= b->tiles_y ||
+                        b->tiles_x > m->width - 1 || b->tiles_y > m->height - 1)) {
+        dsp_georef_free(&o->geo);
+        return 0;                              /* the bake names what is wrong */
+    }
+    if (r == DSP_OK) {                         /* the tile as dsp_bake_grid splits it, and a pixel around */
+        int64_t cx = m->width - 1, cy = m->height - 1;
+        int i0 = (int)(b->tile_x * cx / b->tiles_x), i1 = (int)((b->tile_x + 1) * cx / b->tiles_x);
+        int j0 = (int)(b->tile_y * cy / b->tiles_y), j1 = (int)((b->tile_y + 1) * cy / b->tiles_y);
+        i0 -= i0 > 0; j0 -= j0 > 0; i1 += i1 < cx; j1 += j1 < cy;
+        r = dsp_dem_load_window(o->height_path, i0, j0, i1 - i0 + 1, j1 - j0 + 1, &o->height, err, sizeof err);
+        if (r == DSP_ERR_UNSUPPORTED) {        /* nodata too wide at the edge: the whole raster's fill */
+            dsp_georef_free(&o->geo);
+            return 0;
+        }
+        o->bake.window = true;
+        o->bake.window_x = i0;
+        o->bake.window_y = j0;
+        o->scene.grid_x = m->width;
+        o->scene.grid_y = m->height;
+    }
+    if (r != DSP_OK) {
+        fprintf(stderr, "displace %s: %s\n", cmd, err);
+        return -1;
+    }
+    o->scene.height_map = &o->height;
+    return 1;
+}
+
 /* The height map: a DEM's heights and georeference for bake (dsp_dem_load),
- * one float a pixel for the grid (dsp_height_load), RGBA for a mesh. */
+ * or a tile's window of it; one float a pixel for the grid
+ * (dsp_height_load), RGBA for a mesh. */
 static int load_height(cli_options *o, const char *cmd)
 {
     if (!o->height_path) return 0;
+    int w = load_dem_window(o, cmd);
+    if (w) return w < 0 ? EXIT_FAIL : 0;
     char err[512];
     /* a mesh samples the RGBA image (SPEC 9 as its reference reads it); the
      * grid, the luma alone: bake's with the georeference */
@@ -748,9 +795,9 @@ static int crs_units(cli_options *o, const char *cmd)
                         "--midlevel and --height-range do not apply\n", cmd);
         return EXIT_USAGE;
     }
-    float lo = INFINITY, hi = -INFINITY;
+    float lo = o->bake.window ? o->dem.lo : INFINITY, hi = o->bake.window ? o->dem.hi : -INFINITY;
     const size_t ch = o->height.channels == 1 ? 1 : 4;
-    for (size_t k = 0; k < (size_t)o->height.width * o->height.height; k++) {
+    for (size_t k = 0; !o->bake.window && k < (size_t)o->height.width * o->height.height; k++) {
         float v = o->height.rgba[ch * k];
         lo = v < lo ? v : lo;
         hi = v > hi ? v : hi;
@@ -882,7 +929,15 @@ int cli_prepare(cli_options *o, const char *cmd)
     }
     if (output_is_input(o, cmd)) return EXIT_USAGE;
     if (o->mode == CLI_BAKE && (rc = crs_units(o, cmd))) return rc;
-    if (o->scene.height_map) dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
+    if (o->bake.window) {   /* a window normalised by the whole map's range, as the whole map would be */
+        float whole[2] = {o->dem.lo, o->dem.hi}, *rg = o->has_height_range ? o->height_range : whole;
+        float k = rg[1] > rg[0] ? 1.0f / (rg[1] - rg[0]) : 0.0f;
+        o->bake.map_range[0] = (o->dem.lo - rg[0]) * k;
+        o->bake.map_range[1] = (o->dem.hi - rg[0]) * k;
+        dsp_image_normalize(&o->height, rg);
+    } else if (o->scene.height_map) {
+        dsp_image_normalize(&o->height, o->has_height_range ? o->height_range : NULL);
+    }
     if (o->scene.height_map && !o->mesh_path && !o->scene.grid_x && (o->height.width < 2 || o->height.height < 2)) {
         fprintf(stderr, "displace %s: %s: a %dx%d height map makes a grid under 2x2 (give --grid NXxNY)\n", cmd,
                 o->height_path, o->height.width, o->height.height);

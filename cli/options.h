@@ -29,6 +29,7 @@ typedef struct cli_options {
     dsp_bake_desc bake;      /* bake: --base, --max-error, --max-triangles, --max-vertices, --tile(s), --xy */
     int tile_given, xy_given, midlevel_given;
     dsp_georef geo;          /* bake: the height map's georeference (dsp_dem_load) */
+    dsp_dem_info dem;        /* bake of a tile: the whole DEM, when only the tile's window is read */
     float z_scale;           /* bake --z-scale (0: 1), CRS positions */
     float max_error_m;       /* bake --max-error 2m: metres (0: not given so) */
     double height_unit_m;    /* with --xy crs: metres of the normalised height scale's 1 */

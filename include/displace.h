@@ -177,6 +177,24 @@ typedef struct dsp_georef {
 dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, char *err, size_t err_size);
 void dsp_georef_free(dsp_georef *geo);
 
+/* DEMs too big to hold are read a window at a time (a tile of a bake on
+ * each machine): dsp_dem_describe() reads the raster a strip of rows at a
+ * time for its size, the range of its valid heights and its georeference;
+ * dsp_dem_load_window() reads pixels x .. x + w - 1, y .. y + h - 1 with
+ * the nodata filled exactly as dsp_dem_load() fills the whole raster (from
+ * a margin read around the window, widened up to 1024 pixels; past that
+ * DSP_ERR_UNSUPPORTED). Georeferenced GDAL rasters (GeoTIFF, .hgt, .asc, ...)
+ * only, of up to DSP_MAX_DEM_SIDE a side. */
+#define DSP_MAX_DEM_SIDE 65536
+typedef struct dsp_dem_info {
+    int width, height;
+    float lo, hi;          /* the least and greatest valid height */
+    long nodata;           /* samples that are nodata or not a number */
+} dsp_dem_info;
+dsp_result dsp_dem_describe(const char *path, dsp_dem_info *info, dsp_georef *geo, char *err, size_t err_size);
+dsp_result dsp_dem_load_window(const char *path, int x, int y, int w, int h, dsp_image *heights, char *err,
+                               size_t err_size);
+
 /* Writes an RGBA8 buffer as an opaque 8-bit RGB PNG, atomically: a temporary
  * file in the same folder is renamed over `path` only once complete. */
 dsp_result dsp_write_png(const char *path, const uint8_t *rgba, int width, int height,
@@ -359,6 +377,16 @@ typedef struct dsp_bake_desc {
                                 decimation): better-shaped triangles, more of them */
     dsp_bake_xy xy;          /* the positions' x and y */
     const dsp_georef *georef;   /* DSP_BAKE_XY_CRS: the DEM's */
+    /* window: the scene's height map is a window of the map
+     * (dsp_dem_load_window), its pixel (0, 0) the map's (window_x,
+     * window_y); the scene's grid_x, grid_y are the map's size. For
+     * simplified tiles (max_error), of maps up to DSP_MAX_DEM_SIDE a side:
+     * the window holds the tile and one pixel around it (within the map).
+     * map_range: the least and greatest height of the whole map after
+     * normalisation (base needs the lowest). */
+    bool window;
+    int window_x, window_y;
+    float map_range[2];
     void (*progress)(void *user, double fraction);   /* optional */
     void *user;
 } dsp_bake_desc;

@@ -77,7 +77,7 @@ add_test(NAME test_install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_install.s
          ${CMAKE_SOURCE_DIR} ${DSP_SHARED_DATA} "$<$<BOOL:${DSP_SANITIZE}>:-fsanitize=address,undefined>")
 add_executable(peak_rss peak_rss.c)
 add_test(NAME test_bake COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_bake.sh $<TARGET_FILE:displace>
-         $<TARGET_FILE:peak_rss>)
+         $<TARGET_FILE:peak_rss> ${DSP_SHARED_DATA})
 add_executable(compare_png compare_png.c reference.c)
 target_include_directories(compare_png PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(compare_png PRIVATE displace_static)

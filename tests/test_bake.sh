@@ -1,11 +1,13 @@
 #!/bin/sh
-# test_bake.sh DISPLACE PEAK_RSS - `displace bake` end to end: a streamed
+# test_bake.sh DISPLACE PEAK_RSS DATA - `displace bake` end to end: a streamed
 # 4096x4096 grid (33.5 M triangles) to binary PLY and STL within 256 MB of
 # resident memory, with the exact file sizes of those formats; the CLI's
 # mesh path and its errors.
 set -u
 BIN=$1
 RSS=$2
+DATA=$3
+[ -f "$DATA/height-earth-gebco-16bit.png" ] || { echo "test_bake: $DATA/height-earth-gebco-16bit.png missing" >&2; exit 1; }
 . "$(dirname "$0")/lib.sh"
 
 for ext in ply stl; do
@@ -155,5 +157,48 @@ check '[ $? -eq 2 ] && cmp -s "$T/s.prj" "$T/s.keep" && [ ! -e "$T/s.obj" ] && g
 check '[ $? -eq 0 ] && grep -q "UTM zone 32N" "$T/s2.prj"' "an ESRI grid with its .prj: $(cat "$T/err")"
 "$BIN" bake --height "$T/d.tif" -o "$T/d.stl" > /dev/null 2> "$T/err"
 check '[ $? -eq 2 ] && grep -q "STL holds float32" "$T/err" && [ ! -e "$T/d.stl" ]' "a CRS bake to STL: $(cat "$T/err")"
+
+# A tile of a georeferenced DEM reads only its window (and the margin its
+# nodata fill needs): the same mesh, byte for byte, as the tile baked from
+# the whole raster (--grid at the map's size reads it whole), with nodata
+# holes on and across the tiles' borders, and --base (the whole map's
+# lowest point); far less memory; the fallback where nodata runs wider
+# than the fill's margin; and maps over 16384 a side as tiles.
+awk 'BEGIN { W = 301; H = 257; srand(5)
+    printf "ncols %d\nnrows %d\nxllcorner 500000\nyllcorner 5000000\ncellsize 30\nNODATA_value -9999\n", W, H
+    split("150 128 9 100 40 3 75 200 14 290 10 6 200 128 5", c)
+    for (j = 0; j < H; j++) { line = ""
+        for (i = 0; i < W; i++) {
+            nd = (i + j) % 97 == 0
+            for (k = 1; k < 16; k += 3) if ((i - c[k]) ^ 2 + (j - c[k + 1]) ^ 2 <= c[k + 2] ^ 2) nd = 1
+            v = 100 + 50 * sin(i * 0.07) * cos(j * 0.05) + 20 * sin(i * 0.31 + j * 0.17) + 2 * rand()
+            line = line (i ? " " : "") (nd ? "-9999" : sprintf("%.2f", v)) }
+        print line } }' > "$T/w.asc"
+cp "$T/s.keep" "$T/w.prj"
+for t in 0,0 1,0 2,0 0,1 1,1 2,1; do
+    "$BIN" bake -q --height "$T/w.asc" --max-error 0.5m --base 5 --tiles 3,2 --tile $t -o "$T/win.ply" > /dev/null 2> "$T/err"
+    "$BIN" bake -q --height "$T/w.asc" --grid 301x257 --max-error 0.5m --base 5 --tiles 3,2 --tile $t -o "$T/whole.ply" > /dev/null
+    check 'cmp -s "$T/win.ply" "$T/whole.ply"' "tile $t from its window differs from the whole raster's: $(cat "$T/err")"
+done
+gdal_translate -q -of GTiff -ot Int16 -outsize 4097 4097 -r bilinear -a_srs EPSG:32632 -a_ullr 500000 5122910 622910 5000000 \
+    "$DATA/height-earth-gebco-16bit.png" "$T/big.tif" || bad "gdal_translate of the GEBCO map"
+win=$("$RSS" "$BIN" bake -q --height "$T/big.tif" --max-error 0.02 --tiles 4,4 --tile 1,2 -o "$T/bw.ply" | tail -1 | cut -d' ' -f1)
+whole=$("$RSS" "$BIN" bake -q --height "$T/big.tif" --grid 4097x4097 --max-error 0.02 --tiles 4,4 --tile 1,2 -o "$T/bh.ply" | tail -1 | cut -d' ' -f1)
+check 'cmp -s "$T/bw.ply" "$T/bh.ply" && [ "$win" -lt $((whole / 2)) ]' "a 4097^2 GeoTIFF's tile: $win KiB from its window, $whole KiB whole"
+echo "tile 1,2 of 4x4 of a 4097^2 GeoTIFF: $win KiB peak from its window, $whole KiB from the whole raster"
+awk 'BEGIN { W = 2600; print "ncols " W "\nnrows 20\nxllcorner 500000\nyllcorner 5000000\ncellsize 30\nNODATA_value -9999"
+    for (j = 0; j < 20; j++) { line = ""; for (i = 0; i < W; i++) line = line (i ? " " : "") (i == 0 || i == W - 1 ? 10 + j + i / 100 : -9999); print line } }' > "$T/gap.asc"
+cp "$T/s.keep" "$T/gap.prj"
+for t in 0,0 1,0; do
+    "$BIN" bake -q --height "$T/gap.asc" --max-error 0.1m --tiles 2,1 --tile $t -o "$T/gw.ply" > /dev/null 2> "$T/err"
+    "$BIN" bake -q --height "$T/gap.asc" --grid 2600x20 --max-error 0.1m --tiles 2,1 --tile $t -o "$T/gh.ply" > /dev/null
+    check 'cmp -s "$T/gw.ply" "$T/gh.ply"' "tile $t of a raster whose nodata runs 2598 pixels: $(cat "$T/err")"
+done
+gdal_translate -q -of GTiff -outsize 20000 40 -a_srs EPSG:32632 "$T/w.asc" "$T/long.tif" || bad "gdal_translate"
+"$BIN" bake -q --height "$T/long.tif" --max-error 1m --tiles 2,1 --tile 1,0 -o "$T/long.ply" > /dev/null 2> "$T/err"
+check '[ $? -eq 0 ] && [ -s "$T/long.ply" ]' "a tile of a 20000 x 40 DEM: $(cat "$T/err")"
+"$BIN" bake -q --height "$T/long.tif" --max-error 1m -o "$T/long2.ply" > /dev/null 2> "$T/err"
+check '[ $? -ne 0 ] && [ "$(wc -l < "$T/err")" -eq 1 ] && grep -q "as tiles with --max-error" "$T/err"' \
+      "a 20000 x 40 DEM whole: $(cat "$T/err")"
 
 finish test_bake

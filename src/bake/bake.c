@@ -278,8 +278,10 @@ static void lean_normals(lean_src *l, int tiled)
 }
 
 /* The tile's heights h(u, v) before strength, with a margin of one point
- * on every side (clamped at the grid's border) for the normals. */
-static float *tile_heights(const grid_src *g, size_t *stride)
+ * on every side (clamped at the grid's border) for the normals: from the
+ * grid's rows, or from a window of the map (d->window; the grid is the
+ * map's size, so each point is its pixel, as the rows would give it). */
+static float *tile_heights(const grid_src *g, const dsp_bake_desc *d, size_t *stride)
 {
     size_t s = (size_t)g->w + 2, rows = (size_t)g->h + 2;
     float *h = dsp__fits_memory(sizeof(float) * s * rows) ? dsp__malloc_big(sizeof(float) * s * rows) : NULL;
@@ -288,8 +290,12 @@ static float *tile_heights(const grid_src *g, size_t *stride)
     for (size_t r = 0; r < rows; r++) {
         int j = g->j0 + (int)r - 1;
         float *row = h + r * s;
-        dsp__grid_height_row(g->height_map, g->nx, g->ny, j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j, g->i0 - left,
-                             g->i0 + g->w + right, row + 1 - left);
+        j = j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j;
+        if (d->window)
+            memcpy(row + 1 - left, g->height_map->rgba + (size_t)(j - d->window_y) * (size_t)g->height_map->width +
+                   (size_t)(g->i0 - left - d->window_x), sizeof(float) * (size_t)(g->w + left + right));
+        else
+            dsp__grid_height_row(g->height_map, g->nx, g->ny, j, g->i0 - left, g->i0 + g->w + right, row + 1 - left);
         if (!left) row[0] = row[1];
         if (!right) row[s - 1] = row[s - 2];
     }
@@ -360,9 +366,16 @@ static void mapped_progress(void *user, double f)
 static dsp_result check(const dsp__resolved *rs, const dsp_bake_desc *d, char *err, size_t n)
 {
     if (!rs->height_map) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
-    if (rs->grid_x < 2 || rs->grid_y < 2 || rs->grid_x > DSP_MAX_BAKE_GRID_SIDE || rs->grid_y > DSP_MAX_BAKE_GRID_SIDE)
-        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "grid: %dx%d is outside 2x2 .. %dx%d", rs->grid_x, rs->grid_y,
-                         DSP_MAX_BAKE_GRID_SIDE, DSP_MAX_BAKE_GRID_SIDE);
+    /* simplified tiles hold a tile's share: maps as large as a DEM may be */
+    int tiles = d->tiles_x > 0 && d->max_error > 0, side = tiles ? DSP_MAX_DEM_SIDE : DSP_MAX_BAKE_GRID_SIDE;
+    if (rs->grid_x < 2 || rs->grid_y < 2 || rs->grid_x > side || rs->grid_y > side)
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "grid: %dx%d is outside 2x2 .. %dx%d%s", rs->grid_x, rs->grid_y,
+                         side, side, tiles ? "" : " (more with --max-error tiles)");
+    if (d->window && !tiles)
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "window: a window of the map is baked as simplified tiles only "
+                         "(max_error, tiles)");
+    if (d->window && !(isfinite(d->map_range[0]) && isfinite(d->map_range[1]) && d->map_range[0] <= d->map_range[1]))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "window: map_range is not lo <= hi");
     if (!isfinite(rs->strength) || fabsf(rs->strength) > 1e4f || !isfinite(rs->midlevel) || fabsf(rs->midlevel) > 1e4f)
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "strength, midlevel: must be finite, |x| <= 10000");
     if (!(d->base >= 0.0f && d->base <= 1e6f)) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "base: must be >= 0");
@@ -384,6 +397,11 @@ static dsp_result check(const dsp__resolved *rs, const dsp_bake_desc *d, char *e
         if (d->max_triangles || d->max_vertices)
             return dsp__fail(err, n, DSP_ERR_INVALID_ARG,
                              "tile: simplified tiles take --max-error only (a budget would differ per tile)");
+        int64_t tw = (rs->grid_x - 2) / d->tiles_x + 2, th = (rs->grid_y - 2) / d->tiles_y + 2;   /* the largest */
+        if (tiles && (tw > DSP__TERRAIN_MAX_SIDE || th > DSP__TERRAIN_MAX_SIDE))
+            return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "tiles: %dx%d tiles of a %dx%d grid are up to %lldx%lld "
+                             "points: at most %d a side (more tiles)", d->tiles_x, d->tiles_y, rs->grid_x, rs->grid_y,
+                             (long long)tw, (long long)th, DSP__TERRAIN_MAX_SIDE);
     }
     return DSP_OK;
 }
@@ -429,6 +447,17 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         g.j0 = (int)(d.tile_y * cy / d.tiles_y);
         g.h = (int)((d.tile_y + 1) * cy / d.tiles_y) - g.j0 + 1;
     }
+    if (d.window) {            /* the tile and its margin (tile_heights) in the window */
+        const dsp_image *w = g.height_map;
+        int x0 = g.i0 - (g.i0 > 0), y0 = g.j0 - (g.j0 > 0);
+        int x1 = g.i0 + g.w + (g.i0 + g.w < g.nx), y1 = g.j0 + g.h + (g.j0 + g.h < g.ny);
+        if (w->channels != 1 || d.window_x < 0 || d.window_y < 0 || d.window_x > x0 || d.window_y > y0 ||
+            (int64_t)d.window_x + w->width < x1 || (int64_t)d.window_y + w->height < y1 ||
+            (int64_t)d.window_x + w->width > g.nx || (int64_t)d.window_y + w->height > g.ny)
+            return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "window: %dx%d heights at %d,%d do not hold pixels %d,%d .. "
+                             "%d,%d of the %dx%d map (one channel)", w->width, w->height, d.window_x, d.window_y, x0,
+                             y0, x1 - 1, y1 - 1, g.nx, g.ny);
+    }
     int ok = (g.nrm = malloc(sizeof(float) * 3 * (size_t)g.nx)) != NULL;
     for (int k = 0; k < ZROWS; k++) { g.zrow[k] = -1; ok &= (g.z[k] = malloc(sizeof(float) * (size_t)g.nx)) != NULL; }
     uint64_t nv = (uint64_t)g.w * (uint64_t)g.h, nt = 2ull * (uint64_t)(g.w - 1) * (uint64_t)(g.h - 1);
@@ -451,7 +480,7 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         if (!tiled && hm->channels == 1 && g.nx == hm->width && g.ny == hm->height) {
             heights = hm->rgba;
             hstride = (size_t)hm->width;
-        } else if ((hts = tile_heights(&g, &hstride))) {
+        } else if ((hts = tile_heights(&g, &d, &hstride))) {
             heights = hts + hstride + 1;
         } else {
             r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: the %dx%d heights do not fit in memory (or --max-memory)", g.w, g.h);
@@ -476,8 +505,10 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     solid_src solid;
     dsp__mesh_src out = top;
     if (d.base > 0) {
-        /* one pass over the rows of the whole grid, so tiles agree on it */
-        for (int j = 0; j < g.ny; j++) {
+        /* one pass over the rows of the whole grid, so tiles agree on it;
+         * from a window, the map's range (z is monotonic in the height) */
+        if (d.window) zmin = fminf(g.strength * (d.map_range[0] - g.mid), g.strength * (d.map_range[1] - g.mid));
+        for (int j = 0; j < g.ny && !d.window; j++) {
             const float *z = grid_z(&g, j);
             for (int i = 0; i < g.nx; i++) zmin = fminf(zmin, z[i]);
         }

@@ -27,6 +27,8 @@ int dsp__gdal_name(const char *path);
 /* Whether data starts as one of the formats our decoders read. */
 int dsp__own_signature(const unsigned char *data, size_t size);
 dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int height_only, char *err, size_t n);
+dsp_result dsp__gdal_describe(const char *path, dsp_dem_info *info, dsp_georef *geo, char *err, size_t n);
+dsp_result dsp__gdal_load_window(const char *path, int x, int y, int w, int h, dsp_image *out, char *err, size_t n);
 
 /* Checks w x h of `channels` floats a pixel against the limits, before
  * anything is allocated. */

@@ -62,15 +62,21 @@ static void setup(void)
 }
 
 /* The nearest valid height into every invalid pixel (mask 0) of an image
- * of ch floats a pixel (the height first); the count filled, or -1 when
- * none is valid (or no memory: -2). */
-static long fill_invalid(float *px, int ch, int w, int h, uint8_t *valid)
+ * of ch floats a pixel (the height first): a breadth-first search from
+ * every valid pixel at once, seeded in scan order, 4-neighbour steps, so a
+ * pixel takes the first found of its nearest. dist, when given, gets each
+ * pixel's number of steps (0: valid). The count filled, or -1 when none is
+ * valid (or no memory: -2). */
+static long fill_invalid(float *px, int ch, int w, int h, uint8_t *valid, uint32_t *dist)
 {
     size_t n = (size_t)w * h, head = 0, tail = 0;
     uint32_t *queue = dsp__malloc_big(sizeof *queue * (n ? n : 1));
     if (!queue) return -2;
     for (size_t k = 0; k < n; k++)
-        if (valid[k]) queue[tail++] = (uint32_t)k;
+        if (valid[k]) {
+            queue[tail++] = (uint32_t)k;
+            if (dist) dist[k] = 0;
+        }
     long filled = (long)(n - tail);
     if (tail == 0) { free(queue); return -1; }
     while (head < tail) {
@@ -83,11 +89,18 @@ static long fill_invalid(float *px, int ch, int w, int h, uint8_t *valid)
             if (valid[m]) continue;
             valid[m] = 1;
             px[(size_t)ch * m] = px[(size_t)ch * k];
+            if (dist) dist[m] = dist[k] + 1;
             queue[tail++] = (uint32_t)m;
         }
     }
     free(queue);
     return filled;
+}
+
+/* Whether sample v counts: finite, not nodata, not absurd. */
+static inline int is_valid(float v, int has_nodata, float nodata)
+{
+    return isfinite(v) && !(has_nodata && v == nodata) && fabsf(v) < 1e30f;
 }
 
 /* The georeference of ds: 0 when it has a usable one or none at all; else
@@ -129,54 +142,89 @@ static dsp_result georeference(GDALDatasetH ds, const char *path, dsp_georef *ge
     return DSP_OK;
 }
 
-dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int height_only, char *err, size_t n)
+/* Opens path as a raster of one band or more, remembered as an input with
+ * its sidecars; the dataset or NULL with the reason. */
+static GDALDatasetH open_raster(const char *path, char *err, size_t n, dsp_result *why)
 {
-    memset(out, 0, sizeof *out);
-    if (!strncmp(path, "/vsi", 4) || strstr(path, "://"))
-        return dsp__fail(err, n, DSP_ERR_IO, "%s: not a local file (GDAL's virtual and network paths are not read)",
-                         path);
-    dsp_result r;
-    int fd = dsp__open_input(path, err, n, &r);   /* a regular file, remembered as an input */
-    if (fd < 0) return r;
+    if (!strncmp(path, "/vsi", 4) || strstr(path, "://")) {
+        *why = dsp__fail(err, n, DSP_ERR_IO, "%s: not a local file (GDAL's virtual and network paths are not read)", path);
+        return NULL;
+    }
+    int fd = dsp__open_input(path, err, n, why);   /* a regular file, remembered as an input */
+    if (fd < 0) return NULL;
     close(fd);
-    if (!dsp__dynlib_open(&gdal_lib, path, "reading DEMs", err, n)) return DSP_ERR_UNSUPPORTED;
+    if (!dsp__dynlib_open(&gdal_lib, path, "reading DEMs", err, n)) { *why = DSP_ERR_UNSUPPORTED; return NULL; }
     pthread_once(&setup_once, setup);
     gdal.CPLErrorReset();
     GDALDatasetH ds = gdal.GDALOpenEx(path, GDAL_OF_RASTER | GDAL_OF_READONLY, drivers, NULL, NULL);
     if (!ds) {
-        const char *why = gdal.CPLGetLastErrorMsg();
-        return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a raster%s%s", path, why && *why ? ": " : "",
-                         why ? why : "");
+        const char *msg = gdal.CPLGetLastErrorMsg();
+        *why = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read as a raster%s%s", path, msg && *msg ? ": " : "",
+                         msg ? msg : "");
+        return NULL;
     }
     char **files = gdal.GDALGetFileList(ds);   /* the raster and its sidecars (.prj, .hdr): all inputs */
     for (char **f = files; f && *f; f++) dsp_guard_add(*f);
     gdal.CSLDestroy(files);
-    int w = gdal.GDALGetRasterXSize(ds), h = gdal.GDALGetRasterYSize(ds);
-    uint8_t *valid = NULL;
-    if (gdal.GDALGetRasterCount(ds) < 1) r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a raster without bands", path);
-    else r = dsp__image_alloc(out, w, h, height_only ? 1 : 4, path, err, n);
-    const int ch = height_only ? 1 : 4;
-    if (r == DSP_OK && geo) r = georeference(ds, path, geo, err, n);
-    if (r == DSP_OK && !(valid = dsp__malloc_big((size_t)w * h)))
-        r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
-    GDALRasterBandH band = r == DSP_OK ? gdal.GDALGetRasterBand(ds, 1) : NULL;
-    /* band 1 straight into the height, or R of RGBA rows */
-    if (band && gdal.GDALRasterIO(band, GF_Read, 0, 0, w, h, out->rgba, w, h, GDT_Float32, 4 * ch, 4 * ch * w) != CE_None)
-        r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read its samples: %s", path, gdal.CPLGetLastErrorMsg());
-    if (r == DSP_OK) {
-        int has_nodata = 0;
-        double nodata = gdal.GDALGetRasterNoDataValue(band, &has_nodata);
-        float nd = (float)nodata;
-        for (size_t k = 0; k < (size_t)w * h; k++) {
-            float v = out->rgba[(size_t)ch * k];
-            valid[k] = isfinite(v) && !(has_nodata && v == nd) && fabsf(v) < 1e30f;
-        }
-        long filled = fill_invalid(out->rgba, ch, w, h, valid);
-        if (filled == -1) r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: every sample is nodata or not a number", path);
-        else if (filled < 0) r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
-        else if (geo) geo->nodata_filled = filled;
+    if (gdal.GDALGetRasterCount(ds) < 1) {
+        *why = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a raster without bands", path);
+        gdal.GDALClose(ds);
+        return NULL;
     }
+    return ds;
+}
+
+/* Band 1's samples in columns x .. x + w - 1 of rows y .. y + h - 1 into
+ * px, ch floats a pixel (the height first). */
+static dsp_result read_rows(GDALDatasetH ds, const char *path, int x, int y, int w, int h, float *px, int ch,
+                            char *err, size_t n)
+{
+    GDALRasterBandH band = gdal.GDALGetRasterBand(ds, 1);
+    if (!band || gdal.GDALRasterIO(band, GF_Read, x, y, w, h, px, w, h, GDT_Float32, 4 * ch, 4 * ch * w) != CE_None)
+        return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read its samples: %s", path, gdal.CPLGetLastErrorMsg());
+    return DSP_OK;
+}
+
+static float nodata_of(GDALDatasetH ds, int *has)
+{
+    *has = 0;
+    return (float)gdal.GDALGetRasterNoDataValue(gdal.GDALGetRasterBand(ds, 1), has);
+}
+
+/* Marks px's valid samples and fills the others (fill_invalid). */
+static dsp_result fill_nodata(GDALDatasetH ds, const char *path, float *px, int ch, int w, int h, uint32_t *dist,
+                              long *filled, char *err, size_t n)
+{
+    int has = 0;
+    float nd = nodata_of(ds, &has);
+    uint8_t *valid = dsp__malloc_big((size_t)w * h);
+    if (!valid) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
+    for (size_t k = 0; k < (size_t)w * h; k++) valid[k] = (uint8_t)is_valid(px[(size_t)ch * k], has, nd);
+    *filled = fill_invalid(px, ch, w, h, valid, dist);
     free(valid);
+    if (*filled == -1) return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: every sample is nodata or not a number", path);
+    if (*filled < 0) return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
+    return DSP_OK;
+}
+
+dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int height_only, char *err, size_t n)
+{
+    memset(out, 0, sizeof *out);
+    dsp_result r;
+    GDALDatasetH ds = open_raster(path, err, n, &r);
+    if (!ds) return r;
+    int w = gdal.GDALGetRasterXSize(ds), h = gdal.GDALGetRasterYSize(ds);
+    const int ch = height_only ? 1 : 4;
+    long filled = 0;
+    if (w > DSP_MAX_IMAGE_SIDE || h > DSP_MAX_IMAGE_SIDE || (uint64_t)w * (uint64_t)h > DSP_MAX_IMAGE_PIXELS)
+        r = dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: %dx%d pixels, over what is read whole (%d a side, %u pixels): "
+                      "bake it as tiles with --max-error, which read a window each", path, w, h, DSP_MAX_IMAGE_SIDE,
+                      DSP_MAX_IMAGE_PIXELS);
+    else r = dsp__image_alloc(out, w, h, ch, path, err, n);
+    if (r == DSP_OK && geo) r = georeference(ds, path, geo, err, n);
+    if (r == DSP_OK) r = read_rows(ds, path, 0, 0, w, h, out->rgba, ch, err, n);   /* straight into the height, or R of RGBA */
+    if (r == DSP_OK) r = fill_nodata(ds, path, out->rgba, ch, w, h, NULL, &filled, err, n);
+    if (r == DSP_OK && geo) geo->nodata_filled = filled;
     gdal.GDALClose(ds);
     if (r != DSP_OK) {
         dsp_image_free(out);
@@ -188,6 +236,114 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int
         p[1] = p[2] = p[0];
         p[3] = 1.0f;
     }
+    out->float_samples = true;
+    return DSP_OK;
+}
+
+/* Rows a strip at a time: never more than STRIP rows of the raster held. */
+enum { STRIP = 64 };
+
+dsp_result dsp__gdal_describe(const char *path, dsp_dem_info *info, dsp_georef *geo, char *err, size_t n)
+{
+    memset(info, 0, sizeof *info);
+    memset(geo, 0, sizeof *geo);
+    dsp_result r;
+    GDALDatasetH ds = open_raster(path, err, n, &r);
+    if (!ds) return r;
+    int w = gdal.GDALGetRasterXSize(ds), h = gdal.GDALGetRasterYSize(ds), has = 0;
+    float nd = nodata_of(ds, &has), lo = INFINITY, hi = -INFINITY, *strip = NULL;
+    if (w < 2 || h < 2 || w > DSP_MAX_DEM_SIDE || h > DSP_MAX_DEM_SIDE)
+        r = dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: %d x %d pixels: a DEM is 2 .. %d a side", path, w, h,
+                      DSP_MAX_DEM_SIDE);
+    else r = georeference(ds, path, geo, err, n);
+    if (r == DSP_OK && !(strip = dsp__malloc_big(sizeof(float) * (size_t)w * STRIP)))
+        r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
+    uint64_t bad = 0;
+    for (int y = 0; r == DSP_OK && y < h; y += STRIP) {
+        int rows = h - y < STRIP ? h - y : STRIP;
+        r = read_rows(ds, path, 0, y, w, rows, strip, 1, err, n);
+        for (size_t k = 0; r == DSP_OK && k < (size_t)w * rows; k++) {
+            float v = strip[k];
+            if (!is_valid(v, has, nd)) { bad++; continue; }
+            lo = v < lo ? v : lo;
+            hi = v > hi ? v : hi;
+        }
+    }
+    free(strip);
+    if (r == DSP_OK && !(lo <= hi)) r = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: every sample is nodata or not a number", path);
+    gdal.GDALClose(ds);
+    if (r != DSP_OK) { dsp_georef_free(geo); return r; }
+    *info = (dsp_dem_info){w, h, lo, hi, bad};
+    geo->nodata_filled = (long)bad;
+    return DSP_OK;
+}
+
+/* The widest margin read around a window for its nodata fill. */
+#define FILL_MARGIN_MAX 1024
+
+/* Whether every pixel of the window (wx, wy, ww, wh inside region R of
+ * rw x rh at rx, ry, in a raster of W x H) is filled exactly as in the
+ * whole raster: its fill steps d, and one more, stay inside R, so no pixel
+ * beyond R is as near or nearer, or on a path to it (sides of R on the
+ * raster's border have nothing beyond). */
+static int window_exact(const uint32_t *dist, int rx, int ry, int rw, int rh, int wx, int wy, int ww, int wh, int W, int H)
+{
+    for (int y = wy; y < wy + wh; y++)
+        for (int x = wx; x < wx + ww; x++) {
+            uint32_t d = dist[(size_t)(y - ry) * rw + (x - rx)];
+            if (!d) continue;
+            int64_t room = INT64_MAX;
+            if (rx > 0) room = x - rx + 1 < room ? x - rx + 1 : room;
+            if (ry > 0) room = y - ry + 1 < room ? y - ry + 1 : room;
+            if (rx + rw < W) room = rx + rw - x < room ? rx + rw - x : room;
+            if (ry + rh < H) room = ry + rh - y < room ? ry + rh - y : room;
+            if ((int64_t)d + 1 >= room) return 0;
+        }
+    return 1;
+}
+
+dsp_result dsp__gdal_load_window(const char *path, int x, int y, int w, int h, dsp_image *out, char *err, size_t n)
+{
+    memset(out, 0, sizeof *out);
+    dsp_result r;
+    GDALDatasetH ds = open_raster(path, err, n, &r);
+    if (!ds) return r;
+    int W = gdal.GDALGetRasterXSize(ds), H = gdal.GDALGetRasterYSize(ds);
+    if (x < 0 || y < 0 || w < 1 || h < 1 || x > W - w || y > H - h) {
+        gdal.GDALClose(ds);
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: window %dx%d at %d,%d is outside its %dx%d pixels", path, w,
+                         h, x, y, W, H);
+    }
+    r = dsp__image_alloc(out, w, h, 1, path, err, n);
+    int exact = 0;
+    /* a margin that grows until the fill is the whole raster's */
+    for (int margin = 16; r == DSP_OK && !exact && margin <= FILL_MARGIN_MAX; margin *= 8) {
+        int rx = x - margin < 0 ? 0 : x - margin, ry = y - margin < 0 ? 0 : y - margin;
+        int rw = (x + w + margin > W ? W : x + w + margin) - rx, rh = (y + h + margin > H ? H : y + h + margin) - ry;
+        size_t rn = (size_t)rw * rh;
+        float *px = dsp__fits_memory(13 * rn) ? dsp__malloc_big(sizeof(float) * rn) : NULL;   /* and the fill's 9 */
+        uint32_t *dist = px ? dsp__malloc_big(sizeof(uint32_t) * rn) : NULL;
+        long filled = 0;
+        if (!dist) r = dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory for a %dx%d window", path, rw, rh);
+        if (r == DSP_OK) r = read_rows(ds, path, rx, ry, rw, rh, px, 1, err, n);
+        if (r == DSP_OK) r = fill_nodata(ds, path, px, 1, rw, rh, dist, &filled, err, n);
+        if (r == DSP_ERR_FORMAT && filled == -1) {   /* none valid near: a wider margin may hold some */
+            free(px);
+            free(dist);
+            r = DSP_OK;
+            continue;
+        }
+        if (r == DSP_OK && (exact = window_exact(dist, rx, ry, rw, rh, x, y, w, h, W, H)))
+            for (int j = 0; j < h; j++)
+                memcpy(out->rgba + (size_t)j * w, px + (size_t)(y - ry + j) * rw + (x - rx), sizeof(float) * (size_t)w);
+        free(px);
+        free(dist);
+    }
+    if (r == DSP_OK && !exact)
+        r = dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: nodata runs over %d pixels across the window's edge (read "
+                      "the whole raster)", path, FILL_MARGIN_MAX);
+    gdal.GDALClose(ds);
+    if (r != DSP_OK) { dsp_image_free(out); return r; }
     out->float_samples = true;
     return DSP_OK;
 }

@@ -179,3 +179,29 @@ dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, c
     }
     return DSP_OK;
 }
+
+static dsp_result need_dem(const char *path, char *err, size_t n)
+{
+    if (dsp__gdal_name(path)) return DSP_OK;
+    return dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: windows are read from GDAL rasters (.tif .hgt .asc .dem .bil)", path);
+}
+
+dsp_result dsp_dem_describe(const char *path, dsp_dem_info *info, dsp_georef *geo, char *err, size_t err_size)
+{
+    memset(info, 0, sizeof *info);
+    memset(geo, 0, sizeof *geo);
+    dsp_result r = need_dem(path, err, err_size);
+    if (r == DSP_OK) r = dsp__gdal_describe(path, info, geo, err, err_size);
+    if (r == DSP_OK && !geo->valid)     /* dsp_dem_load reads such a TIFF with our decoders: not the same heights */
+        r = dsp__fail(err, err_size, DSP_ERR_UNSUPPORTED, "%s: no georeference: read it whole (dsp_dem_load)", path);
+    if (r != DSP_OK) { memset(info, 0, sizeof *info); dsp_georef_free(geo); }
+    return r;
+}
+
+dsp_result dsp_dem_load_window(const char *path, int x, int y, int w, int h, dsp_image *heights, char *err,
+                               size_t err_size)
+{
+    memset(heights, 0, sizeof *heights);
+    dsp_result r = need_dem(path, err, err_size);
+    return r != DSP_OK ? r : dsp__gdal_load_window(path, x, y, w, h, heights, err, err_size);
+}
