@@ -278,10 +278,8 @@ static void lean_normals(lean_src *l, int tiled)
 }
 
 /* The tile's heights h(u, v) before strength, with a margin of one point
- * on every side (clamped at the grid's border) for the normals: from the
- * grid's rows, or from a window of the map (d->window; the grid is the
- * map's size, so each point is its pixel, as the rows would give it). */
-static float *tile_heights(const grid_src *g, const dsp_bake_desc *d, size_t *stride)
+ * on every side (clamped at the grid's border) for the normals. */
+static float *tile_heights(const grid_src *g, size_t *stride)
 {
     size_t s = (size_t)g->w + 2, rows = (size_t)g->h + 2;
     float *h = dsp__fits_memory(sizeof(float) * s * rows) ? dsp__malloc_big(sizeof(float) * s * rows) : NULL;
@@ -290,12 +288,8 @@ static float *tile_heights(const grid_src *g, const dsp_bake_desc *d, size_t *st
     for (size_t r = 0; r < rows; r++) {
         int j = g->j0 + (int)r - 1;
         float *row = h + r * s;
-        j = j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j;
-        if (d->window)
-            memcpy(row + 1 - left, g->height_map->rgba + (size_t)(j - d->window_y) * (size_t)g->height_map->width +
-                   (size_t)(g->i0 - left - d->window_x), sizeof(float) * (size_t)(g->w + left + right));
-        else
-            dsp__grid_height_row(g->height_map, g->nx, g->ny, j, g->i0 - left, g->i0 + g->w + right, row + 1 - left);
+        dsp__grid_height_row(g->height_map, g->nx, g->ny, j < 0 ? 0 : j >= g->ny ? g->ny - 1 : j, g->i0 - left,
+                             g->i0 + g->w + right, row + 1 - left);
         if (!left) row[0] = row[1];
         if (!right) row[s - 1] = row[s - 2];
     }
@@ -474,13 +468,18 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     if (simplify) {
         /* The whole grid of a height map's own size, held as its luma: the
          * heights are the map's rows themselves (SPEC 3's texel (i, j)
-         * exactly; no copy, and no margin: only tiles' borders read one). */
+         * exactly; no copy, and no margin: only tiles' borders read one);
+         * so are a window's (the grid is the map's size, and the window
+         * holds the tile's margin but where the grid ends). */
         const dsp_image *hm = g.height_map;
         const float *heights = NULL;
         if (!tiled && hm->channels == 1 && g.nx == hm->width && g.ny == hm->height) {
             heights = hm->rgba;
             hstride = (size_t)hm->width;
-        } else if ((hts = tile_heights(&g, &d, &hstride))) {
+        } else if (d.window) {         /* the window's own rows: it holds the tile and its margin */
+            hstride = (size_t)hm->width;
+            heights = hm->rgba + (size_t)(g.j0 - d.window_y) * hstride + (size_t)(g.i0 - d.window_x);
+        } else if ((hts = tile_heights(&g, &hstride))) {
             heights = hts + hstride + 1;
         } else {
             r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: the %dx%d heights do not fit in memory (or --max-memory)", g.w, g.h);

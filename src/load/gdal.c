@@ -56,6 +56,9 @@ static void setup(void)
 {
     gdal.CPLSetErrorHandler(gdal.CPLQuietErrorHandler);
     gdal.CPLSetConfigOption("GDAL_PAM_ENABLED", "NO");      /* no .aux.xml written beside an input */
+    gdal.CPLSetConfigOption("GDAL_CACHEMAX", "16");         /* MB of blocks: we read each once, in order
+                                                               (its default, 5% of RAM, would hold more
+                                                               of a large raster than a tile needs) */
     gdal.CPLSetConfigOption("GDAL_HTTP_TIMEOUT", "1");      /* and were a network driver reached: no wait */
     gdal.CPLSetConfigOption("CPL_VSIL_CURL_ALLOWED_EXTENSIONS", "none");
     gdal.GDALAllRegister();
