@@ -1,8 +1,9 @@
 # Quick start: `make demo` renders the built-in scene to demo.png;
-# `make test` runs the whole suite (Release, ASan + UBSan, a short fuzz run).
+# `make test` runs the whole suite (Release, ASan + UBSan, a short fuzz run,
+# the web page in a browser); `make web` builds the page, build-web/site.
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps build build-asan build-tsan build-fuzz demo test test-release test-asan test-tsan fuzz fuzz-smoke bench install clean
+.PHONY: all deps build build-asan build-tsan build-fuzz demo test test-release test-asan test-tsan test-web fuzz fuzz-smoke bench web install clean
 PREFIX ?= /usr/local
 FUZZ_SECONDS ?= 300
 FUZZ_SMOKE_RUNS ?= 3000
@@ -66,7 +67,17 @@ fuzz: build-fuzz
 fuzz-smoke: build-fuzz
 	sh scripts/fuzz.sh $(FUZZ_SMOKE_RUNS)runs
 
-test: test-release test-asan test-tsan fuzz-smoke
+# The effect browser as a static site, build-web/site (emscripten), and its
+# test in headless chromium; then the wasm renderer's frame time (a number,
+# not a test).
+web: deps
+	@sh scripts/web.sh
+
+test-web: build web
+	sh tests/test_web.sh build/displace build/tests/compare_png build-web/site
+	node scripts/web_bench.js build-web/site
+
+test: test-release test-asan test-tsan fuzz-smoke test-web
 
 bench: build
 	./build/displace bench
@@ -76,4 +87,4 @@ install: build
 	cmake --install build --prefix "$(PREFIX)"
 
 clean:
-	rm -rf build build-asan build-tsan build-fuzz demo.png demo.mp4
+	rm -rf build build-asan build-tsan build-fuzz build-web demo.png demo.mp4

@@ -1,0 +1,126 @@
+/* glue.c - the web page's door into libdisplace, built by emscripten
+ * (scripts/web.sh): one CPU renderer on the page's thread, a scene the page
+ * sets a parameter at a time by the flags' names, and frames into a buffer
+ * the page reads. The public API only, as an embedder would use it; no
+ * decoders (the page decodes files with the browser and hands RGBA8 in). */
+#include <emscripten/emscripten.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "displace.h"
+
+static dsp_renderer *renderer;
+static dsp_scene base;            /* every live parameter explicit, the eye following the time */
+static dsp_animation anim;
+static dsp_image height, logo, env;
+static uint8_t *frame;
+static size_t frame_bytes;
+static char message[256];
+
+/* The defaults of every parameter the page shows, as the viewer's panel. */
+static void reset(void)
+{
+    dsp_scene resolved, none = {0};
+    dsp_scene_resolve(&none, &resolved);
+    memset(&base, 0, sizeof base);
+    base.zero_is_value = DSP_ZERO_STRENGTH | DSP_ZERO_FRESNEL_SCALE | DSP_ZERO_MATERIAL;
+    base.strength = resolved.strength;
+    base.fresnel_scale = resolved.fresnel_scale;
+    base.fresnel_power = resolved.fresnel_power;
+    base.material = resolved.material;
+    base.fov_deg = resolved.fov_deg;
+    base.height_map = height.rgba ? &height : NULL;
+    base.logo = logo.rgba ? &logo : NULL;
+    base.env = env.rgba ? &env : NULL;
+    memset(&anim, 0, sizeof anim);
+}
+
+EMSCRIPTEN_KEEPALIVE const char *web_init(void)
+{
+    dsp_renderer_desc d = {.threads = 1, .backend = DSP_BACKEND_CPU};
+    if (dsp_renderer_create(&d, &renderer, message, sizeof message) != DSP_OK) return message;
+    reset();
+    return "";
+}
+
+EMSCRIPTEN_KEEPALIVE void web_reset(void) { reset(); }
+
+/* Sets parameter `name` (a flag's name; a vector's parts as NAME-x ...);
+ * 0 when there is no such parameter. Values are checked by the render. */
+EMSCRIPTEN_KEEPALIVE int web_set(const char *name, double value)
+{
+    const float v = (float)value;
+    static const struct { const char *name; size_t at; } floats[] = {
+        {"strength", offsetof(dsp_scene, strength)},       {"midlevel", offsetof(dsp_scene, midlevel)},
+        {"fresnel-bias", offsetof(dsp_scene, fresnel_bias)}, {"fresnel-scale", offsetof(dsp_scene, fresnel_scale)},
+        {"fresnel-power", offsetof(dsp_scene, fresnel_power)}, {"material-r", offsetof(dsp_scene, material.x)},
+        {"material-g", offsetof(dsp_scene, material.y)},   {"material-b", offsetof(dsp_scene, material.z)},
+        {"cutoff", offsetof(dsp_scene, alpha_cutoff)},     {"env-yaw", offsetof(dsp_scene, env_yaw)},
+        {"rotate-pitch", offsetof(dsp_scene, rotate_deg.x)}, {"rotate-yaw", offsetof(dsp_scene, rotate_deg.y)},
+        {"rotate-roll", offsetof(dsp_scene, rotate_deg.z)}, {"fov", offsetof(dsp_scene, fov_deg)},
+        {"eye-x", offsetof(dsp_scene, eye.x)},             {"eye-y", offsetof(dsp_scene, eye.y)},
+        {"eye-z", offsetof(dsp_scene, eye.z)},
+    };
+    for (size_t k = 0; k < sizeof floats / sizeof *floats; k++)
+        if (!strcmp(name, floats[k].name)) {
+            memcpy((char *)&base + floats[k].at, &v, sizeof v);
+            return 1;
+        }
+    if (!strcmp(name, "pulse")) anim.pulse_bpm = v;
+    else if (!strcmp(name, "background")) base.background = value >= 1 ? DSP_BACKGROUND_ENV : DSP_BACKGROUND_DEFAULT;
+    else return 0;
+    return 1;
+}
+
+/* The image the page decoded (RGBA8, row 0 at the top) as the height map
+ * (kind 0), the logo (1) or the environment (2); w = 0 restores the
+ * built-in. The values as our PNG decoder gives 8-bit samples: v / 255. */
+EMSCRIPTEN_KEEPALIVE const char *web_image(int kind, int w, int h, const uint8_t *rgba)
+{
+    dsp_image *slot = kind == 0 ? &height : kind == 1 ? &logo : &env;
+    free(slot->rgba);
+    memset(slot, 0, sizeof *slot);
+    if (w > 0 && h > 0) {
+        if ((size_t)w * h > DSP_MAX_IMAGE_PIXELS || w > DSP_MAX_IMAGE_SIDE || h > DSP_MAX_IMAGE_SIDE) return "over the image limit";
+        if (!(slot->rgba = malloc(sizeof(float) * 4 * (size_t)w * h))) return "out of memory";
+        for (size_t k = 0; k < 4 * (size_t)w * h; k++) slot->rgba[k] = rgba[k] / 255.0f;
+        slot->width = w;
+        slot->height = h;
+        slot->channels = 4;
+    }
+    base.height_map = height.rgba ? &height : NULL;
+    base.logo = logo.rgba ? &logo : NULL;
+    base.env = env.rgba ? &env : NULL;
+    return "";
+}
+
+/* Renders the frame of time t at w x h; the RGBA8 pixels, or NULL with
+ * web_error() saying why. follow_eye 0: the eye set by eye-x .. eye-z. */
+EMSCRIPTEN_KEEPALIVE const uint8_t *web_frame(int w, int h, double t, int follow_eye)
+{
+    size_t need = (size_t)w * (size_t)h * 4;
+    if (w < 1 || h < 1 || w > 4096 || h > 4096) {
+        strcpy(message, "size: 1x1 .. 4096x4096");
+        return NULL;
+    }
+    if (need > frame_bytes) {
+        uint8_t *p = realloc(frame, need);
+        if (!p) { strcpy(message, "out of memory"); return NULL; }
+        frame = p;
+        frame_bytes = need;
+    }
+    dsp_scene b = base, s;
+    b.width = w;
+    b.height = h;
+    b.time = (float)t;
+    if (follow_eye) b.eye = (dsp_vec3){0, 0, 0};
+    dsp_animation_scene(&anim, &b, (float)t, &s);
+    if (dsp_render(renderer, &s, frame) != DSP_OK) {
+        strncpy(message, dsp_renderer_error(renderer), sizeof message - 1);
+        return NULL;
+    }
+    return frame;
+}
+
+EMSCRIPTEN_KEEPALIVE const char *web_error(void) { return message; }
+EMSCRIPTEN_KEEPALIVE const char *web_build(void) { return dsp_build_info(); }
