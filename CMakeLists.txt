@@ -87,7 +87,7 @@ set(DSP_SOURCES
 
 # The OpenGL backend needs libepoxy (EGL + GL loading); without it a stub refuses.
 if(EPOXY_FOUND)
-  list(APPEND DSP_SOURCES src/gl/gl_backend.c)
+  list(APPEND DSP_SOURCES src/gl/gl_backend.c src/gl/gl_context_egl.c)
 else()
   list(APPEND DSP_SOURCES src/gl/gl_none.c)
   message(STATUS "libepoxy not found: the OpenGL backend is left out")

@@ -1,9 +1,8 @@
-/* gl_backend.c - the OpenGL 3.3 core backend: a headless EGL context (on
- * a GPU's EGL device, else Mesa's surfaceless platform, else any EGL
- * device, else the default display: the first that gives a 3.3 core
- * context) with functions loaded by libepoxy; the scene drawn into an
- * RGBA8 (or, for SPEC 10's samples, RGBA32F) + 32-bit float depth
- * framebuffer object and read back. The surface is the CPU's displacement
+/* gl_backend.c - the OpenGL backend: OpenGL 3.3 core on a headless EGL
+ * context, or OpenGL ES 3.0 on WebGL2 in the browser (gl_context.h; both
+ * run the same GL and the same shaders after their #version line); the
+ * scene drawn into an RGBA8 (or, for SPEC 10's samples, RGBA32F) + 32-bit
+ * float depth framebuffer object and read back. The surface is the CPU's displacement
  * stage (displace/, the same dsp__surface and cache rule): its positions
  * and normals are uploaded when they change, so an animated frame costs one
  * 1.5 MB upload, and the vertex shader does SPEC 5 only. The mask is
@@ -15,14 +14,13 @@
  * all of them discard. The projection is flipped in y so that framebuffer
  * row 0 is the image's top row. DSP__GL_PLAIN draws every triangle with no
  * effect, the baseline `displace bench` measures the backend against. */
-#include <epoxy/egl.h>
-#include <epoxy/gl.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "gl/gl_backend.h"
+#include "gl/gl_api.h"
+#include "gl/gl_context.h"
 #include "core/content_key.h"
 #include "core/error.h"
 #include "gl/shaders.h"
@@ -32,8 +30,7 @@
 typedef struct tex { GLuint id; uint64_t key; int w, h, kind; } tex;   /* key: the content's (content_key.h) */
 
 struct dsp__gl {
-    EGLDisplay dpy;
-    EGLContext ctx;
+    dsp__glc *ctx;                 /* gl_context.h */
     GLuint prog[2][3][2];          /* [background pass][background kind - COLOR][cube env] */
     GLuint prog_plain, vao, vbo_pos, vbo_uv, fbo, rb_color, rb_depth;
     GLuint ibo_all, ibo_shown;     /* every triangle (the plain draw); those the mask leaves (the effect) */
@@ -49,78 +46,9 @@ struct dsp__gl {
     tex logo, env, background;
 };
 
-/* ---- the EGL display and the caller's context ------------------------------
- * One display serves every renderer of the process: chosen by the first
- * create that gets a 3.3 core context on it, and never terminated (EGL
- * hands every caller of a device or platform the same display, so a
- * terminate would end the contexts of every other renderer, and of the
- * embedder's own, on it). Each context is current only inside our calls:
- * every entry saves the thread's current display, context, surfaces and
- * bound API, and every exit puts them back, so a renderer can be used
- * from any thread, one call at a time, beside the caller's own GL. */
-static pthread_mutex_t display_lock = PTHREAD_MUTEX_INITIALIZER;
-static EGLDisplay shared_display = EGL_NO_DISPLAY;
-
-typedef struct egl_saved { EGLDisplay dpy; EGLContext ctx; EGLSurface draw, read; EGLenum api; } egl_saved;
-
-static egl_saved save_current(void)
-{
-    egl_saved c = {eglGetCurrentDisplay(), eglGetCurrentContext(), eglGetCurrentSurface(EGL_DRAW),
-                   eglGetCurrentSurface(EGL_READ), eglQueryAPI()};
-    return c;
-}
-
-/* Makes ctx current on this thread (OpenGL API bound); 0 when it cannot be. */
-static int enter(EGLDisplay dpy, EGLContext ctx)
-{
-    return eglBindAPI(EGL_OPENGL_API) && eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx);
-}
-
-/* Ours released (enter bound the OpenGL API), then the caller's API and
- * context back, where there was one. */
-static void leave(const egl_saved *c, EGLDisplay ours)
-{
-    eglMakeCurrent(ours, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglBindAPI(c->api);
-    if (c->ctx != EGL_NO_CONTEXT) eglMakeCurrent(c->dpy, c->draw, c->read, c->ctx);
-}
-
-/* The EGL display of candidate k (EGL_NO_DISPLAY: none there): 0 the first
- * hardware EGL device (Mesa lists its software rasterizer as a device too,
- * marked EGL_MESA_device_software), 1 Mesa's surfaceless platform (a GPU's
- * render node where Mesa drives one, else llvmpipe), 2 any EGL device, 3
- * the default display. */
-enum { CANDIDATES = 4 };
-static EGLDisplay open_display(int k)
-{
-    if (k == 1) {
-        if (!epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless")) return EGL_NO_DISPLAY;
-        EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, NULL);
-        return d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL) ? d : EGL_NO_DISPLAY;
-    }
-    if (k == 3) {
-        EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-        return d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL) ? d : EGL_NO_DISPLAY;
-    }
-    if (!epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_device_enumeration") ||
-        !epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_platform_device"))
-        return EGL_NO_DISPLAY;
-    EGLDeviceEXT dev[16];
-    EGLint n = 0;
-    if (!eglQueryDevicesEXT(16, dev, &n)) return EGL_NO_DISPLAY;
-    int query = epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_device_query");
-    for (EGLint i = 0; i < n; i++) {
-        const char *ext = query ? eglQueryDeviceStringEXT(dev[i], EGL_EXTENSIONS) : NULL;
-        if (k == 0 && (!ext || strstr(ext, "EGL_MESA_device_software"))) continue;
-        EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, dev[i], NULL);
-        if (d != EGL_NO_DISPLAY && eglInitialize(d, NULL, NULL)) return d;
-    }
-    return EGL_NO_DISPLAY;
-}
-
 static GLuint compile(GLenum kind, const char *defines, const char *src)
 {
-    const char *parts[3] = {"#version 330 core\n", defines, src};
+    const char *parts[3] = {dsp__glc_glsl_header, defines, src};
     GLuint s = glCreateShader(kind);
     glShaderSource(s, 3, parts, NULL);
     glCompileShader(s);
@@ -167,55 +95,14 @@ static GLuint effect_program(dsp__gl *g, int background_pass, dsp_background bg,
     return *p;
 }
 
-/* A 3.3 core context on dpy, current; EGL_NO_CONTEXT when there is none. */
-static EGLContext new_context(EGLDisplay dpy)
-{
-    static const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                   EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-    if (!eglBindAPI(EGL_OPENGL_API)) return EGL_NO_CONTEXT;
-    EGLContext ctx = eglCreateContext(dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs);
-    if (ctx != EGL_NO_CONTEXT && !enter(dpy, ctx)) {
-        eglDestroyContext(dpy, ctx);
-        ctx = EGL_NO_CONTEXT;
-    }
-    return ctx;
-}
-
-/* The shared display and a new context on it (current): the first call
- * tries the candidates in order, later ones take the display found. */
-static const char *open_context(EGLDisplay *dpy, EGLContext *ctx)
-{
-    const char *why = NULL;
-    pthread_mutex_lock(&display_lock);
-    if (shared_display != EGL_NO_DISPLAY) {
-        *dpy = shared_display;
-        if ((*ctx = new_context(*dpy)) == EGL_NO_CONTEXT) why = "the display in use gives no 3.3 core context now";
-    } else {
-        int displays = 0;
-        for (int k = 0; k < CANDIDATES && *ctx == EGL_NO_CONTEXT; k++) {
-            if ((*dpy = open_display(k)) == EGL_NO_DISPLAY) continue;
-            displays++;
-            if ((*ctx = new_context(*dpy)) != EGL_NO_CONTEXT) shared_display = *dpy;
-        }
-        if (*ctx == EGL_NO_CONTEXT)
-            why = displays ? "no EGL display gives an OpenGL 3.3 core context"
-                           : "no EGL display (no GPU device, no Mesa surfaceless platform, no default display)";
-    }
-    pthread_mutex_unlock(&display_lock);
-    return why;
-}
-
 dsp_result dsp__gl_create(dsp__gl **out, char *err, size_t n)
 {
     *out = NULL;
     dsp__gl *g = calloc(1, sizeof *g);
     if (!g) return dsp__fail(err, n, DSP_ERR_NOMEM, "GL backend: out of memory");
-    egl_saved caller = save_current();
-    g->dpy = EGL_NO_DISPLAY;
-    g->ctx = EGL_NO_CONTEXT;
-    const char *why = open_context(&g->dpy, &g->ctx);
-    if (why) {
-        leave(&caller, g->dpy);
+    dsp__glc_saved caller;
+    const char *why = NULL;
+    if (!(g->ctx = dsp__glc_create(&caller, &why))) {
         free(g);
         return dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "GL backend: %s", why);
     }
@@ -223,7 +110,7 @@ dsp_result dsp__gl_create(dsp__gl **out, char *err, size_t n)
     snprintf(g->device, sizeof g->device, "%s", name ? (const char *)name : "unknown");
     g->prog_plain = link(dsp__gl_vs_plain, dsp__gl_fs_plain, "");
     if (!g->prog_plain || !effect_program(g, 0, DSP_BACKGROUND_COLOR, 0)) {
-        leave(&caller, g->dpy);
+        dsp__glc_leave(g->ctx, &caller);
         dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "GL backend: the shaders do not compile on %s", g->device);
         dsp__gl_destroy(g);
         return DSP_ERR_UNSUPPORTED;
@@ -232,10 +119,9 @@ dsp_result dsp__gl_create(dsp__gl **out, char *err, size_t n)
     GLuint b[4];
     glGenBuffers(4, b);
     g->vbo_pos = b[0]; g->vbo_uv = b[1]; g->ibo_all = b[2]; g->ibo_shown = b[3];
-    glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);     /* SPEC 7: clamped per face */
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &g->max_texture);
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &g->max_renderbuffer);
-    leave(&caller, g->dpy);
+    dsp__glc_leave(g->ctx, &caller);
     *out = g;
     return DSP_OK;
 }
@@ -243,9 +129,8 @@ dsp_result dsp__gl_create(dsp__gl **out, char *err, size_t n)
 void dsp__gl_destroy(dsp__gl *g)
 {
     if (!g) return;
-    if (g->ctx) {
-        egl_saved caller = save_current();
-        enter(g->dpy, g->ctx);
+    dsp__glc_saved caller;
+    if (g->ctx && dsp__glc_enter(g->ctx, &caller)) {
         GLuint t[3] = {g->logo.id, g->env.id, g->background.id};
         GLuint b[4] = {g->vbo_pos, g->vbo_uv, g->ibo_all, g->ibo_shown};
         glDeleteTextures(3, t);
@@ -256,10 +141,9 @@ void dsp__gl_destroy(dsp__gl *g)
         glDeleteRenderbuffers(1, &g->rb_depth);
         for (int k = 0; k < 12; k++) glDeleteProgram((&g->prog[0][0][0])[k]);
         glDeleteProgram(g->prog_plain);
-        eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        eglDestroyContext(g->dpy, g->ctx);
-        leave(&caller, g->dpy);
+        dsp__glc_leave(g->ctx, &caller);
     }
+    dsp__glc_destroy(g->ctx);
     dsp__surface_free(&g->surface);
     dsp__mask_free(&g->mask);
     free(g);
@@ -268,8 +152,9 @@ void dsp__gl_destroy(dsp__gl *g)
 /* Uploads img (of content key `key`) unless the same content is already
  * there, filtered bilinearly and clamped at the edges: 0 RGBA, 1 RGBA
  * repeating in s (equirectangular), 2 a cube map of SPEC 7's layouts. */
-static void upload(tex *t, const dsp_image *img, uint64_t key, int kind)
+static void upload(const dsp__gl *g, tex *t, const dsp_image *img, uint64_t key, int kind)
 {
+    const GLenum fmt = dsp__glc_float_texture(g->ctx);
     if (t->id && t->key == key && t->w == img->width && t->h == img->height && t->kind == kind) return;
     if (t->id) glDeleteTextures(1, &t->id);
     glGenTextures(1, &t->id);
@@ -286,11 +171,11 @@ static void upload(tex *t, const dsp_image *img, uint64_t key, int kind)
         dsp__env_init(&e, img, 0);
         glPixelStorei(GL_UNPACK_ROW_LENGTH, img->width);
         for (int f = 0; f < 6; f++)
-            glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, GL_RGBA32F, e.face, e.face, 0, GL_RGBA, GL_FLOAT,
+            glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, (GLint)fmt, e.face, e.face, 0, GL_RGBA, GL_FLOAT,
                          img->rgba + ((size_t)e.origin[f][1] * img->width + e.origin[f][0]) * 4);
         glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
     } else {
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img->width, img->height, 0, GL_RGBA, GL_FLOAT, img->rgba);
+        glTexImage2D(GL_TEXTURE_2D, 0, (GLint)fmt, img->width, img->height, 0, GL_RGBA, GL_FLOAT, img->rgba);
     }
     t->key = key;
     t->w = img->width;
@@ -414,12 +299,12 @@ static void uniforms(GLuint p, const dsp__frame *f)
 static void textures(dsp__gl *g, const dsp__resolved *rs, int cube)
 {
     glActiveTexture(GL_TEXTURE1);
-    upload(&g->logo, rs->logo, rs->logo_key, 0);
+    upload(g, &g->logo, rs->logo, rs->logo_key, 0);
     glActiveTexture(GL_TEXTURE2);
-    upload(&g->env, rs->env, dsp__asset_key(rs->env), cube ? 2 : 1);
+    upload(g, &g->env, rs->env, dsp__asset_key(rs->env), cube ? 2 : 1);
     if (rs->background_image) {
         glActiveTexture(GL_TEXTURE3);
-        upload(&g->background, rs->background_image, dsp__image_key(rs->background_image), 0);
+        upload(g, &g->background, rs->background_image, dsp__image_key(rs->background_image), 0);
     }
 }
 
@@ -428,9 +313,9 @@ static dsp_result draw(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f,
 dsp_result dsp__gl_render(dsp__gl *g, const dsp__resolved *rs, const dsp__frame *f, uint8_t *rgba,
                           dsp__gl_mode mode)
 {
-    egl_saved caller = save_current();
-    dsp_result r = enter(g->dpy, g->ctx) ? draw(g, rs, f, rgba, mode) : DSP_ERR_UNSUPPORTED;
-    leave(&caller, g->dpy);
+    dsp__glc_saved caller;
+    dsp_result r = dsp__glc_enter(g->ctx, &caller) ? draw(g, rs, f, rgba, mode) : DSP_ERR_UNSUPPORTED;
+    dsp__glc_leave(g->ctx, &caller);
     return r;
 }
 
