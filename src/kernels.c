@@ -19,6 +19,12 @@ static const dsp__kernels avx512 = {"avx512", dsp__vertex_stage_avx512, dsp__ras
 #define DSP__X86 0
 #endif
 
+#ifdef __EMSCRIPTEN__
+#define GL_LINE ", gl (WebGL2)"
+#else
+#define GL_LINE ", gl (OpenGL 3.3, EGL)"
+#endif
+
 /* Written once (DISPLACE_CPU is read at the first call), then only read:
  * any thread may ask. */
 static char build_line[128];
@@ -30,7 +36,7 @@ static void make_build_line(void)
         if (strcmp(all[k], chosen)) others[n++] = all[k];
     snprintf(build_line, sizeof build_line, "kernels: %s (this CPU)%s%s%s%s; backends: cpu%s", chosen,
              DSP__X86 ? ", " : "", others[0], DSP__X86 ? ", " : "", others[1],
-             dsp__gl_built() ? ", gl (OpenGL 3.3, EGL)" : "");
+             dsp__gl_built() ? GL_LINE : "");
 }
 
 const char *dsp_build_info(void)

@@ -29,7 +29,7 @@ const PARAMS = [
 
 const $ = (id) => document.getElementById(id);
 const view = $('view');
-const state = {paused: false, time: 0, width: 640, height: 360, orbit: null, drag: null, dirty: true};
+const state = {paused: false, time: 0, width: 640, height: 360, orbit: null, drag: null, dirty: true, backend: 'gl'};
 let lib = null;
 
 function say(text) { $('message').textContent = text; }
@@ -77,6 +77,7 @@ function applySettings(entries) {
       continue;
     }
     if (key === 'pause') { state.paused = value !== '0' && value !== 'false'; continue; }
+    if (key === 'backend') { if (value === 'gl' || value === 'cpu') state.backend = value; else bad.push(key); continue; }
     if (key === 'dump') continue;
     if (key === 'background') {
       if (value === 'env' || value === '1') set(param('background'), 1);
@@ -102,6 +103,7 @@ function applySettings(entries) {
 // The scene as a --scene file: the flags' names, vectors as arrays.
 function sceneJSON() {
   const out = {size: `${state.width}x${state.height}`};
+  if (state.backend === 'gl') out.backend = 'gl';
   for (const p of PARAMS) {
     if (p.name === 'background') { if (p.value >= 1) out.background = 'env'; continue; }
     if (p.name === 'pulse' && !(p.value > 0)) continue;   /* no pulse: --pulse takes (0, 1000] */
@@ -164,11 +166,11 @@ async function loadImage(kind, file) {
 
 async function start() {
   const M = await Displace();
-  const init = M.cwrap('web_init', 'string', []);
-  const why = init();
-  if (why) { say('renderer: ' + why); return; }
-  const frame = M.cwrap('web_frame', 'number', ['number', 'number', 'number', 'number']);
+  const init = M.cwrap('web_init', 'string', ['number']);
+  const frame = M.cwrap('web_frame', 'number', ['number', 'number', 'number', 'number', 'number']);
   const image = M.cwrap('web_image', 'string', ['number', 'number', 'number', 'number']);
+  const device = M.cwrap('web_device', 'string', ['number']);
+  const shader = M.cwrap('web_shader', 'string', ['number']);
   lib = {
     set: M.cwrap('web_set', 'number', ['string', 'number']),
     reset: M.cwrap('web_reset', null, []),
@@ -181,14 +183,33 @@ async function start() {
       return r;
     },
     frame(w, h, t, follow) {
-      const p = frame(w, h, t, follow);
+      const p = frame(w, h, t, follow, state.backend === 'gl' ? 1 : 0);
       return p ? new Uint8ClampedArray(M.HEAPU8.buffer, p, w * h * 4) : null;
     },
   };
+  const why = init(0);
+  if (why) { say('renderer: ' + why); return; }
+  // WebGL2 where the browser has it; the CPU renderer (wasm) otherwise
+  const glWhy = init(1);
+  if (glWhy) {
+    if (state.backend === 'gl') say(`WebGL2: ${glWhy}; the CPU renderer (wasm) draws`);
+    state.backend = 'cpu';
+    $('backend').querySelector('option[value=gl]').disabled = true;
+  }
+  const build = M.cwrap('web_build', 'string', [])();
+  const showBackend = () => {
+    $('backend').value = state.backend;
+    $('shader').textContent = state.backend === 'gl'
+      ? `WebGL2 on ${device(1)}: the GL backend's GLSL, after its #version 300 es line and the variant's defines.\n\n` +
+        `// vertex stage (SPEC 5)\n${shader(0)}\n// pixel stage (SPEC 6, 7)\n${shader(1)}`
+      : `CPU renderer, WebAssembly SIMD128, one thread (${build}): the vertex stage (SPEC 5), binning, tile ` +
+        'rasterisation and deferred shading (SPEC 6, 7) in C, src/vertex, src/bin, src/raster, src/shade; ' +
+        'no shader runs. Choose WebGL2 for the GLSL.';
+  };
+  $('backend').onchange = (e) => { state.backend = e.target.value; avg = 0; showBackend(); state.dirty = true; };
+  showBackend();
   for (const p of PARAMS) if (p.name !== 'time') lib.set(p.name, p.value);
-  $('shader').textContent = 'CPU renderer, WebAssembly SIMD128, one thread: ' + M.cwrap('web_build', 'string', [])() +
-    '\nVertex stage (SPEC 5), binning, tile rasterisation and deferred shading (SPEC 6, 7) in C: src/vertex, src/bin,' +
-    ' src/raster, src/shade.\nThe WebGL2 path (the GL backend\'s GLSL) is not built yet.';
+  if (query.has('bench')) bench(Number(query.get('bench')) || 20);
   requestAnimationFrame(loop);
 }
 
@@ -213,8 +234,32 @@ function draw() {
   view.getContext('2d').putImageData(new ImageData(px, state.width, state.height), 0, 0);
   avg = avg ? 0.9 * avg + 0.1 * ms : ms;
   const rate = state.paused ? 'paused' : `${(interval > 0 ? 1000 / interval : 0).toFixed(1)} fps`;
-  $('fps').textContent = `${rate}, ${avg.toFixed(2)} ms a frame (${state.width}x${state.height}, CPU, wasm)`;
+  $('fps').textContent = `${rate}, ${avg.toFixed(2)} ms a frame (${state.width}x${state.height}, ` +
+    `${state.backend === 'gl' ? 'WebGL2' : 'CPU, wasm'})`;
   if (query.has('dump')) dump();
+}
+
+// ?bench=N: N frames at the page's size on each renderer there is, the
+// eye following the time; the median frame time of each into #bench.
+function bench(n) {
+  const out = [];
+  for (const b of ['gl', 'cpu']) {
+    if (b === 'gl' && $('backend').querySelector('option[value=gl]').disabled) continue;
+    const was = state.backend, times = [];
+    state.backend = b;
+    for (let i = 0; i < n + 2; i++) {
+      const t0 = performance.now();
+      if (!lib.frame(state.width, state.height, 0.05 * i, 1)) break;
+      if (i >= 2) times.push(performance.now() - t0);
+    }
+    state.backend = was;
+    times.sort((x, y) => x - y);
+    if (times.length) out.push(`${b === 'gl' ? 'WebGL2' : 'CPU (wasm)'}: median ${times[times.length >> 1].toFixed(2)} ms`);
+  }
+  const d = document.createElement('pre');
+  d.id = 'bench';
+  d.textContent = `${state.width}x${state.height}, ${n} frames: ${out.join(', ')}`;
+  document.body.appendChild(d);
 }
 
 // ?dump=1 (for scripts and tests): the frame as a PNG data URL in #dump,

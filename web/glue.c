@@ -1,15 +1,18 @@
 /* glue.c - the web page's door into libdisplace, built by emscripten
- * (scripts/web.sh): one CPU renderer on the page's thread, a scene the page
- * sets a parameter at a time by the flags' names, and frames into a buffer
- * the page reads. The public API only, as an embedder would use it; no
- * decoders (the page decodes files with the browser and hands RGBA8 in). */
+ * (scripts/web.sh): a CPU renderer and, where the page's canvas #dsp-gl
+ * gives a WebGL2 context, a GL one, on the page's thread; a scene the page
+ * sets a parameter at a time by the flags' names; frames into a buffer the
+ * page reads. The public API only, as an embedder would use it, but for
+ * the GLSL of the shaders pane; no decoders (the page decodes files with
+ * the browser and hands RGBA8 in). */
 #include <emscripten/emscripten.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "displace.h"
+#include "gl/shaders.h"
 
-static dsp_renderer *renderer;
+static dsp_renderer *renderers[2];   /* CPU, GL */
 static dsp_scene base;            /* every live parameter explicit, the eye following the time */
 static dsp_animation anim;
 static dsp_image height, logo, env;
@@ -35,13 +38,25 @@ static void reset(void)
     memset(&anim, 0, sizeof anim);
 }
 
-EMSCRIPTEN_KEEPALIVE const char *web_init(void)
+/* The renderer of backend 0 (CPU) or 1 (GL, WebGL2): "" when it is there,
+ * else why not. */
+EMSCRIPTEN_KEEPALIVE const char *web_init(int gl)
 {
-    dsp_renderer_desc d = {.threads = 1, .backend = DSP_BACKEND_CPU};
-    if (dsp_renderer_create(&d, &renderer, message, sizeof message) != DSP_OK) return message;
-    reset();
+    if (!renderers[gl]) {
+        dsp_renderer_desc d = {.threads = 1, .backend = gl ? DSP_BACKEND_GL : DSP_BACKEND_CPU};
+        if (dsp_renderer_create(&d, &renderers[gl], message, sizeof message) != DSP_OK) return message;
+    }
+    static int ready;
+    if (!ready) reset();
+    ready = 1;
     return "";
 }
+
+EMSCRIPTEN_KEEPALIVE const char *web_device(int gl) { return renderers[gl] ? dsp_renderer_device(renderers[gl]) : ""; }
+
+/* The GLSL the GL backend runs, vertex (0) or pixel stage (1), after the
+ * #version line and the variant's defines. */
+EMSCRIPTEN_KEEPALIVE const char *web_shader(int stage) { return stage ? dsp__gl_fs : dsp__gl_vs; }
 
 EMSCRIPTEN_KEEPALIVE void web_reset(void) { reset(); }
 
@@ -94,10 +109,16 @@ EMSCRIPTEN_KEEPALIVE const char *web_image(int kind, int w, int h, const uint8_t
     return "";
 }
 
-/* Renders the frame of time t at w x h; the RGBA8 pixels, or NULL with
- * web_error() saying why. follow_eye 0: the eye set by eye-x .. eye-z. */
-EMSCRIPTEN_KEEPALIVE const uint8_t *web_frame(int w, int h, double t, int follow_eye)
+/* Renders the frame of time t at w x h on backend gl (web_init first); the
+ * RGBA8 pixels, or NULL with web_error() saying why. follow_eye 0: the eye
+ * set by eye-x .. eye-z. */
+EMSCRIPTEN_KEEPALIVE const uint8_t *web_frame(int w, int h, double t, int follow_eye, int gl)
 {
+    dsp_renderer *renderer = renderers[gl != 0];
+    if (!renderer) {
+        strcpy(message, "that renderer is not there");
+        return NULL;
+    }
     size_t need = (size_t)w * (size_t)h * 4;
     if (w < 1 || h < 1 || w > 4096 || h > 4096) {
         strcpy(message, "size: 1x1 .. 4096x4096");

@@ -6,6 +6,7 @@
 
 #ifdef __EMSCRIPTEN__
 #include <GLES3/gl3.h>
+#define glClearDepth(d) glClearDepthf((GLfloat)(d))   /* GLES names it so */
 #else
 #include <epoxy/gl.h>
 #endif

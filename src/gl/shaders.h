@@ -1,9 +1,11 @@
-/* shaders.h - the GLSL 3.30 of the OpenGL backend: SPEC 5 in the vertex
- * shader (of the positions and normals the CPU displaced), SPEC 6 and 7 in
- * the fragment shader. Textures are filtered by GL (bilinear, clamped, the
- * equirectangular map repeating in s: SPEC 7's rule exactly, to the GPU's
- * weight precision); atan2 is the CPU's polynomial, so both backends take
- * the same texel coordinates. */
+/* shaders.h - the GLSL of the OpenGL backend (3.30 core, or ES 3.00 in the
+ * browser: the same source after the context's #version line): SPEC 5 in
+ * the vertex shader (of the positions and normals the CPU displaced), SPEC
+ * 6 and 7 in the fragment shader. 2D textures are filtered in the shader,
+ * four taps in float (SPEC 7's bilinear as the CPU's sample.h does it:
+ * clamped, the equirectangular map repeating in s); cube maps by GL; atan2
+ * is the CPU's polynomial, so both backends take the same texel
+ * coordinates. */
 #ifndef DSP_GL_SHADERS_H
 #define DSP_GL_SHADERS_H
 
@@ -79,6 +81,35 @@ static const char dsp__gl_fs[] =
     "  if (x < 0.0) r = PI - r;\n"
     "  return y < 0.0 ? -r : r;\n"
     "}\n"
+    /* SPEC 7's bilinear at texel coordinates (x, y), in float as sample.h
+     * does it (dsp__pairs), from four texelFetch taps: the GPU's filter
+     * weights have as few as 8 fractional bits (SwiftShader's do), which
+     * moves the logo's edges by up to a texel's 1/256 */
+    "void pair_clamp(float x, int n, out int a, out int b, out float w) {\n"
+    "  float v = clamp(x, -1.0, float(n)), f = floor(v);\n"
+    "  w = v - f;\n"
+    "  a = clamp(int(f), 0, n - 1);\n"
+    "  b = min(int(f) + 1, n - 1);\n"
+    "}\n"
+    "void pair_repeat(float x, int n, out int a, out int b, out float w) {\n"
+    "  float fs = float(n), v = clamp(x, -1e7, 1e7);\n"
+    "  v -= fs * floor(v * (1.0 / fs));\n"
+    "  float f = floor(v);\n"
+    "  w = v - f;\n"
+    "  a = int(f) >= n ? int(f) - n : max(int(f), 0);\n"
+    "  b = a + 1 >= n ? a + 1 - n : a + 1;\n"
+    "}\n"
+    "vec4 bilinear(sampler2D t, vec2 x, bool repeat_s) {\n"
+    "  ivec2 n = textureSize(t, 0);\n"
+    "  int x0, x1, y0, y1;\n"
+    "  float fx, fy;\n"
+    "  if (repeat_s) pair_repeat(x.x, n.x, x0, x1, fx); else pair_clamp(x.x, n.x, x0, x1, fx);\n"
+    "  pair_clamp(x.y, n.y, y0, y1, fy);\n"
+    "  vec4 a = texelFetch(t, ivec2(x0, y0), 0), b = texelFetch(t, ivec2(x1, y0), 0);\n"
+    "  vec4 c = texelFetch(t, ivec2(x0, y1), 0), d = texelFetch(t, ivec2(x1, y1), 0);\n"
+    "  vec4 top = a + (b - a) * fx, bot = c + (d - c) * fx;\n"
+    "  return top + (bot - top) * fy;\n"
+    "}\n"
     "uniform mat3 env_turn;              // Ry(-yaw)\n"
     "#if ENV_CUBE\n"
     "uniform samplerCube env_map;\n"
@@ -90,7 +121,7 @@ static const char dsp__gl_fs[] =
     "  float h = sqrt(d.x * d.x + d.z * d.z);\n"
     "  float s = 0.5 + atan2p(d.x, -d.z) * (0.5 / PI);\n"
     "  float t = (h == 0.0 && d.y == 0.0) ? 0.5 : atan2p(h, d.y) * (1.0 / PI);\n"
-    "  return texture(env_map, vec2(s, t)).rgb;\n"
+    "  return bilinear(env_map, vec2(s, t) * vec2(textureSize(env_map, 0)) - 0.5, true).rgb;\n"
     "}\n"
     "#endif\n"
     "uniform vec2 viewport;              // W, H\n"
@@ -108,7 +139,9 @@ static const char dsp__gl_fs[] =
     "}\n"
     "#else\n"
     "uniform sampler2D bg_image;\n"
-    "vec3 background() { return texture(bg_image, gl_FragCoord.xy / viewport).rgb; }\n"
+    "vec3 background() {\n"
+    "  return bilinear(bg_image, gl_FragCoord.xy / viewport * vec2(textureSize(bg_image, 0)) - 0.5, false).rgb;\n"
+    "}\n"
     "#endif\n"
     "out vec4 color;\n"
     "#if BACKGROUND_PASS\n"
@@ -121,7 +154,7 @@ static const char dsp__gl_fs[] =
     "in float v_f;\n"
     "in vec2 v_uv;\n"
     "void main() {\n"
-    "  vec4 L = texture(logo, v_uv);\n"
+    "  vec4 L = bilinear(logo, v_uv * vec2(textureSize(logo, 0)) - 0.5, false);\n"
     "  if (L.a <= cutoff) discard;\n"
     "  vec3 E = env(v_r) * material;\n"
     "  vec3 c1 = v_f * material + (1.0 - v_f) * E;\n"
