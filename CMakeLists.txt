@@ -74,7 +74,7 @@ set(DSP_FONT /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf CACHE FILEPATH 
 # raster -> shade -> output; core/ holds maths, errors and the thread pool.
 set(DSP_SOURCES
   src/core/content_key.c src/core/dynlib.c src/core/error.c src/core/file.c src/core/limits.c src/core/mathx.c src/core/pool.c
-  src/load/image.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/gdal.c src/load/exr.c
+  src/load/image.c src/load/image_buffer.c src/load/png.c src/load/jpeg.c src/load/hdr.c src/load/tiff.c src/load/gdal.c src/load/exr.c
   src/assets/builtin.c
   src/displace/grid.c src/displace/surface.c
   src/vertex/vertex.c src/vertex/vertex_stage.c

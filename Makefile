@@ -74,7 +74,7 @@ web: deps
 	@sh scripts/web.sh
 
 test-web: build web
-	sh tests/test_web.sh build/displace build/tests/compare_png build-web/site
+	sh tests/test_web.sh build/displace build/tests/compare_png build-web/site build/tests/make_png ../shared/data
 	node scripts/web_bench.js build-web/site
 
 test: test-release test-asan test-tsan fuzz-smoke test-web

@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_web.sh DISPLACE COMPARE_PNG SITE - the effect browser (make web) in a
+# test_web.sh DISPLACE COMPARE_PNG SITE MAKE_PNG DATA - the effect browser (make web) in a
 # real browser: Debian's chromium, headless, against the site served from
 # 127.0.0.1. The page (?dump=1) leaves its frame as a PNG and its scene as
 # a --scene file in the DOM, which --dump-dom prints once the page has run
@@ -15,13 +15,25 @@ set -u
 BIN=$1
 CMP=$2
 SITE=$3
+MAKE_PNG=$4
+DATA=$5
 . "$(dirname "$0")/lib.sh"
 for tool in chromium python3; do
     command -v $tool > /dev/null || { bad "$tool not found (scripts/deps.sh installs it)"; finish test_web; exit 1; }
 done
 [ -f "$SITE/index.html" ] && [ -f "$SITE/displace.wasm" ] || { bad "$SITE: no site (make web)"; finish test_web; exit 1; }
 
-python3 -u -m http.server 0 --bind 127.0.0.1 -d "$SITE" > "$T/server" 2>&1 &
+# the site, and beside it the files the query names (?height=h.png): a
+# height map, an HDR environment, and bad ones: text, a cut HDR, a PNG
+# bomb's header (20000 x 20000)
+mkdir "$T/site"
+cp -r "$SITE"/. "$T/site/"
+gdal_translate -q -of PNG -srcwin 300 300 256 256 "$DATA/height-rock05-polyhaven-8bit.png" "$T/site/h.png" || bad "gdal_translate"
+cp "$DATA/env-dresden-square-1k.hdr" "$T/site/e.hdr"
+echo "not an image" > "$T/site/bad.png"
+head -c 3000 "$DATA/env-dresden-square-1k.hdr" > "$T/site/cut.hdr"
+"$MAKE_PNG" 20000 20000 "$T/site/bomb.png" || bad "make_png"
+python3 -u -m http.server 0 --bind 127.0.0.1 -d "$T/site" > "$T/server" 2>&1 &
 server=$!
 trap 'kill $server 2> /dev/null; rm -rf "$T"' EXIT
 port=
@@ -34,10 +46,10 @@ done
 
 # page QUERY NAME: loads index.html?QUERY&dump=1; NAME.png (the frame),
 # NAME.json (its scene), NAME.dom, NAME.log (the browser's log). Virtual
-# time does not wait for the wasm to arrive: a page dumped before its first
-# frame is loaded again (three tries).
+# time does not wait for the wasm, nor for the browser's image decoder: a
+# page dumped before its first frame is loaded again (five tries).
 page() {
-    for try in 1 2 3; do
+    for try in 1 2 3 4 5; do
         load_page "$@"
         grep -q '<pre id="dump"' "$T/$2.dom" && break
     done
@@ -100,6 +112,25 @@ for c in "strength=0.08|--strength 0.08" "midlevel=0.4|--midlevel 0.4" "fresnel=
     near g$n R$n; rc=$?
     echo "WebGL2 ?$q against $flag: $(cat "$T/cmp")"
     check '[ $rc -eq 0 ]' "?$q is not $flag (WebGL2): $(cat "$T/cmp")"
+done
+
+# images the query names: used as the flags use them; a bad one leaves a
+# line and the built-in in place
+"$BIN" render --size 240x136 --time 1.5 --height "$T/site/h.png" -o "$T/rh.png"
+page "size=240x136&time=1.5&pause=1&backend=cpu&height=h.png" qh
+same qh rh; rc=$?
+check '[ $rc -eq 0 ] && grep -q "h.png: 256x256" "$T/qh.dom"' "?height=h.png is not --height h.png: $(cat "$T/cmp")"
+"$BIN" render --size 240x136 --time 1.5 --env "$T/site/e.hdr" -o "$T/re.png"
+page "size=240x136&time=1.5&pause=1&backend=cpu&env=e.hdr" qe
+same qe re; rc=$?
+check '[ $rc -eq 0 ] && grep -q "e.hdr: read" "$T/qe.dom"' "?env=e.hdr is not --env e.hdr: $(cat "$T/cmp")"
+for c in "height=bad.png|bad.png: not used" "env=cut.hdr|cut.hdr: not used (cut.hdr: corrupt HDR" \
+         "height=bomb.png|bomb.png: not used (20000x20000 is over the image limit" \
+         "env=http://192.0.2.1/x.hdr|only the site's own files are read"; do
+    q=${c%%|*} why=${c#*|}
+    page "size=240x136&time=1.5&pause=1&backend=cpu&$q" qb
+    same qb plain; rc=$?
+    check '[ $rc -eq 0 ] && grep -qF "$why" "$T/qb.dom"' "?$q: $(grep -o 'id="message">[^<]*' "$T/qb.dom") $(cat "$T/cmp")"
 done
 
 # a saved scene renders the same frame; a bad value is skipped by name

@@ -66,6 +66,8 @@ function buildSliders() {
 // The query and scene files: a key is a flag's name (or a slider's); a
 // vector flag takes B,S,P (an array in JSON). Bad values are skipped key by
 // key, with a message naming each.
+const named = [];   // the images the query or a scene file names, read once the library is there
+
 function applySettings(entries) {
   const bad = [];
   for (const [key, raw] of entries) {
@@ -78,7 +80,8 @@ function applySettings(entries) {
     }
     if (key === 'pause') { state.paused = value !== '0' && value !== 'false'; continue; }
     if (key === 'backend') { if (value === 'gl' || value === 'cpu') state.backend = value; else bad.push(key); continue; }
-    if (key === 'dump') continue;
+    if (key === 'dump' || key === 'bench') continue;
+    if (KINDS.includes(key)) { named.push([KINDS.indexOf(key), value]); continue; }
     if (key === 'background') {
       if (value === 'env' || value === '1') set(param('background'), 1);
       else if (value === '0' || value === 'colour') set(param('background'), 0);
@@ -143,10 +146,26 @@ function reset() {
   for (const p of PARAMS) set(p, p.initial);
 }
 
-// ---- files, decoded by the browser into RGBA8 ----
+// ---- files: .hdr by the library's own decoder, PNG and JPEG by the
+// browser into RGBA8 ----
+
+const KINDS = ['height', 'logo', 'env'];
 
 async function loadImage(kind, file) {
   try {
+    if (/\.hdr$/i.test(file.name)) {
+      const why = lib.hdr(kind, new Uint8Array(await file.arrayBuffer()), file.name);
+      if (why) throw new Error(why);
+      say(`${file.name}: read (Radiance HDR)`);
+      state.dirty = true;
+      return;
+    }
+    // a PNG's size from its header, before the browser decodes a bomb
+    const head = new DataView(await file.slice(0, 24).arrayBuffer());
+    if (head.byteLength >= 24 && head.getUint32(0) === 0x89504e47) {
+      const w = head.getUint32(16), h = head.getUint32(20);
+      if (w > 16384 || h > 16384 || w * h > 64 * 1024 * 1024) throw new Error(`${w}x${h} is over the image limit (16384 a side, 64 M pixels)`);
+    }
     const bitmap = await createImageBitmap(file, {premultiplyAlpha: 'none', colorSpaceConversion: 'none'});
     if (bitmap.width * bitmap.height > 64 * 1024 * 1024 || bitmap.width > 16384 || bitmap.height > 16384)
       throw new Error(`${bitmap.width}x${bitmap.height} is over the image limit (16384 a side, 64 M pixels)`);
@@ -159,6 +178,29 @@ async function loadImage(kind, file) {
     state.dirty = true;
   } catch (e) {
     say(`${file.name}: not used (${e.message || e}); the previous image stays`);
+  }
+}
+
+let pending = 0;   // named images still being read: ?dump waits for them
+
+function loadAllNamed() {
+  for (const [kind, name] of named.splice(0)) {
+    pending++;
+    loadNamed(kind, name).finally(() => { pending--; state.dirty = true; });
+  }
+}
+
+// ?height=NAME (logo, env): a file of the site itself, by a relative name
+async function loadNamed(kind, name) {
+  const url = new URL(name, location.href);
+  if (url.origin !== location.origin) { say(`${KINDS[kind]}: ${name}: only the site's own files are read`); return; }
+  try {
+    const r = await fetch(url);
+    if (!r.ok) throw new Error(`HTTP ${r.status}`);
+    const blob = await r.blob();
+    await loadImage(kind, new File([blob], url.pathname.split('/').pop()));
+  } catch (e) {
+    say(`${KINDS[kind]}: ${name}: not read (${e.message || e})`);
   }
 }
 
@@ -175,6 +217,13 @@ async function start() {
     set: M.cwrap('web_set', 'number', ['string', 'number']),
     reset: M.cwrap('web_reset', null, []),
     error: M.cwrap('web_error', 'string', []),
+    hdr(kind, bytes, name) {
+      const p = M._malloc(bytes.length);
+      M.HEAPU8.set(bytes, p);
+      const r = M.cwrap('web_hdr', 'string', ['number', 'number', 'number', 'string'])(kind, p, bytes.length, name);
+      M._free(p);
+      return r;
+    },
     image(kind, w, h, px) {
       const p = M._malloc(px.length);
       M.HEAPU8.set(px, p);
@@ -209,6 +258,7 @@ async function start() {
   $('backend').onchange = (e) => { state.backend = e.target.value; avg = 0; showBackend(); state.dirty = true; };
   showBackend();
   for (const p of PARAMS) if (p.name !== 'time') lib.set(p.name, p.value);
+  loadAllNamed();
   if (query.has('bench')) bench(Number(query.get('bench')) || 20);
   requestAnimationFrame(loop);
 }
@@ -236,7 +286,7 @@ function draw() {
   const rate = state.paused ? 'paused' : `${(interval > 0 ? 1000 / interval : 0).toFixed(1)} fps`;
   $('fps').textContent = `${rate}, ${avg.toFixed(2)} ms a frame (${state.width}x${state.height}, ` +
     `${state.backend === 'gl' ? 'WebGL2' : 'CPU, wasm'})`;
-  if (query.has('dump')) dump();
+  if (query.has('dump') && !pending) dump();
 }
 
 // ?bench=N: N frames at the page's size on each renderer there is, the
@@ -293,6 +343,7 @@ $('load').onchange = async (e) => {
   const f = e.target.files[0];
   if (!f) return;
   try { applySettings(Object.entries(JSON.parse(await f.text()))); } catch (err) { say(`${f.name}: not a scene file (${err.message})`); }
+  loadAllNamed();
 };
 ['height', 'logo', 'env'].forEach((k, kind) => { $('file-' + k).onchange = (e) => e.target.files[0] && loadImage(kind, e.target.files[0]); });
 view.addEventListener('dragover', (e) => e.preventDefault());

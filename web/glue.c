@@ -11,6 +11,7 @@
 
 #include "displace.h"
 #include "gl/shaders.h"
+#include "load/decode.h"
 
 static dsp_renderer *renderers[2];   /* CPU, GL */
 static dsp_scene base;            /* every live parameter explicit, the eye following the time */
@@ -103,6 +104,22 @@ EMSCRIPTEN_KEEPALIVE const char *web_image(int kind, int w, int h, const uint8_t
         slot->height = h;
         slot->channels = 4;
     }
+    base.height_map = height.rgba ? &height : NULL;
+    base.logo = logo.rgba ? &logo : NULL;
+    base.env = env.rgba ? &env : NULL;
+    return "";
+}
+
+/* A Radiance .hdr file (its bytes) decoded by the library's own decoder
+ * (load/hdr.c, the one `displace` uses, with its size limits) into slot
+ * `kind` as web_image; "" or the reason, the slot unchanged then. */
+EMSCRIPTEN_KEEPALIVE const char *web_hdr(int kind, const uint8_t *data, int size, const char *name)
+{
+    dsp_image img;
+    if (dsp__decode_hdr(data, (size_t)size, name, &img, message, sizeof message) != DSP_OK) return message;
+    dsp_image *slot = kind == 0 ? &height : kind == 1 ? &logo : &env;
+    free(slot->rgba);
+    *slot = img;
     base.height_map = height.rgba ? &height : NULL;
     base.logo = logo.rgba ? &logo : NULL;
     base.env = env.rgba ? &env : NULL;
