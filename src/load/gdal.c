@@ -37,7 +37,8 @@
     X(GDALGetRasterCount) X(GDALGetRasterBand) X(GDALRasterIO) X(GDALGetGeoTransform) X(GDALGetProjectionRef)  \
     X(GDALGetRasterNoDataValue) X(CPLSetConfigOption) X(CPLGetLastErrorMsg) X(CPLErrorReset) X(CPLSetErrorHandler) \
     X(CPLQuietErrorHandler) X(OSRNewSpatialReference) X(OSRDestroySpatialReference) X(OSRIsGeographic)          \
-    X(OSRIsProjected) X(OSRGetLinearUnits) X(GDALGetFileList) X(CSLDestroy)
+    X(OSRIsProjected) X(OSRGetLinearUnits) X(GDALGetFileList) X(CSLDestroy) X(GDALGetBlockSize)          \
+    X(GDALGetRasterDataType) X(GDALGetDataTypeSizeBytes)
 DSP__DYNLIB(gdal, DSP_SONAME_GDAL, GDAL_FUNCS)
 
 static const char *const drivers[] = {"GTiff", "COG", "SRTMHGT", "AAIGrid", "USGSDEM", "EHdr", NULL};
@@ -171,6 +172,23 @@ static GDALDatasetH open_raster(const char *path, char *err, size_t n, dsp_resul
     gdal.CSLDestroy(files);
     if (gdal.GDALGetRasterCount(ds) < 1) {
         *why = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: a raster without bands", path);
+        gdal.GDALClose(ds);
+        return NULL;
+    }
+    /* GDAL reads a block at a time as the file declares it, of every band
+     * where they are interleaved: a block far larger than the raster's
+     * first band (a strip of 2^16 rows over 40, or 40,000 bands) is a bomb */
+    GDALRasterBandH band = gdal.GDALGetRasterBand(ds, 1);
+    int bx = 0, by = 0;
+    gdal.GDALGetBlockSize(band, &bx, &by);
+    uint64_t w = (uint64_t)gdal.GDALGetRasterXSize(ds), h = (uint64_t)gdal.GDALGetRasterYSize(ds);
+    uint64_t block = (uint64_t)(bx > 0 ? bx : 1) * (uint64_t)(by > 0 ? by : 1) *
+                     (uint64_t)gdal.GDALGetDataTypeSizeBytes(gdal.GDALGetRasterDataType(band)) *
+                     (uint64_t)gdal.GDALGetRasterCount(ds);
+    if (block > 8 * w * h + (1u << 20) || !dsp__fits_memory(block)) {
+        *why = dsp__fail(err, n, DSP_ERR_FORMAT, "%s: blocks of %dx%d samples x %d bands, far larger than its "
+                         "%llux%llu raster", path, bx, by, gdal.GDALGetRasterCount(ds), (unsigned long long)w,
+                         (unsigned long long)h);
         gdal.GDALClose(ds);
         return NULL;
     }
