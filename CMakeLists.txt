@@ -83,7 +83,8 @@ set(DSP_SOURCES
   src/sample/sample.c src/shade/shade.c src/shade/shade_row.c
   src/output/atomic.c src/output/png_write.c src/output/jpeg_write.c src/output/exr_write.c src/output/image_write.c src/output/mesh_write.c
   src/mesh/mesh_load.c src/mesh/mesh_io.c src/mesh/gltf_check.c src/mesh/ply_check.c src/mesh/subdiv.c src/terrain/terrain.c src/terrain/tin.c src/bake/bake.c
-  src/scene.c src/kernels.c src/frame.c src/render.c src/cpu/cpu_backend.c src/anim/animation.c)
+  src/scene.c src/kernels.c src/frame.c src/render.c src/cpu/cpu_backend.c src/anim/animation.c
+  src/gl/shader_source.c)
 
 # The OpenGL backend needs libepoxy (EGL + GL loading); without it a stub refuses.
 if(EPOXY_FOUND)

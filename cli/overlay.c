@@ -8,7 +8,8 @@
 #include "lazy_lib.h"
 #include "overlay.h"
 
-#define TTF_FUNCS(X) X(TTF_Init) X(TTF_OpenFont) X(TTF_CloseFont) X(TTF_RenderUTF8_Blended) X(TTF_FontLineSkip)
+#define TTF_FUNCS(X) X(TTF_Init) X(TTF_OpenFont) X(TTF_CloseFont) X(TTF_RenderUTF8_Blended) X(TTF_FontLineSkip) \
+    X(TTF_SizeUTF8)
 CLI_LAZY_LIB(ttf, DSP_SONAME_SDL2_TTF, TTF_FUNCS)
 #define SURFACE_FUNCS(X) X(SDL_FreeSurface) X(SDL_ConvertSurfaceFormat)
 CLI_LAZY_LIB(surf, DSP_SONAME_SDL2, SURFACE_FUNCS)
@@ -18,6 +19,7 @@ enum { CACHE = 48, TEXT = 160 };
 struct cli_overlay {
     TTF_Font *font;
     int skip;                                   /* line height */
+    int advance;                                /* a character's width (the font is monospaced) */
     struct { char text[TEXT]; SDL_Surface *s; } cache[CACHE];
 };
 
@@ -38,6 +40,9 @@ cli_overlay *cli_overlay_open(int point_size, char *err, size_t n)
         return NULL;
     }
     ov->skip = ttf.TTF_FontLineSkip(ov->font);
+    int h = 0;
+    if (ttf.TTF_SizeUTF8(ov->font, "MMMMMMMMMM", &ov->advance, &h) != 0) ov->advance = 0;
+    ov->advance /= 10;   /* a monospaced font's cell */
     return ov;
 }
 
@@ -106,3 +111,5 @@ int cli_overlay_draw(cli_overlay *ov, uint8_t *rgba, int w, int h, int x, int y,
     }
     return ov->skip;
 }
+
+int cli_overlay_advance(const cli_overlay *ov) { return ov->advance; }

@@ -17,5 +17,7 @@ void cli_overlay_close(cli_overlay *ov);
  * -1) inverted; returns the line height in pixels. */
 int cli_overlay_draw(cli_overlay *ov, uint8_t *rgba, int w, int h, int x, int y, const char *const *lines, int n,
                      int highlight);
+/* The width of a character cell in pixels (0 when the font would not say). */
+int cli_overlay_advance(const cli_overlay *ov);
 
 #endif

@@ -63,6 +63,7 @@ typedef struct viewer {
     cli_overlay *ov;
     view_state v;
     int line_h, drag_row;          /* the overlay's line height (from its first draw), the row dragged */
+    int drag_set;                  /* the drag began on the row's slider: it sets the value where it is */
     double frame_ms, fps;
     uint64_t freq, last, title_at;
     long frames, shots, scenes, since_title;
@@ -104,12 +105,20 @@ static int on_key(viewer *vw, const SDL_Keysym *key, char *line, size_t n)
     } else if (k == SDLK_h || k == SDLK_F1) {
         v->overlay = vw->ov && !v->overlay;
         snprintf(line, n, "%s", !vw->ov ? "overlay unavailable" : v->overlay ? "overlay on" : "overlay off");
-    } else if (k == SDLK_F2 || k == SDLK_g) {
-        int page = k == SDLK_F2 ? VIEW_PAGE_KEYS : VIEW_PAGE_SHADERS;
-        v->page = v->page == page ? VIEW_PAGE_PARAMS : page;
+    } else if (k == SDLK_F2) {
+        v->page = v->page == VIEW_PAGE_KEYS ? VIEW_PAGE_PARAMS : VIEW_PAGE_KEYS;
         v->overlay = vw->ov != NULL;
-        snprintf(line, n, "page %s",
-                 v->page == VIEW_PAGE_KEYS ? "keys" : v->page == VIEW_PAGE_SHADERS ? "shaders" : "parameters");
+        snprintf(line, n, "page %s", v->page == VIEW_PAGE_KEYS ? "keys" : "parameters");
+    } else if (k == SDLK_g) {      /* GLSL vertex, GLSL pixel, the formulas, back */
+        v->page = v->page == VIEW_PAGE_GLSL_VERTEX ? VIEW_PAGE_GLSL_PIXEL
+                  : v->page == VIEW_PAGE_GLSL_PIXEL ? VIEW_PAGE_SHADERS
+                  : v->page == VIEW_PAGE_SHADERS    ? VIEW_PAGE_PARAMS
+                                                    : VIEW_PAGE_GLSL_VERTEX;
+        v->overlay = vw->ov != NULL;
+        snprintf(line, n, "page %s", v->page == VIEW_PAGE_GLSL_VERTEX ? "glsl vertex"
+                                     : v->page == VIEW_PAGE_GLSL_PIXEL ? "glsl pixel"
+                                     : v->page == VIEW_PAGE_SHADERS    ? "shaders"
+                                                                       : "parameters");
     } else if (k == SDLK_s && (key->mod & KMOD_CTRL)) {
         char path[64];
         snprintf(path, sizeof path, "displace-view-%ld.json", vw->scenes++);
@@ -144,21 +153,42 @@ static void orbit(viewer *vw, int dx, int dy)
     v->orbit_pitch = fmaxf(-1.5f, fminf(1.5f, v->orbit_pitch + (float)dy * 0.01f));
 }
 
-/* Clicks and the wheel on the panel select and change a parameter; off it,
- * a drag orbits and the wheel zooms. */
+/* Where x falls along a row's slider, 0 .. 1 (cell k's centre at
+ * k / (cells - 1)); off the slider -1, or with `clamp` (a drag that began
+ * on it) its nearer end. */
+static float slider_at(const viewer *vw, int x, int clamp)
+{
+    int cell = vw->ov ? cli_overlay_advance(vw->ov) : 0;
+    if (cell <= 0) return -1;
+    float c = (float)(x - PANEL_X) / (float)cell - (float)VIEW_SLIDER_COL;
+    if (!clamp && (c < 0 || c >= (float)VIEW_SLIDER_W)) return -1;
+    float f = (c - 0.5f) / (float)(VIEW_SLIDER_W - 1);
+    return f < 0 ? 0 : f > 1 ? 1 : f;
+}
+
+/* Clicks and the wheel on the panel select and change a parameter (a click
+ * or drag on a row's slider sets it there, a drag elsewhere on the row
+ * moves it by steps); off the panel, a drag orbits and the wheel zooms. */
 static void on_mouse(viewer *vw, const SDL_Event *ev, char *line, size_t n)
 {
     view_state *v = &vw->v;
     if (ev->type == SDL_MOUSEBUTTONDOWN && ev->button.button == SDL_BUTTON_LEFT) {
         vw->drag_row = row_at(v, vw->line_h, ev->button.x, ev->button.y);
+        float f = vw->drag_row >= 0 ? slider_at(vw, ev->button.x, 0) : -1;
+        vw->drag_set = f >= 0;
         if (vw->drag_row >= 0 && vw->drag_row != v->selected) {
             v->selected = vw->drag_row;
             snprintf(line, n, "select %s", view_param_name(v->selected));
+        }
+        if (vw->drag_set) {    /* the selection's line first, then the value's */
+            if (*line) puts(line);
+            view_set(v, vw->o, vw->drag_row, f, line, n);
         }
     } else if (ev->type == SDL_MOUSEBUTTONUP && ev->button.button == SDL_BUTTON_LEFT) {
         vw->drag_row = -1;
     } else if (ev->type == SDL_MOUSEMOTION && (ev->motion.state & SDL_BUTTON_LMASK)) {
         if (vw->drag_row < 0) orbit(vw, ev->motion.xrel, ev->motion.yrel);
+        else if (vw->drag_set) view_set(v, vw->o, vw->drag_row, slider_at(vw, ev->motion.x, 1), line, n);
         else if (ev->motion.xrel) view_change(v, vw->o, vw->drag_row, (float)ev->motion.xrel / 4.0f, line, n);
     } else if (ev->type == SDL_MOUSEWHEEL) {
         int mx = 0, my = 0;

@@ -60,7 +60,7 @@ void view_scene(const view_state *v, const cli_options *o, dsp_scene *s)
 typedef struct param { const char *name, *keys; float step, lo, hi; } param;
 
 static const param params[VIEW_PARAMS] = {
-    {"strength", "Up Down", 0.005f, -1, 1},      {"midlevel", "", 0.02f, -1, 1},
+    {"strength", "Up Down", 0.005f, 0, 0.1f},    {"midlevel", "", 0.02f, -1, 1},
     {"fresnel bias", "", 0.02f, -1, 1},          {"fresnel scale", "", 0.05f, 0, 4},
     {"fresnel power", "[ ]", 0.25f, 0.25f, 16},  {"material r", "", 0.02f, 0, 2},
     {"material g", "", 0.02f, 0, 2},             {"material b", "", 0.02f, 0, 2},
@@ -112,6 +112,35 @@ void view_change(view_state *v, const cli_options *o, int row, float steps, char
     snprintf(line, n, "%s %.4g", p->name, x);
 }
 
+/* Sets parameter `row` to the point `fraction` (0 .. 1) along its range,
+ * a thousandth of the range at a time (the background: the nearest of its
+ * choices); the time has no range to point into. */
+void view_set(view_state *v, const cli_options *o, int row, float fraction, char *line, size_t n)
+{
+    const param *p = &params[row];
+    fraction = fraction < 0 ? 0 : fraction > 1 ? 1 : fraction;
+    if (row == 14 || (row == 15 && o->pulse_audio)) { view_change(v, o, row, 0, line, n); return; }
+    if (row == 16) {
+        int kinds = o->scene.background_image ? 3 : 2;
+        v->bg = (int)lroundf(fraction * (float)(kinds - 1));
+        snprintf(line, n, "background %s", v->bg == 0 ? "colour" : v->bg == 1 ? "env" : "image");
+        return;
+    }
+    float unit = (p->hi - p->lo) / 1000.0f, x = p->lo + roundf(fraction * 1000.0f) * unit;
+    *slot(v, row) = x;
+    snprintf(line, n, "%s %.4g", p->name, x);
+}
+
+/* A row's slider: VIEW_SLIDER_W cells, '#' at the value's place in the
+ * range, '=' before it. */
+static void slider(char *out, float x, float lo, float hi)
+{
+    int at = (int)lroundf((x - lo) / (hi - lo) * (float)(VIEW_SLIDER_W - 1));
+    at = at < 0 ? 0 : at >= VIEW_SLIDER_W ? VIEW_SLIDER_W - 1 : at;
+    for (int k = 0; k < VIEW_SLIDER_W; k++) out[k] = k < at ? '=' : k == at ? '#' : '-';
+    out[VIEW_SLIDER_W] = 0;
+}
+
 int view_lines(const view_state *v, const cli_options *o, const char *status, char lines[][160], int *highlight)
 {
     int n = 0;
@@ -121,7 +150,7 @@ int view_lines(const view_state *v, const cli_options *o, const char *status, ch
         static const char *const keys[] = {
             "Keys and mouse:",
             "  H, F1        hide / show this display",
-            "  F2           this page / the parameters    G  the shaders",
+            "  F2           this page / the parameters    G  the GLSL, the formulas",
             "  Tab, S-Tab   select a parameter; the mouse: click its line",
             "  Left Right   change it (Shift: 10 steps); wheel or drag on the panel",
             "  Up Down      strength x1.25 / x0.8    [ ]  fresnel power",
@@ -132,6 +161,24 @@ int view_lines(const view_state *v, const cli_options *o, const char *status, ch
             "  Esc, Q       quit",
         };
         for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) snprintf(lines[n++], 160, "%s", keys[k]);
+        return n;
+    }
+    if (v->page == VIEW_PAGE_GLSL_VERTEX || v->page == VIEW_PAGE_GLSL_PIXEL) {
+        /* the source a line each; the pixel stage from its output on
+         * (main(); the functions above it named) */
+        int pixel = v->page == VIEW_PAGE_GLSL_PIXEL, skip = 0;
+        const char *src = dsp_gl_shader(pixel), *from = pixel ? strstr(src, "out vec4 color;") : NULL;
+        for (const char *c = src; from && c < from; c++) skip += *c == '\n';
+        snprintf(lines[n++], 160, "GLSL of the GL backend, %s stage (G: %s)%s", pixel ? "pixel" : "vertex",
+                 pixel ? "the formulas" : "the pixel stage", skip ? "" : ":");
+        if (skip) snprintf(lines[n++], 160, "  ... %d lines above: bilinear(), atan2p(), env(), background()", skip);
+        for (const char *c = src; *c && n < VIEW_MAX_LINES;) {
+            const char *e = strchr(c, '\n');
+            int len = e ? (int)(e - c) : (int)strlen(c);
+            if (skip > 0) skip--;
+            else snprintf(lines[n++], 160, "  %.*s", len > 150 ? 150 : len, c);
+            c = e ? e + 1 : c + len;
+        }
         return n;
     }
     if (v->page == VIEW_PAGE_SHADERS) {
@@ -161,14 +208,21 @@ int view_lines(const view_state *v, const cli_options *o, const char *status, ch
         return n;
     }
     for (int row = 0; row < VIEW_PARAMS; row++) {
-        char val[32];
+        const param *p = &params[row];
+        char val[32], bar[VIEW_SLIDER_W + 1], range[32];
+        int kinds = o->scene.background_image ? 3 : 2;
         if (row == 16) snprintf(val, sizeof val, "%s", v->bg == 0 ? "colour" : v->bg == 1 ? "env" : "image");
-        else if (row == 14) snprintf(val, sizeof val, "%.2f%s", v->t, v->paused ? " (paused)" : "");
+        else if (row == 14) snprintf(val, sizeof val, "%.2f%s", v->t, v->paused ? " (p)" : "");
         else if (row == 15 && o->pulse_audio) snprintf(val, sizeof val, "audio");
-        else snprintf(val, sizeof val, "%.4g", value(v, row));
+        else snprintf(val, sizeof val, row == 0 ? "%.3f" : "%.4g", value(v, row));
+        if (row == 14) memset(bar, ' ', VIEW_SLIDER_W), bar[VIEW_SLIDER_W] = 0;   /* time: no range */
+        else if (row == 16) slider(bar, (float)v->bg, 0, (float)(kinds - 1));
+        else slider(bar, value(v, row), p->lo, p->hi);
+        if (row == 14) snprintf(range, sizeof range, "Space");
+        else if (row == 16) snprintf(range, sizeof range, "%s", kinds == 3 ? "col env img" : "colour env");
+        else snprintf(range, sizeof range, row == 0 ? "%.3f-%.3f" : "%g..%g", p->lo, p->hi);
         if (row == v->selected) *highlight = n;
-        snprintf(lines[n++], 160, "%c %-14s %-16s %s", row == v->selected ? '>' : ' ', params[row].name, val,
-                 params[row].keys);
+        snprintf(lines[n++], 160, "%c %-13s [%s] %-8s %s", row == v->selected ? '>' : ' ', p->name, bar, val, range);
     }
     snprintf(lines[n++], 160, "  H hide   F2 keys   G shaders   Ctrl+S save");
     return n;

@@ -13,10 +13,16 @@ typedef struct view_state {
     dsp_scene live;                 /* o's scene as edited, before the animation */
     float pulse_bpm;
     float orbit_yaw, orbit_pitch, orbit_dist;
-    int overlay, page, selected;    /* page: 0 parameters, 1 keys, 2 shaders */
+    int overlay, page, selected;    /* page: VIEW_PAGE_* */
 } view_state;
 
-enum { VIEW_PAGE_PARAMS, VIEW_PAGE_KEYS, VIEW_PAGE_SHADERS, VIEW_PARAMS = 17, VIEW_MAX_LINES = 40 };
+/* G turns the shaders' pages: the GL backend's GLSL, vertex then pixel
+ * stage, then the SPEC's formulas with the current values. */
+enum { VIEW_PAGE_PARAMS, VIEW_PAGE_KEYS, VIEW_PAGE_GLSL_VERTEX, VIEW_PAGE_GLSL_PIXEL, VIEW_PAGE_SHADERS,
+       VIEW_PARAMS = 17, VIEW_MAX_LINES = 40 };
+/* A row of the parameters' page: "> NAME(13) [SLIDER] VALUE RANGE"; the
+ * slider's cells are the columns VIEW_SLIDER_COL .. + VIEW_SLIDER_W - 1. */
+enum { VIEW_SLIDER_COL = 17, VIEW_SLIDER_W = 16 };
 
 void view_reset(view_state *v, const cli_options *o);
 /* The live scene with the orbit's eye, and the animation as edited (the
@@ -28,6 +34,9 @@ void view_scene(const view_state *v, const cli_options *o, dsp_scene *s);
  * line to print ("fov 61.000"). */
 void view_change(view_state *v, const cli_options *o, int row, float steps, char *line, size_t n);
 const char *view_param_name(int row);
+/* Sets parameter `row` to `fraction` (0 .. 1) of its range: a click or a
+ * drag on its slider. */
+void view_set(view_state *v, const cli_options *o, int row, float fraction, char *line, size_t n);
 /* The overlay's lines for the page: the status line (fps, frame ms, backend,
  * threads, size) first. Returns the count; *highlight the selected row's
  * line or -1. */

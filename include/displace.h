@@ -446,6 +446,11 @@ const char *dsp_renderer_device(const dsp_renderer *r);
 /* Whether this build has the backend (GL: libepoxy was found when it was
  * built). */
 bool dsp_backend_built(dsp_backend backend);
+/* The GLSL the GL backend runs: the vertex stage (0) or the pixel stage
+ * (1) of the effect, as it follows the context's #version line and the
+ * variant's #defines (BACKGROUND_PASS, BG_KIND, ENV_CUBE); "" for another
+ * stage. The same text on the desktop (GLSL 3.30) and on WebGL2 (ES 3.00). */
+const char *dsp_gl_shader(int stage);
 
 /* Renders one frame into `rgba` (width * height * 4 bytes, row 0 at the top,
  * A = 255). The displaced grid is kept between calls and recomputed only when

@@ -23,7 +23,7 @@ SOURCES="core/content_key core/dynlib core/error core/file core/limits core/math
     displace/grid displace/surface vertex/vertex vertex/vertex_stage bin/bin raster/raster raster/mask
     sample/sample shade/shade shade/shade_row mesh/subdiv mesh/mesh_load mesh/mesh_io terrain/terrain
     terrain/tin scene kernels frame render cpu/cpu_backend anim/animation gl/gl_backend gl/gl_context_web load/hdr
-    load/image_buffer"
+    load/image_buffer gl/shader_source"
 FLAGS="-std=c11 -O3 -msimd128 -DNDEBUG -D_POSIX_C_SOURCE=200809L -D_GNU_SOURCE -Wall -Wextra -Werror
     -DDSP_SONAME_ASSIMP=\"libassimp.so.5\" -I$ROOT/include -I$ROOT/src -I$OUT/include"
 objs=""

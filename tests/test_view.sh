@@ -139,15 +139,27 @@ xdotool mouseup 1; sleep 0.3
 xdotool mousedown 1; sleep 0.1
 for dx in 10 10; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
 xdotool mouseup 1; sleep 0.3
+# the sliders: line 2 (row 0, strength, 0.000-0.100) has its 16 cells from
+# column 17 of 8-pixel cells (DejaVu Sans Mono, 13 points) after x = 10: a
+# click on the last cell's centre sets 0.1, on cell 7 7/15 of the range; a
+# drag from there to left of the slider sets 0
+xdotool mousemove --window "\$win" \$((10 + 8 * 32 + 4)) \$((8 + 16 * 1 + 6)); sleep 0.2
+xdotool click --window "\$win" 1; sleep 0.3
+xdotool mousemove --window "\$win" \$((10 + 8 * 24 + 4)) \$((8 + 16 * 1 + 6)); sleep 0.2
+xdotool mousedown 1; sleep 0.1
+for dx in -40 -40 -40; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
+xdotool mouseup 1; sleep 0.3
+xdotool key --window "\$win" h; sleep 0.3; shot 4 strength-0
+xdotool key --window "\$win" h; sleep 0.3
 # off the panel (display off, as the shots): a drag orbits, the wheel zooms
-xdotool key --window "\$win" h; sleep 0.3; shot 4 pre-orbit
+xdotool key --window "\$win" h; sleep 0.3; shot 5 pre-orbit
 xdotool mousemove --window "\$win" 420 350; sleep 0.2
 xdotool mousedown 1; sleep 0.1
 for dx in 10 10 10; do xdotool mousemove_relative -- \$dx 0; sleep 0.05; done
-xdotool mouseup 1; sleep 0.3; shot 5 orbited
-xdotool click --window "\$win" 5; sleep 0.3; shot 6 zoomed
+xdotool mouseup 1; sleep 0.3; shot 6 orbited
+xdotool click --window "\$win" 5; sleep 0.3; shot 7 zoomed
 xdotool key --window "\$win" h; sleep 0.3
-for k in g F2 F2; do xdotool key --window "\$win" \$k; sleep 0.3; done
+for k in g g g g F2 F2; do xdotool key --window "\$win" \$k; sleep 0.3; done
 xdotool key --window "\$win" q
 stop_view
 OSD
@@ -172,13 +184,19 @@ check '"$CMP" "$T/osd-on.png" "$T/osd-changed.png" | grep -qv "PSNR inf"' "the p
 check 'echo "$out" | grep -q "^select time" && echo "$out" | grep -q "^time 0.95"' "click and wheel on the panel: $out"
 check 'echo "$out" | grep -q "^select fov" && echo "$out" | grep "^fov " | tail -1 | grep -qx "fov 70"' \
       "a drag on the panel: $out"
+strengths=$(echo "$out" | grep "^strength " | tr '\n' '|')
+check 'echo "$strengths" | grep -q "^strength 0.1|strength 0.0467|" && echo "$strengths" | grep -q "|strength 0|$"' \
+      "a click on the strength slider's last cell, then a drag from cell 7 off its left end: $strengths"
+"$BIN" render --size 480x400 --time 0.95 --fresnel 0.04,1,2 --fov 70 --strength 0 -o "$T/osd-render3.png"
+check 'cmp -s "$T/osd-strength-0.png" "$T/osd-render3.png"' "strength 0 set by the slider is not the render's: $("$CMP" "$T/osd-strength-0.png" "$T/osd-render3.png")"
 # (each a change well past SPEC 8's tolerance, not a rounding of the eye)
 check '[ -f "$T/osd-orbited.png" ] && ! "$CMP" "$T/osd-pre-orbit.png" "$T/osd-orbited.png" > /dev/null' \
       "a drag off the panel did not orbit"
 check '[ -f "$T/osd-zoomed.png" ] && ! "$CMP" "$T/osd-orbited.png" "$T/osd-zoomed.png" > /dev/null' \
       "the wheel off the panel did not zoom"
-check 'echo "$out" | grep -q "^page shaders" && echo "$out" | grep -q "^page keys" && echo "$out" | grep -q "^page parameters"' \
-      "G, F2: $out"
+pages=$(echo "$out" | grep "^page " | tr '\n' '|')
+check '[ "$pages" = "page glsl vertex|page glsl pixel|page shaders|page parameters|page keys|page parameters|" ]' \
+      "G four times, F2 twice: $pages"
 
 # Every row of the panel, on both backends: Right (Left for material b,
 # where 0.53 + 0.02 is not the float 0.55) then Tab, from the first row to

@@ -2,15 +2,14 @@
  * (scripts/web.sh): a CPU renderer and, where the page's canvas #dsp-gl
  * gives a WebGL2 context, a GL one, on the page's thread; a scene the page
  * sets a parameter at a time by the flags' names; frames into a buffer the
- * page reads. The public API only, as an embedder would use it, but for
- * the GLSL of the shaders pane; no decoders (the page decodes files with
- * the browser and hands RGBA8 in). */
+ * page reads. The public API, as an embedder would use it, and the
+ * library's own .hdr decoder (the page decodes PNG and JPEG with the
+ * browser and hands RGBA8 in). */
 #include <emscripten/emscripten.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "displace.h"
-#include "gl/shaders.h"
 #include "load/decode.h"
 
 static dsp_renderer *renderers[2];   /* CPU, GL */
@@ -57,7 +56,7 @@ EMSCRIPTEN_KEEPALIVE const char *web_device(int gl) { return renderers[gl] ? dsp
 
 /* The GLSL the GL backend runs, vertex (0) or pixel stage (1), after the
  * #version line and the variant's defines. */
-EMSCRIPTEN_KEEPALIVE const char *web_shader(int stage) { return stage ? dsp__gl_fs : dsp__gl_vs; }
+EMSCRIPTEN_KEEPALIVE const char *web_shader(int stage) { return dsp_gl_shader(stage); }
 
 EMSCRIPTEN_KEEPALIVE void web_reset(void) { reset(); }
 
