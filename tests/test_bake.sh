@@ -158,6 +158,15 @@ check '[ $? -eq 0 ] && grep -q "UTM zone 32N" "$T/s2.prj"' "an ESRI grid with it
 "$BIN" bake --height "$T/d.tif" -o "$T/d.stl" > /dev/null 2> "$T/err"
 check '[ $? -eq 2 ] && grep -q "STL holds float32" "$T/err" && [ ! -e "$T/d.stl" ]' "a CRS bake to STL: $(cat "$T/err")"
 
+# A TIFF whose one block holds 39,578 interleaved bands (4.3 GB for a
+# 13571 x 81 raster; found by fuzz_dem) is refused before GDAL allocates it
+REG=$(dirname "$0")/../fuzz/regressions/dem/dem-interleaved-bands-bomb
+[ -f "$REG" ] || bad "$REG missing"
+tail -c +2 "$REG" > "$T/bands.tif"
+"$BIN" bake --height "$T/bands.tif" -o "$T/bands.ply" > /dev/null 2> "$T/err"
+check '[ $? -eq 1 ] && [ "$(wc -l < "$T/err")" -eq 1 ] && grep -q "far larger than its 13571x81 raster" "$T/err" && [ ! -e "$T/bands.ply" ]' \
+      "a TIFF of 39,578 interleaved bands: $(cat "$T/err")"
+
 # A tile of a georeferenced DEM reads only its window (and the margin its
 # nodata fill needs): the same mesh, byte for byte, as the tile baked from
 # the whole raster (--grid at the map's size reads it whole), with nodata
