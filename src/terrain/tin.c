@@ -955,6 +955,12 @@ dsp_result DSP__KERNEL(dsp__terrain_tin)(const dsp__terrain_desc *d, dsp__terrai
     float bound = 0.0f;
     if (d->max_error > 0) bound = (float)fmax(d->max_error - 2.0 * TOL, TOL);
     m.qbound = budget ? 0.0f : bound;
+    /* A budget says how large the arrays grow: sized once, no copies on
+     * the way (vertices are not reused, so the refill adds to those
+     * inserted first: about the budget in all) */
+    uint64_t most = d->max_triangles ? d->max_triangles : d->max_vertices ? 2ull * d->max_vertices : 0;
+    if (most && most < (1u << 26) && (!grow_points(&m, (uint32_t)most + 64) || !grow_slots(&m, (uint32_t)most + 64)))
+        goto fail;
     int x1 = d->nx - 1, y1 = d->ny - 1;
     int p0 = add_point(&m, 0, 0), p1 = add_point(&m, x1, 0), p2 = add_point(&m, 0, y1), p3 = add_point(&m, x1, y1);
     int t0 = new_slot(&m), t1 = new_slot(&m);
