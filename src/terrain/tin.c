@@ -959,6 +959,8 @@ dsp_result DSP__KERNEL(dsp__terrain_tin)(const dsp__terrain_desc *d, dsp__terrai
      * the way (vertices are not reused, so the refill adds to those
      * inserted first: about the budget in all) */
     uint64_t most = d->max_triangles ? d->max_triangles : d->max_vertices ? 2ull * d->max_vertices : 0;
+    uint64_t grid = 2ull * (uint64_t)(d->nx - 1) * (uint64_t)(d->ny - 1);   /* no more than the grid holds */
+    most = most < grid ? most : grid;
     if (most && most < (1u << 26) && (!grow_points(&m, (uint32_t)most + 64) || !grow_slots(&m, (uint32_t)most + 64)))
         goto fail;
     int x1 = d->nx - 1, y1 = d->ny - 1;
