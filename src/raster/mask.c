@@ -54,10 +54,15 @@ static void tap_range(float u0, float u1, int n, int *lo, int *hi)
     *hi = j < 0 ? 0 : (j > n - 1 ? n - 1 : j);
 }
 
+/* fminf and fmaxf (a NaN loses to a number), inline: the libm calls were
+ * a fifth of this test's instructions, once a triangle. */
+static inline float min_num(float a, float b) { return a < b || b != b ? a : b; }
+static inline float max_num(float a, float b) { return a > b || b != b ? a : b; }
+
 dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float u[3], const float v[3])
 {
-    float u0 = fminf(u[0], fminf(u[1], u[2])), u1 = fmaxf(u[0], fmaxf(u[1], u[2]));
-    float v0 = fminf(v[0], fminf(v[1], v[2])), v1 = fmaxf(v[0], fmaxf(v[1], v[2]));
+    float u0 = min_num(u[0], min_num(u[1], u[2])), u1 = max_num(u[0], max_num(u[1], u[2]));
+    float v0 = min_num(v[0], min_num(v[1], v[2])), v1 = max_num(v[0], max_num(v[1], v[2]));
     if (!(u1 - u0 < 2.0f && v1 - v0 < 2.0f)) return DSP__MASK_TEST;   /* NaN or huge */
     int x0, x1, y0, y1;
     tap_range(u0, u1, m->logo->width, &x0, &x1);
@@ -66,8 +71,8 @@ dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float
     for (int by = y0 / DSP__MASK_BLOCK; by <= y1 / DSP__MASK_BLOCK; by++)
         for (int bx = x0 / DSP__MASK_BLOCK; bx <= x1 / DSP__MASK_BLOCK; bx++) {
             int b = by * m->bw + bx;
-            lo = fminf(lo, m->min[b]);
-            hi = fmaxf(hi, m->max[b]);
+            lo = min_num(lo, m->min[b]);
+            hi = max_num(hi, m->max[b]);
         }
     if (lo > cutoff) return DSP__MASK_OPAQUE;
     if (hi <= cutoff) return DSP__MASK_DISCARD;

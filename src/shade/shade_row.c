@@ -49,6 +49,26 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
 static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
 {
     int k = 0;
+#if defined(__AVX2__)
+    /* Eight pixels a step, two a register, the same operations as the SSE
+     * path below (so the same bytes). The packs work within each 128-bit
+     * half, which leaves pixels k, k+2, k+4, k+6 in the low half and the
+     * odd ones in the high: one permute puts them in order. */
+    const __m256 zero8 = _mm256_setzero_ps(), one8 = _mm256_set1_ps(1.0f), s8 = _mm256_set1_ps(255.0f),
+                 h8 = _mm256_set1_ps(0.5f);
+    const __m256i alpha8 = _mm256_set1_epi32((int)0xff000000u), order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+    for (; k + 8 <= n; k += 8) {
+        __m256i q[4];
+        for (int i = 0; i < 4; i++) {
+            __m256 x = _mm256_loadu_ps((const float *)(const void *)(c + k + 2 * i));
+            x = _mm256_min_ps(_mm256_max_ps(x, zero8), one8);              /* max(NaN, 0) = 0 */
+            q[i] = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(x, s8), h8));
+        }
+        __m256i b = _mm256_packus_epi16(_mm256_packs_epi32(q[0], q[1]), _mm256_packs_epi32(q[2], q[3]));
+        b = _mm256_permutevar8x32_epi32(b, order);
+        _mm256_storeu_si256((__m256i *)(void *)(dst + 4 * k), _mm256_or_si256(b, alpha8));
+    }
+#endif
 #if defined(__SSE2__)
     /* Four pixels a step, packed to bytes with saturating packs (the values
      * are 0..255 already); where GCC vectorizes the scalar loop below it
