@@ -25,7 +25,7 @@ done
 
 # the site, and beside it the files the query names (?height=h.png): a
 # height map, an HDR environment, and bad ones: text, a cut HDR, a PNG
-# bomb's header (20000 x 20000)
+# bomb (20000 x 20000), an HDR bomb's header, a JPEG cut short
 mkdir "$T/site"
 cp -r "$SITE"/. "$T/site/"
 gdal_translate -q -of PNG -srcwin 300 300 256 256 "$DATA/height-rock05-polyhaven-8bit.png" "$T/site/h.png" || bad "gdal_translate"
@@ -33,6 +33,8 @@ cp "$DATA/env-dresden-square-1k.hdr" "$T/site/e.hdr"
 echo "not an image" > "$T/site/bad.png"
 head -c 3000 "$DATA/env-dresden-square-1k.hdr" > "$T/site/cut.hdr"
 "$MAKE_PNG" 20000 20000 "$T/site/bomb.png" || bad "make_png"
+printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n' > "$T/site/bomb.hdr"
+head -c 600 "$DATA/disp-bricks102-ambientcg.jpg" > "$T/site/cut.jpg"
 python3 -u -m http.server 0 --bind 127.0.0.1 -d "$T/site" > "$T/server" 2>&1 &
 server=$!
 trap 'kill $server 2> /dev/null; rm -rf "$T"' EXIT
@@ -126,6 +128,8 @@ same qe re; rc=$?
 check '[ $rc -eq 0 ] && grep -q "e.hdr: read" "$T/qe.dom"' "?env=e.hdr is not --env e.hdr: $(cat "$T/cmp")"
 for c in "height=bad.png|bad.png: not used" "env=cut.hdr|cut.hdr: not used (cut.hdr: corrupt HDR" \
          "height=bomb.png|bomb.png: not used (20000x20000 is over the image limit" \
+         "env=bomb.hdr|bomb.hdr: not used (bomb.hdr: image is 100000x100000, above the limit" \
+         "height=cut.jpg|cut.jpg: not used" \
          "env=http://192.0.2.1/x.hdr|only the site's own files are read"; do
     q=${c%%|*} why=${c#*|}
     page "size=240x136&time=1.5&pause=1&backend=cpu&$q" qb
