@@ -716,24 +716,20 @@ static int load_dem_window(cli_options *o, const char *cmd)
     dsp_result r = dsp_dem_describe(o->height_path, &o->dem, &o->geo, err, sizeof err);
     if (r == DSP_ERR_UNSUPPORTED) return 0;   /* an image, or no georeference: read whole */
     const dsp_dem_info *m = &o->dem;
-    if (r == DSP_OK && (b->tile_x < 0 || b->tile_y < 0 || b->tile_x >= b->tiles_x || b->tile_y >= b->tiles_y ||
-                        b->tiles_x > m->width - 1 || b->tiles_y > m->height - 1)) {
+    int x, y, w, h;
+    if (r == DSP_OK && dsp_bake_window(b, m->width, m->height, &x, &y, &w, &h) != DSP_OK) {
         dsp_georef_free(&o->geo);
-        return 0;                              /* the bake names what is wrong */
+        return 0;                              /* no tile of this map: the bake names what is wrong */
     }
-    if (r == DSP_OK) {                         /* the tile as dsp_bake_grid splits it, and a pixel around */
-        int64_t cx = m->width - 1, cy = m->height - 1;
-        int i0 = (int)(b->tile_x * cx / b->tiles_x), i1 = (int)((b->tile_x + 1) * cx / b->tiles_x);
-        int j0 = (int)(b->tile_y * cy / b->tiles_y), j1 = (int)((b->tile_y + 1) * cy / b->tiles_y);
-        i0 -= i0 > 0; j0 -= j0 > 0; i1 += i1 < cx; j1 += j1 < cy;
-        r = dsp_dem_load_window(o->height_path, i0, j0, i1 - i0 + 1, j1 - j0 + 1, &o->height, err, sizeof err);
+    if (r == DSP_OK) {
+        r = dsp_dem_load_window(o->height_path, x, y, w, h, &o->height, err, sizeof err);
         if (r == DSP_ERR_UNSUPPORTED) {        /* nodata too wide at the edge: the whole raster's fill */
             dsp_georef_free(&o->geo);
             return 0;
         }
         o->bake.window = true;
-        o->bake.window_x = i0;
-        o->bake.window_y = j0;
+        o->bake.window_x = x;
+        o->bake.window_y = y;
         o->scene.grid_x = m->width;
         o->scene.grid_y = m->height;
     }

@@ -12,42 +12,26 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "displace.h"
+#include "scratch.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static const char *const names[] = {"a.asc", "a.tif", "N45E006.hgt", "a.dem", "a.bil", "a.ASC", "a.tiff"};
 
-static char dir[64];
-
-static void remove_dir(void) { rmdir(dir); }
-
-static void put(const char *path, const uint8_t *d, size_t n)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f) return;
-    fwrite(d, 1, n, f);
-    fclose(f);
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    if (!dir[0]) {
-        snprintf(dir, sizeof dir, "/tmp/dsp_fuzz_dem_%ld", (long)getpid());
-        mkdir(dir, 0700);
-        atexit(remove_dir);
-    }
+    const char *dir = scratch_dir("dem");
     if (size < 1) return 0;
     int k = data[0] % (int)(sizeof names / sizeof *names);
     char path[128], side[128] = "";
     snprintf(path, sizeof path, "%s/%s", dir, names[k]);
-    put(path, data + 1, size - 1);
+    scratch_put(path, data + 1, size - 1);
     if (!strcmp(names[k], "a.bil") || !strcmp(names[k], "a.asc")) {   /* a sidecar from the first half */
         snprintf(side, sizeof side, "%s/a.%s", dir, names[k][2] == 'b' ? "hdr" : "prj");
-        put(side, data + 1, (size - 1) / 2);
+        scratch_put(side, data + 1, (size - 1) / 2);
     }
     char err[256];
     dsp_image img;

@@ -7,10 +7,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "displace.h"
+#include "scratch.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -20,24 +20,13 @@ static const char *const names[] = {
     "a.fbx", "a.dae", "a.", ".ply", "a.png.obj", "a.obj.png",
 };
 
-static char dir[64];
-
-static void remove_dir(void) { rmdir(dir); }
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    if (!dir[0]) {
-        snprintf(dir, sizeof dir, "/tmp/dsp_fuzz_path_%ld", (long)getpid());
-        mkdir(dir, 0700);
-        atexit(remove_dir);
-    }
+    const char *dir = scratch_dir("path");
     if (size < 1) return 0;
     char path[128];
     snprintf(path, sizeof path, "%s/%s", dir, names[data[0] % (sizeof names / sizeof *names)]);
-    FILE *f = fopen(path, "wb");
-    if (!f) return 0;
-    fwrite(data + 1, 1, size - 1, f);
-    fclose(f);
+    if (!scratch_put(path, data + 1, size - 1)) return 0;
     char err[256];
     dsp_image img;
     if (dsp_image_load(path, &img, err, sizeof err) == DSP_OK) dsp_image_free(&img);

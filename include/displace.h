@@ -391,6 +391,12 @@ typedef struct dsp_bake_desc {
     void *user;
 } dsp_bake_desc;
 
+/* The pixels of a map_w x map_h map that the bake of desc's tile reads
+ * (the tile and the pixel around it, within the map): the window to give
+ * dsp_dem_load_window and desc->window_x, window_y. DSP_ERR_INVALID_ARG
+ * when desc names no tile of such a map. */
+dsp_result dsp_bake_window(const dsp_bake_desc *desc, int map_w, int map_h, int *x, int *y, int *w, int *h);
+
 typedef struct dsp_bake_stats {
     uint64_t vertices, triangles;
     int simplified;

@@ -20,6 +20,16 @@ static uint8_t *frame;
 static size_t frame_bytes;
 static char message[256];
 
+static dsp_image *slot_of(int kind) { return kind == 0 ? &height : kind == 1 ? &logo : &env; }
+
+/* The scene takes the images the page gave (NULL: the built-ins). */
+static void attach(void)
+{
+    base.height_map = height.rgba ? &height : NULL;
+    base.logo = logo.rgba ? &logo : NULL;
+    base.env = env.rgba ? &env : NULL;
+}
+
 /* The defaults of every parameter the page shows, as the viewer's panel. */
 static void reset(void)
 {
@@ -32,9 +42,7 @@ static void reset(void)
     base.fresnel_power = resolved.fresnel_power;
     base.material = resolved.material;
     base.fov_deg = resolved.fov_deg;
-    base.height_map = height.rgba ? &height : NULL;
-    base.logo = logo.rgba ? &logo : NULL;
-    base.env = env.rgba ? &env : NULL;
+    attach();
     memset(&anim, 0, sizeof anim);
 }
 
@@ -92,20 +100,18 @@ EMSCRIPTEN_KEEPALIVE int web_set(const char *name, double value)
  * built-in. The values as our PNG decoder gives 8-bit samples: v / 255. */
 EMSCRIPTEN_KEEPALIVE const char *web_image(int kind, int w, int h, const uint8_t *rgba)
 {
-    dsp_image *slot = kind == 0 ? &height : kind == 1 ? &logo : &env;
-    free(slot->rgba);
-    memset(slot, 0, sizeof *slot);
-    if (w > 0 && h > 0) {
+    dsp_image img = {0};
+    if (w > 0 && h > 0) {   /* the previous image stays when this one cannot be had */
         if ((size_t)w * h > DSP_MAX_IMAGE_PIXELS || w > DSP_MAX_IMAGE_SIDE || h > DSP_MAX_IMAGE_SIDE) return "over the image limit";
-        if (!(slot->rgba = malloc(sizeof(float) * 4 * (size_t)w * h))) return "out of memory";
-        for (size_t k = 0; k < 4 * (size_t)w * h; k++) slot->rgba[k] = rgba[k] / 255.0f;
-        slot->width = w;
-        slot->height = h;
-        slot->channels = 4;
+        if (!(img.rgba = malloc(sizeof(float) * 4 * (size_t)w * h))) return "out of memory";
+        for (size_t k = 0; k < 4 * (size_t)w * h; k++) img.rgba[k] = rgba[k] / 255.0f;
+        img.width = w;
+        img.height = h;
+        img.channels = 4;
     }
-    base.height_map = height.rgba ? &height : NULL;
-    base.logo = logo.rgba ? &logo : NULL;
-    base.env = env.rgba ? &env : NULL;
+    dsp_image_free(slot_of(kind));
+    *slot_of(kind) = img;
+    attach();
     return "";
 }
 
@@ -116,12 +122,9 @@ EMSCRIPTEN_KEEPALIVE const char *web_hdr(int kind, const uint8_t *data, int size
 {
     dsp_image img;
     if (dsp__decode_hdr(data, (size_t)size, name, &img, message, sizeof message) != DSP_OK) return message;
-    dsp_image *slot = kind == 0 ? &height : kind == 1 ? &logo : &env;
-    free(slot->rgba);
-    *slot = img;
-    base.height_map = height.rgba ? &height : NULL;
-    base.logo = logo.rgba ? &logo : NULL;
-    base.env = env.rgba ? &env : NULL;
+    dsp_image_free(slot_of(kind));
+    *slot_of(kind) = img;
+    attach();
     return "";
 }
 

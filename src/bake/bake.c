@@ -357,6 +357,33 @@ static void mapped_progress(void *user, double f)
     m->fn(m->user, m->from + (m->to - m->from) * f);
 }
 
+/* Tile (tile_x, tile_y) of the desc's split of a grid of nx x ny points:
+ * tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI, rows alike (so
+ * neighbours share their border). */
+static void tile_rect(const dsp_bake_desc *d, int nx, int ny, int *i0, int *j0, int *w, int *h)
+{
+    int64_t cx = nx - 1, cy = ny - 1;
+    *i0 = (int)(d->tile_x * cx / d->tiles_x);
+    *w = (int)((d->tile_x + 1) * cx / d->tiles_x) - *i0 + 1;
+    *j0 = (int)(d->tile_y * cy / d->tiles_y);
+    *h = (int)((d->tile_y + 1) * cy / d->tiles_y) - *j0 + 1;
+}
+
+dsp_result dsp_bake_window(const dsp_bake_desc *d, int map_w, int map_h, int *x, int *y, int *w, int *h)
+{
+    *x = *y = *w = *h = 0;
+    if (!d || map_w < 2 || map_h < 2 || d->tiles_x < 1 || d->tiles_y < 1 || d->tiles_x > map_w - 1 ||
+        d->tiles_y > map_h - 1 || d->tile_x < 0 || d->tile_y < 0 || d->tile_x >= d->tiles_x || d->tile_y >= d->tiles_y)
+        return DSP_ERR_INVALID_ARG;
+    int i0, j0, tw, th;
+    tile_rect(d, map_w, map_h, &i0, &j0, &tw, &th);
+    *x = i0 - (i0 > 0);
+    *y = j0 - (j0 > 0);
+    *w = i0 + tw + (i0 + tw < map_w) - *x;
+    *h = j0 + th + (j0 + th < map_h) - *y;
+    return DSP_OK;
+}
+
 static dsp_result check(const dsp__resolved *rs, const dsp_bake_desc *d, char *err, size_t n)
 {
     if (!rs->height_map) return dsp__fail(err, n, DSP_ERR_NOMEM, "out of memory for the built-in assets");
@@ -434,23 +461,17 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         origin[1] = t[3] + 0.5 * t[5];
     }
     int tiled = d.tiles_x > 0;
-    if (tiled) {               /* tile I spans columns I (NX-1) / NI .. (I+1) (NX-1) / NI */
-        int64_t cx = g.nx - 1, cy = g.ny - 1;
-        g.i0 = (int)(d.tile_x * cx / d.tiles_x);
-        g.w = (int)((d.tile_x + 1) * cx / d.tiles_x) - g.i0 + 1;
-        g.j0 = (int)(d.tile_y * cy / d.tiles_y);
-        g.h = (int)((d.tile_y + 1) * cy / d.tiles_y) - g.j0 + 1;
-    }
+    if (tiled) tile_rect(&d, g.nx, g.ny, &g.i0, &g.j0, &g.w, &g.h);
     if (d.window) {            /* the tile and its margin (tile_heights) in the window */
         const dsp_image *w = g.height_map;
-        int x0 = g.i0 - (g.i0 > 0), y0 = g.j0 - (g.j0 > 0);
-        int x1 = g.i0 + g.w + (g.i0 + g.w < g.nx), y1 = g.j0 + g.h + (g.j0 + g.h < g.ny);
+        int x0, y0, ww, wh;
+        dsp_bake_window(&d, g.nx, g.ny, &x0, &y0, &ww, &wh);
         if (w->channels != 1 || d.window_x < 0 || d.window_y < 0 || d.window_x > x0 || d.window_y > y0 ||
-            (int64_t)d.window_x + w->width < x1 || (int64_t)d.window_y + w->height < y1 ||
+            (int64_t)d.window_x + w->width < x0 + ww || (int64_t)d.window_y + w->height < y0 + wh ||
             (int64_t)d.window_x + w->width > g.nx || (int64_t)d.window_y + w->height > g.ny)
             return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "window: %dx%d heights at %d,%d do not hold pixels %d,%d .. "
                              "%d,%d of the %dx%d map (one channel)", w->width, w->height, d.window_x, d.window_y, x0,
-                             y0, x1 - 1, y1 - 1, g.nx, g.ny);
+                             y0, x0 + ww - 1, y0 + wh - 1, g.nx, g.ny);
     }
     int ok = (g.nrm = malloc(sizeof(float) * 3 * (size_t)g.nx)) != NULL;
     for (int k = 0; k < ZROWS; k++) { g.zrow[k] = -1; ok &= (g.z[k] = malloc(sizeof(float) * (size_t)g.nx)) != NULL; }
