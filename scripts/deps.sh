@@ -6,7 +6,7 @@ PKGS="gcc make cmake pkg-config libpng-dev libjpeg62-turbo-dev zlib1g-dev libsnd
       libassimp-dev libmeshoptimizer-dev libtiff-dev libopenexr-dev libcjson-dev libxxhash-dev libgdal-dev gdal-bin
       clang libclang-rt-14-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
       libsdl2-dev libsdl2-ttf-dev fonts-dejavu-core xvfb xauth xdotool
-      emscripten nodejs chromium python3"
+      emscripten nodejs chromium python3 netpbm"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -18,7 +18,8 @@ ln -sfn /usr/include/assimp "$OUT/include/assimp"
 # The renderer's sources, both backends (GL on WebGL2): everything but the
 # writers and the decoders that need libraries Debian has no WebAssembly
 # build of (libpng, libjpeg, libtiff, OpenEXR: the page decodes PNG and
-# JPEG with the browser); the .hdr decoder is ours.
+# JPEG with the browser, 16-bit PNGs with web/png16.js); the .hdr decoder
+# is ours.
 SOURCES="core/content_key core/dynlib core/error core/file core/limits core/mathx core/pool assets/builtin
     displace/grid displace/surface vertex/vertex vertex/vertex_stage bin/bin raster/raster raster/mask
     sample/sample shade/shade shade/shade_row mesh/subdiv mesh/mesh_load mesh/mesh_io terrain/terrain
@@ -37,5 +38,5 @@ emcc -O3 -msimd128 $objs "$OUT/obj/glue.o" -o "$SITE/displace.js" \
     -sMIN_WEBGL_VERSION=2 -sMAX_WEBGL_VERSION=2 -sMODULARIZE=1 -sEXPORT_NAME=Displace -sENVIRONMENT=web,node -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2GB \
     -sEXPORTED_FUNCTIONS=_web_init,_web_reset,_web_set,_web_image,_web_frame,_web_error,_web_build,_web_device,_web_shader,_web_hdr,_malloc,_free \
     -sEXPORTED_RUNTIME_METHODS=cwrap,UTF8ToString
-cp "$ROOT/web/index.html" "$ROOT/web/app.js" "$ROOT/web/style.css" "$SITE/"
+cp "$ROOT/web/index.html" "$ROOT/web/app.js" "$ROOT/web/png16.js" "$ROOT/web/style.css" "$SITE/"
 echo "web: $SITE (serve it: python3 -m http.server -d $SITE 8000)"

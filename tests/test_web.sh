@@ -12,13 +12,13 @@
 # GLSL on WebGL2); a bad value is skipped with a message naming its key;
 # no console message.
 set -u
-BIN=$1
+BIN=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 CMP=$2
 SITE=$3
 MAKE_PNG=$4
 DATA=$5
 . "$(dirname "$0")/lib.sh"
-for tool in chromium python3; do
+for tool in chromium python3 node pnmtopng; do
     command -v $tool > /dev/null || { bad "$tool not found (scripts/deps.sh installs it)"; finish test_web; exit 1; }
 done
 [ -f "$SITE/index.html" ] && [ -f "$SITE/displace.wasm" ] || { bad "$SITE: no site (make web)"; finish test_web; exit 1; }
@@ -35,6 +35,46 @@ head -c 3000 "$DATA/env-dresden-square-1k.hdr" > "$T/site/cut.hdr"
 "$MAKE_PNG" 20000 20000 "$T/site/bomb.png" || bad "make_png"
 printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n' > "$T/site/bomb.hdr"
 head -c 600 "$DATA/disp-bricks102-ambientcg.jpg" > "$T/site/cut.jpg"
+# and good ones the browser's decoder alone would read wrong: 16-bit PNGs
+# (browsers decode them to 8 bits), Adam7-interlaced too, a logo whose alpha
+# a 2D canvas would premultiply; written by netpbm, an encoder not ours
+pngtopam "$DATA/height-earth-gebco-16bit.png" | pamcut -left 300 -top 300 -width 256 -height 256 > "$T/g.pam" &&
+    pnmtopng "$T/g.pam" > "$T/site/g16.png" && pnmtopng -interlace "$T/g.pam" > "$T/site/g16i.png" &&
+    pngtopam "$DATA/decal-ferris.png" | pamdepth 65535 > "$T/f.ppm" && pngtopam -alpha "$DATA/decal-ferris.png" | pamdepth 65535 > "$T/f.pgm" &&
+    pnmtopng -force -interlace -alpha="$T/f.pgm" "$T/f.ppm" > "$T/site/ferris16i.png" ||
+    bad "netpbm (scripts/deps.sh installs it)"
+cp "$DATA/decal-ferris.png" "$T/site/ferris.png"
+head -c 5000 "$T/site/g16.png" > "$T/site/cut16.png"
+python3 -c 'import sys; b = bytearray(open(sys.argv[1], "rb").read()); b[200] ^= 1; open(sys.argv[2], "wb").write(b)' \
+    "$T/site/g16.png" "$T/site/crc16.png" || bad "python3"
+# png16.js against libpng (netpbm's pngtopam) on every 16-bit layout: grey,
+# grey + alpha, RGB, RGBA, tRNS keys, Adam7 with empty passes (1x1, 3x2),
+# an odd size; and an 8-bit file, which it leaves to the browser
+python3 - "$T" <<'PY' || bad "python3"
+import random, struct, sys
+random.seed(1)
+w, h, t = 37, 23, sys.argv[1]
+v = [(x * 1771 + y * 913 + random.randint(0, 300)) % 65536 if (x + y) % 7 else 1000 for y in range(h) for x in range(w)]
+def pnm(name, magic, rows, per):
+    open(f"{t}/{name}", "wb").write(b"%s %d %d 65535\n" % (magic, rows[0], rows[1]) + b"".join(struct.pack(">" + "H" * len(per(p)), *per(p)) for p in rows[2]))
+pnm("s.pgm", b"P5", (w, h, v), lambda p: (p,))
+pnm("a.pgm", b"P5", (w, h, v), lambda p: (p * 7 % 65536,))
+pnm("c.ppm", b"P6", (w, h, v), lambda p: (p, p * 3 % 65536, p * 5 % 65536))
+pnm("one.pgm", b"P5", (1, 1, [4660]), lambda p: (p,))
+pnm("three.pgm", b"P5", (3, 2, list(range(0, 60000, 10000))), lambda p: (p,))
+PY
+key="-transparent==rgb:03e8/03e8/03e8"
+pnmtopng -force $key "$T/s.pgm" > "$T/p1.png" && pnmtopng -force -interlace $key "$T/c.ppm" > "$T/p2.png" &&
+    pnmtopng -force -interlace -alpha="$T/a.pgm" "$T/s.pgm" > "$T/p3.png" && pnmtopng -force -alpha="$T/a.pgm" "$T/c.ppm" > "$T/p4.png" &&
+    pnmtopng -force "$T/c.ppm" > "$T/p5.png" && pnmtopng -force -interlace "$T/one.pgm" > "$T/p6.png" &&
+    pnmtopng -force -interlace "$T/three.pgm" > "$T/p7.png" && cp "$T/site/g16i.png" "$T/p8.png" &&
+    cp "$T/site/ferris16i.png" "$T/p9.png" && cp "$DATA/decal-ferris.png" "$T/p10.png" || bad "netpbm"
+set --
+for k in 1 2 3 4 5 6 7 8 9 10; do pngtopam -alphapam "$T/p$k.png" > "$T/p$k.pam"; set -- "$@" "$T/p$k.png" "$T/p$k.pam"; done
+node "$(dirname "$0")/png16_check.js" "$SITE/png16.js" "$@" > "$T/png16" 2>&1; rc=$?
+check '[ $rc -eq 0 ]' "web/png16.js is not libpng: $(grep -v 'as libpng' "$T/png16")"
+cp "$DATA/disp-bricks102-ambientcg.jpg" "$T/site/bricks.jpg"
+cp "$DATA/env-daysky046a-ambientcg-1k.jpg" "$T/site/sky.jpg"
 python3 -u -m http.server 0 --bind 127.0.0.1 -d "$T/site" > "$T/server" 2>&1 &
 server=$!
 trap 'kill $server 2> /dev/null; rm -rf "$T"' EXIT
@@ -126,10 +166,22 @@ check '[ $rc -eq 0 ] && grep -q "h.png: 256x256" "$T/qh.dom"' "?height=h.png is 
 page "size=240x136&time=1.5&pause=1&backend=cpu&env=e.hdr" qe
 same qe re; rc=$?
 check '[ $rc -eq 0 ] && grep -q "e.hdr: read" "$T/qe.dom"' "?env=e.hdr is not --env e.hdr: $(cat "$T/cmp")"
+# decoded as the library decodes them: the same frame as the flag's
+for c in "height=g16.png|--height g16.png" "height=g16i.png|--height g16i.png" "logo=ferris.png|--logo ferris.png" \
+         "logo=ferris16i.png|--logo ferris16i.png" "height=bricks.jpg|--height bricks.jpg" "env=sky.jpg|--env sky.jpg"; do
+    q=${c%%|*} flag=${c#*|}
+    (cd "$T/site" && "$BIN" render --size 240x136 --time 1.5 $flag -o "$T/rf.png")
+    page "size=240x136&time=1.5&pause=1&backend=cpu&$q" qf
+    same qf rf; rc=$?
+    check '[ $rc -eq 0 ] && grep -q "${q#*=}: [0-9]*x[0-9]*" "$T/qf.dom"' "?$q is not $flag: $(cat "$T/cmp") $(grep -o 'id="message">[^<]*' "$T/qf.dom")"
+    echo "?$q against $flag: $(cat "$T/cmp")"
+    case $q in *16*) check 'grep -q "${q#*=}: [0-9]*x[0-9]*, 16 bits" "$T/qf.dom"' "?$q not read at 16 bits";; esac
+done
 for c in "height=bad.png|bad.png: not used" "env=cut.hdr|cut.hdr: not used (cut.hdr: corrupt HDR" \
          "height=bomb.png|bomb.png: not used (20000x20000 is over the image limit" \
          "env=bomb.hdr|bomb.hdr: not used (bomb.hdr: image is 100000x100000, above the limit" \
-         "height=cut.jpg|cut.jpg: not used" \
+         "height=cut.jpg|cut.jpg: not used" "height=cut16.png|cut16.png: not used (file is truncated)" \
+         "height=crc16.png|crc16.png: not used (IDAT: CRC error)" \
          "env=http://192.0.2.1/x.hdr|only the site's own files are read"; do
     q=${c%%|*} why=${c#*|}
     page "size=240x136&time=1.5&pause=1&backend=cpu&$q" qb

@@ -146,8 +146,8 @@ function reset() {
   for (const p of PARAMS) set(p, p.initial);
 }
 
-// ---- files: .hdr by the library's own decoder, PNG and JPEG by the
-// browser into RGBA8 ----
+// ---- files: .hdr by the library's own decoder, 16-bit PNGs by png16.js,
+// other PNGs and JPEG by the browser into RGBA8 ----
 
 const KINDS = ['height', 'logo', 'env'];
 
@@ -165,6 +165,14 @@ async function loadImage(kind, file) {
     if (head.byteLength >= 24 && head.getUint32(0) === 0x89504e47) {
       const w = head.getUint32(16), h = head.getUint32(20);
       if (w > 16384 || h > 16384 || w * h > 64 * 1024 * 1024) throw new Error(`${w}x${h} is over the image limit (16384 a side, 64 M pixels)`);
+    }
+    const png16 = await decodePng16(new Uint8Array(await file.arrayBuffer()));
+    if (png16) {
+      const why = lib.image(kind, png16.width, png16.height, png16.rgba);
+      if (why) throw new Error(why);
+      say(`${file.name}: ${png16.width}x${png16.height}, 16 bits`);
+      state.dirty = true;
+      return;
     }
     const bitmap = await createImageBitmap(file, {premultiplyAlpha: 'none', colorSpaceConversion: 'none'});
     if (bitmap.width * bitmap.height > 64 * 1024 * 1024 || bitmap.width > 16384 || bitmap.height > 16384)
@@ -210,7 +218,7 @@ async function start() {
   const M = await Displace();
   const init = M.cwrap('web_init', 'string', ['number']);
   const frame = M.cwrap('web_frame', 'number', ['number', 'number', 'number', 'number', 'number']);
-  const image = M.cwrap('web_image', 'string', ['number', 'number', 'number', 'number']);
+  const image = M.cwrap('web_image', 'string', ['number', 'number', 'number', 'number', 'number']);
   const device = M.cwrap('web_device', 'string', ['number']);
   const shader = M.cwrap('web_shader', 'string', ['number']);
   lib = {
@@ -225,9 +233,10 @@ async function start() {
       return r;
     },
     image(kind, w, h, px) {
-      const p = M._malloc(px.length);
-      M.HEAPU8.set(px, p);
-      const r = image(kind, w, h, p);
+      const p = M._malloc(px.byteLength);
+      if (!p) return 'out of memory';
+      M.HEAPU8.set(new Uint8Array(px.buffer, px.byteOffset, px.byteLength), p);
+      const r = image(kind, w, h, px.BYTES_PER_ELEMENT * 8, p);
       M._free(p);
       return r;
     },

@@ -95,16 +95,24 @@ EMSCRIPTEN_KEEPALIVE int web_set(const char *name, double value)
     return 1;
 }
 
-/* The image the page decoded (RGBA8, row 0 at the top) as the height map
- * (kind 0), the logo (1) or the environment (2); w = 0 restores the
- * built-in. The values as our PNG decoder gives 8-bit samples: v / 255. */
-EMSCRIPTEN_KEEPALIVE const char *web_image(int kind, int w, int h, const uint8_t *rgba)
+/* The image the page decoded (RGBA, row 0 at the top, 8 or 16 bits a
+ * sample: the browser's decoder or png16.js) as the height map (kind 0),
+ * the logo (1) or the environment (2); w = 0 restores the built-in. The
+ * values as our PNG decoder gives them: v * (1 / (2^bits - 1)). */
+EMSCRIPTEN_KEEPALIVE const char *web_image(int kind, int w, int h, int bits, const void *rgba)
 {
     dsp_image img = {0};
     if (w > 0 && h > 0) {   /* the previous image stays when this one cannot be had */
         if ((size_t)w * h > DSP_MAX_IMAGE_PIXELS || w > DSP_MAX_IMAGE_SIDE || h > DSP_MAX_IMAGE_SIDE) return "over the image limit";
         if (!(img.rgba = malloc(sizeof(float) * 4 * (size_t)w * h))) return "out of memory";
-        for (size_t k = 0; k < 4 * (size_t)w * h; k++) img.rgba[k] = rgba[k] / 255.0f;
+        const size_t n = 4 * (size_t)w * h;
+        if (bits == 16) {
+            const uint16_t *v = rgba;
+            for (size_t k = 0; k < n; k++) img.rgba[k] = (float)v[k] * (1.0f / 65535.0f);
+        } else {
+            const uint8_t *v = rgba;
+            for (size_t k = 0; k < n; k++) img.rgba[k] = (float)v[k] * (1.0f / 255.0f);
+        }
         img.width = w;
         img.height = h;
         img.channels = 4;
