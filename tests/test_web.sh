@@ -106,11 +106,14 @@ load_page() {
 # same A.png B.png: within SPEC 8 (40 dB, 99.5% of pixels within 2/255)
 same() { "$CMP" "$T/$1.png" "$T/$2.png" > "$T/cmp" 2>&1; }
 # near A.png B.png: SwiftShader's WebGL2 against the CPU: 40 dB and 98.5%
-# of pixels within 2/255 (SPEC 8 asks 99.5). Its rasterizer covers the
-# pixels along the steep walls of the relief differently from ours and
-# llvmpipe's (0.4-1.1% of them at 480x270; filtering the textures exactly
-# in the shader changed none of them); llvmpipe's GL meets SPEC 8 on every
-# scene (test_gl). A wrong parameter costs far more (10-35 dB).
+# of pixels within 2/255 (SPEC 8 asks 99.5). SwiftShader snaps vertices to
+# 1/16 pixel (GL_SUBPIXEL_BITS 4) and interpolates from the snapped
+# positions, which on the relief's steep walls moves the reflection vector
+# enough to cross the environment's sharp edges: the CPU renderer built to
+# interpolate from 1/16-pixel positions gives SwiftShader's frame to 91.5 dB,
+# every pixel within 2/255 (llvmpipe snaps to 1/256, as GPUs do, and its GL
+# meets SPEC 8 on every scene: test_gl). A wrong parameter costs far more
+# (10-35 dB).
 near() {
     "$CMP" "$T/$1.png" "$T/$2.png" > "$T/cmp" 2>&1
     awk '/PSNR/ { psnr = $2 + 0; within = $4 + 0 } END { exit !(psnr >= 40 && within >= 98.5) }' "$T/cmp"
@@ -194,6 +197,25 @@ page "size=240x136&time=1.5&pause=1&strength=0.07&fresnel=0.1,1.5,2&backend=cpu"
 "$BIN" render --scene "$T/saved.json" -o "$T/fromscene.png" 2> "$T/err"
 same saved fromscene; rc=$?
 check '[ $rc -eq 0 ]' "displace render --scene of the page's scene: $(cat "$T/cmp") $(cat "$T/err") $(cat "$T/saved.json")"
+# as a person does it (tests/web_drive.js: DevTools on a pipe): a scene
+# file loaded with "Load scene", then a height map dropped on the view, a
+# logo and an environment chosen in their pickers; after each, the frame of
+# the same flags
+mkdir "$T/drive"
+node "$(dirname "$0")/web_drive.js" "http://127.0.0.1:$port/index.html?size=240x136&time=1.5&pause=1&backend=cpu&dump=1" \
+    "$T/drive" "pick:load:$T/saved.json" "drop:$T/site/h.png" "pick:file-logo:$T/site/ferris.png" \
+    "pick:file-env:$T/site/sky.jpg" > "$T/drive.log" 2>&1; rc=$?
+check '[ $rc -eq 0 ]' "web_drive: $(cat "$T/drive.log")"
+k=0 flags="--scene $T/saved.json"
+for add in "" "--height $T/site/h.png" "--logo $T/site/ferris.png" "--env $T/site/sky.jpg"; do
+    k=$((k + 1)) flags="$flags $add"
+    "$BIN" render $flags -o "$T/drive/r$k.png"
+    cp "$T/drive/$k.png" "$T/d$k.png" 2> /dev/null
+    cp "$T/drive/r$k.png" "$T/dr$k.png"
+    same d$k dr$k; rc=$?
+    check '[ $rc -eq 0 ]' "step $k of the drive (\"$(cat "$T/drive/$k.txt" 2> /dev/null)\") is not displace render $flags: $(cat "$T/cmp")"
+    echo "drive step $k ($(cat "$T/drive/$k.txt" 2> /dev/null)) against displace render $flags: $(cat "$T/cmp")"
+done
 page "size=240x136&time=1.5&pause=1&strength=abc&fov=7e9x&backend=cpu" badq
 check 'grep -q "ignored: strength (not a valid value), fov (not a valid value)" "$T/badq.dom" && same badq plain' \
       "bad query values: $(grep -o 'id="message">[^<]*' "$T/badq.dom")"

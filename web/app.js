@@ -101,6 +101,7 @@ function applySettings(entries) {
     else bad.push(key);
   }
   if (bad.length) say('ignored: ' + bad.map((k) => `${k} (not a valid value)`).join(', '));
+  return bad.length;
 }
 
 // The scene as a --scene file: the flags' names, vectors as arrays.
@@ -351,7 +352,10 @@ $('save').onclick = () => download('scene.json', new Blob([sceneJSON()], {type: 
 $('load').onchange = async (e) => {
   const f = e.target.files[0];
   if (!f) return;
-  try { applySettings(Object.entries(JSON.parse(await f.text()))); } catch (err) { say(`${f.name}: not a scene file (${err.message})`); }
+  try {
+    if (!applySettings(Object.entries(JSON.parse(await f.text())))) say(`${f.name}: scene read`);
+    state.dirty = true;
+  } catch (err) { say(`${f.name}: not a scene file (${err.message})`); }
   loadAllNamed();
 };
 ['height', 'logo', 'env'].forEach((k, kind) => { $('file-' + k).onchange = (e) => e.target.files[0] && loadImage(kind, e.target.files[0]); });
