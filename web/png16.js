@@ -29,25 +29,29 @@ function crc32(bytes, from, to) {
   return (c ^ 0xffffffff) >>> 0;
 }
 
-// The zlib stream inflated, and refused once it passes `limit` bytes (what
-// the rows need, so a stream that inflates to more is not held).
+// The zlib stream inflated up to `limit` bytes (what the rows need): data
+// past them is dropped, as libpng drops it (a warning there), and a stream
+// that would inflate to more is not read further. Held as it comes, so a
+// header that declares a large image costs nothing until its data does.
 async function inflate(parts, limit) {
   const reader = new Blob(parts).stream().pipeThrough(new DecompressionStream('deflate')).getReader();
-  const out = new Uint8Array(limit);
+  const chunks = [];
   let n = 0;
   try {
-    for (;;) {
+    while (n < limit) {
       const {done, value} = await reader.read();
       if (done) break;
-      if (n + value.length > limit) throw new Error('image data longer than the image');
-      out.set(value, n);
-      n += value.length;
+      chunks.push(value.subarray(0, limit - n));
+      n += chunks[chunks.length - 1].length;
     }
   } catch (e) {
+    throw new Error('corrupt image data');
+  } finally {
     reader.cancel().catch(() => {});
-    throw e.message === 'image data longer than the image' ? e : new Error('corrupt image data');
   }
   if (n < limit) throw new Error('image data is truncated');
+  const out = new Uint8Array(limit);
+  for (let at = 0, k = 0; k < chunks.length; at += chunks[k].length, k++) out.set(chunks[k], at);
   return out;
 }
 
@@ -103,7 +107,7 @@ async function decodePng16(bytes) {
   let key = null, at = 8, ended = false;
   while (!ended) {
     if (at + 12 > bytes.length) throw new Error('file is truncated');
-    const n = dv.getUint32(at), name = String.fromCharCode(...bytes.subarray(at + 4, at + 8));
+    const n = dv.getUint32(at), name = String.fromCharCode(...bytes.subarray(at + 4, at + 8)).replace(/[^\x20-\x7e]/g, '?');
     if (n > 0x7fffffff || at + 12 + n > bytes.length) throw new Error('file is truncated');
     const body = bytes.subarray(at + 8, at + 8 + n), critical = !(bytes[at + 4] & 0x20);
     const good = crc32(bytes, at + 4, at + 8 + n) === dv.getUint32(at + 8 + n);
