@@ -792,9 +792,10 @@ static int crs_units(cli_options *o, const char *cmd)
         return EXIT_USAGE;
     }
     float lo = o->bake.window ? o->dem.lo : INFINITY, hi = o->bake.window ? o->dem.hi : -INFINITY;
-    const size_t ch = o->height.channels == 1 ? 1 : 4;
-    for (size_t k = 0; !o->bake.window && k < (size_t)o->height.width * o->height.height; k++) {
-        float v = o->height.rgba[ch * k];
+    const dsp_image *hm = &o->height;
+    const size_t ch = hm->channels == 1 ? 1 : 4;
+    for (size_t k = 0; !o->bake.window && k < (size_t)hm->width * hm->height; k++) {
+        float v = hm->samples16 ? ((float)hm->samples16[k] - hm->sample_lo) * hm->sample_k : hm->rgba[ch * k];
         lo = v < lo ? v : lo;
         hi = v > hi ? v : hi;
     }

@@ -21,6 +21,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static const char *const names[] = {"a.asc", "a.tif", "N45E006.hgt", "a.dem", "a.bil", "a.ASC", "a.tiff"};
 
+/* Pixel k's height, floats or 16-bit samples (displace.h's formula). */
+static float at(const dsp_image *img, size_t k)
+{
+    return img->samples16 ? ((float)img->samples16[k] - img->sample_lo) * img->sample_k : img->rgba[k];
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *dir = scratch_dir("dem");
@@ -42,8 +48,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (img.channels == 1 && dsp_dem_describe(path, &info, &g2, err, sizeof err) == DSP_OK) {
             float lo = INFINITY, hi = -INFINITY;
             for (size_t i = 0; i < (size_t)img.width * img.height; i++) {
-                lo = fminf(lo, img.rgba[i]);
-                hi = fmaxf(hi, img.rgba[i]);
+                lo = fminf(lo, at(&img, i));
+                hi = fmaxf(hi, at(&img, i));
             }
             if (info.width != img.width || info.height != img.height || info.lo != lo || info.hi != hi) abort();
             const uint8_t *t = data + size - (size > 4 ? 4 : size - 1);
@@ -52,8 +58,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             dsp_image win;
             if (dsp_dem_load_window(path, wx, wy, ww, wh, &win, err, sizeof err) == DSP_OK) {
                 for (int y = 0; y < wh; y++)
-                    if (memcmp(win.rgba + (size_t)y * ww, img.rgba + (size_t)(wy + y) * img.width + wx, sizeof(float) * (size_t)ww))
-                        abort();   /* a window's fill is not the whole raster's */
+                    for (int x = 0; x < ww; x++) {
+                        float a = at(&win, (size_t)y * ww + x), b = at(&img, (size_t)(wy + y) * img.width + wx + x);
+                        if (memcmp(&a, &b, sizeof a)) abort();   /* a window's fill is not the whole raster's */
+                    }
                 dsp_image_free(&win);
             }
             dsp_georef_free(&g2);

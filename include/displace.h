@@ -120,12 +120,20 @@ const char *dsp_guard_check(const char *path);
 
 /* A linear float RGBA image, row 0 at the top, values as read (PNG/JPEG
  * normalised to [0,1]; Radiance .hdr may exceed 1); or, as a height map
- * only, one float a pixel (channels 1: the luma, dsp_image_to_height). */
+ * only, one float a pixel (channels 1: the luma, dsp_image_to_height), or
+ * the file's own 16-bit samples (channels 1, samples16). */
 typedef struct dsp_image {
     int width, height;
-    float *rgba;          /* width * height * 4 floats (channels 1: width * height) */
+    float *rgba;          /* width * height * 4 floats (channels 1: width * height); NULL with samples16 */
     bool float_samples;   /* decoded from float samples (TIFF float, OpenEXR): not yet in [0, 1] */
     int channels;         /* 0 or 4: RGBA; 1: a height map's luma alone (a quarter of the memory) */
+    /* A height map held in its file's 16-bit samples, half the memory of
+     * floats (dsp_height_load and dsp_dem_load of a grey 16-bit PNG, or of
+     * a DEM band of 8 or 16-bit integers without nodata): width * height
+     * samples, channels 1, rgba NULL; pixel k's height is the float
+     * ((float)samples16[k] - sample_lo) * sample_k. NULL otherwise. */
+    uint16_t *samples16;
+    float sample_lo, sample_k;
 } dsp_image;
 
 /* Loads PNG (any colour type, 8/16 bit), JPEG, Radiance .hdr, TIFF (8/16-bit
@@ -171,7 +179,11 @@ typedef struct dsp_georef {
 
 /* Heights (channels 1) and georeference of a DEM; a name GDAL is not asked
  * for (.png, .exr, ...) is dsp_height_load() with no georeference, and so is
- * a TIFF without one. A geographic CRS (degrees), a linear unit other than the
+ * a TIFF without one. Heights that come as 16-bit samples stay so, half
+ * the memory of floats: a band of 8 or 16-bit integers without nodata, or
+ * a grey 16-bit PNG, gives samples16 (rgba NULL; dsp_image's formula gives
+ * the same floats dsp_height_load() does), and so does a window of such a
+ * band with no nodata in it. A geographic CRS (degrees), a linear unit other than the
  * metre, or a rotated transform is refused (DSP_ERR_UNSUPPORTED) with the
  * gdalwarp call that makes the raster readable. */
 dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, char *err, size_t err_size);

@@ -96,10 +96,14 @@ void dsp_scene_resolve(const dsp_scene *in, dsp_scene *out)
     out->samples = rs.k * rs.k;
 }
 
-/* height: the image may be a height map's luma alone (channels 1). */
+/* height: the image may be a height map's luma alone (channels 1), or its
+ * 16-bit samples. */
 static dsp_result check_image(const dsp_image *img, const char *what, int height, char *err, size_t n)
 {
-    if (img && (!img->rgba || img->width < 1 || img->height < 1 ||
+    if (img && img->samples16 && !(height && img->channels == 1 && !img->rgba))
+        return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s image: 16-bit samples are a height map's alone (channels 1, "
+                         "no rgba)", what);
+    if (img && ((!img->rgba && !img->samples16) || img->width < 1 || img->height < 1 ||
                 img->width > DSP_MAX_IMAGE_SIDE || img->height > DSP_MAX_IMAGE_SIDE))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s image is empty or too large", what);
     if (img && img->channels != 0 && img->channels != 4 && !(height && img->channels == 1))

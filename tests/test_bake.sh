@@ -193,10 +193,17 @@ gdal_translate -q -of GTiff -ot Int16 -outsize 4097 4097 -r bilinear -a_srs EPSG
     "$DATA/height-earth-gebco-16bit.png" "$T/big.tif" || bad "gdal_translate of the GEBCO map"
 win=$("$RSS" "$BIN" bake -q --height "$T/big.tif" --max-error 0.02 --tiles 4,4 --tile 1,2 -o "$T/bw.ply" | tail -1 | cut -d' ' -f1)
 whole=$("$RSS" "$BIN" bake -q --height "$T/big.tif" --grid 4097x4097 --max-error 0.02 --tiles 4,4 --tile 1,2 -o "$T/bh.ply" | tail -1 | cut -d' ' -f1)
-# the whole raster's heights are 64 MiB (float), the window's 4: the window
-# must save at least 48 of them (a difference, so it holds under ASan too)
-check 'cmp -s "$T/bw.ply" "$T/bh.ply" && [ $((whole - win)) -gt 49152 ]' "a 4097^2 GeoTIFF's tile: $win KiB from its window, $whole KiB whole"
+# the whole raster's heights are 32 MiB (its 16-bit samples), the window's
+# 2: the window must save at least 24 of them (a difference, so it holds
+# under ASan too)
+check 'cmp -s "$T/bw.ply" "$T/bh.ply" && [ $((whole - win)) -gt 24576 ]' "a 4097^2 GeoTIFF's tile: $win KiB from its window, $whole KiB whole"
 echo "tile 1,2 of 4x4 of a 4097^2 GeoTIFF: $win KiB peak from its window, $whole KiB from the whole raster"
+# the same heights as Float32 are held as floats, 64 MiB: the Int16 raster's
+# samples save at least 24 of them, and give the same mesh
+gdal_translate -q -ot Float32 "$T/big.tif" "$T/bigf.tif" || bad "gdal_translate to Float32"
+wholef=$("$RSS" "$BIN" bake -q --height "$T/bigf.tif" --grid 4097x4097 --max-error 0.02 --tiles 4,4 --tile 1,2 -o "$T/bf.ply" | tail -1 | cut -d' ' -f1)
+check 'cmp -s "$T/bf.ply" "$T/bh.ply" && [ $((wholef - whole)) -gt 24576 ]' "a 4097^2 Int16 GeoTIFF read whole: $whole KiB, as Float32 $wholef KiB"
+echo "the same tile read whole: $whole KiB peak from Int16 (its samples), $wholef KiB from Float32 (floats)"
 awk 'BEGIN { W = 2600; print "ncols " W "\nnrows 20\nxllcorner 500000\nyllcorner 5000000\ncellsize 30\nNODATA_value -9999"
     for (j = 0; j < 20; j++) { line = ""; for (i = 0; i < W; i++) line = line (i ? " " : "") (i == 0 || i == W - 1 ? 10 + j + i / 100 : -9999); print line } }' > "$T/gap.asc"
 cp "$T/s.keep" "$T/gap.prj"

@@ -52,7 +52,7 @@ static long stale_bytes(dsp_renderer *r, dsp_backend backend, const dsp_scene *s
 
 static dsp_image noise(int w, int h, unsigned seed)
 {
-    dsp_image img = {w, h, malloc(sizeof(float) * 4 * (size_t)w * h), false, 4};
+    dsp_image img = {.width = w, .height = h, .rgba = malloc(sizeof(float) * 4 * (size_t)w * h), .channels = 4};
     for (int i = 0; i < w * h; i++) {
         seed = seed * 1664525u + 1013904223u;
         float v = (float)(seed >> 8) / 16777216.0f;

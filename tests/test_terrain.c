@@ -177,10 +177,14 @@ static float *luma(const dsp_image *img)
 #define HMM_TRIS_0_003 341738
 #define HMM_ERR_50K 0.0157
 /* ours, as measured (2026-12-22): a change of more than 1% either way
- * fails, so a better triangulator updates these and a worse one is seen */
-#define OURS_TRIS_0_01 37642
-#define OURS_TRIS_0_003 195950
-#define OURS_ERR_50K 0.0112185
+ * fails, so a better triangulator updates these and a worse one is seen.
+ * The error at a budget moves with the last bit of the heights (a grey
+ * pixel's luma made exactly its grey moved it from 0.0112 to 0.0130, and
+ * budgets of 49,990 and 50,010 give 0.0125 and 0.0124 on either): a
+ * change of the heights re-measures it. */
+#define OURS_TRIS_0_01 37636
+#define OURS_TRIS_0_003 195942
+#define OURS_ERR_50K 0.0129663
 #define OURS_TILES_TRIS 37483
 #define OURS_DELAUNAY_TRIS_0_01 58533
 
@@ -485,8 +489,25 @@ static int write_dem(const char *path, int w, int h, GDALDataType type, const do
     return ok;
 }
 
-/* Pixel k's height: RGBA's R, or the one value of a height map. */
-static float px(const dsp_image *img, size_t k) { return img->rgba[k * (img->channels == 1 ? 1 : 4)]; }
+/* Whether files a and b hold the same bytes. */
+static int same_file(const char *a, const char *b)
+{
+    FILE *f = fopen(a, "rb"), *g = fopen(b, "rb");
+    int same = f && g, x = 0, y = 0;
+    while (same && (x = getc(f)) == (y = getc(g)) && x != EOF) {}
+    same = same && x == y;
+    if (f) fclose(f);
+    if (g) fclose(g);
+    return same;
+}
+
+/* Pixel k's height: RGBA's R, or the one value of a height map, floats or
+ * 16-bit samples (displace.h's formula). */
+static float px(const dsp_image *img, size_t k)
+{
+    if (img->samples16) return ((float)img->samples16[k] - img->sample_lo) * img->sample_k;
+    return img->rgba[k * (img->channels == 1 ? 1 : 4)];
+}
 
 /* Every filled pixel holds the height of a valid pixel at the least
  * 4-neighbour distance; valid pixels are as written. */
@@ -584,9 +605,35 @@ static void test_dem(void)
         r = dsp_dem_load(name, &img, &geo, err, sizeof err);
         CHECK(r == DSP_OK && bad_fill(&img, src, valid) == 0 && geo.nodata_filled == (types[k] == GDT_Float32 ? 2 : 0),
               "sample type %s: %s", GDALGetDataTypeName(types[k]), r == DSP_OK ? "wrong heights" : err);
+        CHECK(r != DSP_OK || (types[k] == GDT_UInt16) == (img.samples16 && !img.rgba),
+              "sample type %s: held as %s", GDALGetDataTypeName(types[k]), img.samples16 ? "16-bit samples" : "floats");
         dsp_image_free(&img);
         dsp_georef_free(&geo);
     }
+    /* A signed 16-bit DEM without nodata is held in its samples, half the
+     * floats' memory, and bakes to the bytes of the same heights as floats */
+    for (int i = 0; i < W * H; i++) src[i] = floor(-700 + 1500 * sin(i % W / 11.0) * cos(i / W / 8.0) + (i * 7919 % 13));
+    const GDALDataType pair[2] = {GDT_Int16, GDT_Float32};
+    long sizes[2] = {0, 0};
+    for (int k = 0; k < 2; k++) {
+        const char *name = tmp(k ? "f32.tif" : "i16.tif");
+        CHECK(write_dem(name, W, H, pair[k], src, utm, 32632, 0, 0), "write %s", name);
+        r = dsp_dem_load(name, &img, &geo, err, sizeof err);
+        CHECK(r == DSP_OK && (k == 0) == (img.samples16 && !img.rgba) && bad_fill(&img, src, valid) == 0,
+              "%s: %s, held as %s", name, r == DSP_OK ? "loaded" : err, img.samples16 ? "16-bit samples" : "floats");
+        if (r != DSP_OK) continue;
+        dsp_image_normalize(&img, NULL);
+        dsp_scene s16 = {.height_map = &img, .strength = 0.25f};
+        dsp_bake_desc b = {.max_error = 0.003f};
+        CHECK(dsp_bake_grid(&s16, &b, tmp(k ? "f32.ply" : "i16.ply"), NULL, err, sizeof err) == DSP_OK, "%s: %s", name, err);
+        FILE *f = fopen(tmp(k ? "f32.ply" : "i16.ply"), "rb");
+        if (f && !fseek(f, 0, SEEK_END)) sizes[k] = ftell(f);
+        if (f) fclose(f);
+        dsp_image_free(&img);
+        dsp_georef_free(&geo);
+    }
+    CHECK(sizes[0] > 0 && sizes[0] == sizes[1] && same_file(tmp("i16.ply"), tmp("f32.ply")),
+          "Int16 in its samples and Float32 bake different meshes (%ld and %ld bytes)", sizes[0], sizes[1]);
     /* refused: degrees, feet, a rotation, no valid sample; each says why */
     const struct { int epsg; double t[6]; int allnodata; const char *why; } bad[] = {
         {4326, {6, 0.001, 0, 46, 0, -0.001}, 0, "gdalwarp"}, {2227, {6e6, 100, 0, 2e6, 0, -100}, 0, "metres"},

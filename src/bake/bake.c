@@ -214,8 +214,7 @@ static uint32_t *lean_ring(const dsp__terrain *t, int w, int h, uint64_t *count)
 typedef struct lean_src {
     const grid_src *g;
     const dsp__terrain *t;
-    const float *h;            /* the tile's heights: point (x, y) at h[y * stride + x] */
-    size_t stride;
+    dsp__heights h;            /* the tile's heights, its point (0, 0) first */
     float *nrm;                /* 3 a vertex */
 } lean_src;
 
@@ -224,7 +223,7 @@ static void lean_position(const lean_src *l, uint32_t k, float pos[3], float uv[
     const grid_src *g = l->g;
     uint32_t x = l->t->xy[2 * k], y = l->t->xy[2 * k + 1];
     grid_xy(g, g->i0 + (int)x, g->j0 + (int)y, pos);
-    pos[2] = g->strength * (l->h[(size_t)y * l->stride + x] - g->mid);
+    pos[2] = g->strength * (dsp__height_at(&l->h, (int)x, (int)y) - g->mid);
     if (uv) { uv[0] = (float)(g->i0 + (int)x) / (float)(g->nx - 1); uv[1] = (float)(g->j0 + (int)y) / (float)(g->ny - 1); }
 }
 
@@ -266,9 +265,9 @@ static void lean_normals(lean_src *l, int tiled)
             /* T = P(i+1, j) - P(i-1, j), B = P(i, j-1) - P(i, j+1), clamped to the grid */
             int i = g->i0 + x, j = g->j0 + y;
             int il = i > 0, ir = i < g->nx - 1, ju = j > 0, jd = j < g->ny - 1;
-            const float *hp = l->h + (ptrdiff_t)y * (ptrdiff_t)l->stride + x;
-            float tz = g->strength * (hp[ir] - hp[-il]);
-            float bz = g->strength * (hp[-(ptrdiff_t)ju * (ptrdiff_t)l->stride] - hp[(ptrdiff_t)jd * (ptrdiff_t)l->stride]);
+            const dsp__heights *h = &l->h;
+            float tz = g->strength * (dsp__height_at(h, x + ir, y) - dsp__height_at(h, x - il, y));
+            float bz = g->strength * (dsp__height_at(h, x, y - ju) - dsp__height_at(h, x, y + jd));
             central_normal(g, il + ir, ju + jd, tz, bz, n);
         }
         float len = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
@@ -478,10 +477,9 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
     uint64_t nv = (uint64_t)g.w * (uint64_t)g.h, nt = 2ull * (uint64_t)(g.w - 1) * (uint64_t)(g.h - 1);
     dsp__mesh_src top = {nv, nt, 1, &g, grid_vertex, grid_triangle, NULL, NULL, 0, {0}};
     float *hts = NULL;
-    size_t hstride = 0;
     uint32_t *ring = NULL;
     dsp__terrain lean = {0};
-    lean_src ls = {&g, &lean, NULL, 0, NULL};
+    lean_src ls = {&g, &lean, {0}, NULL};
     float zmin = FLT_MAX;
     int simplify = d.max_error > 0 || d.max_triangles || d.max_vertices;
     if (!ok) { r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory"); goto done; }
@@ -493,27 +491,23 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
          * so are a window's (the grid is the map's size, and the window
          * holds the tile's margin but where the grid ends). */
         const dsp_image *hm = g.height_map;
-        const float *heights = NULL;
+        size_t hstride = 0;
         if (!tiled && hm->channels == 1 && g.nx == hm->width && g.ny == hm->height) {
-            heights = hm->rgba;
-            hstride = (size_t)hm->width;
+            ls.h = dsp__heights_of(hm, 0, 0);
         } else if (d.window) {         /* the window's own rows: it holds the tile and its margin */
-            hstride = (size_t)hm->width;
-            heights = hm->rgba + (size_t)(g.j0 - d.window_y) * hstride + (size_t)(g.i0 - d.window_x);
+            ls.h = dsp__heights_of(hm, g.i0 - d.window_x, g.j0 - d.window_y);
         } else if ((hts = tile_heights(&g, &hstride))) {
-            heights = hts + hstride + 1;
+            ls.h = (dsp__heights){hts + hstride + 1, NULL, (ptrdiff_t)hstride, 0.0f, 0.0f};
         } else {
             r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: the %dx%d heights do not fit in memory (or --max-memory)", g.w, g.h);
             goto done;
         }
         progress_map pm = {d.progress, d.user, 0.0, 0.8};
-        dsp__terrain_desc td = {heights, g.w, g.h, hstride, d.max_error, d.max_triangles, d.max_vertices,
+        dsp__terrain_desc td = {ls.h, g.w, g.h, d.max_error, d.max_triangles, d.max_vertices,
                                 tiled, d.delaunay, d.progress ? mapped_progress : NULL, &pm};
         if ((r = dsp__terrain_build(&td, &lean, err, n)) != DSP_OK) goto done;
         st.max_error = lean.max_error;
         st.thin_share = thin_share(&lean);
-        ls.h = td.h;
-        ls.stride = hstride;
         if (!(ls.nrm = dsp__malloc_big(sizeof(float) * 3 * (lean.nverts ? lean.nverts : 1)))) {
             r = dsp__fail(err, n, DSP_ERR_NOMEM, "bake: out of memory");
             goto done;

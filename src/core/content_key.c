@@ -14,9 +14,15 @@ uint64_t dsp__image_key(const dsp_image *img)
 {
     if (!img) return 0;
     const int ch = img->channels == 1 ? 1 : 4;
-    const uint64_t seed = (uint64_t)(uint32_t)img->width << 33 ^ (uint64_t)(uint32_t)img->height << 1 ^
-                          (uint64_t)img->float_samples ^ (uint64_t)ch << 60;
-    return XXH3_64bits_withSeed(img->rgba, (size_t)img->width * (size_t)img->height * ch * sizeof(float), seed) | 1;
+    const size_t n = (size_t)img->width * (size_t)img->height;
+    uint64_t seed = (uint64_t)(uint32_t)img->width << 33 ^ (uint64_t)(uint32_t)img->height << 1 ^
+                    (uint64_t)img->float_samples ^ (uint64_t)ch << 60;
+    if (img->samples16) {   /* the samples, then the two floats that give their heights */
+        float map[2] = {img->sample_lo, img->sample_k};
+        seed = XXH3_64bits_withSeed(map, sizeof map, seed ^ 1ull << 59);
+        return XXH3_64bits_withSeed(img->samples16, n * sizeof(uint16_t), seed) | 1;
+    }
+    return XXH3_64bits_withSeed(img->rgba, n * ch * sizeof(float), seed) | 1;
 }
 
 uint64_t dsp__mesh_key(const dsp_mesh *m)

@@ -62,6 +62,13 @@ mat4 dsp__mat4_mul(const mat4 *a, const mat4 *b);
 /* SPEC 1: the height of an RGBA texel is its luma, in float, the one
  * formula every reader of a height map uses (the grid, dsp_image_to_height,
  * the PNG decoder's height rows), so each gives the same floats. */
-static inline float dsp__luma(const float *rgba) { return 0.2126f * rgba[0] + 0.7152f * rgba[1] + 0.0722f * rgba[2]; }
+/* SPEC 1's luma; a grey pixel's is its grey exactly (the weights' float
+ * sum is not 1 to the last bit), as a 16-bit grey map held in its samples
+ * gives it (core/heights.h). */
+static inline float dsp__luma(const float *rgba)
+{
+    float r = rgba[0], g = rgba[1], b = rgba[2];
+    return r == g && g == b ? r : 0.2126f * r + 0.7152f * g + 0.0722f * b;
+}
 
 #endif

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/heights.h"
 #include "pipeline.h"
 
 int dsp__grid_reserve(dsp__surface *g, int nx, int ny)
@@ -44,15 +45,13 @@ int dsp__grid_reserve(dsp__surface *g, int nx, int ny)
     return 1;
 }
 
-/* A height map's rows: RGBA, whose luma is the height, or the luma alone
- * (dsp_image_to_height: the same floats, computed once). */
-static inline const float *height_row(const dsp_image *img, int y)
+/* Texel (x, y) of a height map: RGBA, whose luma is the height, or the
+ * luma alone (dsp_image_to_height: the same floats, computed once), or
+ * its 16-bit samples (core/heights.h). */
+static inline float height_texel(const dsp_image *img, int y, int x)
 {
-    return img->rgba + (size_t)y * img->width * (img->channels == 1 ? 1 : 4);
-}
-static inline float height_texel(const dsp_image *img, const float *row, int x)
-{
-    return img->channels == 1 ? row[x] : dsp__luma(row + 4 * (size_t)x);
+    size_t k = (size_t)y * img->width + (size_t)x;
+    return img->channels == 1 ? dsp__height_value(img, k) : dsp__luma(img->rgba + 4 * k);
 }
 
 /* Vertex k of `steps` + 1 along one axis of n texels: texel coordinate
@@ -79,9 +78,8 @@ static float height_at(const dsp_image *img, int i, int nx, int j, int ny)
     float fx, fy;
     texel_pair(i, nx - 1, img->width, &x0, &x1, &fx);
     texel_pair(j, ny - 1, img->height, &y0, &y1, &fy);
-    const float *r0 = height_row(img, y0), *r1 = height_row(img, y1);
-    float top = height_texel(img, r0, x0) + (height_texel(img, r0, x1) - height_texel(img, r0, x0)) * fx;
-    float bot = height_texel(img, r1, x0) + (height_texel(img, r1, x1) - height_texel(img, r1, x0)) * fx;
+    float top = height_texel(img, y0, x0) + (height_texel(img, y0, x1) - height_texel(img, y0, x0)) * fx;
+    float bot = height_texel(img, y1, x0) + (height_texel(img, y1, x1) - height_texel(img, y1, x0)) * fx;
     return top + (bot - top) * fy;
 }
 
@@ -99,7 +97,6 @@ void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0
     int y0, y1;
     float fy;
     texel_pair(j, ny - 1, height->height, &y0, &y1, &fy);
-    const float *r0 = height_row(height, y0), *r1 = height_row(height, y1);
     for (int c0 = i0; c0 < i1; c0 += CHUNK) {
         const int c1 = i1 - c0 < CHUNK ? i1 : c0 + CHUNK;
         int xa, xb, other;
@@ -108,8 +105,8 @@ void dsp__grid_height_row(const dsp_image *height, int nx, int ny, int j, int i0
         texel_pair(c1 - 1, nx - 1, height->width, &other, &xb, &f);
         float top[SPAN], bot[SPAN];
         for (int x = xa; x <= xb; x++) {
-            top[x - xa] = height_texel(height, r0, x);
-            bot[x - xa] = height_texel(height, r1, x);
+            top[x - xa] = height_texel(height, y0, x);
+            bot[x - xa] = height_texel(height, y1, x);
         }
         for (int i = c0; i < c1; i++) {
             int x0, x1;

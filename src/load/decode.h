@@ -7,7 +7,10 @@
 
 #include "core/error.h"
 
-/* height_only: the luma alone (channels 1), never the RGBA image whole */
+/* height_only: the luma alone (channels 1), never the RGBA image whole;
+ * DSP__HEIGHT16 (dsp_dem_load's): 16-bit grey samples kept as they are
+ * (samples16), the floats otherwise */
+enum { DSP__HEIGHT = 1, DSP__HEIGHT16 = 2 };
 dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *name, int height_only,
                            dsp_image *out, char *err, size_t err_size);
 dsp_result dsp__decode_jpeg(const unsigned char *data, size_t size, const char *name,
@@ -36,5 +39,8 @@ dsp_result dsp__check_size(long w, long h, int channels, const char *name, char 
 /* dsp__check_size, then allocates the image (channels 4, or a height's 1). */
 dsp_result dsp__image_alloc(dsp_image *img, long w, long h, int channels, const char *name,
                             char *err, size_t err_size);
+/* A one-channel height map of 16-bit samples (samples16), sample_lo 0 and
+ * sample_k 1, after the same size check. */
+dsp_result dsp__image_alloc16(dsp_image *img, long w, long h, const char *name, char *err, size_t err_size);
 
 #endif

@@ -29,6 +29,7 @@
 
 #include "core/dynlib.h"
 #include "core/file.h"
+#include "core/heights.h"
 #include "core/limits.h"
 #include "load/decode.h"
 
@@ -212,6 +213,41 @@ static float nodata_of(GDALDatasetH ds, int *has)
     return (float)gdal.GDALGetRasterNoDataValue(gdal.GDALGetRasterBand(ds, 1), has);
 }
 
+/* Band 1's w x h samples from (x, y) as out's samples16, when they are 8 or
+ * 16-bit integers and none is nodata: *got 1 (a signed band biased by
+ * 32768, sample_lo taking it back; the heights are the floats
+ * read_rows() gives, to the bit). Else *got 0 and out empty: read floats. */
+static dsp_result read_samples16(GDALDatasetH ds, const char *path, int x, int y, int w, int h, dsp_image *out,
+                                 int *got, char *err, size_t n)
+{
+    *got = 0;
+    GDALRasterBandH band = gdal.GDALGetRasterBand(ds, 1);
+    GDALDataType t = gdal.GDALGetRasterDataType(band);
+    if (t != GDT_Byte && t != GDT_UInt16 && t != GDT_Int16) return DSP_OK;
+    dsp_result r = dsp__image_alloc16(out, w, h, path, err, n);
+    if (r != DSP_OK) return r;
+    const int sgn = t == GDT_Int16;
+    uint16_t *s = out->samples16;
+    if (gdal.GDALRasterIO(band, GF_Read, x, y, w, h, s, w, h, sgn ? GDT_Int16 : GDT_UInt16, 2, 2 * (GSpacing)w) != CE_None) {
+        dsp_image_free(out);
+        return dsp__fail(err, n, DSP_ERR_FORMAT, "%s: cannot read its samples: %s", path, gdal.CPLGetLastErrorMsg());
+    }
+    const size_t count = (size_t)w * (size_t)h;
+    if (sgn)
+        for (size_t k = 0; k < count; k++) s[k] ^= 0x8000;   /* two's complement + 32768 */
+    out->sample_lo = sgn ? 32768.0f : 0.0f;
+    int has = 0;
+    float nd = nodata_of(ds, &has);
+    for (size_t k = 0; has && k < count; k++)
+        if (dsp__sample16(s[k], out->sample_lo, 1.0f) == nd) {   /* a hole: filled, in floats */
+            dsp_image_free(out);
+            return DSP_OK;
+        }
+    out->float_samples = true;
+    *got = 1;
+    return DSP_OK;
+}
+
 /* Marks px's valid samples and fills the others (fill_invalid). */
 static dsp_result fill_nodata(GDALDatasetH ds, const char *path, float *px, int ch, int w, int h, uint32_t *dist,
                               long *filled, char *err, size_t n)
@@ -241,10 +277,12 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int
         r = dsp__fail(err, n, DSP_ERR_UNSUPPORTED, "%s: %dx%d pixels, over what is read whole (%d a side, %u pixels): "
                       "bake it as tiles with --max-error, which read a window each", path, w, h, DSP_MAX_IMAGE_SIDE,
                       DSP_MAX_IMAGE_PIXELS);
-    else r = dsp__image_alloc(out, w, h, ch, path, err, n);
     if (r == DSP_OK && geo) r = georeference(ds, path, geo, err, n);
-    if (r == DSP_OK) r = read_rows(ds, path, 0, 0, w, h, out->rgba, ch, err, n);   /* straight into the height, or R of RGBA */
-    if (r == DSP_OK) r = fill_nodata(ds, path, out->rgba, ch, w, h, NULL, &filled, err, n);
+    int got16 = 0;
+    if (r == DSP_OK && height_only == DSP__HEIGHT16) r = read_samples16(ds, path, 0, 0, w, h, out, &got16, err, n);
+    if (r == DSP_OK && !got16) r = dsp__image_alloc(out, w, h, ch, path, err, n);
+    if (r == DSP_OK && !got16) r = read_rows(ds, path, 0, 0, w, h, out->rgba, ch, err, n);   /* straight into the height, or R of RGBA */
+    if (r == DSP_OK && !got16) r = fill_nodata(ds, path, out->rgba, ch, w, h, NULL, &filled, err, n);
     if (r == DSP_OK && geo) geo->nodata_filled = filled;
     gdal.GDALClose(ds);
     if (r != DSP_OK) {
@@ -252,6 +290,7 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int
         if (geo) dsp_georef_free(geo);
         return r;
     }
+    if (got16) return DSP_OK;
     for (size_t k = 0; k < (size_t)w * h && ch == 4; k++) {
         float *p = out->rgba + 4 * k;
         p[1] = p[2] = p[0];
@@ -335,8 +374,13 @@ dsp_result dsp__gdal_load_window(const char *path, int x, int y, int w, int h, d
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "%s: window %dx%d at %d,%d is outside its %dx%d pixels", path, w,
                          h, x, y, W, H);
     }
-    r = dsp__image_alloc(out, w, h, 1, path, err, n);
     int exact = 0;
+    r = read_samples16(ds, path, x, y, w, h, out, &exact, err, n);   /* no hole in it: its samples, no fill */
+    if (r == DSP_OK && exact) {
+        gdal.GDALClose(ds);
+        return DSP_OK;
+    }
+    if (r == DSP_OK) r = dsp__image_alloc(out, w, h, 1, path, err, n);
     /* a margin that grows until the fill is the whole raster's */
     for (int margin = 16; r == DSP_OK && !exact && margin <= FILL_MARGIN_MAX; margin *= 8) {
         int rx = x - margin < 0 ? 0 : x - margin, ry = y - margin < 0 ? 0 : y - margin;

@@ -60,7 +60,7 @@ static dsp_result load_file(const char *path, int height_only, dsp_image *out, c
     dsp_result r = dsp__read_input(path, DSP__MAX_FILE_BYTES, &buf, &size, err, err_size);
     int foreign = 0;   /* no signature of ours: GDAL's word on it beats "not a PNG, JPEG ..." */
     if (r == DSP_OK) {
-        if (height_only && signature(buf, size) == SIG_PNG) r = dsp__decode_png(buf, size, path, 1, out, err, err_size);
+        if (height_only && signature(buf, size) == SIG_PNG) r = dsp__decode_png(buf, size, path, height_only, out, err, err_size);
         else r = dsp_image_load_memory(buf, size, path, out, err, err_size);
         foreign = r == DSP_ERR_FORMAT && !dsp__own_signature(buf, size);
     }
@@ -87,20 +87,20 @@ dsp_result dsp_image_load(const char *path, dsp_image *out, char *err, size_t er
 
 dsp_result dsp_height_load(const char *path, dsp_image *out, char *err, size_t err_size)
 {
-    return load_file(path, 1, out, err, err_size);
+    return load_file(path, DSP__HEIGHT, out, err, err_size);
 }
 
 dsp_result dsp_dem_load(const char *path, dsp_image *heights, dsp_georef *geo, char *err, size_t err_size)
 {
     memset(geo, 0, sizeof *geo);
-    if (!dsp__gdal_name(path)) return dsp_height_load(path, heights, err, err_size);
-    dsp_result r = dsp__gdal_load(path, heights, geo, 1, err, err_size);
+    if (!dsp__gdal_name(path)) return load_file(path, DSP__HEIGHT16, heights, err, err_size);
+    dsp_result r = dsp__gdal_load(path, heights, geo, DSP__HEIGHT16, err, err_size);
     if (r != DSP_OK || geo->valid) return r;
     /* no georeference: an image, read as dsp_height_load reads it (a TIFF's
      * luma, not its first band), where our decoders take it */
     dsp_image own;
     char why[8];
-    if (dsp_height_load(path, &own, why, sizeof why) == DSP_OK) {
+    if (load_file(path, DSP__HEIGHT16, &own, why, sizeof why) == DSP_OK) {
         dsp_image_free(heights);
         *heights = own;
     }

@@ -1,11 +1,13 @@
 /* image_buffer.c - the dsp_image itself: its size check and allocation
- * (for every decoder), its release, and the transforms done in place:
- * normalisation of float samples and the luma a height map keeps. Reads
+ * (for every decoder; floats, or a height map's 16-bit samples), its
+ * release, and the transforms done in place: normalisation of float
+ * samples and the luma a height map keeps. Reads
  * no file and knows no format. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/heights.h"
 #include "core/limits.h"
 #include "core/mathx.h"
 #include "load/decode.h"
@@ -43,16 +45,82 @@ dsp_result dsp__image_alloc(dsp_image *img, long w, long h, int channels, const 
     return DSP_OK;
 }
 
+dsp_result dsp__image_alloc16(dsp_image *img, long w, long h, const char *name, char *err, size_t err_size)
+{
+    memset(img, 0, sizeof *img);
+    dsp_result r = dsp__check_size(w, h, 1, name, err, err_size);
+    if (r != DSP_OK) return r;
+    if (!(img->samples16 = dsp__malloc_big((size_t)w * (size_t)h * sizeof(uint16_t))))
+        return dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory for a %ldx%ld image", name, w, h);
+    img->channels = 1;
+    img->width = (int)w;
+    img->height = (int)h;
+    img->sample_k = 1.0f;
+    return DSP_OK;
+}
+
 void dsp_image_free(dsp_image *img)
 {
     if (!img) return;
     free(img->rgba);
+    free(img->samples16);
     memset(img, 0, sizeof *img);
+}
+
+/* A height map's samples as floats (rgba), for what cannot be folded into
+ * sample_lo and sample_k; 0 when out of memory (the samples kept). */
+static int samples_to_float(dsp_image *img)
+{
+    size_t n = (size_t)img->width * img->height;
+    float *f = dsp__malloc_big(sizeof(float) * (n ? n : 1));
+    if (!f) return 0;
+    for (size_t k = 0; k < n; k++) f[k] = dsp__height_value(img, k);
+    free(img->samples16);
+    img->samples16 = NULL;
+    img->rgba = f;
+    return 1;
+}
+
+/* dsp_image_normalize of samples: ((float)s - lo) * k with k 1 (integer
+ * heights, a DEM's) and an integer lo, then - r0 and * kn, is ((float)s -
+ * (lo + r0)) * kn to the bit (every difference an integer below 2^24): so
+ * folded; otherwise the samples become floats first. */
+static int normalize16(dsp_image *img, const float *range)
+{
+    float lo = range ? range[0] : INFINITY, hi = range ? range[1] : -INFINITY;
+    size_t n = (size_t)img->width * img->height;
+    if (!range) {
+        uint16_t a = UINT16_MAX, b = 0;
+        for (size_t k = 0; k < n; k++) {
+            uint16_t s = img->samples16[k];
+            a = s < a ? s : a;
+            b = s > b ? s : b;
+        }
+        lo = dsp__sample16(a, img->sample_lo, img->sample_k);
+        hi = dsp__sample16(b, img->sample_lo, img->sample_k);
+    }
+    float kn = hi > lo ? 1.0f / (hi - lo) : 0.0f;
+    if (img->sample_k == 1.0f && lo == floorf(lo) && fabsf(lo) < 16777216.0f && fabsf(img->sample_lo) < 16777216.0f &&
+        fabsf(img->sample_lo + lo) < 16777216.0f) {
+        img->sample_lo += lo;
+        img->sample_k = kn;
+        img->float_samples = false;
+        return 1;
+    }
+    if (!samples_to_float(img)) return 0;
+    float r[2] = {lo, hi};
+    dsp_image_normalize(img, r);
+    return 1;
 }
 
 void dsp_image_normalize(dsp_image *img, const float range[2])
 {
-    if (!img || !img->rgba || (!range && !img->float_samples)) return;
+    if (!img || (!range && !img->float_samples)) return;
+    if (img->samples16) {
+        if (!normalize16(img, range)) img->float_samples = false;   /* out of memory: left as it is */
+        return;
+    }
+    if (!img->rgba) return;
     size_t n = (size_t)img->width * img->height;
     int ch = img->channels == 1 ? 1 : 4, colours = ch == 1 ? 1 : 3;
     float lo = range ? range[0] : INFINITY, hi = range ? range[1] : -INFINITY;
@@ -72,7 +140,7 @@ void dsp_image_normalize(dsp_image *img, const float range[2])
 
 dsp_result dsp_image_to_height(dsp_image *img)
 {
-    if (!img || !img->rgba) return DSP_ERR_INVALID_ARG;
+    if (!img || (!img->rgba && !img->samples16)) return DSP_ERR_INVALID_ARG;
     if (img->channels == 1) return DSP_OK;
     size_t n = (size_t)img->width * img->height;
     float *p = img->rgba;

@@ -117,9 +117,14 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
     int passes = png_set_interlace_handling(png);
     png_read_update_info(png, info);
 
-    c.code = dsp__image_alloc(out, (long)w, (long)h, height_only ? 1 : 4, name, err, err_size);
-    if (c.code != DSP_OK) png_longjmp(png, 1);
     int channels = png_get_channels(png, info), depth = png_get_bit_depth(png, info);
+    /* a grey 16-bit height map stays in its samples (half the floats'
+     * memory), which give the floats' heights: s / 65535 is its luma */
+    const int keep16 = height_only == DSP__HEIGHT16 && depth == 16 && channels <= 2;
+    c.code = keep16 ? dsp__image_alloc16(out, (long)w, (long)h, name, err, err_size)
+                    : dsp__image_alloc(out, (long)w, (long)h, height_only ? 1 : 4, name, err, err_size);
+    if (c.code != DSP_OK) png_longjmp(png, 1);
+    if (keep16) out->sample_k = 1.0f / 65535.0f;
     size_t row_bytes = png_get_rowbytes(png, info);
     /* An interlaced image needs every row in memory until the last pass; a
      * plain one is read a row at a time into one buffer, converted as it
@@ -127,8 +132,8 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
     png_uint_32 held = passes > 1 ? h : 1;
     c.pixels = malloc(row_bytes * held);
     png_bytep *rows = c.rows = c.pixels ? malloc(held * sizeof *rows) : NULL;
-    float *line = c.line = height_only ? malloc(sizeof(float) * 4 * (w ? w : 1)) : NULL;   /* one RGBA row */
-    if (!rows || (height_only && !line)) {
+    float *line = c.line = height_only && !keep16 ? malloc(sizeof(float) * 4 * (w ? w : 1)) : NULL;   /* one RGBA row */
+    if (!rows || (height_only && !keep16 && !line)) {
         c.code = dsp__fail(err, err_size, DSP_ERR_NOMEM, "%s: out of memory", name);
         png_longjmp(png, 1);
     }
@@ -137,7 +142,10 @@ dsp_result dsp__decode_png(const unsigned char *data, size_t size, const char *n
     for (png_uint_32 y = 0; y < h; y++) {
         if (passes == 1) png_read_row(png, rows[0], NULL);
         const unsigned char *src = rows[passes > 1 ? y : 0];
-        if (!height_only) {
+        if (keep16) {
+            uint16_t *o = out->samples16 + (size_t)y * w;
+            for (png_uint_32 x = 0; x < w; x++) o[x] = (uint16_t)(src[2 * channels * x] << 8 | src[2 * channels * x + 1]);
+        } else if (!height_only) {
             convert_row(src, out->rgba + (size_t)y * w * 4, w, channels, depth);
         } else {
             convert_row(src, line, w, channels, depth);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/heights.h"
 #include "core/limits.h"
 #include "mesh/mesh.h"
 #include "sample/sample.h"
@@ -194,8 +195,9 @@ static double luma_repeat(const dsp_image *img, float x, float y)
     float fx, fy;
     dsp__pairs(&x, 1, img->width, 1, DSP__REPEAT, &xa, &xb, &fx);
     dsp__pairs(&y, 1, img->height, img->width, DSP__REPEAT, &ya, &yb, &fy);
-    const float *p = img->rgba;
-    float top = p[ya + xa] + (p[ya + xb] - p[ya + xa]) * fx, bot = p[yb + xa] + (p[yb + xb] - p[yb + xa]) * fx;
+    const float a = dsp__height_value(img, (size_t)(ya + xa)), b = dsp__height_value(img, (size_t)(ya + xb));
+    const float c = dsp__height_value(img, (size_t)(yb + xa)), d = dsp__height_value(img, (size_t)(yb + xb));
+    float top = a + (b - a) * fx, bot = c + (d - c) * fx;
     return top + (bot - top) * fy;
 }
 
@@ -203,7 +205,7 @@ dsp_result dsp_mesh_displace(const dsp_mesh *in, int levels, const dsp_image *he
                              float midlevel, dsp_mesh *out, char *err, size_t n)
 {
     memset(out, 0, sizeof *out);
-    if (!in || !height || !height->rgba || levels < 0 || levels > DSP_MAX_SUBDIV || !isfinite(strength) ||
+    if (!in || !height || (!height->rgba && !height->samples16) || levels < 0 || levels > DSP_MAX_SUBDIV || !isfinite(strength) ||
         !isfinite(midlevel))
         return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "subdiv: levels must be 0 .. %d", DSP_MAX_SUBDIV);
     if (!in->uv) return dsp__fail(err, n, DSP_ERR_INVALID_ARG, "mesh: no texture coordinates (uv) to displace by");

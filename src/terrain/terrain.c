@@ -69,8 +69,9 @@ static dsp_result build_halves(const dsp__terrain_desc *d, dsp__terrain *out, ch
     for (int k = 0; k < 2; k++) {
         j[k].d.lock_border = 1;
         int from = k ? cut : 0, size = k ? len - cut : cut + 1;
-        if (along_x) { j[k].d.h = d->h + from; j[k].d.nx = size; }
-        else { j[k].d.h = d->h + (size_t)from * d->stride; j[k].d.ny = size; }
+        j[k].d.h = along_x ? dsp__heights_shift(d->h, from, 0) : dsp__heights_shift(d->h, 0, from);
+        if (along_x) j[k].d.nx = size;
+        else j[k].d.ny = size;
     }
     j[1].d.progress = NULL;
     pthread_t th;

@@ -25,6 +25,7 @@
 #include <stdint.h>
 
 #include "core/error.h"
+#include "core/heights.h"
 
 /* Sides up to 2^14 + 1 points: the in-circle determinant of integer points
  * then stays below 2^61 (differences < 2^14, squared sums < 2^29, each
@@ -32,9 +33,8 @@
 #define DSP__TERRAIN_MAX_SIDE 16385
 
 typedef struct dsp__terrain_desc {
-    const float *h;          /* heights, row-major: point (x, y) at h[y * stride + x] */
+    dsp__heights h;          /* point (x, y) at dsp__height_at(&h, x, y): floats or 16-bit samples */
     int nx, ny;              /* points per row and column, at least 2 */
-    size_t stride;
     double max_error;        /* > 0: stop once every point is within it */
     uint64_t max_triangles;  /* > 0: at most this many triangles */
     uint64_t max_vertices;   /* > 0: at most this many vertices */

@@ -38,8 +38,8 @@ typedef struct heap_item { float e; int32_t t; } heap_item;
 typedef struct list { int32_t *a; uint32_t n, cap; } list;
 
 typedef struct tin {
-    const float *h;
-    size_t stride;
+    dsp__heights h;
+    float *run;              /* a row's heights as floats, when h holds 16-bit samples */
     int nx, ny;
     int32_t *px, *py;        /* vertices */
     int32_t *vhe;            /* a half-edge leaving each vertex; -1: removed */
@@ -75,7 +75,7 @@ static inline int64_t orient_pt(const tin *m, int a, int b, int x, int y)
     return (int64_t)(m->px[b] - m->px[a]) * (y - m->py[a]) - (int64_t)(m->py[b] - m->py[a]) * (x - m->px[a]);
 }
 
-static inline float hat(const tin *m, int x, int y) { return m->h[(size_t)y * m->stride + (size_t)x]; }
+static inline float hat(const tin *m, int x, int y) { return dsp__height_at(&m->h, x, y); }
 
 /* ---- growing arrays ---- */
 
@@ -287,13 +287,13 @@ static float scan_narrow(const tin *m, const plane *P, int x0, int x1, int y0, i
         v8i ok = ((e0 | e1 | e2) >= 0) & inbox;
         e0 += dB[0]; e1 += dB[1]; e2 += dB[2];
         if (!v8i_any(ok)) continue;
-        const float *row = m->h + (size_t)y * m->stride + x0;
         v8f hv;
-        if (direct || (wide && y + 1 < m->ny)) {
-            memcpy(&hv, row, sizeof hv);
+        if (!m->h.u16 && (direct || (wide && y + 1 < m->ny))) {
+            memcpy(&hv, m->h.f + (ptrdiff_t)y * m->h.stride + x0, sizeof hv);
         } else {
             float buf[8] = {0};
-            memcpy(buf, row, sizeof(float) * (size_t)(x1 - x0 + 1));
+            const float *row = dsp__height_run(&m->h, x0, y, x1 - x0 + 1, buf);
+            if (row != buf) memcpy(buf, row, sizeof(float) * (size_t)(x1 - x0 + 1));
             memcpy(&hv, buf, sizeof hv);
         }
         float z = (float)(P->za + P->gx * (double)(x0 - P->xa) + P->gy * (double)(y - P->ya));
@@ -356,9 +356,9 @@ static float scan(const tin *m, const plane *T, float bound, int32_t *cand)
             B[k] += dB[k];
         }
         if (lo > hi) continue;
-        const float *r = m->h + (size_t)y * m->stride + lo;
-        float z = (float)(P.za + P.gx * (double)(lo - xa) + P.gy * (double)(y - ya));
         int n = hi - lo + 1;
+        const float *r = dsp__height_run(&m->h, lo, y, n, m->run);
+        float z = (float)(P.za + P.gx * (double)(lo - xa) + P.gy * (double)(y - ya));
         float rb = row_max(r, n, z, gxf);
         if (rb > best) {
             where = (int32_t)(y * m->nx + lo + row_argmax(r, n, z, gxf, rb));
@@ -804,11 +804,11 @@ static void decimate(tin *m, float bound, const uint32_t *order, uint32_t n)
 
 /* ---- borders of tiles ---- */
 
-/* Douglas-Peucker on the polyline h[0], h[s], ... (n points) in double:
+/* Douglas-Peucker on the polyline h[0], h[1], ... (n points) in double:
  * keep[i] marks the points kept, ends included, so that linear
  * interpolation between kept points is within bound at every point. The
  * result depends on these heights only, so both tiles of a border agree. */
-static void simplify_line(const float *h, ptrdiff_t s, int n, double bound, uint8_t *keep, int *stack)
+static void simplify_line(const float *h, int n, double bound, uint8_t *keep, int *stack)
 {
     memset(keep, 0, (size_t)n);
     keep[0] = keep[n - 1] = 1;
@@ -816,9 +816,9 @@ static void simplify_line(const float *h, ptrdiff_t s, int n, double bound, uint
     stack[top++] = 0; stack[top++] = n - 1;
     while (top) {
         int j = stack[--top], i = stack[--top], at = -1;
-        double zi = h[i * s], zj = h[j * s], worst = 0;
+        double zi = h[i], zj = h[j], worst = 0;
         for (int k = i + 1; k < j; k++) {
-            double e = fabs(zi + (zj - zi) * (double)(k - i) / (double)(j - i) - h[k * s]);
+            double e = fabs(zi + (zj - zi) * (double)(k - i) / (double)(j - i) - h[k]);
             if (e > worst) { worst = e; at = k; }
         }
         if (worst > bound && at > 0) {
@@ -858,11 +858,12 @@ static int lock_border(tin *m, double bound)
     int nmax = m->nx > m->ny ? m->nx : m->ny;
     uint8_t *keep = malloc((size_t)nmax);
     int *stack = malloc(sizeof(int) * 4 * (size_t)nmax);
+    float *line = malloc(sizeof(float) * (size_t)nmax);   /* a side's heights */
     struct { int x0, y0, dx, dy, n, from; } side[4] = {
         {0, 0, 1, 0, m->nx, 0}, {0, m->ny - 1, 1, 0, m->nx, 2}, {0, 0, 0, 1, m->ny, 0}, {m->nx - 1, 0, 0, 1, m->ny, 1}};
-    for (int s = 0; s < 4 && keep && stack && !m->oom; s++) {
-        ptrdiff_t step = side[s].dx ? 1 : (ptrdiff_t)m->stride;
-        simplify_line(m->h + (size_t)side[s].y0 * m->stride + (size_t)side[s].x0, step, side[s].n, bound, keep, stack);
+    for (int s = 0; s < 4 && keep && stack && line && !m->oom; s++) {
+        for (int i = 0; i < side[s].n; i++) line[i] = hat(m, side[s].x0 + side[s].dx * i, side[s].y0 + side[s].dy * i);
+        simplify_line(line, side[s].n, bound, keep, stack);
         int last = side[s].from;
         for (int i = 1; i + 1 < side[s].n && !m->oom; i++) {
             if (!keep[i]) continue;
@@ -873,8 +874,8 @@ static int lock_border(tin *m, double bound)
             last = p;
         }
     }
-    int ok = keep && stack && !m->oom;
-    free(keep); free(stack);
+    int ok = keep && stack && line && !m->oom;
+    free(keep); free(stack); free(line);
     return ok;
 }
 
@@ -884,6 +885,7 @@ static void tin_free(tin *m)
 {
     free(m->px); free(m->py); free(m->vhe); free(m->v); free(m->twin); free(m->cand); free(m->err);
     free(m->hpos); free(m->pend); free(m->heap); free(m->freel.a); free(m->pending.a); free(m->stack.a);
+    free(m->run);
 }
 
 /* Inserts worst candidates until the error is within bound or a budget is
@@ -949,7 +951,8 @@ dsp_result DSP__KERNEL(dsp__terrain_tin)(const dsp__terrain_desc *d, dsp__terrai
 {
     memset(out, 0, sizeof *out);
     int budget = d->max_triangles || d->max_vertices;
-    tin m = {.h = d->h, .stride = d->stride, .nx = d->nx, .ny = d->ny};
+    tin m = {.h = d->h, .nx = d->nx, .ny = d->ny};
+    if (m.h.u16 && !(m.run = malloc(sizeof(float) * (size_t)d->nx))) return DSP_ERR_NOMEM;
     /* A little under the bound asked: the heights are floats, scanned in
      * float, and the output is measured again in double by its readers. */
     float bound = 0.0f;
