@@ -51,14 +51,4 @@ static inline float dsp__height_at(const dsp__heights *h, int x, int y)
     return h->u16 ? dsp__sample16(h->u16[at], h->lo, h->k) : h->f[at];
 }
 
-/* n heights of row y from column x: the rows themselves for floats, else
- * converted into buf (n floats). */
-static inline const float *dsp__height_run(const dsp__heights *h, int x, int y, int n, float *buf)
-{
-    ptrdiff_t at = (ptrdiff_t)y * h->stride + x;
-    if (!h->u16) return h->f + at;
-    for (int i = 0; i < n; i++) buf[i] = dsp__sample16(h->u16[at + i], h->lo, h->k);
-    return buf;
-}
-
 #endif

@@ -39,7 +39,6 @@ typedef struct list { int32_t *a; uint32_t n, cap; } list;
 
 typedef struct tin {
     dsp__heights h;
-    float *run;              /* a row's heights as floats, when h holds 16-bit samples */
     int nx, ny;
     int32_t *px, *py;        /* vertices */
     int32_t *vhe;            /* a half-edge leaving each vertex; -1: removed */
@@ -219,40 +218,58 @@ static inline float hmax(v8f v)
     return v[1] > v[0] ? v[1] : v[0];
 }
 
-/* The row maximum of |z + gx i - r[i]|, i < n, eight points at a time (a
- * last partial block overlaps the one before it); each lane computes
- * z + gx i as the scalar search in row_argmax() does, so that search finds
- * the maximum again bit for bit. */
-static inline float row_max(const float *r, int n, float z, float gx)
+typedef uint16_t v8h __attribute__((vector_size(16)));
+
+/* Eight heights from offset `at` of the map (all readable), floats or
+ * samples converted as dsp__sample16() does, to the bit. */
+static inline v8f load8(const dsp__heights *h, ptrdiff_t at)
+{
+    v8f v;
+    if (!h->u16) {
+        memcpy(&v, h->f + at, sizeof v);
+        return v;
+    }
+    v8h s;
+    memcpy(&s, h->u16 + at, sizeof s);
+    return (__builtin_convertvector(s, v8f) - h->lo) * h->k;
+}
+
+static inline float height1(const dsp__heights *h, ptrdiff_t at)
+{
+    return h->u16 ? dsp__sample16(h->u16[at], h->lo, h->k) : h->f[at];
+}
+
+/* The row maximum of |z + gx i - r[i]|, i < n, r the n heights from offset
+ * `at`, eight points at a time (a last partial block overlaps the one
+ * before it); each lane computes z + gx i as the scalar search in
+ * row_argmax() does, so that search finds the maximum again bit for bit. */
+static inline float row_max(const dsp__heights *h, ptrdiff_t at, int n, float z, float gx)
 {
     v8f vmax = v8f_set1(0.0f), vi = {0, 1, 2, 3, 4, 5, 6, 7}, vz = v8f_set1(z), vg = v8f_set1(gx);
     int i = 0;
     for (; i + 8 <= n; i += 8) {
-        v8f hv;
-        memcpy(&hv, r + i, sizeof hv);
-        v8f e = v8f_abs(vz + vg * vi - hv);
+        v8f e = v8f_abs(vz + vg * vi - load8(h, at + i));
         vmax = v8f_select(e > vmax, e, vmax);
         vi += 8.0f;
     }
     if (i < n && n >= 8) {
-        v8f hv, vt = (v8f){0, 1, 2, 3, 4, 5, 6, 7} + (float)(n - 8);
-        memcpy(&hv, r + n - 8, sizeof hv);
-        v8f e = v8f_abs(vz + vg * vt - hv);
+        v8f vt = (v8f){0, 1, 2, 3, 4, 5, 6, 7} + (float)(n - 8);
+        v8f e = v8f_abs(vz + vg * vt - load8(h, at + n - 8));
         vmax = v8f_select(e > vmax, e, vmax);
         i = n;
     }
     float best = hmax(vmax);
     for (; i < n; i++) {
-        float e = fabsf(z + gx * (float)i - r[i]);
+        float e = fabsf(z + gx * (float)i - height1(h, at + i));
         best = e > best ? e : best;
     }
     return best;
 }
 
-static inline int row_argmax(const float *r, int n, float z, float gx, float best)
+static inline int row_argmax(const dsp__heights *h, ptrdiff_t at, int n, float z, float gx, float best)
 {
     for (int i = 0; i < n; i++)
-        if (fabsf(z + gx * (float)i - r[i]) == best) return i;
+        if (fabsf(z + gx * (float)i - height1(h, at + i)) == best) return i;
     return 0;
 }
 
@@ -288,12 +305,12 @@ static float scan_narrow(const tin *m, const plane *P, int x0, int x1, int y0, i
         e0 += dB[0]; e1 += dB[1]; e2 += dB[2];
         if (!v8i_any(ok)) continue;
         v8f hv;
-        if (!m->h.u16 && (direct || (wide && y + 1 < m->ny))) {
-            memcpy(&hv, m->h.f + (ptrdiff_t)y * m->h.stride + x0, sizeof hv);
+        const ptrdiff_t at = (ptrdiff_t)y * m->h.stride + x0;
+        if (direct || (wide && y + 1 < m->ny)) {
+            hv = load8(&m->h, at);
         } else {
             float buf[8] = {0};
-            const float *row = dsp__height_run(&m->h, x0, y, x1 - x0 + 1, buf);
-            if (row != buf) memcpy(buf, row, sizeof(float) * (size_t)(x1 - x0 + 1));
+            for (int i = 0; i <= x1 - x0; i++) buf[i] = height1(&m->h, at + i);
             memcpy(&hv, buf, sizeof hv);
         }
         float z = (float)(P->za + P->gx * (double)(x0 - P->xa) + P->gy * (double)(y - P->ya));
@@ -357,11 +374,11 @@ static float scan(const tin *m, const plane *T, float bound, int32_t *cand)
         }
         if (lo > hi) continue;
         int n = hi - lo + 1;
-        const float *r = dsp__height_run(&m->h, lo, y, n, m->run);
+        const ptrdiff_t at = (ptrdiff_t)y * m->h.stride + lo;
         float z = (float)(P.za + P.gx * (double)(lo - xa) + P.gy * (double)(y - ya));
-        float rb = row_max(r, n, z, gxf);
+        float rb = row_max(&m->h, at, n, z, gxf);
         if (rb > best) {
-            where = (int32_t)(y * m->nx + lo + row_argmax(r, n, z, gxf, rb));
+            where = (int32_t)(y * m->nx + lo + row_argmax(&m->h, at, n, z, gxf, rb));
             best = rb;
             if (best > bound) break;
         }
@@ -885,7 +902,6 @@ static void tin_free(tin *m)
 {
     free(m->px); free(m->py); free(m->vhe); free(m->v); free(m->twin); free(m->cand); free(m->err);
     free(m->hpos); free(m->pend); free(m->heap); free(m->freel.a); free(m->pending.a); free(m->stack.a);
-    free(m->run);
 }
 
 /* Inserts worst candidates until the error is within bound or a budget is
@@ -952,7 +968,6 @@ dsp_result DSP__KERNEL(dsp__terrain_tin)(const dsp__terrain_desc *d, dsp__terrai
     memset(out, 0, sizeof *out);
     int budget = d->max_triangles || d->max_vertices;
     tin m = {.h = d->h, .nx = d->nx, .ny = d->ny};
-    if (m.h.u16 && !(m.run = malloc(sizeof(float) * (size_t)d->nx))) return DSP_ERR_NOMEM;
     /* A little under the bound asked: the heights are floats, scanned in
      * float, and the output is measured again in double by its readers. */
     float bound = 0.0f;
