@@ -293,16 +293,22 @@ static float scan_narrow(const tin *m, const plane *P, int x0, int x1, int y0, i
                          const int32_t B[3], const int32_t dB[3], float bound, int32_t *where)
 {
     const v8i lane = {0, 1, 2, 3, 4, 5, 6, 7}, inbox = lane <= x1 - x0;
-    v8i e0 = v8i_set1(A[0]) * (lane + x0) + B[0], e1 = v8i_set1(A[1]) * (lane + x0) + B[1];
-    v8i e2 = v8i_set1(A[2]) * (lane + x0) + B[2];
+    /* Edge values in uint32 lanes, read as int32 for the sign (they stay in
+     * int32 range): GCC 12 miscompiles these signed vector adds under
+     * -fsanitize=signed-integer-overflow (the CI's UBSan build), as in
+     * raster_loop.h; here the portable build looped, reinserting a vertex. */
+    const v8u xs = (v8u)(lane + x0);
+    v8u e0 = (uint32_t)A[0] * xs + (uint32_t)B[0], e1 = (uint32_t)A[1] * xs + (uint32_t)B[1];
+    v8u e2 = (uint32_t)A[2] * xs + (uint32_t)B[2];
+    const uint32_t d0 = (uint32_t)dB[0], d1 = (uint32_t)dB[1], d2 = (uint32_t)dB[2];
     const v8f vl = {0, 1, 2, 3, 4, 5, 6, 7}, vg = v8f_set1((float)P->gx);
     /* eight floats from x0 stay inside the map when the row has them, or the
      * next row does (past the row's end, masked) */
     int direct = x0 + 8 <= m->nx, wide = m->nx >= 8;
     float best = 0.0f;
     for (int y = y0; y <= y1; y++) {
-        v8i ok = ((e0 | e1 | e2) >= 0) & inbox;
-        e0 += dB[0]; e1 += dB[1]; e2 += dB[2];
+        v8i ok = ((v8i)(e0 | e1 | e2) >= 0) & inbox;
+        e0 += d0; e1 += d1; e2 += d2;
         if (!v8i_any(ok)) continue;
         v8f hv;
         const ptrdiff_t at = (ptrdiff_t)y * m->h.stride + x0;
