@@ -348,12 +348,68 @@ static void test_errors(void)
           "version %s against the header's %s", dsp_version(), DSP_VERSION_STRING);
 }
 
+/* A height map in 16-bit samples (displace.h's formula) renders, bakes and
+ * displaces a mesh to the bytes of the floats that formula gives. */
+static void test_samples16(void)
+{
+    enum { MW = 53, MH = 41 };
+    dsp_image s16 = {.width = MW, .height = MH, .channels = 1, .samples16 = malloc(sizeof(uint16_t) * MW * MH),
+                     .sample_lo = 1000.0f, .sample_k = 1.0f / 60000.0f};
+    dsp_image f32 = {.width = MW, .height = MH, .channels = 1, .rgba = malloc(sizeof(float) * MW * MH)};
+    unsigned seed = 9;
+    for (int i = 0; i < MW * MH; i++) {
+        seed = seed * 1664525u + 1013904223u;
+        s16.samples16[i] = (uint16_t)(1000 + (seed >> 16) % 60000);
+        f32.rgba[i] = ((float)s16.samples16[i] - s16.sample_lo) * s16.sample_k;
+    }
+    dsp_scene a = {.width = W, .height = H, .height_map = &s16, .strength = 0.3f, .time = 0.9f}, b = a;
+    b.height_map = &f32;
+    uint8_t *fa = fresh_frame(DSP_BACKEND_CPU, &a), *fb = fresh_frame(DSP_BACKEND_CPU, &b);
+    CHECK(fa && fb && !memcmp(fa, fb, FRAME), "a height map in 16-bit samples renders differently");
+    free(fa);
+    free(fb);
+    char err[256], dir[] = "/tmp/dsp-embed-XXXXXX", pa[64], pb[64];
+    if (mkdtemp(dir)) {
+        for (int k = 0; k < 2; k++) {   /* the lean mesh, then the full grid */
+            dsp_bake_desc d = {.max_error = k ? 0.0f : 0.01f};
+            snprintf(pa, sizeof pa, "%s/a.ply", dir);
+            snprintf(pb, sizeof pb, "%s/b.ply", dir);
+            CHECK(dsp_bake_grid(&a, &d, pa, NULL, err, sizeof err) == DSP_OK &&
+                      dsp_bake_grid(&b, &d, pb, NULL, err, sizeof err) == DSP_OK, "bake: %s", err);
+            FILE *x = fopen(pa, "rb"), *y = fopen(pb, "rb");
+            int same = x && y;
+            for (int c1 = 0, c2 = 0; same && c1 != EOF;) { c1 = fgetc(x); c2 = fgetc(y); same = c1 == c2; }
+            CHECK(same, "a height map in 16-bit samples bakes differently (%s)", k ? "grid" : "lean");
+            if (x) fclose(x);
+            if (y) fclose(y);
+            unlink(pa);
+            unlink(pb);
+        }
+        rmdir(dir);
+    }
+    float pos[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
+    uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    dsp_mesh quad = {4, 2, pos, nrm, uv, idx}, ma, mb;
+    CHECK(dsp_mesh_displace(&quad, 3, &s16, 0.3f, 0, &ma, err, sizeof err) == DSP_OK &&
+              dsp_mesh_displace(&quad, 3, &f32, 0.3f, 0, &mb, err, sizeof err) == DSP_OK && ma.nverts == mb.nverts &&
+              !memcmp(ma.pos, mb.pos, sizeof(float) * 3 * ma.nverts),
+          "a height map in 16-bit samples displaces a mesh differently: %s", err);
+    dsp_mesh_free(&ma);
+    dsp_mesh_free(&mb);
+    dsp_scene c = {.logo = &s16};   /* samples are a height map's alone */
+    CHECK(dsp_scene_check(&c, err, sizeof err) == DSP_ERR_INVALID_ARG && strstr(err, "16-bit"), "a 16-bit logo: %s", err);
+    dsp_image_free(&s16);
+    dsp_image_free(&f32);
+}
+
 int main(int argc, char **argv)
 {
     int cpu_only = argc > 1 && !strcmp(argv[1], "cpu");
     test_errors();
     test_scene_check();
     test_height_only();
+    test_samples16();
     test_fresh(DSP_BACKEND_CPU, "cpu");
     test_threads();
 #ifdef DSP_TEST_EGL
