@@ -795,7 +795,7 @@ static int crs_units(cli_options *o, const char *cmd)
     const dsp_image *hm = &o->height;
     const size_t ch = hm->channels == 1 ? 1 : 4;
     for (size_t k = 0; !o->bake.window && k < (size_t)hm->width * hm->height; k++) {
-        float v = hm->samples16 ? ((float)hm->samples16[k] - hm->sample_lo) * hm->sample_k : hm->rgba[ch * k];
+        float v = ch == 1 ? dsp_image_height(hm, k) : hm->rgba[ch * k];
         lo = v < lo ? v : lo;
         hi = v > hi ? v : hi;
     }

@@ -21,12 +21,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static const char *const names[] = {"a.asc", "a.tif", "N45E006.hgt", "a.dem", "a.bil", "a.ASC", "a.tiff"};
 
-/* Pixel k's height, floats or 16-bit samples (displace.h's formula). */
-static float at(const dsp_image *img, size_t k)
-{
-    return img->samples16 ? ((float)img->samples16[k] - img->sample_lo) * img->sample_k : img->rgba[k];
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *dir = scratch_dir("dem");
@@ -48,8 +42,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (img.channels == 1 && dsp_dem_describe(path, &info, &g2, err, sizeof err) == DSP_OK) {
             float lo = INFINITY, hi = -INFINITY;
             for (size_t i = 0; i < (size_t)img.width * img.height; i++) {
-                lo = fminf(lo, at(&img, i));
-                hi = fmaxf(hi, at(&img, i));
+                lo = fminf(lo, dsp_image_height(&img, i));
+                hi = fmaxf(hi, dsp_image_height(&img, i));
             }
             if (info.width != img.width || info.height != img.height || info.lo != lo || info.hi != hi) abort();
             const uint8_t *t = data + size - (size > 4 ? 4 : size - 1);
@@ -59,7 +53,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (dsp_dem_load_window(path, wx, wy, ww, wh, &win, err, sizeof err) == DSP_OK) {
                 for (int y = 0; y < wh; y++)
                     for (int x = 0; x < ww; x++) {
-                        float a = at(&win, (size_t)y * ww + x), b = at(&img, (size_t)(wy + y) * img.width + wx + x);
+                        float a = dsp_image_height(&win, (size_t)y * ww + x);
+                        float b = dsp_image_height(&img, (size_t)(wy + y) * img.width + wx + x);
                         if (memcmp(&a, &b, sizeof a)) abort();   /* a window's fill is not the whole raster's */
                     }
                 dsp_image_free(&win);

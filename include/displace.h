@@ -149,6 +149,9 @@ dsp_result dsp_height_load(const char *path, dsp_image *out, char *err, size_t e
 dsp_result dsp_image_load_memory(const void *data, size_t size, const char *name,
                                  dsp_image *out, char *err, size_t err_size);
 void dsp_image_free(dsp_image *img);
+/* Pixel k's height in a one-channel height map (channels 1), whichever
+ * way it is held: rgba[k], or samples16[k] by the formula above. */
+float dsp_image_height(const dsp_image *img, size_t k);
 /* Maps RGB values range[0] .. range[1] to 0 .. 1; with range NULL, a float
  * image is mapped from its own min .. max (others are left alone). */
 void dsp_image_normalize(dsp_image *img, const float range[2]);

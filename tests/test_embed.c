@@ -259,6 +259,38 @@ static void test_gl_coexists(void)
 /* A height map reduced to its luma (dsp_image_to_height) renders and bakes
  * what the RGBA map does, byte for byte, and a mesh displaces alike; it is
  * refused as a logo. */
+/* Whether scenes a and b bake (desc d) to the same bytes: 1, 0, or -1 when
+ * a bake failed (err says why). */
+static int same_bakes(const dsp_scene *a, const dsp_scene *b, const dsp_bake_desc *d, char *err, size_t n)
+{
+    char dir[] = "/tmp/dsp-embed-XXXXXX", pa[64], pb[64];
+    if (!mkdtemp(dir)) return snprintf(err, n, "mkdtemp failed"), -1;
+    snprintf(pa, sizeof pa, "%s/a.ply", dir);
+    snprintf(pb, sizeof pb, "%s/b.ply", dir);
+    int same = -1;
+    if (dsp_bake_grid(a, d, pa, NULL, err, n) == DSP_OK && dsp_bake_grid(b, d, pb, NULL, err, n) == DSP_OK) {
+        FILE *x = fopen(pa, "rb"), *y = fopen(pb, "rb");
+        same = x && y;
+        for (int c1 = 0, c2 = 0; same && c1 != EOF;) { c1 = fgetc(x); c2 = fgetc(y); same = c1 == c2; }
+        if (x) fclose(x);
+        if (y) fclose(y);
+    }
+    unlink(pa);
+    unlink(pb);
+    rmdir(dir);
+    return same;
+}
+
+/* A unit quad with uv, subdivided 3 times and displaced by height. */
+static dsp_result displace_quad(const dsp_image *height, dsp_mesh *out, char *err, size_t n)
+{
+    float pos[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
+    uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+    dsp_mesh quad = {4, 2, pos, nrm, uv, idx};
+    return dsp_mesh_displace(&quad, 3, height, 0.3f, 0, out, err, n);
+}
+
 static void test_height_only(void)
 {
     dsp_image rgba = noise(61, 37, 5), luma = noise(61, 37, 5);
@@ -272,27 +304,12 @@ static void test_height_only(void)
     free(fb);
     char err[256];
     dsp_bake_desc d = {.max_error = 0.01f};
-    char dir[] = "/tmp/dsp-embed-XXXXXX", pa[64], pb[64];
-    if (!mkdtemp(dir)) return;
-    snprintf(pa, sizeof pa, "%s/a.ply", dir);
-    snprintf(pb, sizeof pb, "%s/b.ply", dir);
-    CHECK(dsp_bake_grid(&a, &d, pa, NULL, err, sizeof err) == DSP_OK && dsp_bake_grid(&b, &d, pb, NULL, err, sizeof err) == DSP_OK,
-          "bake: %s", err);
-    FILE *x = fopen(pa, "rb"), *y = fopen(pb, "rb");
-    int same = x && y;
-    for (int c1 = 0, c2 = 0; same && c1 != EOF;) { c1 = fgetc(x); c2 = fgetc(y); same = c1 == c2; }
+    int same = same_bakes(&a, &b, &d, err, sizeof err);
+    CHECK(same >= 0, "bake: %s", err);
     CHECK(same, "a luma-only height map bakes differently");
-    if (x) fclose(x);
-    if (y) fclose(y);
-    unlink(pa);
-    unlink(pb);
-    rmdir(dir);
-    float pos[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
-    float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
-    uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    dsp_mesh quad = {4, 2, pos, nrm, uv, idx}, ma, mb;
-    CHECK(dsp_mesh_displace(&quad, 3, &rgba, 0.3f, 0, &ma, err, sizeof err) == DSP_OK &&
-              dsp_mesh_displace(&quad, 3, &luma, 0.3f, 0, &mb, err, sizeof err) == DSP_OK && ma.nverts == mb.nverts,
+    dsp_mesh ma, mb;
+    CHECK(displace_quad(&rgba, &ma, err, sizeof err) == DSP_OK && displace_quad(&luma, &mb, err, sizeof err) == DSP_OK &&
+              ma.nverts == mb.nverts,
           "mesh displace: %s", err);
     double worst = 0;
     for (uint32_t k = 0; k < 3 * ma.nverts && ma.nverts == mb.nverts; k++) worst = fmax(worst, fabs(ma.pos[k] - mb.pos[k]));
@@ -368,32 +385,16 @@ static void test_samples16(void)
     CHECK(fa && fb && !memcmp(fa, fb, FRAME), "a height map in 16-bit samples renders differently");
     free(fa);
     free(fb);
-    char err[256], dir[] = "/tmp/dsp-embed-XXXXXX", pa[64], pb[64];
-    if (mkdtemp(dir)) {
-        for (int k = 0; k < 2; k++) {   /* the lean mesh, then the full grid */
-            dsp_bake_desc d = {.max_error = k ? 0.0f : 0.01f};
-            snprintf(pa, sizeof pa, "%s/a.ply", dir);
-            snprintf(pb, sizeof pb, "%s/b.ply", dir);
-            CHECK(dsp_bake_grid(&a, &d, pa, NULL, err, sizeof err) == DSP_OK &&
-                      dsp_bake_grid(&b, &d, pb, NULL, err, sizeof err) == DSP_OK, "bake: %s", err);
-            FILE *x = fopen(pa, "rb"), *y = fopen(pb, "rb");
-            int same = x && y;
-            for (int c1 = 0, c2 = 0; same && c1 != EOF;) { c1 = fgetc(x); c2 = fgetc(y); same = c1 == c2; }
-            CHECK(same, "a height map in 16-bit samples bakes differently (%s)", k ? "grid" : "lean");
-            if (x) fclose(x);
-            if (y) fclose(y);
-            unlink(pa);
-            unlink(pb);
-        }
-        rmdir(dir);
+    char err[256];
+    for (int k = 0; k < 2; k++) {   /* the lean mesh, then the full grid */
+        dsp_bake_desc d = {.max_error = k ? 0.0f : 0.01f};
+        int same = same_bakes(&a, &b, &d, err, sizeof err);
+        CHECK(same >= 0, "bake: %s", err);
+        CHECK(same, "a height map in 16-bit samples bakes differently (%s)", k ? "grid" : "lean");
     }
-    float pos[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}, nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
-    float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
-    uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-    dsp_mesh quad = {4, 2, pos, nrm, uv, idx}, ma, mb;
-    CHECK(dsp_mesh_displace(&quad, 3, &s16, 0.3f, 0, &ma, err, sizeof err) == DSP_OK &&
-              dsp_mesh_displace(&quad, 3, &f32, 0.3f, 0, &mb, err, sizeof err) == DSP_OK && ma.nverts == mb.nverts &&
-              !memcmp(ma.pos, mb.pos, sizeof(float) * 3 * ma.nverts),
+    dsp_mesh ma, mb;
+    CHECK(displace_quad(&s16, &ma, err, sizeof err) == DSP_OK && displace_quad(&f32, &mb, err, sizeof err) == DSP_OK &&
+              ma.nverts == mb.nverts && !memcmp(ma.pos, mb.pos, sizeof(float) * 3 * ma.nverts),
           "a height map in 16-bit samples displaces a mesh differently: %s", err);
     dsp_mesh_free(&ma);
     dsp_mesh_free(&mb);

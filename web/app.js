@@ -152,38 +152,37 @@ function reset() {
 
 const KINDS = ['height', 'logo', 'env'];
 
+const tooLarge = (w, h) => w > 16384 || h > 16384 || w * h > 64 * 1024 * 1024;
+const LIMIT = 'is over the image limit (16384 a side, 64 M pixels)';
+
+// The image in file (its bytes) into slot kind: what was read, or an
+// Error saying why not (the slot keeps its image then).
+async function decodeInto(kind, file, bytes) {
+  const check = (why) => { if (why) throw new Error(why); };
+  if (/\.hdr$/i.test(file.name)) {
+    check(lib.hdr(kind, bytes, file.name));
+    return 'read (Radiance HDR)';
+  }
+  const png16 = await decodePng16(bytes);
+  if (png16) {
+    check(lib.image(kind, png16.width, png16.height, png16.rgba));
+    return `${png16.width}x${png16.height}, 16 bits`;
+  }
+  // a PNG's size from its header, before the browser decodes a bomb
+  const head = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (bytes.length >= 24 && head.getUint32(0) === 0x89504e47 && tooLarge(head.getUint32(16), head.getUint32(20)))
+    throw new Error(`${head.getUint32(16)}x${head.getUint32(20)} ${LIMIT}`);
+  const bitmap = await createImageBitmap(file, {premultiplyAlpha: 'none', colorSpaceConversion: 'none'});
+  if (tooLarge(bitmap.width, bitmap.height)) throw new Error(`${bitmap.width}x${bitmap.height} ${LIMIT}`);
+  const c = new OffscreenCanvas(bitmap.width, bitmap.height), g = c.getContext('2d');
+  g.drawImage(bitmap, 0, 0);
+  check(lib.image(kind, bitmap.width, bitmap.height, g.getImageData(0, 0, bitmap.width, bitmap.height).data));
+  return `${bitmap.width}x${bitmap.height}`;
+}
+
 async function loadImage(kind, file) {
   try {
-    if (/\.hdr$/i.test(file.name)) {
-      const why = lib.hdr(kind, new Uint8Array(await file.arrayBuffer()), file.name);
-      if (why) throw new Error(why);
-      say(`${file.name}: read (Radiance HDR)`);
-      state.dirty = true;
-      return;
-    }
-    // a PNG's size from its header, before the browser decodes a bomb
-    const head = new DataView(await file.slice(0, 24).arrayBuffer());
-    if (head.byteLength >= 24 && head.getUint32(0) === 0x89504e47) {
-      const w = head.getUint32(16), h = head.getUint32(20);
-      if (w > 16384 || h > 16384 || w * h > 64 * 1024 * 1024) throw new Error(`${w}x${h} is over the image limit (16384 a side, 64 M pixels)`);
-    }
-    const png16 = await decodePng16(new Uint8Array(await file.arrayBuffer()));
-    if (png16) {
-      const why = lib.image(kind, png16.width, png16.height, png16.rgba);
-      if (why) throw new Error(why);
-      say(`${file.name}: ${png16.width}x${png16.height}, 16 bits`);
-      state.dirty = true;
-      return;
-    }
-    const bitmap = await createImageBitmap(file, {premultiplyAlpha: 'none', colorSpaceConversion: 'none'});
-    if (bitmap.width * bitmap.height > 64 * 1024 * 1024 || bitmap.width > 16384 || bitmap.height > 16384)
-      throw new Error(`${bitmap.width}x${bitmap.height} is over the image limit (16384 a side, 64 M pixels)`);
-    const c = new OffscreenCanvas(bitmap.width, bitmap.height), g = c.getContext('2d');
-    g.drawImage(bitmap, 0, 0);
-    const px = g.getImageData(0, 0, bitmap.width, bitmap.height).data;
-    const why = lib.image(kind, bitmap.width, bitmap.height, px);
-    if (why) throw new Error(why);
-    say(`${file.name}: ${bitmap.width}x${bitmap.height}`);
+    say(`${file.name}: ${await decodeInto(kind, file, new Uint8Array(await file.arrayBuffer()))}`);
     state.dirty = true;
   } catch (e) {
     say(`${file.name}: not used (${e.message || e}); the previous image stays`);

@@ -493,9 +493,9 @@ dsp_result dsp_bake_grid(const dsp_scene *s, const dsp_bake_desc *desc, const ch
         const dsp_image *hm = g.height_map;
         size_t hstride = 0;
         if (!tiled && hm->channels == 1 && g.nx == hm->width && g.ny == hm->height) {
-            ls.h = dsp__heights_of(hm, 0, 0);
+            ls.h = dsp__heights_of(hm);
         } else if (d.window) {         /* the window's own rows: it holds the tile and its margin */
-            ls.h = dsp__heights_of(hm, g.i0 - d.window_x, g.j0 - d.window_y);
+            ls.h = dsp__heights_shift(dsp__heights_of(hm), g.i0 - d.window_x, g.j0 - d.window_y);
         } else if ((hts = tile_heights(&g, &hstride))) {
             ls.h = (dsp__heights){hts + hstride + 1, NULL, (ptrdiff_t)hstride, 0.0f, 0.0f};
         } else {

@@ -29,11 +29,11 @@ typedef struct dsp__heights {
     float lo, k;                   /* of the samples */
 } dsp__heights;
 
-static inline dsp__heights dsp__heights_of(const dsp_image *img, int x, int y)
+/* The rows of a one-channel height map, its pixel (0, 0) first. */
+static inline dsp__heights dsp__heights_of(const dsp_image *img)
 {
-    ptrdiff_t s = img->width, at = (ptrdiff_t)y * s + x;
-    if (img->samples16) return (dsp__heights){NULL, img->samples16 + at, s, img->sample_lo, img->sample_k};
-    return (dsp__heights){img->rgba + at, NULL, s, 0.0f, 0.0f};
+    if (img->samples16) return (dsp__heights){NULL, img->samples16, img->width, img->sample_lo, img->sample_k};
+    return (dsp__heights){img->rgba, NULL, img->width, 0.0f, 0.0f};
 }
 
 /* The same heights seen from point (x, y) on: its (0, 0). */
@@ -45,10 +45,15 @@ static inline dsp__heights dsp__heights_shift(dsp__heights h, int x, int y)
     return h;
 }
 
+/* The height at offset `at` from h's (0, 0), and at point (x, y). */
+static inline float dsp__height_off(const dsp__heights *h, ptrdiff_t at)
+{
+    return h->u16 ? dsp__sample16(h->u16[at], h->lo, h->k) : h->f[at];
+}
+
 static inline float dsp__height_at(const dsp__heights *h, int x, int y)
 {
-    ptrdiff_t at = (ptrdiff_t)y * h->stride + x;
-    return h->u16 ? dsp__sample16(h->u16[at], h->lo, h->k) : h->f[at];
+    return dsp__height_off(h, (ptrdiff_t)y * h->stride + x);
 }
 
 #endif

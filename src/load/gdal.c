@@ -216,7 +216,9 @@ static float nodata_of(GDALDatasetH ds, int *has)
 /* Band 1's w x h samples from (x, y) as out's samples16, when they are 8 or
  * 16-bit integers and none is nodata: *got 1 (a signed band biased by
  * 32768, sample_lo taking it back; the heights are the floats
- * read_rows() gives, to the bit). Else *got 0 and out empty: read floats. */
+ * read_rows() gives, to the bit). Integers with nodata among them: *got 2,
+ * out holds them as those floats (one float a pixel), the holes still to
+ * fill, so that they are not read twice. Else *got 0 and out empty. */
 static dsp_result read_samples16(GDALDatasetH ds, const char *path, int x, int y, int w, int h, dsp_image *out,
                                  int *got, char *err, size_t n)
 {
@@ -238,13 +240,20 @@ static dsp_result read_samples16(GDALDatasetH ds, const char *path, int x, int y
     out->sample_lo = sgn ? 32768.0f : 0.0f;
     int has = 0;
     float nd = nodata_of(ds, &has);
-    for (size_t k = 0; has && k < count; k++)
-        if (dsp__sample16(s[k], out->sample_lo, 1.0f) == nd) {   /* a hole: filled, in floats */
-            dsp_image_free(out);
-            return DSP_OK;
-        }
+    size_t hole = 0;
+    while (has && hole < count && dsp__sample16(s[hole], out->sample_lo, 1.0f) != nd) hole++;
     out->float_samples = true;
     *got = 1;
+    if (!has || hole == count) return DSP_OK;
+    float *f = dsp__malloc_big(sizeof(float) * count);   /* a hole: filled, in floats */
+    if (!f) {
+        dsp_image_free(out);
+        return dsp__fail(err, n, DSP_ERR_NOMEM, "%s: out of memory", path);
+    }
+    for (size_t k = 0; k < count; k++) f[k] = dsp__sample16(s[k], out->sample_lo, 1.0f);
+    free(out->samples16);
+    *out = (dsp_image){.width = w, .height = h, .rgba = f, .channels = 1, .float_samples = true};
+    *got = 2;
     return DSP_OK;
 }
 
@@ -282,7 +291,7 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int
     if (r == DSP_OK && height_only == DSP__HEIGHT16) r = read_samples16(ds, path, 0, 0, w, h, out, &got16, err, n);
     if (r == DSP_OK && !got16) r = dsp__image_alloc(out, w, h, ch, path, err, n);
     if (r == DSP_OK && !got16) r = read_rows(ds, path, 0, 0, w, h, out->rgba, ch, err, n);   /* straight into the height, or R of RGBA */
-    if (r == DSP_OK && !got16) r = fill_nodata(ds, path, out->rgba, ch, w, h, NULL, &filled, err, n);
+    if (r == DSP_OK && got16 != 1) r = fill_nodata(ds, path, out->rgba, ch, w, h, NULL, &filled, err, n);
     if (r == DSP_OK && geo) geo->nodata_filled = filled;
     gdal.GDALClose(ds);
     if (r != DSP_OK) {
@@ -290,7 +299,6 @@ dsp_result dsp__gdal_load(const char *path, dsp_image *out, dsp_georef *geo, int
         if (geo) dsp_georef_free(geo);
         return r;
     }
-    if (got16) return DSP_OK;
     for (size_t k = 0; k < (size_t)w * h && ch == 4; k++) {
         float *p = out->rgba + 4 * k;
         p[1] = p[2] = p[0];
@@ -376,10 +384,12 @@ dsp_result dsp__gdal_load_window(const char *path, int x, int y, int w, int h, d
     }
     int exact = 0;
     r = read_samples16(ds, path, x, y, w, h, out, &exact, err, n);   /* no hole in it: its samples, no fill */
-    if (r == DSP_OK && exact) {
+    if (r == DSP_OK && exact == 1) {
         gdal.GDALClose(ds);
         return DSP_OK;
     }
+    dsp_image_free(out);   /* holes: filled from a margin around the window */
+    exact = 0;
     if (r == DSP_OK) r = dsp__image_alloc(out, w, h, 1, path, err, n);
     /* a margin that grows until the fill is the whole raster's */
     for (int margin = 16; r == DSP_OK && !exact && margin <= FILL_MARGIN_MAX; margin *= 8) {

@@ -67,6 +67,8 @@ void dsp_image_free(dsp_image *img)
     memset(img, 0, sizeof *img);
 }
 
+float dsp_image_height(const dsp_image *img, size_t k) { return dsp__height_value(img, k); }
+
 /* A height map's samples as floats (rgba), for what cannot be folded into
  * sample_lo and sample_k; 0 when out of memory (the samples kept). */
 static int samples_to_float(dsp_image *img)
@@ -82,9 +84,10 @@ static int samples_to_float(dsp_image *img)
 }
 
 /* dsp_image_normalize of samples: ((float)s - lo) * k with k 1 (integer
- * heights, a DEM's) and an integer lo, then - r0 and * kn, is ((float)s -
- * (lo + r0)) * kn to the bit (every difference an integer below 2^24): so
- * folded; otherwise the samples become floats first. */
+ * heights, a DEM's) and an integer r0, then - r0 and * kn, is ((float)s -
+ * (lo + r0)) * kn to the bit (lo + r0 an exact integer below 2^24, and
+ * both ways round the same difference once): so folded; otherwise the
+ * samples become floats first. */
 static int normalize16(dsp_image *img, const float *range)
 {
     float lo = range ? range[0] : INFINITY, hi = range ? range[1] : -INFINITY;
@@ -100,8 +103,7 @@ static int normalize16(dsp_image *img, const float *range)
         hi = dsp__sample16(b, img->sample_lo, img->sample_k);
     }
     float kn = hi > lo ? 1.0f / (hi - lo) : 0.0f;
-    if (img->sample_k == 1.0f && lo == floorf(lo) && fabsf(lo) < 16777216.0f && fabsf(img->sample_lo) < 16777216.0f &&
-        fabsf(img->sample_lo + lo) < 16777216.0f) {
+    if (img->sample_k == 1.0f && lo == floorf(lo) && fabsf(img->sample_lo + lo) < 16777216.0f) {
         img->sample_lo += lo;
         img->sample_k = kn;
         img->float_samples = false;

@@ -234,11 +234,6 @@ static inline v8f load8(const dsp__heights *h, ptrdiff_t at)
     return (__builtin_convertvector(s, v8f) - h->lo) * h->k;
 }
 
-static inline float height1(const dsp__heights *h, ptrdiff_t at)
-{
-    return h->u16 ? dsp__sample16(h->u16[at], h->lo, h->k) : h->f[at];
-}
-
 /* The row maximum of |z + gx i - r[i]|, i < n, r the n heights from offset
  * `at`, eight points at a time (a last partial block overlaps the one
  * before it); each lane computes z + gx i as the scalar search in
@@ -260,7 +255,7 @@ static inline float row_max(const dsp__heights *h, ptrdiff_t at, int n, float z,
     }
     float best = hmax(vmax);
     for (; i < n; i++) {
-        float e = fabsf(z + gx * (float)i - height1(h, at + i));
+        float e = fabsf(z + gx * (float)i - dsp__height_off(h, at + i));
         best = e > best ? e : best;
     }
     return best;
@@ -269,7 +264,7 @@ static inline float row_max(const dsp__heights *h, ptrdiff_t at, int n, float z,
 static inline int row_argmax(const dsp__heights *h, ptrdiff_t at, int n, float z, float gx, float best)
 {
     for (int i = 0; i < n; i++)
-        if (fabsf(z + gx * (float)i - height1(h, at + i)) == best) return i;
+        if (fabsf(z + gx * (float)i - dsp__height_off(h, at + i)) == best) return i;
     return 0;
 }
 
@@ -316,7 +311,7 @@ static float scan_narrow(const tin *m, const plane *P, int x0, int x1, int y0, i
             hv = load8(&m->h, at);
         } else {
             float buf[8] = {0};
-            for (int i = 0; i <= x1 - x0; i++) buf[i] = height1(&m->h, at + i);
+            for (int i = 0; i <= x1 - x0; i++) buf[i] = dsp__height_off(&m->h, at + i);
             memcpy(&hv, buf, sizeof hv);
         }
         float z = (float)(P->za + P->gx * (double)(x0 - P->xa) + P->gy * (double)(y - P->ya));
