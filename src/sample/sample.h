@@ -82,13 +82,31 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     float fx[DSP__SAMPLE_MAX], fy[DSP__SAMPLE_MAX];
     dsp__pairs(x, n, w, 4, wx, xa, xb, fx);
     dsp__pairs(y, n, h, img->width * 4, wy, ya, yb, fy);
-    const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4;
+    /* Each row's pair of texels as one 32-byte load where they are
+     * neighbours in memory (all but the last column: a wrap or a clamp),
+     * filtered down the columns first, both at once, then across. */
+    int o0[DSP__SAMPLE_MAX], o1[DSP__SAMPLE_MAX], dx[DSP__SAMPLE_MAX];
     for (int k = 0; k < n; k++) {
-        const float *r0 = base + ya[k], *r1 = base + yb[k];
-        dsp__v4 a = dsp__load4(r0 + xa[k]), b = dsp__load4(r0 + xb[k]);
-        dsp__v4 c = dsp__load4(r1 + xa[k]), d = dsp__load4(r1 + xb[k]);
-        dsp__v4 top = a + (b - a) * fx[k], bot = c + (d - c) * fx[k];
-        out[k] = top + (bot - top) * fy[k];
+        o0[k] = ya[k] + xa[k];
+        o1[k] = yb[k] + xa[k];
+        dx[k] = xb[k] - xa[k];
+    }
+    const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4;
+    typedef float v8f_ __attribute__((vector_size(32)));
+    for (int k = 0; k < n; k++) {
+        const float *r0 = base + o0[k], *r1 = base + o1[k];
+        v8f_ ab, cd;
+        if (dx[k] == 4) {
+            memcpy(&ab, r0, 32);
+            memcpy(&cd, r1, 32);
+        } else {
+            ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
+            cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
+        }
+        const v8f_ col = ab + (cd - ab) * fy[k];   /* texels a c, b d down the columns */
+        const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
+        const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
+        out[k] = left + (right - left) * fx[k];
     }
 }
 

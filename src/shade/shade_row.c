@@ -16,6 +16,7 @@
 #endif
 
 #include "pipeline.h"
+#include "core/lanes.h"
 #include "shade/store_row.h"
 
 enum { N = DSP__TILE };
@@ -89,6 +90,55 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
         for (int i = 0; i < 4; i++) dst[4 * k + i] = dsp__unorm8(i == 3 ? 1.0f : c[k][i]);
 }
 
+/* RGBA8 of DSP__LANES pixels' planes (to_rgba8's rounding, alpha 255). */
+static inline void planes_to_rgba8(const dsp__vf c[3], uint8_t *dst)
+{
+    dsp__vi q[3];
+    for (int i = 0; i < 3; i++) {
+        dsp__vf x = dsp__vf_sel(c[i] > 0.0f, c[i], dsp__vf_set1(0.0f));   /* NaN to 0 */
+        x = dsp__vf_sel(x < 1.0f, x, dsp__vf_set1(1.0f));
+        q[i] = __builtin_convertvector(x * 255.0f + 0.5f, dsp__vi);
+    }
+    const dsp__vi px = q[0] | q[1] << 8 | q[2] << 16 | (int32_t)0xff000000u;
+    memcpy(dst, &px, sizeof px);
+}
+
+/* SPEC 6's blend of the covered span [k0, k1] of a row (vis entries p0..),
+ * from the environment's colours e and the logo's l, over the background bg
+ * (NULL: the colour one), DSP__LANES pixels a step with each channel in its
+ * own vector: C1 = F M + (1 - F) E M = M (F + (1 - F) E), shade = C1 (1 - L
+ * / 2), out = bg + A (shade - bg), with A = 0 (and so bg exactly) where vis
+ * has no surface. To RGBA8 in dst, or (dst NULL) as float RGBA into e. The
+ * steps' lanes outside the span are bg, their e and l first zeroed. */
+static void blend_span(const dsp__frame *f, const dsp__vis *vis, int p0, int k0, int k1, const dsp__v4 *bg,
+                       dsp__v4 *e, dsp__v4 *l, uint8_t *dst)
+{
+    const int c0 = k0 & -DSP__LANES, c1 = (k1 | (DSP__LANES - 1)) + 1;   /* c1 <= N: N is a multiple */
+    memset(e + c0, 0, sizeof *e * (size_t)(k0 - c0));
+    memset(l + c0, 0, sizeof *l * (size_t)(k0 - c0));
+    memset(e + k1 + 1, 0, sizeof *e * (size_t)(c1 - k1 - 1));
+    memset(l + k1 + 1, 0, sizeof *l * (size_t)(c1 - k1 - 1));
+    const dsp__vf mat[3] = {dsp__vf_set1(f->material.x), dsp__vf_set1(f->material.y), dsp__vf_set1(f->material.z)};
+    dsp__vf B[4] = {dsp__vf_set1(f->background_color.x), dsp__vf_set1(f->background_color.y),
+                    dsp__vf_set1(f->background_color.z), dsp__vf_set1(1.0f)};
+    const dsp__vf zero = dsp__vf_set1(0.0f);
+    for (int k = c0; k < c1; k += DSP__LANES) {
+        dsp__vf E[4], L[4], px[4];
+        dsp__planes_of(e + k, E);
+        dsp__planes_of(l + k, L);
+        if (bg) dsp__planes_of(bg + k, B);
+        const dsp__vf A = dsp__vf_sel(dsp__vf_load(vis->z + p0 + k) < 1.0f, L[3], zero);   /* elsewhere vis is stale */
+        const dsp__vf F = dsp__vf_sel(A > 0.0f, dsp__vf_load(vis->attr[DSP__A_F] + p0 + k), zero);
+        for (int c = 0; c < 3; c++) {
+            dsp__vf shade = mat[c] * (F + (1.0f - F) * E[c]) * (1.0f - 0.5f * L[c]);
+            px[c] = B[c] + A * (shade - B[c]);
+        }
+        px[3] = dsp__vf_set1(1.0f);
+        if (dst) planes_to_rgba8(px, dst + 4 * k);
+        else dsp__texels_of(px, e + k);
+    }
+}
+
 /* The running sums of SPEC 10's mean, k columns a pixel (n a multiple of
  * it), of the n colours c: the first row of a pixel starts its sums (0 + x
  * is x), the others add to them, in dsp__resolve's order. Alpha is not
@@ -135,10 +185,11 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
     } else {
         background_n(f, px0, py, n, bg);
+        memset(bg + n, 0, sizeof *bg * (size_t)(N - n));   /* blend_span's last step may read them */
     }
     if (k1 >= 0) {
         const float *rx = vis->attr[DSP__A_RX] + p0, *ry = vis->attr[DSP__A_RY] + p0;
-        const float *rz = vis->attr[DSP__A_RZ] + p0, *fr = vis->attr[DSP__A_F] + p0;
+        const float *rz = vis->attr[DSP__A_RZ] + p0;
         const float *tu = vis->attr[DSP__A_U] + p0, *tv = vis->attr[DSP__A_V] + p0;
         float dx[N], dy[N], dz[N], lx[N], ly[N];
         const dsp_image *logo = f->logo;
@@ -158,21 +209,7 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         int m = k1 - k0 + 1;
         dsp__env_n(&f->env, dx + k0, dy + k0, dz + k0, m, e + k0);
         dsp__taps(logo, 0, 0, logo->width, logo->height, lx + k0, ly + k0, m, DSP__CLAMP, DSP__CLAMP, l + k0);
-        /* C1 = F M + (1 - F) E M = M (F + (1 - F) E); shade = C1 (1 - L / 2);
-         * out = bg + A (shade - bg), into e. A colour background is read
-         * from one entry (step 0). */
-        const dsp__v4 mat = {f->material.x, f->material.y, f->material.z, 0};
-        const dsp__v4 colour_bg = {f->background_color.x, f->background_color.y, f->background_color.z, 0};
-        const dsp__v4 *b = colour ? &colour_bg : bg + k0;
-        const int step = !colour;
-        for (int k = k0; k <= k1; k++) {
-            float F = fr[k], A = l[k][3];
-            A = z[k] < 1.0f ? A : 0.0f;            /* elsewhere vis holds stale values */
-            F = A > 0.0f ? F : 0.0f;
-            dsp__v4 shade = mat * (F + (1.0f - F) * e[k]) * (1.0f - 0.5f * l[k]), c = b[(k - k0) * step];
-            e[k] = c + A * (shade - c);
-        }
-        if (!fdst) to_rgba8(e + k0, m, dst + 4 * k0);
+        blend_span(f, vis, p0, k0, k1, colour ? NULL : bg, e, l, fdst ? NULL : dst);
     }
     if (fdst && sum_k > 1) {   /* the row's colours in e, the background outside the span */
         const dsp__v4 cbg = {f->background_color.x, f->background_color.y, f->background_color.z, 1};
