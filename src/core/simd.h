@@ -38,6 +38,29 @@ static inline v8i v8i_max(v8i a, v8i b) { return v8i_select(a > b, a, b); }
 static inline v8f v8f_abs(v8f a) { return (v8f)((v8i)a & 0x7fffffff); }
 static inline v8f v8f_max0(v8f a) { return (v8f)((v8i)a & (a > 0.0f)); }
 
+/* The 8 x 8 transpose of rows r[0..7]: lane j of out[i] is r[j][i] (the
+ * fields of eight 32-byte records as eight vectors: 24 shuffles in
+ * registers, where eight lanes gathered one by one through memory would
+ * wait on their stores). */
+static inline void v8f_transpose8(const v8f r[8], v8f out[8])
+{
+    v8f t[8], u[8];
+    for (int i = 0; i < 4; i++) {
+        t[2 * i] = __builtin_shufflevector(r[2 * i], r[2 * i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[2 * i + 1] = __builtin_shufflevector(r[2 * i], r[2 * i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++) {
+            v8f a = t[4 * i + k], b = t[4 * i + 2 + k];
+            u[4 * i + 2 * k] = __builtin_shufflevector(a, b, 0, 1, 8, 9, 4, 5, 12, 13);
+            u[4 * i + 2 * k + 1] = __builtin_shufflevector(a, b, 2, 3, 10, 11, 6, 7, 14, 15);
+        }
+    for (int i = 0; i < 4; i++) {
+        out[i] = __builtin_shufflevector(u[i], u[4 + i], 0, 1, 2, 3, 8, 9, 10, 11);
+        out[4 + i] = __builtin_shufflevector(u[i], u[4 + i], 4, 5, 6, 7, 12, 13, 14, 15);
+    }
+}
+
 /* Lanes 0-3 from lo, 4-7 from hi (masks of 64-bit lanes to 32-bit ones). */
 static inline v8i v8i_join(v4l lo, v4l hi)
 {

@@ -52,14 +52,6 @@ typedef struct dsp__setup8 {
 typedef struct dsp__edges64 { int64_t e[3], sx[3], sy[3]; } dsp__edges64;
 
 
-/* Lane values of field FIELD (type T) of vertex v of triangles t[0..n). */
-#define DSP__GATHER8(T, FIELD, v, out)                                                           \
-    do {                                                                                         \
-        T g_[8];                                                                                 \
-        for (int l_ = 0; l_ < 8; l_++) g_[l_] = t[l_ < n ? l_ : n - 1][v]->FIELD;                \
-        memcpy(&(out), g_, sizeof g_);                                                           \
-    } while (0)
-
 /* dsp__snap() of eight lanes (the same rounding: w * 256 is exact). */
 static inline v8i dsp__snap8(v8f w)
 {
@@ -193,13 +185,18 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
                                       dsp__setup8 *S)
 {
     v8i x[3], y[3];
-    v8f wx[3], wy[3], z[3], iw[3];
+    v8f wx[3], wy[3], z[3];
+    _Static_assert(sizeof(dsp__rvert) == 32 && DSP__RV_ATTR == 4, "a vertex record is eight floats");
     for (int v = 0; v < 3; v++) {
-        DSP__GATHER8(float, wx, v, wx[v]);
-        DSP__GATHER8(float, wy, v, wy[v]);
-        DSP__GATHER8(float, z, v, z[v]);
-        DSP__GATHER8(float, iw, v, iw[v]);
-        memcpy(S->iw[v], &iw[v], 32);
+        /* vertex v of the eight triangles (the last repeated past n), its
+         * fields as lanes */
+        v8f rec[8], field[8];
+        for (int l = 0; l < 8; l++) memcpy(&rec[l], t[l < n ? l : n - 1][v], 32);
+        v8f_transpose8(rec, field);
+        wx[v] = field[0];
+        wy[v] = field[1];
+        z[v] = field[2];
+        memcpy(S->iw[v], &field[3], 32);
         x[v] = dsp__snap8(wx[v]);
         y[v] = dsp__snap8(wy[v]);
     }
@@ -210,7 +207,6 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
     dsp__setup8_lanes(S, x, y, wx, wy, z, rx0, ry0, rx1, ry1);
     for (int l = 0; l < n; l++) S->ok[l] = small[l] ? S->ok[l] != 0 : -1;   /* -1: dsp__setup_large() */
 }
-#undef DSP__GATHER8
 
 /* The block layout raster_loop.h walks a lane's box with. */
 typedef struct dsp__blocks {
