@@ -19,6 +19,11 @@ typedef double v4d __attribute__((vector_size(32)));
 typedef int64_t v4l __attribute__((vector_size(32)));
 typedef int32_t v4i __attribute__((vector_size(16)));
 
+/* Eight floats at p as one 32-byte load (a memcpy of 32 bytes is expanded
+ * as two 16-byte moves through memory, whose wide reload then waits). */
+typedef float dsp__v8f_mem __attribute__((vector_size(32), may_alias, aligned(4)));
+static inline v8f v8f_loadu(const void *p) { return *(const dsp__v8f_mem *)p; }
+
 static inline v8f v8f_set1(float x) { return (v8f){x, x, x, x, x, x, x, x}; }
 static inline v8i v8i_set1(int32_t x) { return (v8i){x, x, x, x, x, x, x, x}; }
 static inline v8u v8u_set1(uint32_t x) { return (v8u){x, x, x, x, x, x, x, x}; }

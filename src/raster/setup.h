@@ -191,7 +191,7 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
         /* vertex v of the eight triangles (the last repeated past n), its
          * fields as lanes */
         v8f rec[8], field[8];
-        for (int l = 0; l < 8; l++) memcpy(&rec[l], t[l < n ? l : n - 1][v], 32);
+        for (int l = 0; l < 8; l++) rec[l] = v8f_loadu(t[l < n ? l : n - 1][v]);
         v8f_transpose8(rec, field);
         wx[v] = field[0];
         wy[v] = field[1];
