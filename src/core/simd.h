@@ -41,7 +41,15 @@ static inline v8i v8i_select(v8i mask, v8i a, v8i b) { return (a & mask) | (b & 
 static inline v8i v8i_min(v8i a, v8i b) { return v8i_select(a < b, a, b); }
 static inline v8i v8i_max(v8i a, v8i b) { return v8i_select(a > b, a, b); }
 static inline v8f v8f_abs(v8f a) { return (v8f)((v8i)a & 0x7fffffff); }
-static inline v8f v8f_max0(v8f a) { return (v8f)((v8i)a & (a > 0.0f)); }
+/* max(a, 0), NaN to 0 (MAXPS returns its second operand when either is NaN). */
+static inline v8f v8f_max0(v8f a)
+{
+#ifdef __AVX__
+    return __builtin_ia32_maxps256(a, v8f_set1(0.0f));
+#else
+    return (v8f)((v8i)a & (a > 0.0f));
+#endif
+}
 
 /* The 8 x 8 transpose of rows r[0..7]: lane j of out[i] is r[j][i] (the
  * fields of eight 32-byte records as eight vectors: 24 shuffles in
