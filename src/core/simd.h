@@ -113,10 +113,25 @@ static inline void v8f_store2(float *p, int h, v8f x)
 }
 
 /* v8f_store2 of the lanes of x where mask is set; the others keep what
- * memory holds (AVX: masked stores, no load of the old values). */
+ * memory holds (AVX: masked stores, no load of the old values; one store
+ * when h = 4, the eight lanes a row, where two and a shuffle were). */
 static inline void v8f_store2_masked(float *p, int h, v8i mask, v8f x)
 {
-#ifdef __AVX__
+#if defined(__AVX512VL__) && defined(__AVX512DQ__)
+    /* under a mask register */
+    const __mmask8 m = _mm256_movepi32_mask((__m256i)mask);
+    if (h == 4) {
+        _mm256_mask_storeu_ps(p, m, (__m256)x);
+        return;
+    }
+    v4f lo = __builtin_shufflevector(x, x, 0, 1, 2, 3), hi = __builtin_shufflevector(x, x, 4, 5, 6, 7);
+    _mm_mask_storeu_ps(p, m, (__m128)lo);
+    _mm_mask_storeu_ps(p + h, (__mmask8)(m >> 4), (__m128)hi);
+#elif defined(__AVX__)
+    if (h == 4) {
+        __builtin_ia32_maskstoreps256((__v8sf *)(void *)p, (__v8si)mask, (__v8sf)x);
+        return;
+    }
     v4i mlo = __builtin_shufflevector(mask, mask, 0, 1, 2, 3), mhi = __builtin_shufflevector(mask, mask, 4, 5, 6, 7);
     v4f lo = __builtin_shufflevector(x, x, 0, 1, 2, 3), hi = __builtin_shufflevector(x, x, 4, 5, 6, 7);
     __builtin_ia32_maskstoreps((__v4sf *)(void *)p, (__v4si)mlo, (__v4sf)lo);
