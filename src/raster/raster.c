@@ -15,14 +15,17 @@ typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
     int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
-    float a[3][DSP__NATTR];        /* the vertices' attributes, copied: through pointers
+    float uv[3][2];                /* the vertices' texture coordinates, copied: through pointers
                                     * each would be reloaded after every store to vis */
 } frag_ctx;
 
-/* Attribute k at perspective weights b0, b1, b2. */
-static inline v8f attribute(const frag_ctx *c, int k, v8f b0, v8f b1, v8f b2)
+/* Attribute k of triangle lane l at perspective weights b0, b1, b2: R and
+ * F from the setup (pipeline.h's DSP__RV_ATTR first), u and v copied. */
+static inline v8f attribute(const frag_ctx *c, const dsp__setup8 *S, int l, int k, v8f b0, v8f b1, v8f b2)
 {
-    return b0 * c->a[0][k] + b1 * c->a[1][k] + b2 * c->a[2][k];
+    if (k < DSP__RV_ATTR) return b0 * S->attr[0][k][l] + b1 * S->attr[1][k][l] + b2 * S->attr[2][k][l];
+    k -= DSP__RV_ATTR;
+    return b0 * c->uv[0][k] + b1 * c->uv[1][k] + b2 * c->uv[2][k];
 }
 
 /* The logo's alpha at texture coordinates (u, v), bilinear, clamped. */
@@ -52,26 +55,24 @@ static inline __attribute__((always_inline)) void fragments(const frag_ctx *c, c
     v8f b0 = q0 * r, b1 = q1 * r, b2 = q2 * r;
     if (c->test_mask) {
         const dsp__frame *f = c->f;
-        v8f u = attribute(c, DSP__A_U, b0, b1, b2), v = attribute(c, DSP__A_V, b0, b1, b2);
+        v8f u = attribute(c, S, l, DSP__A_U, b0, b1, b2), v = attribute(c, S, l, DSP__A_V, b0, b1, b2);
         for (int i = 0; i < 8; i++)
             if (pass[i] && !(logo_alpha(f->logo, u[i], v[i]) > f->cutoff)) pass[i] = 0;
     }
     v8f_store2_masked(vis->z + p, h, pass, z);
     for (int k = 0; k < DSP__NATTR; k++) {
-        v8f_store2_masked(vis->attr[k] + p, h, pass, attribute(c, k, b0, b1, b2));
+        v8f_store2_masked(vis->attr[k] + p, h, pass, attribute(c, S, l, k, b0, b1, b2));
     }
     vis->covered = 1;
 }
 
-/* Per triangle: its attributes and whether the mask tests each fragment. */
+/* Per triangle: its texture coordinates and whether the mask tests each
+ * fragment. */
 static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const float *const uv[3],
                             const dsp__binjob *job, uint32_t item)
 {
-    for (int k = 0; k < 3; k++) {
-        memcpy(c->a[k], t[k]->attr, sizeof t[k]->attr);
-        c->a[k][DSP__A_U] = uv[k][0];
-        c->a[k][DSP__A_V] = uv[k][1];
-    }
+    (void)t;
+    for (int k = 0; k < 3; k++) memcpy(c->uv[k], uv[k], sizeof c->uv[k]);
     c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
                                              : c->f->tri_class[item]) == DSP__MASK_TEST;
 }

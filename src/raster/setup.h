@@ -45,6 +45,7 @@ typedef struct dsp__setup8 {
     float w1c[8], w1dx[8], w1dy[8], w2c[8], w2dx[8], w2dy[8];
     float zc[8], zdx[8], zdy[8];
     float iw[3][8];
+    float attr[3][DSP__RV_ATTR][8];           /* the vertices' R and F, from their records */
 } dsp__setup8;
 
 /* The edges of a large triangle (any size in the guard band; bounds in
@@ -197,6 +198,7 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
         wy[v] = field[1];
         z[v] = field[2];
         memcpy(S->iw[v], &field[3], 32);
+        memcpy(S->attr[v], &field[4], sizeof S->attr[v]);
         x[v] = dsp__snap8(wx[v]);
         y[v] = dsp__snap8(wy[v]);
     }
