@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "core/lanes.h"
 #include "core/simd.h"
 #include "raster/setup.h"
 
@@ -314,6 +315,59 @@ static void test_fill_rule_owner(void)
                                "(left edges own them)", nr, nl);
 }
 
+/* The vector helpers of this build against their definitions: the 8 x 8
+ * transpose of setup's vertex records, the weights' clamp at 0 (NaN to 0),
+ * the visibility buffer's masked stores of a row of eight (h = 4) and of a
+ * 4 x 2 block, and core/lanes.h's texel / plane transposes (8 or 16 lanes). */
+static void test_vector_helpers(void)
+{
+    v8f rows[8], cols[8];
+    for (int i = 0; i < 8; i++)
+        for (int j = 0; j < 8; j++) rows[i][j] = (float)(8 * i + j);
+    v8f_transpose8(rows, cols);
+    int bad = 0;
+    for (int i = 0; i < 8; i++)
+        for (int j = 0; j < 8; j++) bad += cols[j][i] != (float)(8 * i + j);
+    CHECK(bad == 0, "v8f_transpose8: %d of 64 entries not the transpose", bad);
+
+    const v8f in = {-1.0f, -0.0f, 0.0f, 2.0f, __builtin_nanf(""), -__builtin_inff(), __builtin_inff(), 1e-30f};
+    const v8f want = {0.0f, 0.0f, 0.0f, 2.0f, 0.0f, 0.0f, __builtin_inff(), 1e-30f};
+    const v8f got = v8f_max0(in);
+    bad = 0;
+    for (int l = 0; l < 8; l++) bad += !(got[l] == want[l]);
+    CHECK(bad == 0, "v8f_max0: %d lanes not max(x, 0) with NaN to 0", bad);
+
+    for (int h = 4; h <= DSP__TILE; h += DSP__TILE - 4) {
+        float mem[2 * DSP__TILE + 8];
+        for (int k = 0; k < (int)(sizeof mem / sizeof *mem); k++) mem[k] = -1.0f;
+        const v8i mask = {0, -1, -1, 0, -1, 0, 0, -1};
+        const v8f x = {10, 11, 12, 13, 14, 15, 16, 17};
+        v8f_store2_masked(mem + 4, h, mask, x);
+        bad = 0;
+        for (int k = 0; k < (int)(sizeof mem / sizeof *mem); k++) {
+            const int l = k - 4 >= 0 && k - 4 < 4 ? k - 4 : k - 4 - h >= 0 && k - 4 - h < 4 ? 4 + k - 4 - h : -1;
+            const float expect = l >= 0 && mask[l] ? x[l] : -1.0f;
+            bad += mem[k] != expect;
+        }
+        CHECK(bad == 0, "v8f_store2_masked, h = %d: %d floats wrong", h, bad);
+        const v8f back = v8f_load2(mem + 4, h);
+        bad = 0;
+        for (int l = 0; l < 8; l++) bad += back[l] != (mask[l] ? x[l] : -1.0f);
+        CHECK(bad == 0, "v8f_load2, h = %d: %d lanes wrong", h, bad);
+    }
+
+    dsp__v4 px[DSP__LANES], again[DSP__LANES];
+    dsp__vf planes[4];
+    for (int k = 0; k < DSP__LANES; k++) px[k] = (dsp__v4){(float)k, 100.0f + k, 200.0f + k, 300.0f + k};
+    dsp__planes_of(px, planes);
+    bad = 0;
+    for (int c = 0; c < 4; c++)
+        for (int k = 0; k < DSP__LANES; k++) bad += planes[c][k] != 100.0f * c + k;
+    CHECK(bad == 0, "dsp__planes_of (%d lanes): %d entries not channel c of texel k", DSP__LANES, bad);
+    dsp__texels_of(planes, again);
+    CHECK(!memcmp(px, again, sizeof px), "dsp__texels_of does not undo dsp__planes_of (%d lanes)", DSP__LANES);
+}
+
 int main(void)
 {
 #if defined(DSP__BUILD_AVX512)   /* this build runs the AVX-512 raster loop the library ships */
@@ -330,6 +384,7 @@ int main(void)
         return 77;
     }
 #endif
+    test_vector_helpers();
     test_fill_rule_owner();
     test_full_screen();
     test_fan();
