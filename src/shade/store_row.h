@@ -13,27 +13,25 @@
  * read back by the renderer, so where it is aligned the stores stream past
  * the cache: its lines are then not read from memory first (shade.c fences
  * them at the end of the tile); 32 bytes a store where the kernel build has
- * AVX. */
+ * AVX and the row is aligned to them, then 16. */
+#define DSP__STREAM_RUNS(T, stream)                                                      \
+    if (((uintptr_t)dst & (sizeof(T) - 1)) == 0)                                         \
+        for (; k + (int)(sizeof(T) / 4) <= n; k += (int)(sizeof(T) / 4)) {               \
+            T q;                                                                         \
+            memcpy(&q, src + 4 * k, sizeof q);                                           \
+            stream((T *)(void *)(dst + 4 * k), q);                                       \
+        }
 static inline void dsp__store_row(uint8_t *dst, const uint8_t *src, int n)
 {
     int k = 0;
 #if defined(__AVX__)
-    if (((uintptr_t)dst & 31) == 0)
-        for (; k + 8 <= n; k += 8) {
-            __m256i q;
-            memcpy(&q, src + 4 * k, 32);
-            _mm256_stream_si256((__m256i *)(void *)(dst + 4 * k), q);
-        }
+    DSP__STREAM_RUNS(__m256i, _mm256_stream_si256)
 #endif
 #if defined(__SSE2__)
-    if (((uintptr_t)dst & 15) == 0)
-        for (; k + 4 <= n; k += 4) {
-            __m128i q;
-            memcpy(&q, src + 4 * k, 16);
-            _mm_stream_si128((__m128i *)(void *)(dst + 4 * k), q);
-        }
+    DSP__STREAM_RUNS(__m128i, _mm_stream_si128)
 #endif
     memcpy(dst + 4 * k, src + 4 * k, 4 * (size_t)(n - k));
 }
+#undef DSP__STREAM_RUNS
 
 #endif
