@@ -5,7 +5,7 @@
  * discarded before it can write depth). Survivors write depth and their
  * perspective-correct attributes to the visibility buffer; colour is
  * computed afterwards, once per pixel, by shade.c. A kernel: built portable
- * and for AVX2 (pipeline.h). */
+ * for AVX2 and for AVX-512 (pipeline.h). */
 #include <string.h>
 
 #include "core/simd.h"

@@ -1,9 +1,10 @@
 /* shade_row.c - the pixel stage of SPEC 6 for one row of a tile, written as
  * branch-free loops over structure-of-arrays so the compiler vectorizes them
- * across pixels; built portable and for AVX2 + FMA (pipeline.h, kernels). The
- * texture lookups are sample/sample.h's n-point functions, inlined here.
- * Texel fetches stay per pixel: an RGBA texel is one 16-byte load, cheaper
- * than four gathers.
+ * across pixels; built portable, for AVX2 + FMA and for AVX-512 (pipeline.h,
+ * kernels). The texture lookups are sample/sample.h's n-point functions,
+ * inlined here: texel fetches stay per pixel (an RGBA texel is one 16-byte
+ * load, cheaper than four gathers), the blend takes their colours as planes
+ * (core/lanes.h), 8 or 16 pixels a step.
  *
  * Per pixel: E = env(R) material, C1 = F material + (1 - F) E,
  * shade = C1 + L.rgb (C1 / 2 - C1), out = L.a shade + (1 - L.a) bg, where bg
