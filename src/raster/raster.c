@@ -4,7 +4,7 @@
  * test LESS, then the logo mask (a fragment whose logo alpha <= cutoff is
  * discarded before it can write depth). Survivors write depth and their
  * perspective-correct attributes to the visibility buffer; colour is
- * computed afterwards, once per pixel, by shade.c. A kernel: built portable
+ * computed afterwards, once per pixel, by shade.c. A kernel: built portable,
  * for AVX2 and for AVX-512 (pipeline.h). */
 #include <string.h>
 
