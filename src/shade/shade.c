@@ -35,7 +35,7 @@ static void resolve_sums(const float *sums, int n, float inv, uint8_t *dst)
     int x = 0;
 #if defined(__SSE2__)
     const __m128 vinv = _mm_set1_ps(inv);
-    for (; x + 4 <= n; x += 4) {   /* four pixels packed at once, as the row shader's to_rgba8 */
+    for (; x + 4 <= n; x += 4) {   /* four pixels packed at once */
         __m128i q[4];
         for (int i = 0; i < 4; i++) q[i] = mean_q(_mm_loadu_ps(sums + 4 * (x + i)), vinv);
         __m128i b = _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));

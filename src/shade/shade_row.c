@@ -12,9 +12,6 @@
  * With a colour background only the row's covered span is computed; the
  * rest is the colour's bytes. */
 #include <stdint.h>
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
 
 #include "pipeline.h"
 #include "core/lanes.h"
@@ -46,52 +43,8 @@ static void background_n(const dsp__frame *f, int px0, int py, int n, dsp__v4 *b
     }
 }
 
-/* RGBA8 of n colours (SPEC 6 rounding: clamp to [0, 1], NaN to 0, then
- * (int)(255 x + 0.5); alpha 1). */
-static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
-{
-    int k = 0;
-#if defined(__AVX2__)
-    /* Eight pixels a step, two a register, the same operations as the SSE
-     * path below (so the same bytes). The packs work within each 128-bit
-     * half, which leaves pixels k, k+2, k+4, k+6 in the low half and the
-     * odd ones in the high: one permute puts them in order. */
-    const __m256 zero8 = _mm256_setzero_ps(), one8 = _mm256_set1_ps(1.0f), s8 = _mm256_set1_ps(255.0f),
-                 h8 = _mm256_set1_ps(0.5f);
-    const __m256i alpha8 = _mm256_set1_epi32((int)0xff000000u), order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
-    for (; k + 8 <= n; k += 8) {
-        __m256i q[4];
-        for (int i = 0; i < 4; i++) {
-            __m256 x = _mm256_loadu_ps((const float *)(const void *)(c + k + 2 * i));
-            x = _mm256_min_ps(_mm256_max_ps(x, zero8), one8);              /* max(NaN, 0) = 0 */
-            q[i] = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(x, s8), h8));
-        }
-        __m256i b = _mm256_packus_epi16(_mm256_packs_epi32(q[0], q[1]), _mm256_packs_epi32(q[2], q[3]));
-        b = _mm256_permutevar8x32_epi32(b, order);
-        _mm256_storeu_si256((__m256i *)(void *)(dst + 4 * k), _mm256_or_si256(b, alpha8));
-    }
-#endif
-#if defined(__SSE2__)
-    /* Four pixels a step, packed to bytes with saturating packs (the values
-     * are 0..255 already); where GCC vectorizes the scalar loop below it
-     * spends three times the instructions on the narrowing. */
-    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), s = _mm_set1_ps(255.0f), h = _mm_set1_ps(0.5f);
-    const __m128i alpha = _mm_set1_epi32((int)0xff000000u);
-    for (; k + 4 <= n; k += 4) {
-        __m128i q[4];
-        for (int i = 0; i < 4; i++) {
-            __m128 x = _mm_min_ps(_mm_max_ps((__m128)c[k + i], zero), one);   /* max(NaN, 0) = 0 */
-            q[i] = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(x, s), h));
-        }
-        __m128i b = _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3]));
-        _mm_storeu_si128((__m128i *)(void *)(dst + 4 * k), _mm_or_si128(b, alpha));
-    }
-#endif
-    for (; k < n; k++)
-        for (int i = 0; i < 4; i++) dst[4 * k + i] = dsp__unorm8(i == 3 ? 1.0f : c[k][i]);
-}
-
-/* RGBA8 of DSP__LANES pixels' planes (to_rgba8's rounding, alpha 255). */
+/* RGBA8 of DSP__LANES pixels' planes (SPEC 6 rounding: clamp to [0, 1],
+ * NaN to 0, then (int)(255 x + 0.5); alpha 255). */
 static inline void planes_to_rgba8(const dsp__vf c[3], uint8_t *dst)
 {
     dsp__vi q[3];
@@ -102,6 +55,17 @@ static inline void planes_to_rgba8(const dsp__vf c[3], uint8_t *dst)
     }
     const dsp__vi px = q[0] | q[1] << 8 | q[2] << 16 | (int32_t)0xff000000u;
     memcpy(dst, &px, sizeof px);
+}
+
+/* RGBA8 of the n colours c, readable and writable (dst) to n rounded up to
+ * DSP__LANES. */
+static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
+{
+    for (int k = 0; k < n; k += DSP__LANES) {
+        dsp__vf planes[4];
+        dsp__planes_of(c + k, planes);
+        planes_to_rgba8(planes, dst + 4 * k);
+    }
 }
 
 /* SPEC 6's blend of the covered span [k0, k1] of a row (vis entries p0..),
@@ -186,7 +150,8 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
     } else {
         background_n(f, px0, py, n, bg);
-        memset(bg + n, 0, sizeof *bg * (size_t)(N - n));   /* blend_span's last step may read them */
+        memset(bg + n, 0, sizeof *bg * (size_t)(N - n));   /* the last steps below may read them */
+        if (!fdst) to_rgba8(bg, n, dst);                  /* the background's bytes, the span overwritten below */
     }
     if (k1 >= 0) {
         const float *rx = vis->attr[DSP__A_RX] + p0, *ry = vis->attr[DSP__A_RY] + p0;
@@ -229,10 +194,6 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             to_float(colour ? &cbg : bg + k1 + 1, !colour, n - k1 - 1, o + 4 * (k1 + 1));
         }
         return;
-    }
-    if (!colour) {   /* the background outside the span */
-        to_rgba8(bg, k1 >= 0 ? k0 : n, dst);
-        if (k1 >= 0) to_rgba8(bg + k1 + 1, n - k1 - 1, dst + 4 * (k1 + 1));
     }
     dsp__store_row(out, dst, n);
 }
