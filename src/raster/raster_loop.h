@@ -40,10 +40,12 @@
  * is at most 16 pixels, 16 * 2^32, past the box), exact in double lanes. */
 /* Blocks go column by column (a triangle's pixels are disjoint, so the
  * order within one does not matter); most triangles have one column. */
-static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int tx0, int ty0, DSP__RASTER_CTX ctx)
+static inline __attribute__((always_inline)) void DSP__CAT(DSP__RASTER_NAME, _blocks)(const dsp__setup8 *S, int l,
+                                                                                     const dsp__blocks *bp, int tx0,
+                                                                                     int ty0, const int h,
+                                                                                     DSP__RASTER_CTX ctx)
 {
-    dsp__blocks b;
-    dsp__blocks_init(&b, S, l, tx0);
+    const dsp__blocks b = *bp;
     /* Edge values in uint32 lanes, read as int32 for the sign: they stay
      * in int32 range (setup.h), and unsigned arithmetic sidesteps a GCC 12
      * miscompile of signed vector adds in these loops under
@@ -54,7 +56,7 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
     v8u c0 = (uint32_t)S->e[0][l] + lx * sx0 + ly * sy0;
     v8u c1 = (uint32_t)S->e[1][l] + lx * sx1 + ly * sy1;
     v8u c2 = (uint32_t)S->e[2][l] + lx * sx2 + ly * sy2;
-    const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, h = b.h, prow = b.bh * DSP__TILE;
+    const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, prow = b.bh * DSP__TILE;
     if (b.nx - b.ox0 < b.bw && b.ny < b.bh) {   /* one block (most triangles at 640 x 480) */
         const int ox = b.ox0, p = p0 + ox;
         v8i in = ((v8i)(c0 | c1 | c2) >= 0) & (b.lx + ox <= b.last);
@@ -77,6 +79,17 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
         }
         c0 += bw * sx0; c1 += bw * sx1; c2 += bw * sx2;
     }
+}
+
+/* A small triangle's blocks, with their shape (b.h) a constant in each copy
+ * of the loops above: the visibility buffer's loads and stores then take
+ * one path, with no test of h in each block (2% at 720p to 4K). */
+static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int tx0, int ty0, DSP__RASTER_CTX ctx)
+{
+    dsp__blocks b;
+    dsp__blocks_init(&b, S, l, tx0);
+    if (b.h == 4) DSP__CAT(DSP__RASTER_NAME, _blocks)(S, l, &b, tx0, ty0, 4, ctx);   /* 8 x 1 */
+    else DSP__CAT(DSP__RASTER_NAME, _blocks)(S, l, &b, tx0, ty0, DSP__TILE, ctx);   /* 4 x 2 */
 }
 
 static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__setup8 *S, int l, const dsp__edges64 *E, int tx0, int ty0,
