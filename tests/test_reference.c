@@ -16,7 +16,12 @@ static dsp_renderer *renderer;
  * measures on both kernels (48-96 dB, printed): the SPEC's 40 dB is the
  * contract, and a bug that costs a scene half its quality (a half-texel
  * shift took one from 93 to 46 dB) must not hide under it. */
-static void compare(const char *name, double floor, dsp_scene s)
+static double compare_scene(const char *name, double floor, dsp_scene s, int quiet);
+static void compare(const char *name, double floor, dsp_scene s) { compare_scene(name, floor, s, 0); }
+
+/* Quiet: SPEC 8 alone (no content asked: the view may miss the quad),
+ * printed only where it fails. Returns the PSNR. */
+static double compare_scene(const char *name, double floor, dsp_scene s, int quiet)
 {
     if (!s.height_map) s.height_map = dsp_builtin_height();
     if (!s.logo) s.logo = dsp_builtin_logo();
@@ -28,7 +33,8 @@ static void compare(const char *name, double floor, dsp_scene s)
     CHECK(ref_render(&s, ref) == 0, "%s: reference failed", name);
     double psnr, within;
     ref_compare(fast, ref, s.width, s.height, &psnr, &within);
-    printf("%-28s PSNR %6.2f dB, %.4f%% within 2/255\n", name, psnr, within * 100);
+    if (!quiet || psnr < floor || within < 0.995)
+        printf("%-28s PSNR %6.2f dB, %.4f%% within 2/255\n", name, psnr, within * 100);
     CHECK(psnr >= 40.0, "%s: PSNR %.2f dB below 40", name, psnr);
     CHECK(psnr >= floor, "%s: PSNR %.2f dB below this scene's %.0f", name, psnr, floor);
     CHECK(within >= 0.995, "%s: only %.4f%% of pixels within 2/255", name, within * 100);
@@ -40,6 +46,7 @@ static void compare(const char *name, double floor, dsp_scene s)
         snprintf(path, sizeof path, "%s/%s-ref.png", dump, name);
         dsp_write_png(path, ref, s.width, s.height, NULL, 0);
     }
+    if (quiet) { free(fast); free(ref); return psnr; }
     /* The scene must show something: not all background. */
     long differ = 0;
     for (long p = 0; p < (long)s.width * s.height; p++)
@@ -47,6 +54,63 @@ static void compare(const char *name, double floor, dsp_scene s)
     CHECK(differ > s.width * s.height / 20, "%s: image is nearly uniform", name);
     free(fast);
     free(ref);
+    return psnr;
+}
+
+/* xorshift64: the same scenes on every run and machine */
+static uint64_t sweep_state = 0x9e3779b97f4a7c15u;
+static float uniform(float a, float b)
+{
+    sweep_state ^= sweep_state << 13;
+    sweep_state ^= sweep_state >> 7;
+    sweep_state ^= sweep_state << 17;
+    return a + (b - a) * (float)((double)(sweep_state >> 11) / 9007199254740992.0);
+}
+
+/* n scenes with every SPEC parameter drawn at random (the views, the
+ * surface, fresnel, material, clipping planes, backgrounds, environment
+ * layouts and yaw, grids unlike the map, supersampling), against the
+ * reference: scenes no one chose, as the checks from outside use. No alpha
+ * cutoff: where the mask flips on an edge SPEC 8 allows any difference, and
+ * on a small image a few such pixels take PSNR under 40 dB. */
+static void sweep(int n, const dsp_image *cross, const dsp_image *strip, const dsp_image *ramp)
+{
+    double lowest = 1e9;
+    for (int i = 0; i < n; i++) {
+        dsp_scene s = {.height_map = dsp_builtin_height(), .logo = uniform(0, 1) < 0.3f ? ramp : dsp_builtin_logo()};
+        float e = uniform(0, 1);
+        s.env = e < 0.25f ? cross : e < 0.5f ? strip : dsp_builtin_env();
+        s.width = 48 + (int)uniform(0, 160);
+        s.height = 32 + (int)uniform(0, 120);
+        s.time = uniform(0, 20);
+        if (uniform(0, 1) < 0.5f) s.strength = uniform(0.001f, 0.4f);
+        if (uniform(0, 1) < 0.3f) s.midlevel = uniform(0, 1);
+        if (uniform(0, 1) < 0.4f) {
+            s.fresnel_bias = uniform(0, 0.5f);
+            s.fresnel_scale = uniform(0.1f, 2);
+            s.fresnel_power = uniform(0.2f, 6);
+        }
+        if (uniform(0, 1) < 0.4f) s.rotate_deg = (dsp_vec3){uniform(-180, 180), uniform(-180, 180), uniform(-180, 180)};
+        if (uniform(0, 1) < 0.3f) s.env_yaw = uniform(-360, 360);
+        if (uniform(0, 1) < 0.3f) s.fov_deg = uniform(10, 150);
+        if (uniform(0, 1) < 0.4f) s.eye = (dsp_vec3){uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)};
+        if (uniform(0, 1) < 0.3f) { s.grid_x = 2 + (int)uniform(0, 300); s.grid_y = 2 + (int)uniform(0, 300); }
+        float b = uniform(0, 1);
+        s.background = b < 0.3f ? DSP_BACKGROUND_ENV : b < 0.6f ? DSP_BACKGROUND_COLOR : DSP_BACKGROUND_DEFAULT;
+        if (s.background == DSP_BACKGROUND_COLOR) s.background_color = (dsp_vec3){uniform(0, 1), uniform(0, 1), uniform(0, 1)};
+        if (uniform(0, 1) < 0.2f) s.material = (dsp_vec3){uniform(0, 2), uniform(0, 2), uniform(0, 2)};
+        if (uniform(0, 1) < 0.2f) {
+            s.near_plane = uniform(0.01f, 1);
+            s.far_plane = s.near_plane + uniform(0.5f, 5);
+        }
+        float k = uniform(0, 1);
+        s.samples = k < 0.15f ? 4 : k < 0.25f ? 9 : 1;
+        char name[64];
+        snprintf(name, sizeof name, "random scene %d", i);
+        double psnr = compare_scene(name, 40, s, 1);
+        lowest = psnr < lowest ? psnr : lowest;
+    }
+    printf("%d random scenes: lowest PSNR %.2f dB\n", n, lowest);
 }
 
 int main(void)
@@ -98,6 +162,7 @@ int main(void)
     compare("alpha ramp, cutoff 0.7", 45, (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.7f, .time = 0.6f});
     compare("alpha ramp, cutoff 0.1", 45, (dsp_scene){.logo = &ramp, .alpha_cutoff = 0.1f, .time = 0.6f});
     compare("builtin logo, same grid", 60, (dsp_scene){.alpha_cutoff = 0.1f, .time = 0.6f});
+    sweep(120, &cross, &strip, &ramp);
     dsp_image_free(&ramp);
     /* SPEC 10: the mean of k x k samples before clamping (the HDR scene's
      * highlights are over 1: clamping first gives another image). */
