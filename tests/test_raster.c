@@ -20,6 +20,14 @@ static void count_block(uint8_t *count, const dsp__setup8 *S, int lane, v8i in, 
         if (in[l]) count[l < 4 ? p + l : p + h + l - 4]++;
 }
 
+/* The same for the 8 x 2 blocks of sixteen lanes. */
+static void count_block16(uint8_t *count, const dsp__setup8 *S, int lane, v16i in, int p, int h, v16f x, v16f y)
+{
+    (void)S; (void)lane; (void)x; (void)y;
+    for (int l = 0; l < 16; l++)
+        if (in[l]) count[l < 8 ? p + l : p + h + l - 8]++;
+}
+
 static void no_triangle_state(uint8_t *count, const dsp__rvert *const t[3], const float *const uv[3],
                               const dsp__binjob *job, uint32_t item)
 {
@@ -30,6 +38,14 @@ static void no_triangle_state(uint8_t *count, const dsp__rvert *const t[3], cons
 #define DSP__RASTER_CTX uint8_t *
 #define DSP__RASTER_TRIANGLE no_triangle_state
 #define DSP__RASTER_FRAGMENT count_block
+#include "raster/raster_loop.h"
+/* and with the 8 x 2 blocks of the AVX-512 build (here in this build's
+ * registers): every count below is checked to be the same from both */
+#define DSP__RASTER_NAME raster_count16
+#define DSP__RASTER_CTX uint8_t *
+#define DSP__RASTER_TRIANGLE no_triangle_state
+#define DSP__RASTER_FRAGMENT count_block
+#define DSP__RASTER_FRAGMENT16 count_block16
 #include "raster/raster_loop.h"
 
 enum { W = 160, H = 120 };
@@ -70,17 +86,22 @@ static void coverage(dsp__surface *g, const dsp__frame *fin, int njobs, uint8_t 
         dsp__bin_triangles(&jobs[j], &v, g->idx, f);
     }
     memset(count, 0, (size_t)f->width * f->height);
-    uint8_t tile[DSP__VIS_STRIDE];   /* with the padding the blocks may touch */
+    uint8_t tile[DSP__VIS_STRIDE], tile16[DSP__VIS_STRIDE];   /* with the padding the blocks may touch */
+    int differ = 0;
     for (int t = 0; t < ntiles; t++) {
         int tx0 = (t % f->tiles_x) * DSP__TILE, ty0 = (t / f->tiles_x) * DSP__TILE;
         int tx1 = tx0 + DSP__TILE - 1 < f->width - 1 ? tx0 + DSP__TILE - 1 : f->width - 1;
         int ty1 = ty0 + DSP__TILE - 1 < f->height - 1 ? ty0 + DSP__TILE - 1 : f->height - 1;
         memset(tile, 0, sizeof tile);
         raster_count(f, &v, g->idx, jobs, njobs, t, tile);
+        memset(tile16, 0, sizeof tile16);
+        raster_count16(f, &v, g->idx, jobs, njobs, t, tile16);
+        differ += memcmp(tile, tile16, DSP__TILE * DSP__TILE) != 0;
         for (int py = ty0; py <= ty1; py++)
             for (int px = tx0; px <= tx1; px++)
                 count[py * f->width + px] = tile[(py - ty0) * DSP__TILE + px - tx0];
     }
+    CHECK(differ == 0, "8 x 2 blocks cover other pixels than 8 x 1 ones in %d tiles", differ);
     for (int j = 0; j < njobs; j++) dsp__binjob_free(&jobs[j]);
     free(jobs);
     free(classes);
@@ -354,6 +375,41 @@ static void test_vector_helpers(void)
         bad = 0;
         for (int l = 0; l < 8; l++) bad += back[l] != (mask[l] ? x[l] : -1.0f);
         CHECK(bad == 0, "v8f_load2, h = %d: %d lanes wrong", h, bad);
+    }
+
+    /* the sixteen-lane helpers of the 8 x 2 blocks */
+    {
+        float mem[2 * DSP__TILE + 16];
+        for (int k = 0; k < (int)(sizeof mem / sizeof *mem); k++) mem[k] = -1.0f;
+        v16i mask;
+        v16f x, in16;
+        for (int l = 0; l < 16; l++) {
+            mask[l] = (l * 7 + 3) % 5 < 2 ? -1 : 0;
+            x[l] = (float)(20 + l);
+            in16[l] = l % 4 == 0 ? -1.0f - (float)l : l % 4 == 1 ? __builtin_nanf("") : l % 4 == 2 ? -0.0f : (float)l;
+        }
+        v16f_store2_masked(mem + 4, DSP__TILE, mask, x);
+        bad = 0;
+        for (int k = 0; k < (int)(sizeof mem / sizeof *mem); k++) {
+            const int l = k - 4 >= 0 && k - 4 < 8 ? k - 4 : k - 4 - DSP__TILE >= 0 && k - 4 - DSP__TILE < 8 ? 8 + k - 4 - DSP__TILE : -1;
+            bad += mem[k] != (l >= 0 && mask[l] ? x[l] : -1.0f);
+        }
+        CHECK(bad == 0, "v16f_store2_masked: %d floats wrong", bad);
+        const v16f back = v16f_load2(mem + 4, DSP__TILE);
+        bad = 0;
+        for (int l = 0; l < 16; l++) bad += back[l] != (mask[l] ? x[l] : -1.0f);
+        CHECK(bad == 0, "v16f_load2: %d lanes wrong", bad);
+        const v16f m0 = v16f_max0(in16);
+        bad = 0;
+        for (int l = 0; l < 16; l++) bad += !(m0[l] == (l % 4 == 3 ? (float)l : 0.0f));
+        CHECK(bad == 0, "v16f_max0: %d lanes not max(x, 0) with NaN to 0", bad);
+        int any_bad = 0;
+        for (int l = 0; l < 16; l++) {
+            v16i one = {0};
+            one[l] = -1;
+            any_bad += !v16i_any(one);
+        }
+        CHECK(any_bad == 0 && !v16i_any((v16i){0}), "v16i_any misses %d single lanes", any_bad);
     }
 
     dsp__v4 px[DSP__LANES], again[DSP__LANES];

@@ -141,4 +141,63 @@ static inline void v8f_store2_masked(float *p, int h, v8i mask, v8f x)
 #endif
 }
 
+/* ---- sixteen lanes: the rasterizer's 8 x 2 blocks (raster_loop.h) ------
+ * Lanes 0-7 are a row of eight pixels, lanes 8-15 the row below, h floats
+ * further. One AVX-512 register each; two AVX2 or four SSE2 registers in
+ * the other builds (the tests run them there too). */
+typedef float v16f __attribute__((vector_size(64)));
+typedef int32_t v16i __attribute__((vector_size(64)));
+typedef uint32_t v16u __attribute__((vector_size(64)));
+
+static inline int v16i_any(v16i m)
+{
+#if defined(__AVX512F__)
+    return __builtin_ia32_ptestmd512((__v16si)m, (__v16si)m, 0xffff) != 0;
+#else
+    v8i lo = __builtin_shufflevector(m, m, 0, 1, 2, 3, 4, 5, 6, 7);
+    v8i hi = __builtin_shufflevector(m, m, 8, 9, 10, 11, 12, 13, 14, 15);
+    return v8i_any(lo | hi);
+#endif
+}
+
+/* max(a, 0), NaN to 0, as v8f_max0 */
+static inline v16f v16f_max0(v16f a)
+{
+#if defined(__AVX512F__)
+    return (v16f)_mm512_max_ps((__m512)a, _mm512_setzero_ps());
+#else
+    v8f lo = __builtin_shufflevector(a, a, 0, 1, 2, 3, 4, 5, 6, 7);
+    v8f hi = __builtin_shufflevector(a, a, 8, 9, 10, 11, 12, 13, 14, 15);
+    lo = v8f_max0(lo);
+    hi = v8f_max0(hi);
+    return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+#endif
+}
+
+/* Two rows of eight floats: lanes 0-7 at p, 8-15 at p + h. */
+static inline v16f v16f_load2(const float *p, int h)
+{
+    v8f lo = v8f_loadu(p), hi = v8f_loadu(p + h);
+    return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
+
+/* v16f_load2's layout, the lanes of x where mask is set; the others keep
+ * what memory holds (one masked 32-byte store a row: under a mask register
+ * with AVX-512, VMASKMOVPS with AVX). */
+static inline void v16f_store2_masked(float *p, int h, v16i mask, v16f x)
+{
+    const v8f lo = __builtin_shufflevector(x, x, 0, 1, 2, 3, 4, 5, 6, 7);
+    const v8f hi = __builtin_shufflevector(x, x, 8, 9, 10, 11, 12, 13, 14, 15);
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
+    const __mmask16 m = _mm512_movepi32_mask((__m512i)mask);
+    _mm256_mask_storeu_ps(p, (__mmask8)m, (__m256)lo);
+    _mm256_mask_storeu_ps(p + h, (__mmask8)(m >> 8), (__m256)hi);
+#else
+    const v8i mlo = __builtin_shufflevector(mask, mask, 0, 1, 2, 3, 4, 5, 6, 7);
+    const v8i mhi = __builtin_shufflevector(mask, mask, 8, 9, 10, 11, 12, 13, 14, 15);
+    v8f_store2_masked(p, 4, mlo, lo);
+    v8f_store2_masked(p + h, 4, mhi, hi);
+#endif
+}
+
 #endif

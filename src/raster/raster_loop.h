@@ -19,12 +19,20 @@
  *                         covered lanes; p: tile index of lane 0 (lanes 0-3
  *                         are at p + 0..3, lanes 4-7 at p + h + 0..3); x, y:
  *                         each lane's pixel minus (px0, py0)
+ * and optionally
+ *   DSP__RASTER_FRAGMENT16  the same for 8 x 2 blocks, sixteen lanes:
+ *                           void (DSP__RASTER_CTX ctx, const dsp__setup8 *S, int l,
+ *                                 v16i in, int p, int h, v16f x, v16f y)
+ *                         lanes 0-7 at p + 0..7, lanes 8-15 at p + h + 0..7
  * raster.c instantiates the visibility-buffer variant, the tests a +1
  * counter, so both run the same setup and coverage code.
  *
  * Blocks are 8 x 1 pixels, or 4 x 2 (two 2x2 quads) when the triangle's
  * pixels fit one column of four: most grid triangles span 2 to 5 pixels a
- * side. Columns start at multiples of 4, so every block reads and writes the
+ * side. With DSP__RASTER_FRAGMENT16 (the AVX-512 build: one register), a
+ * triangle wider than that and more than a row tall has 8 x 2 blocks: at
+ * 1080p the blocks with a covered centre are 64% as many (59% at 4K, 75%
+ * at 720p). Columns start at multiples of 4, so every block reads and writes the
  * visibility buffer in the same aligned runs of four floats, and a load finds
  * an earlier triangle's store at its exact address (store-to-load
  * forwarding; runs overlapping by a few floats would stall it).
@@ -81,6 +89,38 @@ static inline __attribute__((always_inline)) void DSP__CAT(DSP__RASTER_NAME, _bl
     }
 }
 
+#if defined(DSP__RASTER_FRAGMENT16)
+/* 8 x 2 blocks of a small triangle more than a row tall: the rows of
+ * _blocks() with h = 4, two at a time. */
+static void DSP__CAT(DSP__RASTER_NAME, _rows16)(const dsp__setup8 *S, int l, const dsp__blocks *b, int tx0, int ty0,
+                                                DSP__RASTER_CTX ctx)
+{
+    const v16i lx = {0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7};
+    const v16i ly = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
+    const v16f fx = __builtin_convertvector(lx, v16f), fy = __builtin_convertvector(ly, v16f);
+    /* uint32 lanes as in _blocks() */
+    const uint32_t sx0 = (uint32_t)S->sx[0][l], sx1 = (uint32_t)S->sx[1][l], sx2 = (uint32_t)S->sx[2][l];
+    const uint32_t sy0 = (uint32_t)S->sy[0][l], sy1 = (uint32_t)S->sy[1][l], sy2 = (uint32_t)S->sy[2][l];
+    const v16u ux = (v16u)(lx + b->ox0), uy = (v16u)ly;
+    v16u c0 = (uint32_t)S->e[0][l] + ux * sx0 + uy * sy0;
+    v16u c1 = (uint32_t)S->e[1][l] + ux * sx1 + uy * sy1;
+    v16u c2 = (uint32_t)S->e[2][l] + ux * sx2 + uy * sy2;
+    const int p0 = (b->py0 - ty0) * DSP__TILE + b->px0 - tx0;
+    for (int ox = b->ox0; ox <= b->nx; ox += 8) {
+        v16u e0 = c0, e1 = c1, e2 = c2;
+        const v16i cols = lx + ox <= b->last;
+        const v16f x = fx + (float)ox;
+        int p = p0 + ox;
+        for (int oy = 0; oy <= b->ny; oy += 2, p += 2 * DSP__TILE) {
+            v16i in = ((v16i)(e0 | e1 | e2) >= 0) & cols;
+            if (v16i_any(in)) DSP__RASTER_FRAGMENT16(ctx, S, l, in, p, DSP__TILE, x, fy + (float)oy);
+            e0 += 2 * sy0; e1 += 2 * sy1; e2 += 2 * sy2;
+        }
+        c0 += 8 * sx0; c1 += 8 * sx1; c2 += 8 * sx2;
+    }
+}
+#endif
+
 /* A small triangle's blocks, with their shape (b.h) a constant in each copy
  * of the loops above: the visibility buffer's loads and stores then take
  * one path, with no test of h in each block (2% at 720p to 4K). */
@@ -88,6 +128,12 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
 {
     dsp__blocks b;
     dsp__blocks_init(&b, S, l, tx0);
+#if defined(DSP__RASTER_FRAGMENT16)
+    if (b.h == 4 && b.ny > 0) {
+        DSP__CAT(DSP__RASTER_NAME, _rows16)(S, l, &b, tx0, ty0, ctx);
+        return;
+    }
+#endif
     if (b.h == 4) DSP__CAT(DSP__RASTER_NAME, _blocks)(S, l, &b, tx0, ty0, 4, ctx);   /* 8 x 1 */
     else DSP__CAT(DSP__RASTER_NAME, _blocks)(S, l, &b, tx0, ty0, DSP__TILE, ctx);   /* 4 x 2 */
 }
@@ -156,3 +202,4 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
 #undef DSP__RASTER_CTX
 #undef DSP__RASTER_TRIANGLE
 #undef DSP__RASTER_FRAGMENT
+#undef DSP__RASTER_FRAGMENT16
