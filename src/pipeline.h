@@ -209,9 +209,9 @@ struct dsp__vis {
  * The hot loops (vertex/vertex_stage.c, raster/raster.c, shade/shade_row.c,
  * and terrain/tin.c for bakes) are compiled three times: portable, with
  * AVX2 + FMA (DSP__BUILD_AVX2), and with AVX-512 F/VL/BW/DQ on top
- * (DSP__BUILD_AVX512: the same source, the rasterizer's blocks 8 lanes,
- * with 32 vector registers and masked moves, the shader's steps 16 lanes
- * (core/lanes.h) and 512-bit loops where the compiler finds them);
+ * (DSP__BUILD_AVX512: the same source, the rasterizer's blocks 8 lanes or
+ * 16 (8 x 2), with 32 vector registers and masked moves, the shader's steps
+ * 16 lanes (core/lanes.h) and 512-bit loops where the compiler finds them);
  * DSP__KERNEL names each build's copy and kernels.c picks one set at run
  * time. */
 #if defined(DSP__BUILD_AVX512)

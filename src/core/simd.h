@@ -1,7 +1,8 @@
-/* simd.h - eight-lane vectors for the rasterizer's pixel blocks, written
- * with the GCC/Clang vector extension so one source serves both kernel
- * builds: SSE2 pairs in the portable one, single AVX2 registers in the other.
- * Lane masks are v8i with every bit of a lane set (true) or clear. */
+/* simd.h - eight-lane vectors for the rasterizer's pixel blocks (and
+ * sixteen-lane ones for the 8 x 2 blocks of the AVX-512 build), written
+ * with the GCC/Clang vector extension so one source serves every kernel
+ * build: SSE2 pairs in the portable one, single AVX2 registers in the others.
+ * Lane masks are v8i (v16i) with every bit of a lane set (true) or clear. */
 #ifndef DSP_SIMD_H
 #define DSP_SIMD_H
 
