@@ -84,22 +84,31 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     dsp__pairs(y, n, h, img->width * 4, wy, ya, yb, fy);
     /* Each row's pair of texels as one 32-byte load where they are
      * neighbours in memory (all but the last column: a wrap or a clamp),
-     * filtered down the columns first, both at once, then across. */
-    int o0[DSP__SAMPLE_MAX], o1[DSP__SAMPLE_MAX], dx[DSP__SAMPLE_MAX];
+     * filtered down the columns first, both at once, then across. The
+     * usual tap, neighbours in both rows and the rows one apart, reads one
+     * offset and tests its sign (fast[], -1 otherwise): 15 instructions a
+     * tap where the general path takes 21. */
+    int o0[DSP__SAMPLE_MAX], o1[DSP__SAMPLE_MAX], dx[DSP__SAMPLE_MAX], fast[DSP__SAMPLE_MAX];
+    const int stride = img->width * 4;
     for (int k = 0; k < n; k++) {
         o0[k] = ya[k] + xa[k];
         o1[k] = yb[k] + xa[k];
         dx[k] = xb[k] - xa[k];
+        fast[k] = (dx[k] == 4) & (yb[k] - ya[k] == stride) ? o0[k] : -1;   /* the usual 2 x 2 block */
     }
-    const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4;
+    const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4, *below = h > 1 ? base + stride : base;
     typedef float v8f_ __attribute__((vector_size(32)));
     for (int k = 0; k < n; k++) {
-        const float *r0 = base + o0[k], *r1 = base + o1[k];
         v8f_ ab, cd;
-        if (dx[k] == 4) {
-            memcpy(&ab, r0, 32);
-            memcpy(&cd, r1, 32);
+        const int f = fast[k];
+        if (f >= 0) {
+            memcpy(&ab, base + f, 32);
+            memcpy(&cd, below + f, 32);
+        } else if (dx[k] == 4) {
+            memcpy(&ab, base + o0[k], 32);
+            memcpy(&cd, base + o1[k], 32);
         } else {
+            const float *r0 = base + o0[k], *r1 = base + o1[k];
             ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
             cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
         }
