@@ -98,6 +98,7 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     }
     const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4, *below = h > 1 ? base + stride : base;
     typedef float v8f_ __attribute__((vector_size(32)));
+#pragma GCC unroll 4   /* the loop's own instructions are a third of a tap's */
     for (int k = 0; k < n; k++) {
         v8f_ ab, cd;
         const int f = fast[k];
