@@ -153,7 +153,7 @@ typedef uint32_t v16u __attribute__((vector_size(64)));
 static inline int v16i_any(v16i m)
 {
 #if defined(__AVX512F__)
-    return __builtin_ia32_ptestmd512((__v16si)m, (__v16si)m, 0xffff) != 0;
+    return _mm512_test_epi32_mask((__m512i)m, (__m512i)m) != 0;
 #else
     v8i lo = __builtin_shufflevector(m, m, 0, 1, 2, 3, 4, 5, 6, 7);
     v8i hi = __builtin_shufflevector(m, m, 8, 9, 10, 11, 12, 13, 14, 15);

@@ -94,7 +94,7 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
         o0[k] = ya[k] + xa[k];
         o1[k] = yb[k] + xa[k];
         dx[k] = xb[k] - xa[k];
-        fast[k] = (dx[k] == 4) & (yb[k] - ya[k] == stride) ? o0[k] : -1;   /* the usual 2 x 2 block */
+        fast[k] = ((dx[k] == 4) & (yb[k] - ya[k] == stride)) ? o0[k] : -1;   /* the usual 2 x 2 block */
     }
     const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4, *below = h > 1 ? base + stride : base;
     typedef float v8f_ __attribute__((vector_size(32)));
