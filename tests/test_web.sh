@@ -89,12 +89,20 @@ done
 # page QUERY NAME: loads index.html?QUERY&dump=1; NAME.png (the frame),
 # NAME.json (its scene), NAME.dom, NAME.log (the browser's log). Virtual
 # time does not wait for the wasm, nor for the browser's image decoder: a
-# page dumped before its first frame is loaded again (five tries).
+# page dumped before its first frame is loaded again (five tries), and then
+# through web_drive.js, which waits for the frame in real time (a 1024x512
+# JPEG environment missed all five tries once, the machine slow under the
+# rest of CI).
 page() {
     for try in 1 2 3 4 5; do
         load_page "$@"
         grep -q '<pre id="dump"' "$T/$2.dom" && break
     done
+    if ! grep -q '<pre id="dump"' "$T/$2.dom"; then
+        mkdir -p "$T/drive-$2"
+        node "$(dirname "$0")/web_drive.js" "http://127.0.0.1:$port/index.html?$1&dump=1" "$T/drive-$2" \
+            > "$T/drive-$2/log" 2>&1 && cp "$T/drive-$2/0.dom" "$T/$2.dom"
+    fi
     sed -n 's/.*<pre id="dump" hidden="">data:image\/png;base64,\([^<]*\)<.*/\1/p' "$T/$2.dom" | base64 -d > "$T/$2.png" 2> /dev/null
     sed -n '/<pre id="dump-scene" hidden="">/,/<\/pre>/p' "$T/$2.dom" | sed 's/.*<pre id="dump-scene" hidden="">//; s/<\/pre>.*//' > "$T/$2.json"
 }

@@ -1,8 +1,10 @@
 // web_drive.js URL OUT_DIR STEP... - drives the page as a person would,
 // in Debian's chromium, headless, through the DevTools protocol on a pipe
-// (--remote-debugging-pipe: no port, no module beyond node's own). After the
-// page shows its first frame, each STEP is done in turn and the frame after
-// it is written to OUT_DIR/N.png (N from 1), the status line to N.txt:
+// (--remote-debugging-pipe: no port, no module beyond node's own). Once the
+// page shows its first frame (waited for in real time, where --dump-dom's
+// virtual time runs out while the browser still decodes an image), its DOM
+// is written to OUT_DIR/0.dom; then each STEP is done in turn and the frame
+// after it is written to OUT_DIR/N.png (N from 1), the status line to N.txt:
 //   drop:FILE            FILE dropped on the view (the drag events a drop makes)
 //   pick:INPUT_ID:FILE   FILE chosen in the file input #INPUT_ID
 // A step is done once the status line changes. Exit 1, with a line, when
@@ -63,6 +65,7 @@ const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
     fail(why);
   };
   await until(async () => (await frame()).startsWith('data:image/png'), `${url}: no frame`);
+  fs.writeFileSync(path.join(out, '0.dom'), await value('document.documentElement.outerHTML'));
   await page('DOM.enable');
   for (let k = 0; k < steps.length; k++) {
     const [kind, ...rest] = steps[k].split(':');
