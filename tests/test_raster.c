@@ -12,20 +12,23 @@
 #include "core/simd.h"
 #include "raster/setup.h"
 
-/* +1 on every covered lane of a block (raster_loop.h's layout). */
+/* +1 on every covered lane of a block of n lanes (raster_loop.h's layout:
+ * the first half at p, the second at p + h). */
+static void count_lanes(uint8_t *count, const int32_t *in, int n, int p, int h)
+{
+    for (int l = 0; l < n; l++)
+        if (in[l]) count[l < n / 2 ? p + l : p + h + l - n / 2]++;
+}
 static void count_block(uint8_t *count, const dsp__setup8 *S, int lane, v8i in, int p, int h, v8f x, v8f y)
 {
     (void)S; (void)lane; (void)x; (void)y;
-    for (int l = 0; l < 8; l++)
-        if (in[l]) count[l < 4 ? p + l : p + h + l - 4]++;
+    count_lanes(count, (const int32_t *)&in, 8, p, h);
 }
-
 /* The same for the 8 x 2 blocks of sixteen lanes. */
 static void count_block16(uint8_t *count, const dsp__setup8 *S, int lane, v16i in, int p, int h, v16f x, v16f y)
 {
     (void)S; (void)lane; (void)x; (void)y;
-    for (int l = 0; l < 16; l++)
-        if (in[l]) count[l < 8 ? p + l : p + h + l - 8]++;
+    count_lanes(count, (const int32_t *)&in, 16, p, h);
 }
 
 static void no_triangle_state(uint8_t *count, const dsp__rvert *const t[3], const float *const uv[3],

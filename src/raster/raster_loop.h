@@ -46,96 +46,27 @@
  * Edges of small triangles (setup.h) are int32 lanes; others, up to the
  * guard band, have values below 2^50 (pipeline.h bounds them by 2^49, a lane
  * is at most 16 pixels, 16 * 2^32, past the box), exact in double lanes. */
-/* Blocks go column by column (a triangle's pixels are disjoint, so the
- * order within one does not matter); most triangles have one column. */
-static inline __attribute__((always_inline)) void DSP__CAT(DSP__RASTER_NAME, _blocks)(const dsp__setup8 *S, int l,
-                                                                                     const dsp__blocks *bp, int tx0,
-                                                                                     int ty0, const int h,
-                                                                                     DSP__RASTER_CTX ctx)
-{
-    const dsp__blocks b = *bp;
-    /* Edge values in uint32 lanes, read as int32 for the sign: they stay
-     * in int32 range (setup.h), and unsigned arithmetic sidesteps a GCC 12
-     * miscompile of signed vector adds in these loops under
-     * -fsanitize=signed-integer-overflow (the CI's UBSan build). */
-    const uint32_t sx0 = (uint32_t)S->sx[0][l], sx1 = (uint32_t)S->sx[1][l], sx2 = (uint32_t)S->sx[2][l];
-    const uint32_t sy0 = (uint32_t)S->sy[0][l], sy1 = (uint32_t)S->sy[1][l], sy2 = (uint32_t)S->sy[2][l];
-    const v8u lx = (v8u)(b.lx + b.ox0), ly = (v8u)b.ly;
-    v8u c0 = (uint32_t)S->e[0][l] + lx * sx0 + ly * sy0;
-    v8u c1 = (uint32_t)S->e[1][l] + lx * sx1 + ly * sy1;
-    v8u c2 = (uint32_t)S->e[2][l] + lx * sx2 + ly * sy2;
-    const int p0 = (b.py0 - ty0) * DSP__TILE + b.px0 - tx0, prow = b.bh * DSP__TILE;
-    if (b.nx - b.ox0 < b.bw && b.ny < b.bh) {   /* one block (most triangles at 640 x 480) */
-        const int ox = b.ox0, p = p0 + ox;
-        v8i in = ((v8i)(c0 | c1 | c2) >= 0) & (b.lx + ox <= b.last);
-        if (v8i_any(in)) {
-            DSP__RASTER_FRAGMENT(ctx, S, l, in, p, h, b.fx + (float)ox, b.fy);
-        }
-        return;
-    }
-    const uint32_t bh = (uint32_t)b.bh, bw = (uint32_t)b.bw;
-    const v8u dy0 = v8u_set1(bh * sy0), dy1 = v8u_set1(bh * sy1), dy2 = v8u_set1(bh * sy2);
-    for (int ox = b.ox0; ox <= b.nx; ox += b.bw) {
-        v8u e0 = c0, e1 = c1, e2 = c2;
-        const v8i cols = b.lx + ox <= b.last;
-        const v8f x = b.fx + (float)ox;
-        int p = p0 + ox;
-        for (int oy = 0; oy <= b.ny; oy += b.bh, p += prow) {
-            v8i in = ((v8i)(e0 | e1 | e2) >= 0) & cols;
-            if (v8i_any(in)) DSP__RASTER_FRAGMENT(ctx, S, l, in, p, h, x, b.fy + (float)oy);
-            e0 += dy0; e1 += dy1; e2 += dy2;
-        }
-        c0 += bw * sx0; c1 += bw * sx1; c2 += bw * sx2;
-    }
-}
-
+#define DSP__BLOCK_W 8
+#include "raster/blocks.h"
 #if defined(DSP__RASTER_FRAGMENT16)
-/* 8 x 2 blocks of a small triangle more than a row tall: the rows of
- * _blocks() with h = 4, two at a time. */
-static void DSP__CAT(DSP__RASTER_NAME, _rows16)(const dsp__setup8 *S, int l, const dsp__blocks *b, int tx0, int ty0,
-                                                DSP__RASTER_CTX ctx)
-{
-    const v16i lx = {0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7};
-    const v16i ly = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
-    const v16f fx = __builtin_convertvector(lx, v16f), fy = __builtin_convertvector(ly, v16f);
-    /* uint32 lanes as in _blocks() */
-    const uint32_t sx0 = (uint32_t)S->sx[0][l], sx1 = (uint32_t)S->sx[1][l], sx2 = (uint32_t)S->sx[2][l];
-    const uint32_t sy0 = (uint32_t)S->sy[0][l], sy1 = (uint32_t)S->sy[1][l], sy2 = (uint32_t)S->sy[2][l];
-    const v16u ux = (v16u)(lx + b->ox0), uy = (v16u)ly;
-    v16u c0 = (uint32_t)S->e[0][l] + ux * sx0 + uy * sy0;
-    v16u c1 = (uint32_t)S->e[1][l] + ux * sx1 + uy * sy1;
-    v16u c2 = (uint32_t)S->e[2][l] + ux * sx2 + uy * sy2;
-    const int p0 = (b->py0 - ty0) * DSP__TILE + b->px0 - tx0;
-    for (int ox = b->ox0; ox <= b->nx; ox += 8) {
-        v16u e0 = c0, e1 = c1, e2 = c2;
-        const v16i cols = lx + ox <= b->last;
-        const v16f x = fx + (float)ox;
-        int p = p0 + ox;
-        for (int oy = 0; oy <= b->ny; oy += 2, p += 2 * DSP__TILE) {
-            v16i in = ((v16i)(e0 | e1 | e2) >= 0) & cols;
-            if (v16i_any(in)) DSP__RASTER_FRAGMENT16(ctx, S, l, in, p, DSP__TILE, x, fy + (float)oy);
-            e0 += 2 * sy0; e1 += 2 * sy1; e2 += 2 * sy2;
-        }
-        c0 += 8 * sx0; c1 += 8 * sx1; c2 += 8 * sx2;
-    }
-}
+#define DSP__BLOCK_W 16
+#include "raster/blocks.h"
 #endif
 
-/* A small triangle's blocks, with their shape (b.h) a constant in each copy
- * of the loops above: the visibility buffer's loads and stores then take
- * one path, with no test of h in each block (2% at 720p to 4K). */
+/* A small triangle's blocks, with their shape a constant in each copy of
+ * blocks.h's loops: no test of it in each block (2% at 720p to 4K). */
 static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int tx0, int ty0, DSP__RASTER_CTX ctx)
 {
     dsp__blocks b;
     dsp__blocks_init(&b, S, l, tx0);
 #if defined(DSP__RASTER_FRAGMENT16)
-    if (b.h == 4 && b.ny > 0) {
-        DSP__CAT(DSP__RASTER_NAME, _rows16)(S, l, &b, tx0, ty0, ctx);
+    if (b.h == 4 && b.ny > 0) {   /* more than a row tall */
+        DSP__CAT(DSP__RASTER_NAME, _blocks16)(S, l, &b, tx0, ty0, DSP__TILE, ctx);   /* 8 x 2 */
         return;
     }
 #endif
-    if (b.h == 4) DSP__CAT(DSP__RASTER_NAME, _blocks)(S, l, &b, tx0, ty0, 4, ctx);   /* 8 x 1 */
-    else DSP__CAT(DSP__RASTER_NAME, _blocks)(S, l, &b, tx0, ty0, DSP__TILE, ctx);   /* 4 x 2 */
+    if (b.h == 4) DSP__CAT(DSP__RASTER_NAME, _blocks8)(S, l, &b, tx0, ty0, 4, ctx);   /* 8 x 1 */
+    else DSP__CAT(DSP__RASTER_NAME, _blocks8)(S, l, &b, tx0, ty0, DSP__TILE, ctx);   /* 4 x 2 */
 }
 
 static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__setup8 *S, int l, const dsp__edges64 *E, int tx0, int ty0,
