@@ -82,12 +82,11 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     float fx[DSP__SAMPLE_MAX], fy[DSP__SAMPLE_MAX];
     dsp__pairs(x, n, w, 4, wx, xa, xb, fx);
     dsp__pairs(y, n, h, img->width * 4, wy, ya, yb, fy);
-    /* Each row's pair of texels as one 32-byte load where they are
-     * neighbours in memory (all but the last column: a wrap or a clamp),
-     * filtered down the columns first, both at once, then across. The
-     * usual tap, neighbours in both rows and the rows one apart, reads one
-     * offset and tests its sign (fast[], -1 otherwise): 15 instructions a
-     * tap where the general path takes 21. */
+    /* The usual tap, each row's pair of texels neighbours in memory and
+     * the rows one apart, reads one offset and tests its sign (fast[], -1
+     * otherwise), its rows' pairs two 32-byte loads: 15 instructions a tap
+     * where the general one takes 21. Both filter down the columns first,
+     * both at once, then across. */
     int o0[DSP__SAMPLE_MAX], o1[DSP__SAMPLE_MAX], dx[DSP__SAMPLE_MAX], fast[DSP__SAMPLE_MAX];
     const int stride = img->width * 4;
     for (int k = 0; k < n; k++) {
@@ -105,10 +104,7 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
         if (f >= 0) {
             memcpy(&ab, base + f, 32);
             memcpy(&cd, below + f, 32);
-        } else if (dx[k] == 4) {
-            memcpy(&ab, base + o0[k], 32);
-            memcpy(&cd, base + o1[k], 32);
-        } else {
+        } else {   /* a wrap or clamp column, or a clamped edge row */
             const float *r0 = base + o0[k], *r1 = base + o1[k];
             ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
             cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
