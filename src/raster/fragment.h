@@ -4,8 +4,7 @@
  * of a block through depth LESS, the mask and into the visibility buffer.
  * Defines fragments<W>() and attribute<W>() over core/simd.h's v<W>f, v<W>i
  * and their helpers v<W>f_max0, v<W>f_load2, v<W>f_store2_masked, so that
- * both widths are one source. Include from raster.c, after frag_ctx and
- * logo_alpha(). */
+ * both widths are one source. Include from raster.c, after frag_ctx. */
 #define DSP__FV DSP__CAT(DSP__CAT(v, DSP__FRAG_W), f)
 #define DSP__FI DSP__CAT(DSP__CAT(v, DSP__FRAG_W), i)
 #define DSP__FN(name) DSP__CAT(DSP__CAT(DSP__FV, _), name)
@@ -18,6 +17,23 @@ static inline DSP__FV DSP__CAT(attribute, DSP__FRAG_W)(const frag_ctx *c, const 
     if (k < DSP__RV_ATTR) return b0 * S->attr[0][k][l] + b1 * S->attr[1][k][l] + b2 * S->attr[2][k][l];
     k -= DSP__RV_ATTR;
     return b0 * c->uv[0][k] + b1 * c->uv[1][k] + b2 * c->uv[2][k];
+}
+
+/* -1 in the lanes whose logo alpha at (u, v) (bilinear, clamped) is above
+ * the cutoff: one n-point call for the block, which vectorizes across its
+ * lanes, where a call a lane was 4% of a 1080p frame. */
+static inline DSP__FI DSP__CAT(logo_alpha_above, DSP__FRAG_W)(const dsp_image *logo, float cutoff, DSP__FV u,
+                                                              DSP__FV v)
+{
+    float x[DSP__FRAG_W], y[DSP__FRAG_W];
+    dsp__v4 a[DSP__FRAG_W];
+    const DSP__FV tx = u * (float)logo->width - 0.5f, ty = v * (float)logo->height - 0.5f;
+    memcpy(x, &tx, sizeof x);
+    memcpy(y, &ty, sizeof y);
+    dsp__taps(logo, 0, 0, logo->width, logo->height, x, y, DSP__FRAG_W, DSP__CLAMP, DSP__CLAMP, a);
+    DSP__FV alpha;
+    for (int i = 0; i < DSP__FRAG_W; i++) alpha[i] = a[i][3];
+    return alpha > cutoff;
 }
 
 /* The covered lanes `in` of one block: depth LESS, then the mask, then the
@@ -45,8 +61,7 @@ static inline __attribute__((always_inline)) void DSP__CAT(fragments, DSP__FRAG_
         const dsp__frame *f = c->f;
         DSP__FV u = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_U, b0, b1, b2);
         DSP__FV v = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_V, b0, b1, b2);
-        for (int i = 0; i < DSP__FRAG_W; i++)
-            if (pass[i] && !(logo_alpha(f->logo, u[i], v[i]) > f->cutoff)) pass[i] = 0;
+        pass &= DSP__CAT(logo_alpha_above, DSP__FRAG_W)(f->logo, f->cutoff, u, v);
     }
     DSP__FN(store2_masked)(vis->z + p, h, pass, z);
     for (int k = 0; k < DSP__NATTR; k++)

@@ -19,13 +19,6 @@ typedef struct frag_ctx {
                                     * each would be reloaded after every store to vis */
 } frag_ctx;
 
-/* The logo's alpha at texture coordinates (u, v), bilinear, clamped. */
-static inline float logo_alpha(const dsp_image *logo, float u, float v)
-{
-    return dsp__sample(logo, u * (float)logo->width - 0.5f, v * (float)logo->height - 0.5f, DSP__CLAMP,
-                       DSP__CLAMP)[3];
-}
-
 /* fragments8() for 8-lane blocks; fragments16() for 8 x 2 ones, in the
  * AVX-512 build only (one register: 1080p 8.9 -> 8.6 ms, 4K 26.6 -> 24.4;
  * as two AVX2 registers 10.2 -> 16 ms) */

@@ -198,7 +198,9 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
         wy[v] = field[1];
         z[v] = field[2];
         memcpy(S->iw[v], &field[3], 32);
-        memcpy(S->attr[v], &field[4], sizeof S->attr[v]);
+        /* one 32-byte copy a field: a wider one would load across two of
+         * the transpose's 32-byte stores, which are not forwarded */
+        for (int k = 0; k < DSP__RV_ATTR; k++) memcpy(S->attr[v][k], &field[4 + k], 32);
         x[v] = dsp__snap8(wx[v]);
         y[v] = dsp__snap8(wy[v]);
     }
