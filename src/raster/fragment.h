@@ -9,14 +9,16 @@
 #define DSP__FI DSP__CAT(DSP__CAT(v, DSP__FRAG_W), i)
 #define DSP__FN(name) DSP__CAT(DSP__CAT(DSP__FV, _), name)
 
-/* Attribute k of triangle lane l at perspective weights b0, b1, b2: R and
- * F from the setup (pipeline.h's DSP__RV_ATTR first), u and v copied. */
+/* Attribute k of triangle lane l at perspective weights b1, b2 (b0 = 1 -
+ * b1 - b2): a0 + b1 (a1 - a0) + b2 (a2 - a0), two FMAs where the three
+ * products took three operations; R and F from the setup (pipeline.h's
+ * DSP__RV_ATTR first), u and v from the triangle's copy. */
 static inline DSP__FV DSP__CAT(attribute, DSP__FRAG_W)(const frag_ctx *c, const dsp__setup8 *S, int l, int k,
-                                                       DSP__FV b0, DSP__FV b1, DSP__FV b2)
+                                                       DSP__FV b1, DSP__FV b2)
 {
-    if (k < DSP__RV_ATTR) return b0 * S->attr[0][k][l] + b1 * S->attr[1][k][l] + b2 * S->attr[2][k][l];
+    if (k < DSP__RV_ATTR) return S->attr[0][k][l] + b1 * S->attr[1][k][l] + b2 * S->attr[2][k][l];
     k -= DSP__RV_ATTR;
-    return b0 * c->uv[0][k] + b1 * c->uv[1][k] + b2 * c->uv[2][k];
+    return c->uv[0][k] + b1 * c->uv[1][k] + b2 * c->uv[2][k];
 }
 
 /* -1 in the lanes whose logo alpha at (u, v) (bilinear, clamped) is above
@@ -56,16 +58,16 @@ static inline __attribute__((always_inline)) void DSP__CAT(fragments, DSP__FRAG_
     w2 = DSP__FN(max0)(w2);
     DSP__FV q0 = w0 * S->iw[0][l], q1 = w1 * S->iw[1][l], q2 = w2 * S->iw[2][l];
     DSP__FV r = 1.0f / (q0 + q1 + q2);
-    DSP__FV b0 = q0 * r, b1 = q1 * r, b2 = q2 * r;
+    DSP__FV b1 = q1 * r, b2 = q2 * r;
     if (c->test_mask) {
         const dsp__frame *f = c->f;
-        DSP__FV u = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_U, b0, b1, b2);
-        DSP__FV v = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_V, b0, b1, b2);
+        DSP__FV u = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_U, b1, b2);
+        DSP__FV v = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_V, b1, b2);
         pass &= DSP__CAT(logo_alpha_above, DSP__FRAG_W)(f->logo, f->cutoff, u, v);
     }
     DSP__FN(store2_masked)(vis->z + p, h, pass, z);
     for (int k = 0; k < DSP__NATTR; k++)
-        DSP__FN(store2_masked)(vis->attr[k] + p, h, pass, DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, k, b0, b1, b2));
+        DSP__FN(store2_masked)(vis->attr[k] + p, h, pass, DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, k, b1, b2));
     vis->covered = 1;
 }
 

@@ -15,8 +15,9 @@ typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
     int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
-    float uv[3][2];                /* the vertices' texture coordinates, copied: through pointers
-                                    * each would be reloaded after every store to vis */
+    float uv[3][2];                /* vertex 0's texture coordinates, then 1's and 2's minus 0's,
+                                    * copied: through pointers each would be reloaded after every
+                                    * store to vis */
 } frag_ctx;
 
 /* fragments8() for 8-lane blocks; fragments16() for 8 x 2 ones, in the
@@ -35,7 +36,11 @@ static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const flo
                             const dsp__binjob *job, uint32_t item)
 {
     (void)t;
-    for (int k = 0; k < 3; k++) memcpy(c->uv[k], uv[k], sizeof c->uv[k]);
+    for (int k = 0; k < 2; k++) {
+        c->uv[0][k] = uv[0][k];
+        c->uv[1][k] = uv[1][k] - uv[0][k];
+        c->uv[2][k] = uv[2][k] - uv[0][k];
+    }
     c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
                                              : c->f->tri_class[item]) == DSP__MASK_TEST;
 }

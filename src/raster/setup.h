@@ -45,7 +45,7 @@ typedef struct dsp__setup8 {
     float w1c[8], w1dx[8], w1dy[8], w2c[8], w2dx[8], w2dy[8];
     float zc[8], zdx[8], zdy[8];
     float iw[3][8];
-    float attr[3][DSP__RV_ATTR][8];           /* the vertices' R and F, from their records */
+    float attr[3][DSP__RV_ATTR][8];           /* R and F: vertex 0's, then 1's and 2's minus 0's */
 } dsp__setup8;
 
 /* The edges of a large triangle (any size in the guard band; bounds in
@@ -186,7 +186,7 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
                                       dsp__setup8 *S)
 {
     v8i x[3], y[3];
-    v8f wx[3], wy[3], z[3];
+    v8f wx[3], wy[3], z[3], a0[DSP__RV_ATTR];
     _Static_assert(sizeof(dsp__rvert) == 32 && DSP__RV_ATTR == 4, "a vertex record is eight floats");
     for (int v = 0; v < 3; v++) {
         /* vertex v of the eight triangles (the last repeated past n), its
@@ -198,9 +198,14 @@ static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int
         wy[v] = field[1];
         z[v] = field[2];
         memcpy(S->iw[v], &field[3], 32);
-        /* one 32-byte copy a field: a wider one would load across two of
-         * the transpose's 32-byte stores, which are not forwarded */
-        for (int k = 0; k < DSP__RV_ATTR; k++) memcpy(S->attr[v][k], &field[4 + k], 32);
+        /* vertex 0's fields, and the others' differences from them; one
+         * 32-byte store a field: a wider copy would load across two of the
+         * transpose's 32-byte stores, which are not forwarded */
+        for (int k = 0; k < DSP__RV_ATTR; k++) {
+            if (!v) a0[k] = field[4 + k];
+            const v8f a = v ? field[4 + k] - a0[k] : a0[k];
+            memcpy(S->attr[v][k], &a, 32);
+        }
         x[v] = dsp__snap8(wx[v]);
         y[v] = dsp__snap8(wy[v]);
     }
