@@ -409,7 +409,7 @@ int cmd_animate(int argc, char **argv)
     }
     int w, h;
     dsp_scene_size(&o.scene, &w, &h);
-    uint8_t *rgba = malloc((size_t)w * h * 4);
+    uint8_t *rgba = cli_frame_alloc((size_t)w * h * 4);
     dsp_renderer *r = cli_renderer(&o, o.threads, "animate");
     if (!rgba || !r) {
         if (!rgba) fprintf(stderr, "displace animate: out of memory\n");

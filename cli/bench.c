@@ -46,7 +46,7 @@ static int run_case(dsp_renderer *r, const dsp_scene *base, result *res)
     dsp_scene s = *base;
     s.width = res->w;
     s.height = res->h;
-    uint8_t *rgba = malloc((size_t)res->w * res->h * 4);
+    uint8_t *rgba = cli_frame_alloc((size_t)res->w * res->h * 4);
     double *t = malloc((size_t)res->frames * 5 * sizeof *t);
     if (!rgba || !t) { free(rgba); free(t); return EXIT_FAIL; }
     dsp_scene defaults;

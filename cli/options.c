@@ -962,6 +962,11 @@ void cli_options_free(cli_options *o)
     dsp_georef_free(&o->geo);
 }
 
+void *cli_frame_alloc(size_t bytes)
+{
+    return bytes > SIZE_MAX - 63 ? NULL : aligned_alloc(64, (bytes + 63) & ~(size_t)63);
+}
+
 dsp_renderer *cli_renderer(const cli_options *o, int threads, const char *cmd)
 {
     dsp_renderer *r = NULL;

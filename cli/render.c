@@ -54,7 +54,7 @@ int cmd_render(int argc, char **argv)
     int w, h;
     dsp_scene_size(&scene, &w, &h);
     const int bytes = png && o.write.depth != 16;
-    void *px = malloc((size_t)w * h * 4 * (bytes ? 1 : sizeof(float)));
+    void *px = cli_frame_alloc((size_t)w * h * 4 * (bytes ? 1 : sizeof(float)));
     dsp_renderer *r = cli_renderer(&o, o.threads, "render");
     if (!r) {
         free(px);

@@ -272,7 +272,7 @@ static int open_window(viewer *vw)
     vw->win = sdl.SDL_CreateWindow("displace", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, w, h, 0);
     vw->sr = vw->win ? sdl.SDL_CreateRenderer(vw->win, -1, SDL_RENDERER_SOFTWARE) : NULL;
     vw->tex = vw->sr ? sdl.SDL_CreateTexture(vw->sr, SDL_PIXELFORMAT_RGBA32, SDL_TEXTUREACCESS_STREAMING, w, h) : NULL;
-    vw->rgba = malloc((size_t)w * h * 4);
+    vw->rgba = cli_frame_alloc((size_t)w * h * 4);
     if (!vw->tex) fprintf(stderr, "displace view: cannot open a %dx%d window (%s)\n", w, h, sdl.SDL_GetError());
     return vw->tex && vw->rgba ? 0 : EXIT_FAIL;
 }

@@ -134,7 +134,8 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
                                  float *fdst, int sum_k)
 {
     dsp__v4 bg[N], e[N], l[N];
-    uint8_t dst[4 * N];
+    uint32_t dst32[N];   /* the row's RGBA8 pixels */
+    uint8_t *dst = (uint8_t *)dst32;
     const float *z = vis ? vis->z + p0 : NULL;
     int k0 = n, k1 = -1;   /* the covered span [k0, k1], by min / max reductions that vectorize */
     if (z)
@@ -146,8 +147,9 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         }
     const int colour = f->background == DSP_BACKGROUND_COLOR;
     if (colour && !fdst) {   /* the colour's 4 bytes, the span overwritten below */
-        const uint8_t *c8 = f->background_rgba8;
-        for (int k = 0; k < n; k++) memcpy(dst + 4 * k, c8, 4);
+        uint32_t c;
+        memcpy(&c, f->background_rgba8, 4);
+        for (int k = 0; k < N; k++) dst32[k] = c;   /* all N: a constant count, whole vectors */
     } else {
         background_n(f, px0, py, n, bg);
         memset(bg + n, 0, sizeof *bg * (size_t)(N - n));   /* the last steps below may read them */

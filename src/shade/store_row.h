@@ -24,6 +24,9 @@
 static inline void dsp__store_row(uint8_t *dst, const uint8_t *src, int n)
 {
     int k = 0;
+#if defined(__AVX512F__)
+    DSP__STREAM_RUNS(__m512i, _mm512_stream_si512)
+#endif
 #if defined(__AVX__)
     DSP__STREAM_RUNS(__m256i, _mm256_stream_si256)
 #endif
