@@ -1,5 +1,5 @@
 /* test_raster.c - rasterizer rules through the real vertex stage, binning
- * and triangle setup (eight-lane and scalar), with a +1 counter variant of
+ * and triangle setup (its lanes and scalar), with a +1 counter variant of
  * the tile loop: full
  * screen covered exactly once, fans with vertices on pixel centres, the flat
  * 256x256 grid seen at an angle, and near/far clipping of a ground plane. */
@@ -19,13 +19,13 @@ static void count_lanes(uint8_t *count, const int32_t *in, int n, int p, int h)
     for (int l = 0; l < n; l++)
         if (in[l]) count[l < n / 2 ? p + l : p + h + l - n / 2]++;
 }
-static void count_block(uint8_t *count, const dsp__setup8 *S, int lane, v8i in, int p, int h, v8f x, v8f y)
+static void count_block(uint8_t *count, const dsp__setup *S, int lane, v8i in, int p, int h, v8f x, v8f y)
 {
     (void)S; (void)lane; (void)x; (void)y;
     count_lanes(count, (const int32_t *)&in, 8, p, h);
 }
 /* The same for the 8 x 2 blocks of sixteen lanes. */
-static void count_block16(uint8_t *count, const dsp__setup8 *S, int lane, v16i in, int p, int h, v16f x, v16f y)
+static void count_block16(uint8_t *count, const dsp__setup *S, int lane, v16i in, int p, int h, v16f x, v16f y)
 {
     (void)S; (void)lane; (void)x; (void)y;
     count_lanes(count, (const int32_t *)&in, 16, p, h);

@@ -21,7 +21,7 @@
 /* Blocks go column by column (a triangle's pixels are disjoint, so the
  * order within one does not matter); most triangles have one column. */
 static inline __attribute__((always_inline)) void DSP__CAT(DSP__CAT(DSP__RASTER_NAME, _blocks), DSP__BLOCK_W)(
-    const dsp__setup8 *S, int l, const dsp__blocks *b, int tx0, int ty0, const int h, DSP__RASTER_CTX ctx)
+    const dsp__setup *S, int l, const dsp__blocks *b, int tx0, int ty0, const int h, DSP__RASTER_CTX ctx)
 {
     /* bw lanes a row (8 but in a 4 x 2 block), bh rows */
     const int bw = DSP__BLOCK_W == 16 || h == 4 ? 8 : 4, bh = DSP__BLOCK_W / bw;

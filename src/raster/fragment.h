@@ -13,7 +13,7 @@
  * b1 - b2): a0 + b1 (a1 - a0) + b2 (a2 - a0), two FMAs where the three
  * products took three operations; R and F from the setup (pipeline.h's
  * DSP__RV_ATTR first), u and v from the triangle's copy. */
-static inline DSP__FV DSP__CAT(attribute, DSP__FRAG_W)(const frag_ctx *c, const dsp__setup8 *S, int l, int k,
+static inline DSP__FV DSP__CAT(attribute, DSP__FRAG_W)(const frag_ctx *c, const dsp__setup *S, int l, int k,
                                                        DSP__FV b1, DSP__FV b2)
 {
     if (k < DSP__RV_ATTR) return S->attr[0][k][l] + b1 * S->attr[1][k][l] + b2 * S->attr[2][k][l];
@@ -41,7 +41,7 @@ static inline DSP__FI DSP__CAT(logo_alpha_above, DSP__FRAG_W)(const dsp_image *l
 /* The covered lanes `in` of one block: depth LESS, then the mask, then the
  * visibility buffer. */
 static inline __attribute__((always_inline)) void DSP__CAT(fragments, DSP__FRAG_W)(const frag_ctx *c,
-                                                                                  const dsp__setup8 *S, int l,
+                                                                                  const dsp__setup *S, int l,
                                                                                   DSP__FI in, int p, int h,
                                                                                   DSP__FV x, DSP__FV y)
 {

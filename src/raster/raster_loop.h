@@ -1,7 +1,8 @@
 /* raster_loop.h - template of a tile's rasterization loop: the tile's bins
- * in SPEC order, setup eight triangles at a time (setup.h), and coverage,
- * eight pixel centres (lanes) at a time. Include after defining three
- * names (the template passes everything they use as arguments):
+ * in SPEC order, setup DSP__SETUP_W triangles at a time (setup.h), and
+ * coverage, eight or sixteen pixel centres (lanes) at a time. Include
+ * after defining three names (the template passes everything they use as
+ * arguments):
  *   DSP__RASTER_NAME      the function's name
  *   DSP__RASTER_CTX       the type of its last parameter, ctx
  *   DSP__RASTER_TRIANGLE  a function called for each set-up triangle before
@@ -13,7 +14,7 @@
  *                         item: its bin item in job
  *   DSP__RASTER_FRAGMENT  a function called for each block with a covered
  *                         centre:
- *                           void (DSP__RASTER_CTX ctx, const dsp__setup8 *S, int l,
+ *                           void (DSP__RASTER_CTX ctx, const dsp__setup *S, int l,
  *                                 v8i in, int p, int h, v8f x, v8f y)
  *                         S, l: the setup and its lane (setup.h); in: the
  *                         covered lanes; p: tile index of lane 0 (lanes 0-3
@@ -21,7 +22,7 @@
  *                         each lane's pixel minus (px0, py0)
  * and optionally
  *   DSP__RASTER_FRAGMENT16  the same for 8 x 2 blocks, sixteen lanes:
- *                           void (DSP__RASTER_CTX ctx, const dsp__setup8 *S, int l,
+ *                           void (DSP__RASTER_CTX ctx, const dsp__setup *S, int l,
  *                                 v16i in, int p, int h, v16f x, v16f y)
  *                         lanes 0-7 at p + 0..7, lanes 8-15 at p + h + 0..7
  * raster.c instantiates the visibility-buffer variant, the tests a +1
@@ -55,7 +56,7 @@
 
 /* A small triangle's blocks, with their shape a constant in each copy of
  * blocks.h's loops: no test of it in each block (2% at 720p to 4K). */
-static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int tx0, int ty0, DSP__RASTER_CTX ctx)
+static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup *S, int l, int tx0, int ty0, DSP__RASTER_CTX ctx)
 {
     dsp__blocks b;
     dsp__blocks_init(&b, S, l, tx0);
@@ -69,7 +70,7 @@ static void DSP__CAT(DSP__RASTER_NAME, _small)(const dsp__setup8 *S, int l, int 
     else DSP__CAT(DSP__RASTER_NAME, _blocks8)(S, l, &b, tx0, ty0, DSP__TILE, ctx);   /* 4 x 2 */
 }
 
-static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__setup8 *S, int l, const dsp__edges64 *E, int tx0, int ty0,
+static void DSP__CAT(DSP__RASTER_NAME, _large)(const dsp__setup *S, int l, const dsp__edges64 *E, int tx0, int ty0,
                                                DSP__RASTER_CTX ctx)
 {
     dsp__blocks b;
@@ -111,13 +112,13 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
     for (int j = 0; j < njobs; j++) {
         const dsp__binjob *job = &jobs[j];
         const dsp__bin *bin = &job->bins[tile];
-        for (uint32_t k0 = 0; k0 < bin->count; k0 += 8) {
-            int n = bin->count - k0 < 8 ? (int)(bin->count - k0) : 8;
-            const dsp__rvert *tris[8][3];
-            const float *uvs[8][3];
+        for (uint32_t k0 = 0; k0 < bin->count; k0 += DSP__SETUP_W) {
+            int n = bin->count - k0 < DSP__SETUP_W ? (int)(bin->count - k0) : DSP__SETUP_W;
+            const dsp__rvert *tris[DSP__SETUP_W][3];
+            const float *uvs[DSP__SETUP_W][3];
             for (int l = 0; l < n; l++) dsp__tri_verts(v, idx, job, bin->items[k0 + l], tris[l], uvs[l]);
-            dsp__setup8 S;
-            dsp__raster_setup8(tris, n, tx0, ty0, tx1, ty1, &S);
+            dsp__setup S;
+            dsp__raster_setup(tris, n, tx0, ty0, tx1, ty1, &S);
             for (int l = 0; l < n; l++) {
                 const dsp__rvert *const *t = tris[l];
                 const float *const *uv = uvs[l];

@@ -1,8 +1,8 @@
-/* setup.h - triangle setup for the tile rasterizer, eight triangles at a
- * time: the pixel box within the tile, three integer edge functions with
- * their fill-rule bias, and the weight planes for interpolation, in the
- * lanes of a dsp__setup8 that the pixel loop (raster_loop.h) reads lane by
- * lane. A tile's bin holds runs of neighbouring grid triangles, nearly all
+/* setup.h - triangle setup for the tile rasterizer, sixteen triangles at a
+ * time in the AVX-512 build and eight elsewhere: the pixel box within the
+ * tile, three integer edge functions with their fill-rule bias, and the
+ * weight planes for interpolation, in the lanes of a dsp__setup that the
+ * pixel loop (raster_loop.h) reads lane by lane. A tile's bin holds runs of neighbouring grid triangles, nearly all
  * small, and scalar setup was a third of the rasterizer's work; the rare
  * large triangle gets int64 edges from a scalar setup.
  *
@@ -32,54 +32,86 @@
  * 16 * 256 < 2^15, and |E| <= 2 * 2^14 * 2^15 + 1 < 2^31: int32 holds it. */
 #define DSP__SMALL_SPAN (1 << 14)
 
-/* Eight set-up triangles, structure of arrays. Edge k belongs to the
+/* The setup's lanes: sixteen triangles at a time in the AVX-512 build (one
+ * register a field: the vector work of a triangle's setup halves), eight
+ * elsewhere (one AVX2 register, two SSE2 ones). */
+#if defined(__AVX512F__)
+#define DSP__SETUP_W 16
+typedef v16f dsp__sf;
+typedef v16i dsp__si;
+static inline dsp__si dsp__si_min(dsp__si a, dsp__si b) { return (dsp__si)_mm512_min_epi32((__m512i)a, (__m512i)b); }
+static inline dsp__si dsp__si_max(dsp__si a, dsp__si b) { return (dsp__si)_mm512_max_epi32((__m512i)a, (__m512i)b); }
+static inline dsp__si dsp__si_select(dsp__si m, dsp__si a, dsp__si b) { return (a & m) | (b & ~m); }
+static inline dsp__sf dsp__sf_select(dsp__si m, dsp__sf a, dsp__sf b)
+{
+    return (dsp__sf)dsp__si_select(m, (dsp__si)a, (dsp__si)b);
+}
+static inline int dsp__si_any(dsp__si m) { return v16i_any(m); }
+#else
+#define DSP__SETUP_W 8
+typedef v8f dsp__sf;
+typedef v8i dsp__si;
+static inline dsp__si dsp__si_min(dsp__si a, dsp__si b) { return v8i_min(a, b); }
+static inline dsp__si dsp__si_max(dsp__si a, dsp__si b) { return v8i_max(a, b); }
+static inline dsp__si dsp__si_select(dsp__si m, dsp__si a, dsp__si b) { return v8i_select(m, a, b); }
+static inline dsp__sf dsp__sf_select(dsp__si m, dsp__sf a, dsp__sf b) { return v8f_select(m, a, b); }
+static inline int dsp__si_any(dsp__si m) { return v8i_any(m); }
+#endif
+static inline dsp__sf dsp__sf_set1(float x) { return (dsp__sf){0} + x; }
+static inline dsp__si dsp__si_set1(int32_t x) { return (dsp__si){0} + x; }
+
+/* DSP__SETUP_W set-up triangles, structure of arrays. Edge k belongs to the
  * clockwise-ordered triangle; its value at the centre of pixel (px0, py0),
  * minus its fill-rule bias, is e[k], and a pixel centre is inside when all
  * three are >= 0. Weights of vertices 1 and 2 (index order) at pixel
  * (px0 + X, py0 + Y) are w = c + dx X + dy Y; window depth is linear in
  * them, the same way. */
-typedef struct dsp__setup8 {
-    int ok[8];                     /* 1: set up; 0: covers no pixel centre here; -1: large (dsp__edges64) */
-    int32_t px0[8], py0[8], px1[8], py1[8];   /* pixels to visit, inclusive */
-    int32_t e[3][8], sx[3][8], sy[3][8];      /* per pixel step in x and y */
-    float w1c[8], w1dx[8], w1dy[8], w2c[8], w2dx[8], w2dy[8];
-    float zc[8], zdx[8], zdy[8];
-    float iw[3][8];
-    float attr[3][DSP__RV_ATTR][8];           /* R and F: vertex 0's, then 1's and 2's minus 0's */
-} dsp__setup8;
+typedef struct dsp__setup {
+    int ok[DSP__SETUP_W];                     /* 1: set up; 0: covers no pixel centre here; -1: large (dsp__edges64) */
+    int32_t px0[DSP__SETUP_W], py0[DSP__SETUP_W];   /* pixels to visit, inclusive */
+    int32_t px1[DSP__SETUP_W], py1[DSP__SETUP_W];
+    int32_t e[3][DSP__SETUP_W], sx[3][DSP__SETUP_W], sy[3][DSP__SETUP_W];      /* per pixel step in x and y */
+    float w1c[DSP__SETUP_W], w1dx[DSP__SETUP_W], w1dy[DSP__SETUP_W];
+    float w2c[DSP__SETUP_W], w2dx[DSP__SETUP_W], w2dy[DSP__SETUP_W];
+    float zc[DSP__SETUP_W], zdx[DSP__SETUP_W], zdy[DSP__SETUP_W];
+    float iw[3][DSP__SETUP_W];
+    float attr[3][DSP__RV_ATTR][DSP__SETUP_W];           /* R and F: vertex 0's, then 1's and 2's minus 0's */
+} dsp__setup;
 
 /* The edges of a large triangle (any size in the guard band; bounds in
  * pipeline.h). */
 typedef struct dsp__edges64 { int64_t e[3], sx[3], sy[3]; } dsp__edges64;
 
 
-/* dsp__snap() of eight lanes (the same rounding: w * 256 is exact). */
-static inline v8i dsp__snap8(v8f w)
+/* dsp__snap() of the lanes (the same rounding: w * 256 is exact). */
+static inline dsp__si dsp__snap_lanes(dsp__sf w)
 {
-    v8f s = w * (float)DSP__SUBPIXEL + 0.5f;
-    v8i i = __builtin_convertvector(s, v8i);
-    return i + (__builtin_convertvector(i, v8f) > s);   /* floor: -1 where truncation went up */
+    dsp__sf s = w * (float)DSP__SUBPIXEL + 0.5f;
+    dsp__si i = __builtin_convertvector(s, dsp__si);
+    return i + (__builtin_convertvector(i, dsp__sf) > s);   /* floor: -1 where truncation went up */
 }
 
 /* Weight planes and depth plane of lanes from positions wx, wy (pixels) of
  * the three vertices, at the centres of pixels (px0, py0). */
-static inline void dsp__planes8(dsp__setup8 *S, const v8f wx[3], const v8f wy[3], const v8f z[3], v8i px0,
-                                v8i py0)
+static inline void dsp__planes(dsp__setup *S, const dsp__sf wx[3], const dsp__sf wy[3], const dsp__sf z[3], dsp__si px0,
+                                dsp__si py0)
 {
-    const v8f fcx = __builtin_convertvector(px0, v8f) + 0.5f, fcy = __builtin_convertvector(py0, v8f) + 0.5f;
-    v8f x1 = wx[1] - wx[0], y1 = wy[1] - wy[0], x2 = wx[2] - wx[0], y2 = wy[2] - wy[0];
-    v8f area = x1 * y2 - y1 * x2;
-    v8i nonzero = area != 0.0f;
-    v8f r = v8f_select(nonzero, 1.0f / v8f_select(nonzero, area, v8f_set1(1.0f)), v8f_set1(0.0f));
-    v8f qx = fcx - wx[0], qy = fcy - wy[0];
+    const dsp__sf fcx = __builtin_convertvector(px0, dsp__sf) + 0.5f;
+    const dsp__sf fcy = __builtin_convertvector(py0, dsp__sf) + 0.5f;
+    dsp__sf x1 = wx[1] - wx[0], y1 = wy[1] - wy[0], x2 = wx[2] - wx[0], y2 = wy[2] - wy[0];
+    dsp__sf area = x1 * y2 - y1 * x2;
+    dsp__si nonzero = area != 0.0f;
+    dsp__sf r = dsp__sf_select(nonzero, 1.0f / dsp__sf_select(nonzero, area, dsp__sf_set1(1.0f)), dsp__sf_set1(0.0f));
+    dsp__sf qx = fcx - wx[0], qy = fcy - wy[0];
     /* w1 = cross(q, e2) / area, w2 = cross(e1, q) / area */
-    v8f w1dx = y2 * r, w1dy = -x2 * r, w2dx = -y1 * r, w2dy = x1 * r;
-    v8f w1c = (qx * y2 - qy * x2) * r, w2c = (x1 * qy - y1 * qx) * r;
-    v8f dz1 = z[1] - z[0], dz2 = z[2] - z[0];
-    v8f zc = z[0] + w1c * dz1 + w2c * dz2, zdx = w1dx * dz1 + w2dx * dz2, zdy = w1dy * dz1 + w2dy * dz2;
-    memcpy(S->w1c, &w1c, 32); memcpy(S->w1dx, &w1dx, 32); memcpy(S->w1dy, &w1dy, 32);
-    memcpy(S->w2c, &w2c, 32); memcpy(S->w2dx, &w2dx, 32); memcpy(S->w2dy, &w2dy, 32);
-    memcpy(S->zc, &zc, 32); memcpy(S->zdx, &zdx, 32); memcpy(S->zdy, &zdy, 32);
+    dsp__sf w1dx = y2 * r, w1dy = -x2 * r, w2dx = -y1 * r, w2dy = x1 * r;
+    dsp__sf w1c = (qx * y2 - qy * x2) * r, w2c = (x1 * qy - y1 * qx) * r;
+    dsp__sf dz1 = z[1] - z[0], dz2 = z[2] - z[0];
+    dsp__sf zc = z[0] + w1c * dz1 + w2c * dz2, zdx = w1dx * dz1 + w2dx * dz2, zdy = w1dy * dz1 + w2dy * dz2;
+    const size_t L = sizeof(dsp__sf);
+    memcpy(S->w1c, &w1c, L); memcpy(S->w1dx, &w1dx, L); memcpy(S->w1dy, &w1dy, L);
+    memcpy(S->w2c, &w2c, L); memcpy(S->w2dx, &w2dx, L); memcpy(S->w2dy, &w2dy, L);
+    memcpy(S->zc, &zc, L); memcpy(S->zdx, &zdx, L); memcpy(S->zdy, &zdy, L);
 }
 
 /* Snapped x, y of the three vertices to the box, edges and planes of the
@@ -87,61 +119,63 @@ static inline void dsp__planes8(dsp__setup8 *S, const v8f wx[3], const v8f wy[3]
  * that no product overflows). Positions wx, wy are replaced by the snapped
  * ones where the unsnapped triangle has no area (a sliver that has area
  * only after snapping). */
-static inline void dsp__setup8_lanes(dsp__setup8 *S, v8i x[3], v8i y[3], v8f wx[3], v8f wy[3], const v8f z[3],
-                                     int rx0, int ry0, int rx1, int ry1)
+static inline void dsp__setup_lanes(dsp__setup *S, dsp__si x[3], dsp__si y[3], dsp__sf wx[3], dsp__sf wy[3],
+                                    const dsp__sf z[3], int rx0, int ry0, int rx1, int ry1)
 {
-    v8i minx = v8i_min(x[0], v8i_min(x[1], x[2])), maxx = v8i_max(x[0], v8i_max(x[1], x[2]));
-    v8i miny = v8i_min(y[0], v8i_min(y[1], y[2])), maxy = v8i_max(y[0], v8i_max(y[1], y[2]));
-    v8i area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    dsp__si minx = dsp__si_min(x[0], dsp__si_min(x[1], x[2])), maxx = dsp__si_max(x[0], dsp__si_max(x[1], x[2]));
+    dsp__si miny = dsp__si_min(y[0], dsp__si_min(y[1], y[2])), maxy = dsp__si_max(y[0], dsp__si_max(y[1], y[2]));
+    dsp__si area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     /* Both faces are drawn: the edges of the clockwise order, vertices 1
      * and 2 swapped where area < 0. */
-    v8i neg = area < 0;
-    v8i ex[3] = {x[0], v8i_select(neg, x[2], x[1]), v8i_select(neg, x[1], x[2])};
-    v8i ey[3] = {y[0], v8i_select(neg, y[2], y[1]), v8i_select(neg, y[1], y[2])};
+    dsp__si neg = area < 0;
+    dsp__si ex[3] = {x[0], dsp__si_select(neg, x[2], x[1]), dsp__si_select(neg, x[1], x[2])};
+    dsp__si ey[3] = {y[0], dsp__si_select(neg, y[2], y[1]), dsp__si_select(neg, y[1], y[2])};
     /* The pixels whose centres (p * 256 + 128) lie in the box (as dsp__pixel_box) */
     const int32_t half = DSP__SUBPIXEL / 2;
-    v8i px0 = v8i_max((minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(rx0));
-    v8i py0 = v8i_max((miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, v8i_set1(ry0));
-    v8i px1 = v8i_min((maxx - half) >> DSP__SUBPIXEL_BITS, v8i_set1(rx1));
-    v8i py1 = v8i_min((maxy - half) >> DSP__SUBPIXEL_BITS, v8i_set1(ry1));
-    v8i live = (area != 0) & (px0 <= px1) & (py0 <= py1);
-    v8i cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
+    dsp__si px0 = dsp__si_max((minx - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, dsp__si_set1(rx0));
+    dsp__si py0 = dsp__si_max((miny - half + DSP__SUBPIXEL - 1) >> DSP__SUBPIXEL_BITS, dsp__si_set1(ry0));
+    dsp__si px1 = dsp__si_min((maxx - half) >> DSP__SUBPIXEL_BITS, dsp__si_set1(rx1));
+    dsp__si py1 = dsp__si_min((maxy - half) >> DSP__SUBPIXEL_BITS, dsp__si_set1(ry1));
+    dsp__si live = (area != 0) & (px0 <= px1) & (py0 <= py1);
+    dsp__si cx = px0 * DSP__SUBPIXEL + half, cy = py0 * DSP__SUBPIXEL + half;
     /* Boxes of at most 2 x 2 pixels (most triangles at 640 x 480): which of
      * the (up to) four centres each edge keeps, so that a triangle covering
      * none skips the pixel loop. */
-    const v8i wide = px1 > px0, tall = py1 > py0;
-    v8i c00 = v8i_set1(-1), c10 = wide, c01 = tall, c11 = wide & tall;
+    const dsp__si wide = px1 > px0, tall = py1 > py0;
+    dsp__si c00 = dsp__si_set1(-1), c10 = wide, c01 = tall, c11 = wide & tall;
     for (int k = 0; k < 3; k++) {
         /* E_k(p) = (b.x-a.x)(p.y-a.y) - (b.y-a.y)(p.x-a.x), a, b = vertices k+1, k+2 */
         int a = (k + 1) % 3, b = (k + 2) % 3;
-        v8i dx = ex[b] - ex[a], dy = ey[b] - ey[a];
-        v8i e = dx * (cy - ey[a]) - dy * (cx - ex[a]) - DSP__FILL_BIAS(dx, dy);
-        v8i sx = -dy * DSP__SUBPIXEL, sy = dx * DSP__SUBPIXEL;
-        memcpy(S->e[k], &e, 32); memcpy(S->sx[k], &sx, 32); memcpy(S->sy[k], &sy, 32);
+        dsp__si dx = ex[b] - ex[a], dy = ey[b] - ey[a];
+        dsp__si e = dx * (cy - ey[a]) - dy * (cx - ex[a]) - DSP__FILL_BIAS(dx, dy);
+        dsp__si sx = -dy * DSP__SUBPIXEL, sy = dx * DSP__SUBPIXEL;
+        memcpy(S->e[k], &e, sizeof e); memcpy(S->sx[k], &sx, sizeof sx); memcpy(S->sy[k], &sy, sizeof sy);
         c00 &= e >= 0;
         c10 &= e + sx >= 0;
         c01 &= e + sy >= 0;
         c11 &= e + sx + sy >= 0;
     }
-    const v8i tiny = (px1 - px0 <= 1) & (py1 - py0 <= 1);
+    const dsp__si tiny = (px1 - px0 <= 1) & (py1 - py0 <= 1);
     live &= ~tiny | c00 | c10 | c01 | c11;
-    v8i flat = ~(v8f_abs((wx[1] - wx[0]) * (wy[2] - wy[0]) - (wy[1] - wy[0]) * (wx[2] - wx[0])) > 0.0f);
-    if (v8i_any(flat & live)) {
+    const dsp__sf area_f = (wx[1] - wx[0]) * (wy[2] - wy[0]) - (wy[1] - wy[0]) * (wx[2] - wx[0]);
+    dsp__si flat = ~((dsp__sf)((dsp__si)area_f & 0x7fffffff) > 0.0f);   /* not |area| > 0, NaN included */
+    if (dsp__si_any(flat & live)) {
         const float k = 1.0f / (float)DSP__SUBPIXEL;
         for (int v = 0; v < 3; v++) {
-            wx[v] = v8f_select(flat, __builtin_convertvector(x[v], v8f) * k, wx[v]);
-            wy[v] = v8f_select(flat, __builtin_convertvector(y[v], v8f) * k, wy[v]);
+            wx[v] = dsp__sf_select(flat, __builtin_convertvector(x[v], dsp__sf) * k, wx[v]);
+            wy[v] = dsp__sf_select(flat, __builtin_convertvector(y[v], dsp__sf) * k, wy[v]);
         }
     }
-    dsp__planes8(S, wx, wy, z, px0, py0);
-    memcpy(S->px0, &px0, 32); memcpy(S->py0, &py0, 32); memcpy(S->px1, &px1, 32); memcpy(S->py1, &py1, 32);
-    memcpy(S->ok, &live, 32);   /* -1 / 0 for now */
+    dsp__planes(S, wx, wy, z, px0, py0);
+    memcpy(S->px0, &px0, sizeof px0); memcpy(S->py0, &py0, sizeof py0);
+    memcpy(S->px1, &px1, sizeof px1); memcpy(S->py1, &py1, sizeof py1);
+    memcpy(S->ok, &live, sizeof live);   /* -1 / 0 for now */
 }
 
 /* The large triangle of lane l again, with int64 edges into E; returns 0
  * when it covers no pixel centre of [rx0, rx1] x [ry0, ry1]. */
 static inline int dsp__setup_large(const dsp__rvert *const t[3], int rx0, int ry0, int rx1, int ry1,
-                                   dsp__setup8 *S, int l, dsp__edges64 *E)
+                                   dsp__setup *S, int l, dsp__edges64 *E)
 {
     int32_t tx[3] = {dsp__snap(t[0]->wx), dsp__snap(t[1]->wx), dsp__snap(t[2]->wx)};
     int32_t ty[3] = {dsp__snap(t[0]->wy), dsp__snap(t[1]->wy), dsp__snap(t[2]->wy)};
@@ -165,55 +199,72 @@ static inline int dsp__setup_large(const dsp__rvert *const t[3], int rx0, int ry
         E->sy[k] = (int64_t)dx * DSP__SUBPIXEL;
     }
     /* planes in all lanes from this triangle, kept in lane l only */
-    dsp__setup8 one;
-    v8f wx[3], wy[3], z[3];
-    int flat = !(fabsf((t[1]->wx - t[0]->wx) * (t[2]->wy - t[0]->wy) - (t[1]->wy - t[0]->wy) * (t[2]->wx - t[0]->wx)) > 0.0f);
+    dsp__setup one;
+    dsp__sf wx[3], wy[3], z[3];
+    int flat = !(fabsf((t[1]->wx - t[0]->wx) * (t[2]->wy - t[0]->wy) - (t[1]->wy - t[0]->wy) * (t[2]->wx - t[0]->wx)) >
+                 0.0f);
     for (int v = 0; v < 3; v++) {
-        wx[v] = v8f_set1(flat ? (float)tx[v] / (float)DSP__SUBPIXEL : t[v]->wx);
-        wy[v] = v8f_set1(flat ? (float)ty[v] / (float)DSP__SUBPIXEL : t[v]->wy);
-        z[v] = v8f_set1(t[v]->z);
+        wx[v] = dsp__sf_set1(flat ? (float)tx[v] / (float)DSP__SUBPIXEL : t[v]->wx);
+        wy[v] = dsp__sf_set1(flat ? (float)ty[v] / (float)DSP__SUBPIXEL : t[v]->wy);
+        z[v] = dsp__sf_set1(t[v]->z);
     }
-    dsp__planes8(&one, wx, wy, z, v8i_set1(px0), v8i_set1(py0));
+    dsp__planes(&one, wx, wy, z, dsp__si_set1(px0), dsp__si_set1(py0));
     S->w1c[l] = one.w1c[0]; S->w1dx[l] = one.w1dx[0]; S->w1dy[l] = one.w1dy[0];
     S->w2c[l] = one.w2c[0]; S->w2dx[l] = one.w2dx[0]; S->w2dy[l] = one.w2dy[0];
     S->zc[l] = one.zc[0]; S->zdx[l] = one.zdx[0]; S->zdy[l] = one.zdy[0];
     return 1;
 }
 
-/* Sets up triangles t[0..n), 1 <= n <= 8, for the pixels of [rx0, rx1] x
- * [ry0, ry1]: S->ok[l] as in dsp__setup8. */
-static inline void dsp__raster_setup8(const dsp__rvert *const t[][3], int n, int rx0, int ry0, int rx1, int ry1,
-                                      dsp__setup8 *S)
+/* Vertex v of triangles t[0..n) (the last repeated past n) as lanes: the
+ * eight fields of its 32-byte records, each record one load and the
+ * fields an 8 x 8 transpose in registers (two, joined, for sixteen). */
+static inline void dsp__record_fields(const dsp__rvert *const t[][3], int n, int v, dsp__sf field[8])
 {
-    v8i x[3], y[3];
-    v8f wx[3], wy[3], z[3], a0[DSP__RV_ATTR];
+    v8f rec[8], lo[8];
+    for (int l = 0; l < 8; l++) rec[l] = v8f_loadu(t[l < n ? l : n - 1][v]);
+    v8f_transpose8(rec, lo);
+#if DSP__SETUP_W == 16
+    v8f hi[8];
+    for (int l = 0; l < 8; l++) rec[l] = v8f_loadu(t[8 + l < n ? 8 + l : n - 1][v]);
+    v8f_transpose8(rec, hi);
+    for (int i = 0; i < 8; i++)
+        field[i] = __builtin_shufflevector(lo[i], hi[i], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+#else
+    memcpy(field, lo, sizeof lo);
+#endif
+}
+
+/* Sets up triangles t[0..n), 1 <= n <= DSP__SETUP_W, for the pixels of
+ * [rx0, rx1] x [ry0, ry1]: S->ok[l] as in dsp__setup. */
+static inline void dsp__raster_setup(const dsp__rvert *const t[][3], int n, int rx0, int ry0, int rx1, int ry1,
+                                     dsp__setup *S)
+{
+    dsp__si x[3], y[3];
+    dsp__sf wx[3], wy[3], z[3], a0[DSP__RV_ATTR];
     _Static_assert(sizeof(dsp__rvert) == 32 && DSP__RV_ATTR == 4, "a vertex record is eight floats");
     for (int v = 0; v < 3; v++) {
-        /* vertex v of the eight triangles (the last repeated past n), its
-         * fields as lanes */
-        v8f rec[8], field[8];
-        for (int l = 0; l < 8; l++) rec[l] = v8f_loadu(t[l < n ? l : n - 1][v]);
-        v8f_transpose8(rec, field);
+        dsp__sf field[8];
+        dsp__record_fields(t, n, v, field);
         wx[v] = field[0];
         wy[v] = field[1];
         z[v] = field[2];
-        memcpy(S->iw[v], &field[3], 32);
+        memcpy(S->iw[v], &field[3], sizeof(dsp__sf));
         /* vertex 0's fields, and the others' differences from them; one
-         * 32-byte store a field: a wider copy would load across two of the
-         * transpose's 32-byte stores, which are not forwarded */
+         * store a field, from registers (a wider copy of the fields through
+         * memory would load across two stores, which are not forwarded) */
         for (int k = 0; k < DSP__RV_ATTR; k++) {
             if (!v) a0[k] = field[4 + k];
-            const v8f a = v ? field[4 + k] - a0[k] : a0[k];
-            memcpy(S->attr[v][k], &a, 32);
+            const dsp__sf a = v ? field[4 + k] - a0[k] : a0[k];
+            memcpy(S->attr[v][k], &a, sizeof(dsp__sf));
         }
-        x[v] = dsp__snap8(wx[v]);
-        y[v] = dsp__snap8(wy[v]);
+        x[v] = dsp__snap_lanes(wx[v]);
+        y[v] = dsp__snap_lanes(wy[v]);
     }
-    v8i minx = v8i_min(x[0], v8i_min(x[1], x[2])), maxx = v8i_max(x[0], v8i_max(x[1], x[2]));
-    v8i miny = v8i_min(y[0], v8i_min(y[1], y[2])), maxy = v8i_max(y[0], v8i_max(y[1], y[2]));
-    const v8i small = (maxx - minx <= DSP__SMALL_SPAN) & (maxy - miny <= DSP__SMALL_SPAN);
+    dsp__si minx = dsp__si_min(x[0], dsp__si_min(x[1], x[2])), maxx = dsp__si_max(x[0], dsp__si_max(x[1], x[2]));
+    dsp__si miny = dsp__si_min(y[0], dsp__si_min(y[1], y[2])), maxy = dsp__si_max(y[0], dsp__si_max(y[1], y[2]));
+    const dsp__si small = (maxx - minx <= DSP__SMALL_SPAN) & (maxy - miny <= DSP__SMALL_SPAN);
     for (int v = 0; v < 3; v++) { x[v] &= small; y[v] &= small; }
-    dsp__setup8_lanes(S, x, y, wx, wy, z, rx0, ry0, rx1, ry1);
+    dsp__setup_lanes(S, x, y, wx, wy, z, rx0, ry0, rx1, ry1);
     for (int l = 0; l < n; l++) S->ok[l] = small[l] ? S->ok[l] != 0 : -1;   /* -1: dsp__setup_large() */
 }
 
@@ -228,7 +279,7 @@ typedef struct dsp__blocks {
     v8f fx, fy;
 } dsp__blocks;
 
-static inline void dsp__blocks_init(dsp__blocks *b, const dsp__setup8 *S, int l, int tx0)
+static inline void dsp__blocks_init(dsp__blocks *b, const dsp__setup *S, int l, int tx0)
 {
     b->px0 = S->px0[l];
     b->py0 = S->py0[l];
