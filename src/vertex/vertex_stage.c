@@ -55,7 +55,6 @@ void DSP__KERNEL(dsp__vertex_stage)(dsp__verts *v, const dsp__surface *g, const 
     dsp__rvert *restrict rv = v->rv;
     for (int n0 = begin; n0 < end; n0 += CHUNK) {
         const int cnt = n0 + CHUNK < end ? CHUNK : end - n0;
-        for (int k = 0; k < CHUNK && n0 + 2 * CHUNK + k < end; k += 2) __builtin_prefetch(&rv[n0 + 2 * CHUNK + k], 1, 3);
         /* Vertex math into chunk-sized local arrays, one vectorized loop
          * (GCC checks aliasing only for restrict parameters, not these
          * restrict locals, and gives up on a loop storing to them; and it
