@@ -163,9 +163,12 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         const dsp_image *logo = f->logo;
         const float lw = (float)logo->width, lh = (float)logo->height;
         /* Texture work only over the covered span (the row's ends at a
-         * silhouette are background); holes in it have stale values,
-         * replaced by finite ones. */
-        for (int k = k0; k <= k1; k++) {
+         * silhouette are background), widened to whole steps of the
+         * blend: the lookups' loops then run no scalar tail (1080p 7.57 ->
+         * 7.46 ms for the taps of the few pixels more). Holes and the
+         * widening have stale values, replaced by finite ones. */
+        const int c0 = k0 & -DSP__LANES, c1 = (k1 | (DSP__LANES - 1)) + 1;   /* c1 <= N */
+        for (int k = c0; k < c1; k++) {
             int s = z[k] < 1.0f;
             float a = rx[k], b = ry[k], c = rz[k], u = tu[k] * lw - 0.5f, v = tv[k] * lh - 0.5f;
             dx[k] = s ? a : 0.0f;
@@ -174,9 +177,9 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
             lx[k] = s ? u : 0.0f;
             ly[k] = s ? v : 0.0f;
         }
-        int m = k1 - k0 + 1;
-        dsp__env_n(&f->env, dx + k0, dy + k0, dz + k0, m, e + k0);
-        dsp__taps(logo, 0, 0, logo->width, logo->height, lx + k0, ly + k0, m, DSP__CLAMP, DSP__CLAMP, l + k0);
+        const int m = c1 - c0;
+        dsp__env_n(&f->env, dx + c0, dy + c0, dz + c0, m, e + c0);
+        dsp__taps(logo, 0, 0, logo->width, logo->height, lx + c0, ly + c0, m, DSP__CLAMP, DSP__CLAMP, l + c0);
         blend_span(f, vis, p0, k0, k1, colour ? NULL : bg, e, l, fdst ? NULL : dst);
     }
     if (fdst && sum_k > 1) {   /* the row's colours in e, the background outside the span */
