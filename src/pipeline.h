@@ -116,8 +116,10 @@ typedef struct dsp__binjob {
     int nomem;
 } dsp__binjob;
 
-/* The logo's alpha in blocks: see raster/mask.c. */
+/* The logo's alpha in blocks, and the largest box read texel by texel:
+ * see raster/mask.c. */
 #define DSP__MASK_BLOCK 2
+#define DSP__MASK_EXACT 4
 typedef struct dsp__mask {
     const dsp_image *logo;         /* what it was built from, at this call */
     uint64_t logo_key;             /* its content key (0: none yet) */

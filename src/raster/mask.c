@@ -1,17 +1,21 @@
-/* mask.c - the logo's alpha summarised in blocks of 2x2 texels (min and max
- * alpha of each; a grid triangle's taps span 2 to 3 texels a side, and
- * 8x8 blocks left a fifth of the pixel blocks testing alpha per fragment
- * for the built-in logo), so the rasterizer can decide the SPEC 6 mask for a whole
- * triangle from its texture-coordinate box: every tap above the cutoff (no
- * per-fragment test), every tap at or below it (the triangle is discarded),
- * or mixed (test each fragment). */
+/* mask.c - the SPEC 6 mask decided for a whole triangle from its
+ * texture-coordinate box, where the rasterizer can: every bilinear tap in
+ * the box above the cutoff (no per-fragment test), every one at or below
+ * it (the triangle is discarded), or mixed (each fragment tested). A tap
+ * lies between the least and the greatest of the texels it touches. Boxes
+ * of up to DSP__MASK_EXACT texels a side (a grid triangle's taps span 2 to
+ * 3) read the logo's alpha texel by texel, in place; larger ones read a
+ * summary of the alpha in blocks of 2 x 2 texels (min and max of each), at
+ * most a quarter as many reads. Blocks for the small boxes too left a
+ * third more of the fragment blocks testing alpha (1080p 7.52 -> 7.27 ms),
+ * and 8 x 8 blocks a fifth of all of them. */
 #include <stdlib.h>
 
 #include "pipeline.h"
 
 int dsp__mask_update(dsp__mask *m, const dsp_image *logo, uint64_t key)
 {
-    m->logo = logo;                   /* the caller's image at this call: the classifier reads its size */
+    m->logo = logo;                   /* the caller's image at this call: the classifier reads it */
     if (m->logo_key == key && key) return 1;
     int bw = (logo->width + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
     int bh = (logo->height + DSP__MASK_BLOCK - 1) / DSP__MASK_BLOCK;
@@ -68,12 +72,22 @@ dsp__mask_class dsp__mask_classify(const dsp__mask *m, float cutoff, const float
     tap_range(u0, u1, m->logo->width, &x0, &x1);
     tap_range(v0, v1, m->logo->height, &y0, &y1);
     float lo = INFINITY, hi = -INFINITY;
-    for (int by = y0 / DSP__MASK_BLOCK; by <= y1 / DSP__MASK_BLOCK; by++)
-        for (int bx = x0 / DSP__MASK_BLOCK; bx <= x1 / DSP__MASK_BLOCK; bx++) {
-            int b = by * m->bw + bx;
-            lo = min_num(lo, m->min[b]);
-            hi = max_num(hi, m->max[b]);
-        }
+    if (x1 - x0 < DSP__MASK_EXACT && y1 - y0 < DSP__MASK_EXACT) {
+        const float *alpha = m->logo->rgba + 3;
+        for (int y = y0; y <= y1; y++)
+            for (int x = x0; x <= x1; x++) {
+                const float a = alpha[((size_t)y * m->logo->width + x) * 4];
+                lo = min_num(lo, a);
+                hi = max_num(hi, a);
+            }
+    } else {
+        for (int by = y0 / DSP__MASK_BLOCK; by <= y1 / DSP__MASK_BLOCK; by++)
+            for (int bx = x0 / DSP__MASK_BLOCK; bx <= x1 / DSP__MASK_BLOCK; bx++) {
+                int b = by * m->bw + bx;
+                lo = min_num(lo, m->min[b]);
+                hi = max_num(hi, m->max[b]);
+            }
+    }
     if (lo > cutoff) return DSP__MASK_OPAQUE;
     if (hi <= cutoff) return DSP__MASK_DISCARD;
     return DSP__MASK_TEST;
