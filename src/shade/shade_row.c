@@ -72,17 +72,14 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
  * from the environment's colours e and the logo's l, over the background bg
  * (NULL: the colour one), DSP__LANES pixels a step with each channel in its
  * own vector: C1 = F M + (1 - F) E M = M (F + (1 - F) E), shade = C1 (1 - L
- * / 2), out = bg + A (shade - bg), with A = 0 (and so bg exactly) where vis
- * has no surface. To RGBA8 in dst, or (dst NULL) as float RGBA into e. The
- * steps' lanes outside the span are bg, their e and l first zeroed. */
+ * / 2), out = bg + A (shade - bg) where vis has a surface (A > 0 there:
+ * the mask kept only alpha above the cutoff, which is >= 0) and bg exactly
+ * elsewhere, whatever e and l hold in the steps' lanes outside the span.
+ * To RGBA8 in dst, or (dst NULL) as float RGBA into e. */
 static void blend_span(const dsp__frame *f, const dsp__vis *vis, int p0, int k0, int k1, const dsp__v4 *bg,
                        dsp__v4 *e, dsp__v4 *l, uint8_t *dst)
 {
     const int c0 = k0 & -DSP__LANES, c1 = (k1 | (DSP__LANES - 1)) + 1;   /* c1 <= N: N is a multiple */
-    memset(e + c0, 0, sizeof *e * (size_t)(k0 - c0));
-    memset(l + c0, 0, sizeof *l * (size_t)(k0 - c0));
-    memset(e + k1 + 1, 0, sizeof *e * (size_t)(c1 - k1 - 1));
-    memset(l + k1 + 1, 0, sizeof *l * (size_t)(c1 - k1 - 1));
     const dsp__vf mat[3] = {dsp__vf_set1(f->material.x), dsp__vf_set1(f->material.y), dsp__vf_set1(f->material.z)};
     dsp__vf B[4] = {dsp__vf_set1(f->background_color.x), dsp__vf_set1(f->background_color.y),
                     dsp__vf_set1(f->background_color.z), dsp__vf_set1(1.0f)};
@@ -96,7 +93,7 @@ static void blend_span(const dsp__frame *f, const dsp__vis *vis, int p0, int k0,
         const dsp__vf F = dsp__vf_sel(A > 0.0f, dsp__vf_load(vis->attr[DSP__A_F] + p0 + k), zero);
         for (int c = 0; c < 3; c++) {
             dsp__vf shade = mat[c] * (F + (1.0f - F) * E[c]) * (1.0f - 0.5f * L[c]);
-            px[c] = B[c] + A * (shade - B[c]);
+            px[c] = dsp__vf_sel(A > 0.0f, B[c] + A * (shade - B[c]), B[c]);
         }
         px[3] = dsp__vf_set1(1.0f);
         if (dst) planes_to_rgba8(px, dst + 4 * k);
