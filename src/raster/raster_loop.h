@@ -33,10 +33,11 @@
  * side. With DSP__RASTER_FRAGMENT16 (the AVX-512 build: one register), a
  * triangle wider than that and more than a row tall has 8 x 2 blocks: at
  * 1080p the blocks with a covered centre are 64% as many (59% at 4K, 75%
- * at 720p). Columns start at multiples of 4, so every block reads and writes the
- * visibility buffer in the same aligned runs of four floats, and a load finds
- * an earlier triangle's store at its exact address (store-to-load
- * forwarding; runs overlapping by a few floats would stall it).
+ * at 720p). Columns start at multiples of 4, so every block reads and
+ * writes the visibility buffer in the same aligned runs of four floats,
+ * and a load finds an earlier triangle's store at its exact address
+ * (store-to-load forwarding; runs overlapping by a few floats would stall
+ * it).
  *
  * Lanes outside the triangle's pixel box fail an edge test: a centre outside
  * a triangle's bounding box is outside the triangle. Where the box was cut

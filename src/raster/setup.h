@@ -2,9 +2,10 @@
  * time in the AVX-512 build and eight elsewhere: the pixel box within the
  * tile, three integer edge functions with their fill-rule bias, and the
  * weight planes for interpolation, in the lanes of a dsp__setup that the
- * pixel loop (raster_loop.h) reads lane by lane. A tile's bin holds runs of neighbouring grid triangles, nearly all
- * small, and scalar setup was a third of the rasterizer's work; the rare
- * large triangle gets int64 edges from a scalar setup.
+ * pixel loop (raster_loop.h) reads lane by lane. A tile's bin holds runs of
+ * neighbouring grid triangles, nearly all small, and scalar setup was a
+ * third of the rasterizer's work; the rare large triangle gets int64 edges
+ * from a scalar setup.
  *
  * Coverage uses integer edge functions on the snapped vertices (exact,
  * watertight, top-left fill rule); interpolation uses weight planes from the

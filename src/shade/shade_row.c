@@ -68,7 +68,8 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
     }
 }
 
-/* SPEC 6's blend of the covered span [k0, k1] of a row (vis entries p0..),
+/* SPEC 6's blend of the steps [c0, c1) of a row around its covered span
+ * (vis entries p0..; c0 and c1 multiples of DSP__LANES),
  * from the environment's colours e and the logo's l, over the background bg
  * (NULL: the colour one), DSP__LANES pixels a step with each channel in its
  * own vector: C1 = F M + (1 - F) E M = M (F + (1 - F) E), shade = C1 (1 - L
@@ -76,10 +77,9 @@ static void to_rgba8(const dsp__v4 *c, int n, uint8_t *dst)
  * the mask kept only alpha above the cutoff, which is >= 0) and bg exactly
  * elsewhere, whatever e and l hold in the steps' lanes outside the span.
  * To RGBA8 in dst, or (dst NULL) as float RGBA into e. */
-static void blend_span(const dsp__frame *f, const dsp__vis *vis, int p0, int k0, int k1, const dsp__v4 *bg,
+static void blend_span(const dsp__frame *f, const dsp__vis *vis, int p0, int c0, int c1, const dsp__v4 *bg,
                        dsp__v4 *e, dsp__v4 *l, uint8_t *dst)
 {
-    const int c0 = k0 & -DSP__LANES, c1 = (k1 | (DSP__LANES - 1)) + 1;   /* c1 <= N: N is a multiple */
     const dsp__vf mat[3] = {dsp__vf_set1(f->material.x), dsp__vf_set1(f->material.y), dsp__vf_set1(f->material.z)};
     dsp__vf B[4] = {dsp__vf_set1(f->background_color.x), dsp__vf_set1(f->background_color.y),
                     dsp__vf_set1(f->background_color.z), dsp__vf_set1(1.0f)};
@@ -164,7 +164,7 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
          * blend: the lookups' loops then run no scalar tail (1080p 7.57 ->
          * 7.46 ms for the taps of the few pixels more). Holes and the
          * widening have stale values, replaced by finite ones. */
-        const int c0 = k0 & -DSP__LANES, c1 = (k1 | (DSP__LANES - 1)) + 1;   /* c1 <= N */
+        const int c0 = k0 & -DSP__LANES, c1 = (k1 | (DSP__LANES - 1)) + 1;   /* c1 <= N: N is a multiple */
         for (int k = c0; k < c1; k++) {
             int s = z[k] < 1.0f;
             float a = rx[k], b = ry[k], c = rz[k], u = tu[k] * lw - 0.5f, v = tv[k] * lh - 0.5f;
@@ -177,7 +177,7 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         const int m = c1 - c0;
         dsp__env_n(&f->env, dx + c0, dy + c0, dz + c0, m, e + c0);
         dsp__taps(logo, 0, 0, logo->width, logo->height, lx + c0, ly + c0, m, DSP__CLAMP, DSP__CLAMP, l + c0);
-        blend_span(f, vis, p0, k0, k1, colour ? NULL : bg, e, l, fdst ? NULL : dst);
+        blend_span(f, vis, p0, c0, c1, colour ? NULL : bg, e, l, fdst ? NULL : dst);
     }
     if (fdst && sum_k > 1) {   /* the row's colours in e, the background outside the span */
         const dsp__v4 cbg = {f->background_color.x, f->background_color.y, f->background_color.z, 1};

@@ -12,8 +12,8 @@
 /* A row's n RGBA8 pixels to the image. The image is written once and not
  * read back by the renderer, so where it is aligned the stores stream past
  * the cache: its lines are then not read from memory first (shade.c fences
- * them at the end of the tile); 32 bytes a store where the kernel build has
- * AVX and the row is aligned to them, then 16. */
+ * them at the end of the tile): the widest store the kernel build has and
+ * the row is aligned to (64 bytes with AVX-512, 32 with AVX), then 16. */
 #define DSP__STREAM_RUNS(T, stream)                                                      \
     if (((uintptr_t)dst & (sizeof(T) - 1)) == 0)                                         \
         for (; k + (int)(sizeof(T) / 4) <= n; k += (int)(sizeof(T) / 4)) {               \
