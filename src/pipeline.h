@@ -32,7 +32,10 @@
 #define DSP__TILE_SHIFT 6
 #define DSP__TILE (1 << DSP__TILE_SHIFT)
 
-/* Interpolated attributes: reflected view vector R (3), fresnel F, u, v. */
+/* Interpolated attributes: reflected view vector R (3), fresnel F, and the
+ * logo's texel coordinates u W - 0.5, v H - 0.5 (texel centres at
+ * integers, as sample.h takes them), scaled per vertex: the mask and the
+ * shading then read them as they are. */
 enum { DSP__A_RX, DSP__A_RY, DSP__A_RZ, DSP__A_F, DSP__A_U, DSP__A_V, DSP__NATTR };
 
 /* Outcodes: planes that need clipping, then viewport planes that only reject. */

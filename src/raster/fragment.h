@@ -21,17 +21,17 @@ static inline DSP__FV DSP__CAT(attribute, DSP__FRAG_W)(const frag_ctx *c, const 
     return c->uv[0][k] + b1 * c->uv[1][k] + b2 * c->uv[2][k];
 }
 
-/* -1 in the lanes whose logo alpha at (u, v) (bilinear, clamped) is above
- * the cutoff: one n-point call for the block, which vectorizes across its
- * lanes, where a call a lane was 4% of a 1080p frame. */
+/* -1 in the lanes whose logo alpha at texel coordinates (u, v) (bilinear,
+ * clamped) is above the cutoff: one n-point call for the block, which
+ * vectorizes across its lanes, where a call a lane was 4% of a 1080p
+ * frame. */
 static inline DSP__FI DSP__CAT(logo_alpha_above, DSP__FRAG_W)(const dsp_image *logo, float cutoff, DSP__FV u,
                                                               DSP__FV v)
 {
     float x[DSP__FRAG_W], y[DSP__FRAG_W];
     dsp__v4 a[DSP__FRAG_W];
-    const DSP__FV tx = u * (float)logo->width - 0.5f, ty = v * (float)logo->height - 0.5f;
-    memcpy(x, &tx, sizeof x);
-    memcpy(y, &ty, sizeof y);
+    memcpy(x, &u, sizeof x);
+    memcpy(y, &v, sizeof y);
     dsp__taps(logo, 0, 0, logo->width, logo->height, x, y, DSP__FRAG_W, DSP__CLAMP, DSP__CLAMP, a);
     DSP__FV alpha;
     for (int i = 0; i < DSP__FRAG_W; i++) alpha[i] = a[i][3];

@@ -15,7 +15,7 @@ typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
     int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
-    float uv[3][2];                /* vertex 0's texture coordinates, then 1's and 2's minus 0's,
+    float uv[3][2];                /* vertex 0's logo texel coordinates, then 1's and 2's minus 0's,
                                     * copied: through pointers each would be reloaded after every
                                     * store to vis */
 } frag_ctx;
@@ -30,16 +30,17 @@ typedef struct frag_ctx {
 #include "raster/fragment.h"
 #endif
 
-/* Per triangle: its texture coordinates and whether the mask tests each
- * fragment. */
+/* Per triangle: its logo texel coordinates (pipeline.h's DSP__A_U, V) and
+ * whether the mask tests each fragment. */
 static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const float *const uv[3],
                             const dsp__binjob *job, uint32_t item)
 {
     (void)t;
+    const float size[2] = {(float)c->f->logo->width, (float)c->f->logo->height};
     for (int k = 0; k < 2; k++) {
-        c->uv[0][k] = uv[0][k];
-        c->uv[1][k] = uv[1][k] - uv[0][k];
-        c->uv[2][k] = uv[2][k] - uv[0][k];
+        c->uv[0][k] = uv[0][k] * size[k] - 0.5f;
+        c->uv[1][k] = (uv[1][k] - uv[0][k]) * size[k];
+        c->uv[2][k] = (uv[2][k] - uv[0][k]) * size[k];
     }
     c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
                                              : c->f->tri_class[item]) == DSP__MASK_TEST;

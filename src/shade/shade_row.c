@@ -153,30 +153,22 @@ void DSP__KERNEL(dsp__shade_row)(const dsp__frame *f, const dsp__vis *vis, int p
         if (!fdst) to_rgba8(bg, n, dst);                  /* the background's bytes, the span overwritten below */
     }
     if (k1 >= 0) {
-        const float *rx = vis->attr[DSP__A_RX] + p0, *ry = vis->attr[DSP__A_RY] + p0;
-        const float *rz = vis->attr[DSP__A_RZ] + p0;
-        const float *tu = vis->attr[DSP__A_U] + p0, *tv = vis->attr[DSP__A_V] + p0;
-        float dx[N], dy[N], dz[N], lx[N], ly[N];
-        const dsp_image *logo = f->logo;
-        const float lw = (float)logo->width, lh = (float)logo->height;
         /* Texture work only over the covered span (the row's ends at a
          * silhouette are background), widened to whole steps of the
          * blend: the lookups' loops then run no scalar tail (1080p 7.57 ->
-         * 7.46 ms for the taps of the few pixels more). Holes and the
-         * widening have stale values, replaced by finite ones. */
+         * 7.46 ms for the taps of the few pixels more). They read the
+         * visibility buffer in place, the logo's coordinates already in
+         * texels (pipeline.h). In holes and the widening its values are
+         * stale (the buffer starts zeroed): the lookups' clamps take them
+         * as any value, NaN included (sample.h), and the blend keeps the
+         * background there. */
         const int c0 = k0 & -DSP__LANES, c1 = (k1 | (DSP__LANES - 1)) + 1;   /* c1 <= N: N is a multiple */
-        for (int k = c0; k < c1; k++) {
-            int s = z[k] < 1.0f;
-            float a = rx[k], b = ry[k], c = rz[k], u = tu[k] * lw - 0.5f, v = tv[k] * lh - 0.5f;
-            dx[k] = s ? a : 0.0f;
-            dy[k] = s ? b : 0.0f;
-            dz[k] = s ? c : -1.0f;
-            lx[k] = s ? u : 0.0f;
-            ly[k] = s ? v : 0.0f;
-        }
-        const int m = c1 - c0;
-        dsp__env_n(&f->env, dx + c0, dy + c0, dz + c0, m, e + c0);
-        dsp__taps(logo, 0, 0, logo->width, logo->height, lx + c0, ly + c0, m, DSP__CLAMP, DSP__CLAMP, l + c0);
+        const float(*a)[DSP__VIS_STRIDE] = vis->attr;
+        const dsp_image *logo = f->logo;
+        const int m = c1 - c0, q = p0 + c0;
+        dsp__env_n(&f->env, a[DSP__A_RX] + q, a[DSP__A_RY] + q, a[DSP__A_RZ] + q, m, e + c0);
+        dsp__taps(logo, 0, 0, logo->width, logo->height, a[DSP__A_U] + q, a[DSP__A_V] + q, m, DSP__CLAMP,
+                  DSP__CLAMP, l + c0);
         blend_span(f, vis, p0, c0, c1, colour ? NULL : bg, e, l, fdst ? NULL : dst);
     }
     if (fdst && sum_k > 1) {   /* the row's colours in e, the background outside the span */
