@@ -12,13 +12,13 @@
 /* Attribute k of triangle lane l at perspective weights b1, b2 (b0 = 1 -
  * b1 - b2): a0 + b1 (a1 - a0) + b2 (a2 - a0), two FMAs where the three
  * products took three operations; R and F from the setup (pipeline.h's
- * DSP__RV_ATTR first), u and v from the triangle's copy. */
+ * DSP__RV_ATTR first), u and v from the group's (raster.c). */
 static inline DSP__FV DSP__CAT(attribute, DSP__FRAG_W)(const frag_ctx *c, const dsp__setup *S, int l, int k,
                                                        DSP__FV b1, DSP__FV b2)
 {
     if (k < DSP__RV_ATTR) return S->attr[0][k][l] + b1 * S->attr[1][k][l] + b2 * S->attr[2][k][l];
     k -= DSP__RV_ATTR;
-    return c->uv[0][k] + b1 * c->uv[1][k] + b2 * c->uv[2][k];
+    return c->uv[0][k][l] + b1 * c->uv[1][k][l] + b2 * c->uv[2][k][l];
 }
 
 /* -1 in the lanes whose logo alpha at texel coordinates (u, v) (bilinear,

@@ -15,9 +15,11 @@ typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
     int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
-    float uv[3][2];                /* vertex 0's logo texel coordinates, then 1's and 2's minus 0's,
-                                    * copied: through pointers each would be reloaded after every
-                                    * store to vis */
+    /* the group's logo texel coordinates, lane by lane: vertex 0's, then
+     * 1's and 2's minus 0's (read through the context: behind pointers
+     * each would be reloaded after every store to vis) */
+    float uv[3][2][DSP__SETUP_W];
+    float logo_w, logo_h;
 } frag_ctx;
 
 /* fragments8() for 8-lane blocks; fragments16() for 8 x 2 ones, in the
@@ -30,18 +32,24 @@ typedef struct frag_ctx {
 #include "raster/fragment.h"
 #endif
 
-/* Per triangle: its logo texel coordinates (pipeline.h's DSP__A_U, V) and
- * whether the mask tests each fragment. */
+/* Per group: its triangles' logo texel coordinates (pipeline.h's
+ * DSP__A_U, V), all lanes at once. */
+static inline void group(frag_ctx *c, const float *const uv[][3], int n)
+{
+    dsp__sf u[3], v[3];
+    for (int k = 0; k < 3; k++) dsp__uv_fields(uv, n, k, &u[k], &v[k]);
+    const dsp__sf d[3][2] = {{u[0] * c->logo_w - 0.5f, v[0] * c->logo_h - 0.5f},
+                             {(u[1] - u[0]) * c->logo_w, (v[1] - v[0]) * c->logo_h},
+                             {(u[2] - u[0]) * c->logo_w, (v[2] - v[0]) * c->logo_h}};
+    memcpy(c->uv, d, sizeof d);
+}
+
+/* Per triangle: whether the mask tests each fragment. */
 static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const float *const uv[3],
                             const dsp__binjob *job, uint32_t item)
 {
     (void)t;
-    const float size[2] = {(float)c->f->logo->width, (float)c->f->logo->height};
-    for (int k = 0; k < 2; k++) {
-        c->uv[0][k] = uv[0][k] * size[k] - 0.5f;
-        c->uv[1][k] = (uv[1][k] - uv[0][k]) * size[k];
-        c->uv[2][k] = (uv[2][k] - uv[0][k]) * size[k];
-    }
+    (void)uv;
     c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
                                              : c->f->tri_class[item]) == DSP__MASK_TEST;
 }
@@ -49,6 +57,7 @@ static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const flo
 #define DSP__RASTER_NAME raster_visibility
 #define DSP__RASTER_CTX frag_ctx *
 #define DSP__RASTER_TRIANGLE triangle
+#define DSP__RASTER_GROUP group
 #define DSP__RASTER_FRAGMENT fragments8
 #if defined(__AVX512F__)
 #define DSP__RASTER_FRAGMENT16 fragments16
@@ -63,6 +72,6 @@ void DSP__KERNEL(dsp__raster_tile)(const dsp__frame *f, const dsp__verts *v, con
     for (int j = 0; j < njobs; j++) items += jobs[j].bins[tile].count;
     if (!items) return;   /* nothing here: shade.c fills the background without reading z */
     for (int p = 0; p < DSP__TILE * DSP__TILE; p++) vis->z[p] = 1.0f;
-    frag_ctx c = {.f = f, .vis = vis};
+    frag_ctx c = {.f = f, .vis = vis, .logo_w = (float)f->logo->width, .logo_h = (float)f->logo->height};
     raster_visibility(f, v, idx, jobs, njobs, tile, &c);
 }

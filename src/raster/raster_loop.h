@@ -21,6 +21,9 @@
  *                         are at p + 0..3, lanes 4-7 at p + h + 0..3); x, y:
  *                         each lane's pixel minus (px0, py0)
  * and optionally
+ *   DSP__RASTER_GROUP     a function called after each group's setup:
+ *                           void (DSP__RASTER_CTX ctx, const float *const uv[][3], int n)
+ *                         uv[l]: triangle l's texture coordinates, l < n
  *   DSP__RASTER_FRAGMENT16  the same for 8 x 2 blocks, sixteen lanes:
  *                           void (DSP__RASTER_CTX ctx, const dsp__setup *S, int l,
  *                                 v16i in, int p, int h, v16f x, v16f y)
@@ -120,6 +123,9 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
             for (int l = 0; l < n; l++) dsp__tri_verts(v, idx, job, bin->items[k0 + l], tris[l], uvs[l]);
             dsp__setup S;
             dsp__raster_setup(tris, n, tx0, ty0, tx1, ty1, &S);
+#if defined(DSP__RASTER_GROUP)
+            DSP__RASTER_GROUP(ctx, uvs, n);
+#endif
             for (int l = 0; l < n; l++) {
                 const dsp__rvert *const *t = tris[l];
                 const float *const *uv = uvs[l];
@@ -136,3 +142,4 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
 #undef DSP__RASTER_TRIANGLE
 #undef DSP__RASTER_FRAGMENT
 #undef DSP__RASTER_FRAGMENT16
+#undef DSP__RASTER_GROUP

@@ -235,6 +235,32 @@ static inline void dsp__record_fields(const dsp__rvert *const t[][3], int n, int
 #endif
 }
 
+/* Vertex v's texture coordinates of triangles uv[0..n) (the last repeated
+ * past n) as lanes: each pair one 8-byte load, joined in registers (lane
+ * stores read back as one vector would not be forwarded). */
+static inline void dsp__uv_fields(const float *const uv[][3], int n, int v, dsp__sf *u, dsp__sf *w)
+{
+    typedef float v2f_ __attribute__((vector_size(8)));
+    v4f q[DSP__SETUP_W / 2];
+    for (int l = 0; l < DSP__SETUP_W; l += 2) {
+        v2f_ a, b;
+        memcpy(&a, uv[l < n ? l : n - 1][v], sizeof a);
+        memcpy(&b, uv[l + 1 < n ? l + 1 : n - 1][v], sizeof b);
+        q[l / 2] = __builtin_shufflevector(a, b, 0, 1, 2, 3);   /* u v u v of lanes l, l + 1 */
+    }
+    v8f o[DSP__SETUP_W / 4];
+    for (int i = 0; i < DSP__SETUP_W / 4; i++) o[i] = __builtin_shufflevector(q[2 * i], q[2 * i + 1], 0, 1, 2, 3, 4, 5, 6, 7);
+#if DSP__SETUP_W == 16
+    const v16f lo = __builtin_shufflevector(o[0], o[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const v16f hi = __builtin_shufflevector(o[2], o[3], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    *u = __builtin_shufflevector(lo, hi, 0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    *w = __builtin_shufflevector(lo, hi, 1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+#else
+    *u = __builtin_shufflevector(o[0], o[1], 0, 2, 4, 6, 8, 10, 12, 14);
+    *w = __builtin_shufflevector(o[0], o[1], 1, 3, 5, 7, 9, 11, 13, 15);
+#endif
+}
+
 /* Sets up triangles t[0..n), 1 <= n <= DSP__SETUP_W, for the pixels of
  * [rx0, rx1] x [ry0, ry1]: S->ok[l] as in dsp__setup. */
 static inline void dsp__raster_setup(const dsp__rvert *const t[][3], int n, int rx0, int ry0, int rx1, int ry1,
