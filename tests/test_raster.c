@@ -31,22 +31,22 @@ static void count_block16(uint8_t *count, const dsp__setup *S, int lane, v16i in
     count_lanes(count, (const int32_t *)&in, 16, p, h);
 }
 
-static void no_triangle_state(uint8_t *count, const dsp__rvert *const t[3], const float *const uv[3],
-                              const dsp__binjob *job, uint32_t item)
+static void no_group_state(uint8_t *count, const float *const uv[][3], const dsp__binjob *job, const uint32_t *items,
+                           int n)
 {
-    (void)count; (void)t; (void)uv; (void)job; (void)item;
+    (void)count; (void)uv; (void)job; (void)items; (void)n;
 }
 
 #define DSP__RASTER_NAME raster_count
 #define DSP__RASTER_CTX uint8_t *
-#define DSP__RASTER_TRIANGLE no_triangle_state
+#define DSP__RASTER_GROUP no_group_state
 #define DSP__RASTER_FRAGMENT count_block
 #include "raster/raster_loop.h"
 /* and with the 8 x 2 blocks of the AVX-512 build (here in this build's
  * registers): every count below is checked to be the same from both */
 #define DSP__RASTER_NAME raster_count16
 #define DSP__RASTER_CTX uint8_t *
-#define DSP__RASTER_TRIANGLE no_triangle_state
+#define DSP__RASTER_GROUP no_group_state
 #define DSP__RASTER_FRAGMENT count_block
 #define DSP__RASTER_FRAGMENT16 count_block16
 #include "raster/raster_loop.h"

@@ -59,7 +59,7 @@ static inline __attribute__((always_inline)) void DSP__CAT(fragments, DSP__FRAG_
     DSP__FV q0 = w0 * S->iw[0][l], q1 = w1 * S->iw[1][l], q2 = w2 * S->iw[2][l];
     DSP__FV r = 1.0f / (q0 + q1 + q2);
     DSP__FV b1 = q1 * r, b2 = q2 * r;
-    if (c->test_mask) {
+    if (c->test_mask[l]) {
         const dsp__frame *f = c->f;
         DSP__FV u = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_U, b1, b2);
         DSP__FV v = DSP__CAT(attribute, DSP__FRAG_W)(c, S, l, DSP__A_V, b1, b2);

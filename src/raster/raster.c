@@ -14,10 +14,11 @@
 typedef struct frag_ctx {
     const dsp__frame *f;
     dsp__vis *vis;
-    int test_mask;                 /* DSP__MASK_TEST: sample alpha per fragment */
-    /* the group's logo texel coordinates, lane by lane: vertex 0's, then
-     * 1's and 2's minus 0's (read through the context: behind pointers
-     * each would be reloaded after every store to vis) */
+    /* the group's triangles, lane by lane: whether the mask tests their
+     * fragments (DSP__MASK_TEST), and their logo texel coordinates, vertex
+     * 0's, then 1's and 2's minus 0's (in the context: behind pointers each
+     * would be reloaded after every store to vis) */
+    int test_mask[DSP__SETUP_W];
     float uv[3][2][DSP__SETUP_W];
     float logo_w, logo_h;
 } frag_ctx;
@@ -32,10 +33,16 @@ typedef struct frag_ctx {
 #include "raster/fragment.h"
 #endif
 
-/* Per group: its triangles' logo texel coordinates (pipeline.h's
- * DSP__A_U, V), all lanes at once. */
-static inline void group(frag_ctx *c, const float *const uv[][3], int n)
+/* Per group: its triangles' mask classes, and their logo texel coordinates
+ * (pipeline.h's DSP__A_U, V) all lanes at once. */
+static inline void group(frag_ctx *c, const float *const uv[][3], const dsp__binjob *job, const uint32_t *items,
+                         int n)
 {
+    for (int l = 0; l < n; l++) {
+        const uint32_t item = items[l];
+        c->test_mask[l] = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
+                                                    : c->f->tri_class[item]) == DSP__MASK_TEST;
+    }
     dsp__sf u[3], v[3];
     for (int k = 0; k < 3; k++) dsp__uv_fields(uv, n, k, &u[k], &v[k]);
     const dsp__sf d[3][2] = {{u[0] * c->logo_w - 0.5f, v[0] * c->logo_h - 0.5f},
@@ -44,19 +51,8 @@ static inline void group(frag_ctx *c, const float *const uv[][3], int n)
     memcpy(c->uv, d, sizeof d);
 }
 
-/* Per triangle: whether the mask tests each fragment. */
-static inline void triangle(frag_ctx *c, const dsp__rvert *const t[3], const float *const uv[3],
-                            const dsp__binjob *job, uint32_t item)
-{
-    (void)t;
-    (void)uv;
-    c->test_mask = (item & DSP__ITEM_CLIPPED ? job->ctris[item & ~DSP__ITEM_CLIPPED].mask_class
-                                             : c->f->tri_class[item]) == DSP__MASK_TEST;
-}
-
 #define DSP__RASTER_NAME raster_visibility
 #define DSP__RASTER_CTX frag_ctx *
-#define DSP__RASTER_TRIANGLE triangle
 #define DSP__RASTER_GROUP group
 #define DSP__RASTER_FRAGMENT fragments8
 #if defined(__AVX512F__)

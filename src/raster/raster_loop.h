@@ -1,17 +1,16 @@
 /* raster_loop.h - template of a tile's rasterization loop: the tile's bins
  * in SPEC order, setup DSP__SETUP_W triangles at a time (setup.h), and
  * coverage, eight or sixteen pixel centres (lanes) at a time. Include
- * after defining three names (the template passes everything they use as
+ * after defining four names (the template passes everything they use as
  * arguments):
  *   DSP__RASTER_NAME      the function's name
  *   DSP__RASTER_CTX       the type of its last parameter, ctx
- *   DSP__RASTER_TRIANGLE  a function called for each set-up triangle before
- *                         its blocks:
- *                           void (DSP__RASTER_CTX ctx, const dsp__rvert *const t[3],
- *                                 const float *const uv[3], const dsp__binjob *job,
- *                                 uint32_t item)
- *                         t: its vertices, uv: their texture coordinates,
- *                         item: its bin item in job
+ *   DSP__RASTER_GROUP     a function called after each group's setup:
+ *                           void (DSP__RASTER_CTX ctx, const float *const uv[][3],
+ *                                 const dsp__binjob *job, const uint32_t *items, int n)
+ *                         for triangles l < n (lane l of the setup): uv[l],
+ *                         their vertices' texture coordinates, items[l], their
+ *                         bin items in job
  *   DSP__RASTER_FRAGMENT  a function called for each block with a covered
  *                         centre:
  *                           void (DSP__RASTER_CTX ctx, const dsp__setup *S, int l,
@@ -21,9 +20,6 @@
  *                         are at p + 0..3, lanes 4-7 at p + h + 0..3); x, y:
  *                         each lane's pixel minus (px0, py0)
  * and optionally
- *   DSP__RASTER_GROUP     a function called after each group's setup:
- *                           void (DSP__RASTER_CTX ctx, const float *const uv[][3], int n)
- *                         uv[l]: triangle l's texture coordinates, l < n
  *   DSP__RASTER_FRAGMENT16  the same for 8 x 2 blocks, sixteen lanes:
  *                           void (DSP__RASTER_CTX ctx, const dsp__setup *S, int l,
  *                                 v16i in, int p, int h, v16f x, v16f y)
@@ -123,14 +119,10 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
             for (int l = 0; l < n; l++) dsp__tri_verts(v, idx, job, bin->items[k0 + l], tris[l], uvs[l]);
             dsp__setup S;
             dsp__raster_setup(tris, n, tx0, ty0, tx1, ty1, &S);
-#if defined(DSP__RASTER_GROUP)
-            DSP__RASTER_GROUP(ctx, uvs, n);
-#endif
+            DSP__RASTER_GROUP(ctx, uvs, job, bin->items + k0, n);
             for (int l = 0; l < n; l++) {
                 const dsp__rvert *const *t = tris[l];
-                const float *const *uv = uvs[l];
                 if (!S.ok[l] || (S.ok[l] < 0 && !dsp__setup_large(t, tx0, ty0, tx1, ty1, &S, l, &E))) continue;
-                DSP__RASTER_TRIANGLE(ctx, t, uv, job, bin->items[k0 + l]);
                 if (S.ok[l] > 0) DSP__CAT(DSP__RASTER_NAME, _small)(&S, l, tx0, ty0, ctx);
                 else DSP__CAT(DSP__RASTER_NAME, _large)(&S, l, &E, tx0, ty0, ctx);
             }
@@ -139,7 +131,6 @@ static void DSP__RASTER_NAME(const dsp__frame *f, const dsp__verts *v, const uin
 }
 #undef DSP__RASTER_NAME
 #undef DSP__RASTER_CTX
-#undef DSP__RASTER_TRIANGLE
 #undef DSP__RASTER_FRAGMENT
 #undef DSP__RASTER_FRAGMENT16
 #undef DSP__RASTER_GROUP
