@@ -15,6 +15,9 @@
 #define DSP_SAMPLE_H
 
 #include <string.h>
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+#include <immintrin.h>
+#endif
 
 #include "core/mathx.h"
 
@@ -97,8 +100,46 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     }
     const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4, *below = h > 1 ? base + stride : base;
     typedef float v8f_ __attribute__((vector_size(32)));
+    int k = 0;
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+    /* Two usual taps a step in one 16-lane register (the AVX-512 build):
+     * the same operations on the same values as the loop below, so the
+     * same bits, in about 10 instructions a tap where it takes 13. Each
+     * tap's weights come from a 16-point load by one permute. */
+    for (; k + 16 <= n; k += 16) {
+        const __m512 wy16 = _mm512_loadu_ps(fy + k), wx16 = _mm512_loadu_ps(fx + k);
+        __m512i pick = _mm512_set_epi32(1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0);
+#pragma GCC unroll 8
+        for (int j = k; j < k + 16; j += 2, pick = _mm512_add_epi32(pick, _mm512_set1_epi32(2))) {
+            const int f0 = fast[j], f1 = fast[j + 1];
+            if ((f0 | f1) < 0) {   /* either is not the usual block: both the general way */
+                for (int i = j; i < j + 2; i++) {
+                    const int f = fast[i], d = f >= 0 ? 4 : dx[i];
+                    const float *r0 = f >= 0 ? base + f : base + o0[i], *r1 = f >= 0 ? below + f : base + o1[i];
+                    const v8f_ ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + d), 0, 1, 2, 3, 4, 5, 6, 7);
+                    const v8f_ cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + d), 0, 1, 2, 3, 4, 5, 6, 7);
+                    const v8f_ col = ab + (cd - ab) * fy[i];
+                    const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
+                    const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
+                    out[i] = left + (right - left) * fx[i];
+                }
+                continue;
+            }
+            const __m512 ab = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + f0)),
+                                                 _mm256_loadu_ps(base + f1), 1);
+            const __m512 cd = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(below + f0)),
+                                                 _mm256_loadu_ps(below + f1), 1);
+            /* a c, b d down the columns (the second tap in lanes 8-15), then across */
+            const __m512 col = _mm512_fmadd_ps(_mm512_sub_ps(cd, ab), _mm512_permutexvar_ps(pick, wy16), ab);
+            const __m512 right = _mm512_shuffle_f32x4(col, col, _MM_SHUFFLE(2, 3, 0, 1));
+            const __m512 r = _mm512_fmadd_ps(_mm512_sub_ps(right, col), _mm512_permutexvar_ps(pick, wx16), col);
+            _mm_storeu_ps((float *)&out[j], _mm512_castps512_ps128(r));
+            _mm_storeu_ps((float *)&out[j + 1], _mm512_extractf32x4_ps(r, 2));
+        }
+    }
+#endif
 #pragma GCC unroll 4   /* the loop's own instructions are a third of a tap's */
-    for (int k = 0; k < n; k++) {
+    for (; k < n; k++) {
         v8f_ ab, cd;
         const int f = fast[k];
         if (f >= 0) {
