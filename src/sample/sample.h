@@ -76,6 +76,44 @@ static inline void dsp__pairs(const float *x, int n, int size, int scale, dsp__w
     }
 }
 
+typedef float dsp__v8_ __attribute__((vector_size(32)));
+
+/* One tap of dsp__taps(): the usual 2 x 2 block at offset f (f >= 0) of
+ * the rows base and below, or the general one (rows at offsets o0 and o1,
+ * columns dx floats apart); filtered down the columns first, both at once,
+ * then across. */
+static inline dsp__v4 dsp__tap1(const float *base, const float *below, int f, int o0, int o1, int dx, float fx,
+                                float fy)
+{
+    dsp__v8_ ab, cd;
+    if (f >= 0) {
+        memcpy(&ab, base + f, 32);
+        memcpy(&cd, below + f, 32);
+    } else {   /* a wrap or clamp column, or a clamped edge row */
+        const float *r0 = base + o0, *r1 = base + o1;
+        ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx), 0, 1, 2, 3, 4, 5, 6, 7);
+        cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx), 0, 1, 2, 3, 4, 5, 6, 7);
+    }
+    const dsp__v8_ col = ab + (cd - ab) * fy;   /* texels a c, b d down the columns */
+    const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
+    const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
+    return left + (right - left) * fx;
+}
+
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+/* Two usual taps at offsets f0, f1 in one 16-lane register (the second in
+ * lanes 8-15), the same operations on the same values as dsp__tap1(), so
+ * the same bits; wx, wy: each tap's weights in its eight lanes. */
+static inline __m512 dsp__tap2(const float *base, const float *below, int f0, int f1, __m512 wx, __m512 wy)
+{
+    const __m512 ab = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + f0)), _mm256_loadu_ps(base + f1), 1);
+    const __m512 cd = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(below + f0)), _mm256_loadu_ps(below + f1), 1);
+    const __m512 col = _mm512_fmadd_ps(_mm512_sub_ps(cd, ab), wy, ab);
+    const __m512 right = _mm512_shuffle_f32x4(col, col, _MM_SHUFFLE(2, 3, 0, 1));
+    return _mm512_fmadd_ps(_mm512_sub_ps(right, col), wx, col);   /* lanes 0-3 and 8-11 */
+}
+#endif
+
 /* Bilinear RGBA of n points (x, y) of the w x h rectangle at texel
  * (ox, oy) of img; n <= DSP__SAMPLE_MAX. */
 static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h, const float *x, const float *y,
@@ -88,8 +126,7 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     /* The usual tap, each row's pair of texels neighbours in memory and
      * the rows one apart, reads one offset and tests its sign (fast[], -1
      * otherwise), its rows' pairs two 32-byte loads: 15 instructions a tap
-     * where the general one takes 21. Both filter down the columns first,
-     * both at once, then across. */
+     * where the general one takes 21. */
     int o0[DSP__SAMPLE_MAX], o1[DSP__SAMPLE_MAX], dx[DSP__SAMPLE_MAX], fast[DSP__SAMPLE_MAX];
     const int stride = img->width * 4;
     for (int k = 0; k < n; k++) {
@@ -99,62 +136,32 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
         fast[k] = ((dx[k] == 4) & (yb[k] - ya[k] == stride)) ? o0[k] : -1;   /* the usual 2 x 2 block */
     }
     const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4, *below = h > 1 ? base + stride : base;
-    typedef float v8f_ __attribute__((vector_size(32)));
     int k = 0;
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-    /* Two usual taps a step in one 16-lane register (the AVX-512 build):
-     * the same operations on the same values as the loop below, so the
-     * same bits, in about 10 instructions a tap where it takes 13. Each
-     * tap's weights come from a 16-point load by one permute. */
+    /* The AVX-512 build: four usual taps a step, two to a register (10
+     * instructions a tap where dsp__tap1 takes 13), stored as one 64-byte
+     * run of four texels; the weights of 16 points are loaded once and
+     * each tap's picked by a permute. */
+    const __m512i four = _mm512_set_epi32(27, 26, 25, 24, 19, 18, 17, 16, 11, 10, 9, 8, 3, 2, 1, 0);
     for (; k + 16 <= n; k += 16) {
         const __m512 wy16 = _mm512_loadu_ps(fy + k), wx16 = _mm512_loadu_ps(fx + k);
-        __m512i pick = _mm512_set_epi32(1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0);
-#pragma GCC unroll 8
-        for (int j = k; j < k + 16; j += 2, pick = _mm512_add_epi32(pick, _mm512_set1_epi32(2))) {
-            const int f0 = fast[j], f1 = fast[j + 1];
-            if ((f0 | f1) < 0) {   /* either is not the usual block: both the general way */
-                for (int i = j; i < j + 2; i++) {
-                    const int f = fast[i], d = f >= 0 ? 4 : dx[i];
-                    const float *r0 = f >= 0 ? base + f : base + o0[i], *r1 = f >= 0 ? below + f : base + o1[i];
-                    const v8f_ ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + d), 0, 1, 2, 3, 4, 5, 6, 7);
-                    const v8f_ cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + d), 0, 1, 2, 3, 4, 5, 6, 7);
-                    const v8f_ col = ab + (cd - ab) * fy[i];
-                    const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
-                    const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
-                    out[i] = left + (right - left) * fx[i];
-                }
+#pragma GCC unroll 4
+        for (int j = 0; j < 16; j += 4) {
+            const int *f = fast + k + j;
+            if ((f[0] | f[1] | f[2] | f[3]) < 0) {   /* one is not the usual block: the four one by one */
+                for (int i = k + j; i < k + j + 4; i++) out[i] = dsp__tap1(base, below, fast[i], o0[i], o1[i], dx[i], fx[i], fy[i]);
                 continue;
             }
-            const __m512 ab = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + f0)),
-                                                 _mm256_loadu_ps(base + f1), 1);
-            const __m512 cd = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(below + f0)),
-                                                 _mm256_loadu_ps(below + f1), 1);
-            /* a c, b d down the columns (the second tap in lanes 8-15), then across */
-            const __m512 col = _mm512_fmadd_ps(_mm512_sub_ps(cd, ab), _mm512_permutexvar_ps(pick, wy16), ab);
-            const __m512 right = _mm512_shuffle_f32x4(col, col, _MM_SHUFFLE(2, 3, 0, 1));
-            const __m512 r = _mm512_fmadd_ps(_mm512_sub_ps(right, col), _mm512_permutexvar_ps(pick, wx16), col);
-            _mm_storeu_ps((float *)&out[j], _mm512_castps512_ps128(r));
-            _mm_storeu_ps((float *)&out[j + 1], _mm512_extractf32x4_ps(r, 2));
+            const __m512i p0 = _mm512_set_epi32(j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j, j, j, j, j, j, j, j);
+            const __m512i p1 = _mm512_add_epi32(p0, _mm512_set1_epi32(2));
+            const __m512 r0 = dsp__tap2(base, below, f[0], f[1], _mm512_permutexvar_ps(p0, wx16), _mm512_permutexvar_ps(p0, wy16));
+            const __m512 r1 = dsp__tap2(base, below, f[2], f[3], _mm512_permutexvar_ps(p1, wx16), _mm512_permutexvar_ps(p1, wy16));
+            _mm512_storeu_ps((float *)&out[k + j], _mm512_permutex2var_ps(r0, four, r1));
         }
     }
 #endif
 #pragma GCC unroll 4   /* the loop's own instructions are a third of a tap's */
-    for (; k < n; k++) {
-        v8f_ ab, cd;
-        const int f = fast[k];
-        if (f >= 0) {
-            memcpy(&ab, base + f, 32);
-            memcpy(&cd, below + f, 32);
-        } else {   /* a wrap or clamp column, or a clamped edge row */
-            const float *r0 = base + o0[k], *r1 = base + o1[k];
-            ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
-            cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
-        }
-        const v8f_ col = ab + (cd - ab) * fy[k];   /* texels a c, b d down the columns */
-        const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
-        const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
-        out[k] = left + (right - left) * fx[k];
-    }
+    for (; k < n; k++) out[k] = dsp__tap1(base, below, fast[k], o0[k], o1[k], dx[k], fx[k], fy[k]);
 }
 
 /* atan2 to within 1e-7 rad (Abramowitz & Stegun 4.4.49, error 2e-8, on
