@@ -78,26 +78,37 @@ static inline void dsp__pairs(const float *x, int n, int size, int scale, dsp__w
 
 typedef float dsp__v8_ __attribute__((vector_size(32)));
 
-/* One tap of dsp__taps(): the usual 2 x 2 block at offset f (f >= 0) of
- * the rows base and below, or the general one (rows at offsets o0 and o1,
- * columns dx floats apart); filtered down the columns first, both at once,
- * then across. */
-static inline dsp__v4 dsp__tap1(const float *base, const float *below, int f, int o0, int o1, int dx, float fx,
-                                float fy)
+/* Where dsp__taps() reads point k's texels: the usual 2 x 2 block at
+ * offset fast[k] >= 0 of the rows base and below, or (fast[k] < 0) rows
+ * at offsets o0[k] and o1[k] with columns dx[k] floats apart; and its
+ * weights fx[k], fy[k]. */
+typedef struct dsp__tap_at {
+    const float *base, *below, *fx, *fy;
+    const int *fast, *o0, *o1, *dx;
+} dsp__tap_at;
+
+/* Point k's tap, filtered down the columns first, both at once, then
+ * across. Everything is read here, as the tap needs it: the general
+ * offsets only where the block is not the usual one (read by the caller
+ * they cost 5% more instructions a frame), the weights as the operands
+ * they are. */
+static inline dsp__v4 dsp__tap1(const dsp__tap_at *t, int k)
 {
     dsp__v8_ ab, cd;
+    const int f = t->fast[k];
     if (f >= 0) {
-        memcpy(&ab, base + f, 32);
-        memcpy(&cd, below + f, 32);
+        memcpy(&ab, t->base + f, 32);
+        memcpy(&cd, t->below + f, 32);
     } else {   /* a wrap or clamp column, or a clamped edge row */
-        const float *r0 = base + o0, *r1 = base + o1;
+        const float *r0 = t->base + t->o0[k], *r1 = t->base + t->o1[k];
+        const int dx = t->dx[k];
         ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx), 0, 1, 2, 3, 4, 5, 6, 7);
         cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx), 0, 1, 2, 3, 4, 5, 6, 7);
     }
-    const dsp__v8_ col = ab + (cd - ab) * fy;   /* texels a c, b d down the columns */
+    const dsp__v8_ col = ab + (cd - ab) * t->fy[k];   /* texels a c, b d down the columns */
     const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
     const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
-    return left + (right - left) * fx;
+    return left + (right - left) * t->fx[k];
 }
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
@@ -136,6 +147,7 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
         fast[k] = ((dx[k] == 4) & (yb[k] - ya[k] == stride)) ? o0[k] : -1;   /* the usual 2 x 2 block */
     }
     const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4, *below = h > 1 ? base + stride : base;
+    const dsp__tap_at at = {base, below, fx, fy, fast, o0, o1, dx};
     int k = 0;
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
     /* The AVX-512 build: four usual taps a step, two to a register (10
@@ -149,7 +161,7 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
         for (int j = 0; j < 16; j += 4) {
             const int *f = fast + k + j;
             if ((f[0] | f[1] | f[2] | f[3]) < 0) {   /* one is not the usual block: the four one by one */
-                for (int i = k + j; i < k + j + 4; i++) out[i] = dsp__tap1(base, below, fast[i], o0[i], o1[i], dx[i], fx[i], fy[i]);
+                for (int i = k + j; i < k + j + 4; i++) out[i] = dsp__tap1(&at, i);
                 continue;
             }
             const __m512i p0 = _mm512_set_epi32(j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j, j, j, j, j, j, j, j);
@@ -161,7 +173,7 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     }
 #endif
 #pragma GCC unroll 4   /* the loop's own instructions are a third of a tap's */
-    for (; k < n; k++) out[k] = dsp__tap1(base, below, fast[k], o0[k], o1[k], dx[k], fx[k], fy[k]);
+    for (; k < n; k++) out[k] = dsp__tap1(&at, k);
 }
 
 /* atan2 to within 1e-7 rad (Abramowitz & Stegun 4.4.49, error 2e-8, on
