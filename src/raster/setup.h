@@ -249,7 +249,8 @@ static inline void dsp__uv_fields(const float *const uv[][3], int n, int v, dsp_
         q[l / 2] = __builtin_shufflevector(a, b, 0, 1, 2, 3);   /* u v u v of lanes l, l + 1 */
     }
     v8f o[DSP__SETUP_W / 4];
-    for (int i = 0; i < DSP__SETUP_W / 4; i++) o[i] = __builtin_shufflevector(q[2 * i], q[2 * i + 1], 0, 1, 2, 3, 4, 5, 6, 7);
+    for (int i = 0; i < DSP__SETUP_W / 4; i++)
+        o[i] = __builtin_shufflevector(q[2 * i], q[2 * i + 1], 0, 1, 2, 3, 4, 5, 6, 7);
 #if DSP__SETUP_W == 16
     const v16f lo = __builtin_shufflevector(o[0], o[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     const v16f hi = __builtin_shufflevector(o[2], o[3], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);

@@ -117,8 +117,10 @@ static inline dsp__v4 dsp__tap1(const dsp__tap_at *t, int k)
  * the same bits; wx, wy: each tap's weights in its eight lanes. */
 static inline __m512 dsp__tap2(const float *base, const float *below, int f0, int f1, __m512 wx, __m512 wy)
 {
-    const __m512 ab = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + f0)), _mm256_loadu_ps(base + f1), 1);
-    const __m512 cd = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(below + f0)), _mm256_loadu_ps(below + f1), 1);
+    const __m512 ab = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + f0)),
+                                         _mm256_loadu_ps(base + f1), 1);
+    const __m512 cd = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(below + f0)),
+                                         _mm256_loadu_ps(below + f1), 1);
     const __m512 col = _mm512_fmadd_ps(_mm512_sub_ps(cd, ab), wy, ab);
     const __m512 right = _mm512_shuffle_f32x4(col, col, _MM_SHUFFLE(2, 3, 0, 1));
     return _mm512_fmadd_ps(_mm512_sub_ps(right, col), wx, col);   /* lanes 0-3 and 8-11 */
@@ -164,10 +166,14 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
                 for (int i = k + j; i < k + j + 4; i++) out[i] = dsp__tap1(&at, i);
                 continue;
             }
-            const __m512i p0 = _mm512_set_epi32(j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j, j, j, j, j, j, j, j);
+            /* taps j, j + 1 (p0) and j + 2, j + 3 (p1): each one's weight in its eight lanes */
+            const __m512i p0 = _mm512_set_epi32(j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1,
+                                                j, j, j, j, j, j, j, j);
             const __m512i p1 = _mm512_add_epi32(p0, _mm512_set1_epi32(2));
-            const __m512 r0 = dsp__tap2(base, below, f[0], f[1], _mm512_permutexvar_ps(p0, wx16), _mm512_permutexvar_ps(p0, wy16));
-            const __m512 r1 = dsp__tap2(base, below, f[2], f[3], _mm512_permutexvar_ps(p1, wx16), _mm512_permutexvar_ps(p1, wy16));
+            const __m512 r0 = dsp__tap2(base, below, f[0], f[1], _mm512_permutexvar_ps(p0, wx16),
+                                        _mm512_permutexvar_ps(p0, wy16));
+            const __m512 r1 = dsp__tap2(base, below, f[2], f[3], _mm512_permutexvar_ps(p1, wx16),
+                                        _mm512_permutexvar_ps(p1, wy16));
             _mm512_storeu_ps((float *)&out[k + j], _mm512_permutex2var_ps(r0, four, r1));
         }
     }
