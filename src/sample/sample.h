@@ -76,45 +76,11 @@ static inline void dsp__pairs(const float *x, int n, int size, int scale, dsp__w
     }
 }
 
-typedef float dsp__v8_ __attribute__((vector_size(32)));
-
-/* Where dsp__taps() reads point k's texels: the usual 2 x 2 block at
- * offset fast[k] >= 0 of the rows base and below, or (fast[k] < 0) rows
- * at offsets o0[k] and o1[k] with columns dx[k] floats apart; and its
- * weights fx[k], fy[k]. */
-typedef struct dsp__tap_at {
-    const float *base, *below, *fx, *fy;
-    const int *fast, *o0, *o1, *dx;
-} dsp__tap_at;
-
-/* Point k's tap, filtered down the columns first, both at once, then
- * across. Everything is read here, as the tap needs it: the general
- * offsets only where the block is not the usual one (read by the caller
- * they cost 5% more instructions a frame), the weights as the operands
- * they are. */
-static inline dsp__v4 dsp__tap1(const dsp__tap_at *t, int k)
-{
-    dsp__v8_ ab, cd;
-    const int f = t->fast[k];
-    if (f >= 0) {
-        memcpy(&ab, t->base + f, 32);
-        memcpy(&cd, t->below + f, 32);
-    } else {   /* a wrap or clamp column, or a clamped edge row */
-        const float *r0 = t->base + t->o0[k], *r1 = t->base + t->o1[k];
-        const int dx = t->dx[k];
-        ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx), 0, 1, 2, 3, 4, 5, 6, 7);
-        cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx), 0, 1, 2, 3, 4, 5, 6, 7);
-    }
-    const dsp__v8_ col = ab + (cd - ab) * t->fy[k];   /* texels a c, b d down the columns */
-    const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
-    const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
-    return left + (right - left) * t->fx[k];
-}
-
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-/* Two usual taps at offsets f0, f1 in one 16-lane register (the second in
- * lanes 8-15), the same operations on the same values as dsp__tap1(), so
- * the same bits; wx, wy: each tap's weights in its eight lanes. */
+/* Two usual taps at offsets f0, f1 (dsp__taps) in one 16-lane register, the
+ * second in lanes 8-15: the same operations on the same values as the
+ * 8-lane loop there, so the same bits; wx, wy: each tap's weights in its
+ * eight lanes. */
 static inline __m512 dsp__tap2(const float *base, const float *below, int f0, int f1, __m512 wx, __m512 wy)
 {
     const __m512 ab = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + f0)),
@@ -139,7 +105,8 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
     /* The usual tap, each row's pair of texels neighbours in memory and
      * the rows one apart, reads one offset and tests its sign (fast[], -1
      * otherwise), its rows' pairs two 32-byte loads: 15 instructions a tap
-     * where the general one takes 21. */
+     * where the general one takes 21. Both filter down the columns first,
+     * both at once, then across. */
     int o0[DSP__SAMPLE_MAX], o1[DSP__SAMPLE_MAX], dx[DSP__SAMPLE_MAX], fast[DSP__SAMPLE_MAX];
     const int stride = img->width * 4;
     for (int k = 0; k < n; k++) {
@@ -149,23 +116,21 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
         fast[k] = ((dx[k] == 4) & (yb[k] - ya[k] == stride)) ? o0[k] : -1;   /* the usual 2 x 2 block */
     }
     const float *base = img->rgba + ((size_t)oy * img->width + ox) * 4, *below = h > 1 ? base + stride : base;
-    const dsp__tap_at at = {base, below, fx, fy, fast, o0, o1, dx};
     int k = 0;
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-    /* The AVX-512 build: four usual taps a step, two to a register (10
-     * instructions a tap where dsp__tap1 takes 13), stored as one 64-byte
-     * run of four texels; the weights of 16 points are loaded once and
-     * each tap's picked by a permute. */
+    /* The AVX-512 build: 16 usual taps a step, two to a register (10
+     * instructions a tap where the loop below takes 13), four to a 64-byte
+     * store; the weights of the 16 points are loaded once and each tap's
+     * picked by a permute. From the first step with a point that is not
+     * the usual block (the wrap column, a clamped edge: rare), the loop
+     * below takes the rest. */
     const __m512i four = _mm512_set_epi32(27, 26, 25, 24, 19, 18, 17, 16, 11, 10, 9, 8, 3, 2, 1, 0);
     for (; k + 16 <= n; k += 16) {
+        if (_mm512_movepi32_mask(_mm512_loadu_si512(fast + k))) break;   /* some fast[] < 0 */
         const __m512 wy16 = _mm512_loadu_ps(fy + k), wx16 = _mm512_loadu_ps(fx + k);
 #pragma GCC unroll 4
         for (int j = 0; j < 16; j += 4) {
             const int *f = fast + k + j;
-            if ((f[0] | f[1] | f[2] | f[3]) < 0) {   /* one is not the usual block: the four one by one */
-                for (int i = k + j; i < k + j + 4; i++) out[i] = dsp__tap1(&at, i);
-                continue;
-            }
             /* taps j, j + 1 (p0) and j + 2, j + 3 (p1): each one's weight in its eight lanes */
             const __m512i p0 = _mm512_set_epi32(j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1, j + 1,
                                                 j, j, j, j, j, j, j, j);
@@ -178,8 +143,24 @@ static inline void dsp__taps(const dsp_image *img, int ox, int oy, int w, int h,
         }
     }
 #endif
+    typedef float v8f_ __attribute__((vector_size(32)));
 #pragma GCC unroll 4   /* the loop's own instructions are a third of a tap's */
-    for (; k < n; k++) out[k] = dsp__tap1(&at, k);
+    for (; k < n; k++) {
+        v8f_ ab, cd;
+        const int f = fast[k];
+        if (f >= 0) {
+            memcpy(&ab, base + f, 32);
+            memcpy(&cd, below + f, 32);
+        } else {   /* a wrap or clamp column, or a clamped edge row */
+            const float *r0 = base + o0[k], *r1 = base + o1[k];
+            ab = __builtin_shufflevector(dsp__load4(r0), dsp__load4(r0 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
+            cd = __builtin_shufflevector(dsp__load4(r1), dsp__load4(r1 + dx[k]), 0, 1, 2, 3, 4, 5, 6, 7);
+        }
+        const v8f_ col = ab + (cd - ab) * fy[k];   /* texels a c, b d down the columns */
+        const dsp__v4 left = __builtin_shufflevector(col, col, 0, 1, 2, 3);
+        const dsp__v4 right = __builtin_shufflevector(col, col, 4, 5, 6, 7);
+        out[k] = left + (right - left) * fx[k];
+    }
 }
 
 /* atan2 to within 1e-7 rad (Abramowitz & Stegun 4.4.49, error 2e-8, on
