@@ -83,17 +83,18 @@ static void blend_span(const dsp__frame *f, const dsp__vis *vis, int p0, int c0,
     const dsp__vf mat[3] = {dsp__vf_set1(f->material.x), dsp__vf_set1(f->material.y), dsp__vf_set1(f->material.z)};
     dsp__vf B[4] = {dsp__vf_set1(f->background_color.x), dsp__vf_set1(f->background_color.y),
                     dsp__vf_set1(f->background_color.z), dsp__vf_set1(1.0f)};
-    const dsp__vf zero = dsp__vf_set1(0.0f);
     for (int k = c0; k < c1; k += DSP__LANES) {
         dsp__vf E[4], L[4], px[4];
         dsp__planes_of(e + k, E);
         dsp__planes_of(l + k, L);
         if (bg) dsp__planes_of(bg + k, B);
-        const dsp__vf A = dsp__vf_sel(dsp__vf_load(vis->z + p0 + k) < 1.0f, L[3], zero);   /* elsewhere vis is stale */
-        const dsp__vf F = dsp__vf_sel(A > 0.0f, dsp__vf_load(vis->attr[DSP__A_F] + p0 + k), zero);
+        /* the lanes with a surface, A = L.a > 0 (elsewhere vis is stale and
+         * the background is kept, whatever shade holds there) */
+        const dsp__vf A = L[3], F = dsp__vf_load(vis->attr[DSP__A_F] + p0 + k);
+        const dsp__vi surface = (dsp__vf_load(vis->z + p0 + k) < 1.0f) & (A > 0.0f);
         for (int c = 0; c < 3; c++) {
             dsp__vf shade = mat[c] * (F + (1.0f - F) * E[c]) * (1.0f - 0.5f * L[c]);
-            px[c] = dsp__vf_sel(A > 0.0f, B[c] + A * (shade - B[c]), B[c]);
+            px[c] = dsp__vf_sel(surface, B[c] + A * (shade - B[c]), B[c]);
         }
         px[3] = dsp__vf_set1(1.0f);
         if (dst) planes_to_rgba8(px, dst + 4 * k);
